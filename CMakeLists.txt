@@ -1,0 +1,90 @@
+cmake_minimum_required(VERSION 3.18)
+# The version lives here and only here; everything else (CLI, run records, CITATION check) reads it.
+project(paper_repro VERSION 0.1.0 LANGUAGES C CXX)  # C is required: VTK (via PCL) needs MPI::MPI_C
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+# Published numbers: plain -O2, no -ffast-math, no -march=native (Debian's PCL/Open3D are generic x86-64).
+set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
+set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g -DNDEBUG")
+option(PR_WERROR "Treat warnings as errors" OFF)
+set(PR_WARNINGS -Wall -Wextra)
+if(PR_WERROR)
+  list(APPEND PR_WARNINGS -Werror)
+endif()
+
+find_package(Eigen3 3.4 CONFIG REQUIRED)
+find_package(Spectra CONFIG REQUIRED)
+find_package(OpenMesh CONFIG REQUIRED)
+find_package(yaml-cpp CONFIG REQUIRED)
+find_package(Ceres CONFIG REQUIRED)      # also defines SuiteSparse::* targets
+find_package(doctest CONFIG REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(fmt CONFIG REQUIRED)
+find_package(nlohmann_json 3.11 CONFIG REQUIRED)
+find_package(TBB CONFIG REQUIRED)
+find_package(benchmark CONFIG QUIET)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
+# CGAL last: it prepends Find*.cmake modules that would shadow later module-mode lookups.
+find_package(CGAL CONFIG REQUIRED)
+include(CGAL_Eigen3_support)
+
+if(NOT TARGET SuiteSparse::CHOLMOD)
+  find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+  find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+  find_library(SUITESPARSECONFIG_LIBRARY suitesparseconfig REQUIRED)
+  add_library(SuiteSparse::CHOLMOD UNKNOWN IMPORTED)
+  set_target_properties(SuiteSparse::CHOLMOD PROPERTIES
+    IMPORTED_LOCATION "${CHOLMOD_LIBRARY}"
+    INTERFACE_INCLUDE_DIRECTORIES "${CHOLMOD_INCLUDE_DIR}"
+    INTERFACE_LINK_LIBRARIES "${SUITESPARSECONFIG_LIBRARY}")
+endif()
+find_path(UMFPACK_INCLUDE_DIR umfpack.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(UMFPACK_LIBRARY umfpack REQUIRED)
+find_library(AMD_LIBRARY amd REQUIRED)
+
+# Git commit and dirty flag, recorded in every .tex header and .json run record.
+execute_process(COMMAND git rev-parse HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                OUTPUT_VARIABLE PR_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT PR_GIT_COMMIT)
+  set(PR_GIT_COMMIT "unknown")
+endif()
+
+# Real scanned meshes for tests, from Debian's libcgal-demo (never committed to this repository).
+set(PR_CGAL_DATA_TARBALL /usr/share/doc/libcgal-dev/data.tar.gz)
+set(PR_CGAL_DATA_DIR ${CMAKE_BINARY_DIR}/cgal_data)
+if(EXISTS ${PR_CGAL_DATA_TARBALL} AND NOT EXISTS ${PR_CGAL_DATA_DIR}/.extracted)
+  file(MAKE_DIRECTORY ${PR_CGAL_DATA_DIR})
+  execute_process(COMMAND tar -xzf ${PR_CGAL_DATA_TARBALL} -C ${PR_CGAL_DATA_DIR} RESULT_VARIABLE _tar_rc)
+  if(_tar_rc EQUAL 0)
+    file(TOUCH ${PR_CGAL_DATA_DIR}/.extracted)
+  endif()
+endif()
+
+include(cmake/modules.cmake)
+
+enable_testing()
+include(doctest)
+add_library(pr_test_main OBJECT tests/doctest_main.cpp)
+target_link_libraries(pr_test_main PUBLIC doctest::doctest)
+
+# Layers in the order of the paper's protocol cascade (see DESIGN.md).
+add_subdirectory(src/core)
+add_subdirectory(src/mesh)
+add_subdirectory(src/operators)
+add_subdirectory(src/fields)
+add_subdirectory(src/descriptors)
+add_subdirectory(src/aggregate)
+add_subdirectory(src/retrieval)
+add_subdirectory(src/data)
+add_subdirectory(src/repro)
+add_subdirectory(experiments)
+add_subdirectory(paper_repro)
+add_subdirectory(bench)
+add_subdirectory(tests)

@@ -1,0 +1,27 @@
+# pr_add_module(<name> SOURCES ... PUBLIC_DEPS ... PRIVATE_DEPS ...)
+#   A static library pr_<name> built from src/<name>/, with the project's warnings.
+function(pr_add_module name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
+  add_library(pr_${name} STATIC ${ARG_SOURCES})
+  target_include_directories(pr_${name} PUBLIC ${PROJECT_SOURCE_DIR}/src)
+  target_compile_options(pr_${name} PRIVATE ${PR_WARNINGS})
+  target_link_libraries(pr_${name} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
+endfunction()
+
+# pr_add_test(<module> LIBS ...): tests/<module>_test.cpp as its own doctest executable.
+function(pr_add_test module)
+  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  set(src ${PROJECT_SOURCE_DIR}/tests/${module}_test.cpp)
+  if(NOT EXISTS ${src})
+    return()
+  endif()
+  add_executable(${module}_test ${src})
+  target_compile_options(${module}_test PRIVATE ${PR_WARNINGS})
+  target_include_directories(${module}_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_compile_definitions(${module}_test PRIVATE
+    PR_CGAL_DATA_DIR="${PR_CGAL_DATA_DIR}"
+    PR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    PR_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  target_link_libraries(${module}_test PRIVATE pr_test_main ${ARG_LIBS})
+  doctest_discover_tests(${module}_test TEST_PREFIX "${module}:")
+endfunction()

@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# One set-up script for a fresh Debian 12 machine, used by the README, the Dockerfile and .ci/run.
+# Installs only Debian packages; nothing is downloaded from anywhere else.
+set -euo pipefail
+
+PACKAGES=(
+  build-essential cmake ninja-build git pkg-config ca-certificates
+  libeigen3-dev libspectra-dev libsuitesparse-dev libopenblas0-pthread
+  libopenmesh-dev libcgal-dev libcgal-demo libpcl-dev libopen3d-dev open3d-gui-data
+  libyaml-cpp-dev libceres-dev doctest-dev libcli11-dev libfmt-dev nlohmann-json3-dev
+  libtbb-dev libmatio-dev libbenchmark-dev
+  gnuplot-nox xvfb xauth
+)
+
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "setup-debian: all ${#PACKAGES[@]} packages already installed"
+  exit 0
+fi
+echo "setup-debian: installing ${#missing[@]} packages: ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -q
+$SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"

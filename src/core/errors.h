@@ -1,0 +1,47 @@
+#pragma once
+// Typed exceptions. Every message is one line that names the offending file or key and the reason;
+// the CLI prints it and exits non-zero.
+#include <stdexcept>
+#include <string>
+
+namespace pr {
+
+// Bad user input: a mesh, a config, a command-line argument.
+class InvalidInputError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+// A mesh that cannot be used ("<file>: non-manifold edge (12, 40) shared by 3 faces").
+class MeshError : public InvalidInputError {
+ public:
+  MeshError(const std::string& source, const std::string& reason)
+      : InvalidInputError(source + ": " + reason) {}
+};
+
+// A malformed or unknown YAML key ("<file>: key 'vlad.clusters': expected an integer, got 'x'").
+class ConfigError : public InvalidInputError {
+ public:
+  ConfigError(const std::string& source, const std::string& reason)
+      : InvalidInputError(source + ": " + reason) {}
+};
+
+// An unknown table/figure label or dataset name.
+class UnknownNameError : public InvalidInputError {
+ public:
+  using InvalidInputError::InvalidInputError;
+};
+
+// A dataset that is missing, unprepared, or whose files no longer match their manifest checksum.
+class DatasetError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// A numerical failure (factorisation breakdown, eigensolver not converged).
+class NumericalError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+}  // namespace pr

@@ -1,0 +1,13 @@
+#pragma once
+// Progress and warnings go to stderr; results go to files and stdout. --quiet silences progress and
+// informational lines, never errors.
+#include <string>
+
+namespace pr {
+
+void set_quiet(bool quiet);
+bool is_quiet();
+void log_info(const std::string& line);     // suppressed by --quiet
+void log_warning(const std::string& line);  // "warning: ..." (suppressed by --quiet)
+
+}  // namespace pr

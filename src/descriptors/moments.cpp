@@ -1,0 +1,1 @@
+#include "descriptors/moments.h"

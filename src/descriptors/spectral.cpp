@@ -1,0 +1,1 @@
+#include "descriptors/spectral.h"

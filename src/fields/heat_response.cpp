@@ -1,0 +1,1 @@
+#include "fields/heat_response.h"

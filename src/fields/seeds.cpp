@@ -1,0 +1,1 @@
+#include "fields/seeds.h"

@@ -1,0 +1,26 @@
+#pragma once
+// Retrieval by cosine distance and leave-one-out evaluation (METHODS.md §8).
+#include <vector>
+
+#include "core/types.h"
+
+namespace pr {
+
+// Rows are global codes; returns the symmetric n×n matrix 1 − cos(x_i, x_j) (zero rows → 1).
+Mat cosine_distance_matrix(const Mat& codes);
+
+struct RetrievalScores {
+  double map = 0;           // mean average precision over all queries
+  double top1 = 0;          // fraction of queries whose nearest other shape shares its label
+  std::vector<double> average_precision;  // per query
+};
+
+// Leave-one-out: the query itself is excluded from its ranking. Ranking is by ascending
+// distance, ties broken by the lower shape index (deterministic). AP = Σ_k rel_k·P@k / R with
+// R = |class| − 1; a query with R = 0 is skipped (and not counted in the mean).
+RetrievalScores evaluate_retrieval(const Mat& distances, const std::vector<int>& labels);
+
+// Late distance fusion: Σ_i w_i · D_i / median(off-diagonal D_i) (scale-free weights).
+Mat fuse_distances(const std::vector<Mat>& distances, const std::vector<double>& weights);
+
+}  // namespace pr
