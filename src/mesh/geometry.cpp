@@ -1,5 +1,7 @@
 #include "mesh/geometry.h"
 
+#include <Eigen/Geometry>  // cross()
+
 #include <algorithm>
 #include <numeric>
 
