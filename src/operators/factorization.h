@@ -15,6 +15,12 @@ enum class FactorizationKind {
   eigen_ldlt,          // Eigen::SimplicialLDLT (reference implementation for tests)
 };
 
+// Pins OpenBLAS (used by CHOLMOD's supernodal kernels) to one thread, so factorisations do not
+// depend on the machine's core count; parallelism is across shapes instead (TOOLCHAIN.md).
+// Also sets OPENBLAS_NUM_THREADS=1 (unless already set) for BLAS libraries loaded later.
+// Call once at start-up (the CLI does); a no-op when the BLAS is not OpenBLAS.
+void limit_blas_threads();
+
 std::string to_string(FactorizationKind kind);
 FactorizationKind factorization_from_string(const std::string& name);  // throws InvalidInputError
 
