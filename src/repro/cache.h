@@ -1,0 +1,70 @@
+#pragma once
+// Content-addressed cache for meshes, operators, spectra and descriptors.
+// key = SHA-256(stage name, stage version, canonical stage config (JSON, sorted keys), upstream keys).
+// Entries are files <root>/<stage>/<key[0:2]>/<key>.bin holding a header, the payload and the
+// payload's SHA-256; writes are atomic (temp + rename). A corrupt or truncated entry is detected
+// on read, reported with a warning, deleted and recomputed.
+#include <atomic>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "core/types.h"
+
+namespace pr {
+
+std::string cache_key(const std::string& stage, int version, const nlohmann::json& config,
+                      const std::vector<std::string>& upstream = {});
+
+struct CacheStageStats {
+  int hits = 0;
+  int misses = 0;
+  int corrupt = 0;
+  double compute_seconds = 0;
+};
+
+class Cache {
+ public:
+  // enabled = false: every lookup misses and nothing is written (--no-cache).
+  explicit Cache(std::filesystem::path root, bool enabled = true);
+
+  std::optional<std::string> load_blob(const std::string& stage, const std::string& key);
+  void store_blob(const std::string& stage, const std::string& key, const std::string& bytes);
+
+  std::optional<Mat> load_matrix(const std::string& stage, const std::string& key);
+  void store_matrix(const std::string& stage, const std::string& key, const Mat& matrix);
+
+  // Load or compute + store; records hits/misses/compute time per stage. Thread-safe.
+  Mat matrix(const std::string& stage, const std::string& key, const std::function<Mat()>& compute);
+  std::string blob(const std::string& stage, const std::string& key,
+                   const std::function<std::string()>& compute);
+
+  std::map<std::string, CacheStageStats> stats() const;
+  const std::filesystem::path& root() const { return root_; }
+  bool enabled() const { return enabled_; }
+
+  // Maintenance for `paper_repro cache`: entry count/bytes per stage, verify all, clear.
+  struct Usage { std::string stage; std::size_t entries = 0; std::uintmax_t bytes = 0; };
+  std::vector<Usage> usage() const;
+  std::size_t verify_all(std::vector<std::string>* corrupt_paths = nullptr) const;  // returns #ok
+  void clear();
+
+ private:
+  std::filesystem::path entry_path(const std::string& stage, const std::string& key) const;
+  std::filesystem::path root_;
+  bool enabled_;
+  mutable std::mutex mutex_;
+  std::map<std::string, CacheStageStats> stats_;
+};
+
+// Matrix <-> bytes (dimensions + little-endian doubles), used by the cache and by tests.
+std::string serialize_matrix(const Mat& matrix);
+Mat deserialize_matrix(const std::string& bytes);  // throws std::runtime_error on malformed input
+
+}  // namespace pr
