@@ -1,0 +1,60 @@
+#pragma once
+// Dataset manifests (YAML): one entry per processed shape, with checksum, label and split.
+// Layout on disk:   <dataset dir>/manifest.yaml, <dataset dir>/meshes/<id>.off,
+//                   optional per-vertex files <dataset dir>/gt/<id>.txt and side/<id>.txt.
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "mesh/trimesh.h"
+
+namespace pr {
+
+struct ShapeEntry {
+  std::string id;                  // unique within the dataset, e.g. "tr_reg_042"
+  std::string file;                // processed OFF, relative to the manifest folder
+  std::string label;               // class or subject name (retrieval label)
+  std::string split = "all";       // "fit" / "eval" / "all"
+  std::string sha256;              // of the processed file's bytes
+  int vertices = 0;
+  int faces = 0;
+  // Optional per-vertex ground truth: one integer per line, the index of the corresponding
+  // vertex on the dataset's reference shape (`Manifest::reference_id`); -1 = no correspondence.
+  std::string correspondence_file;
+  // Optional per-vertex left/right side label: one integer per line in {-1, 0, +1}
+  // (0 = near the median plane).
+  std::string side_file;
+  std::string source;              // raw file it was prepared from (informational)
+};
+
+struct Manifest {
+  std::string name;                // e.g. "faust_reg", "synth_tosca"
+  std::string description;
+  std::string label_kind;          // "subject", "class", ...
+  bool synthetic = false;          // built-in benchmark: no published value applies
+  std::string reference_id;        // shape whose vertices the correspondence files index into
+  std::string reference_file;      // reference mesh (OFF) if it is not one of the shapes
+  std::string generator;           // program + version + options that produced the files
+  std::vector<ShapeEntry> shapes;
+  std::filesystem::path folder;    // set by read_manifest; not written
+
+  std::filesystem::path mesh_path(const ShapeEntry& shape) const { return folder / shape.file; }
+  // Integer labels 0..C-1, numbered by sorted unique label string.
+  std::vector<int> label_indices() const;
+  int num_classes() const;
+};
+
+// Throws DatasetError naming the file on a missing file or a malformed entry
+// ("<path>: shapes[3]: missing key 'sha256'").
+Manifest read_manifest(const std::filesystem::path& manifest_path);
+void write_manifest(const std::filesystem::path& manifest_path, const Manifest& manifest);  // atomic
+
+// Loads shape i (validated, see mesh/validate.h). Verifies the file's checksum first and throws
+// DatasetError("<file>: checksum mismatch: manifest says ..., file has ...").
+TriMesh load_shape(const Manifest& manifest, std::size_t index);
+// Per-vertex integer file (correspondence / side), checked against the expected length.
+std::vector<int> read_vertex_ints(const std::filesystem::path& path, int expected_count);
+void write_vertex_ints(const std::filesystem::path& path, const std::vector<int>& values);  // atomic
+
+}  // namespace pr

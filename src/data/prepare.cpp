@@ -1,0 +1,612 @@
+#include "data/prepare.h"
+
+#include <matio.h>
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <charconv>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <regex>
+#include <set>
+
+#include "core/errors.h"
+#include "core/fs.h"
+#include "core/log.h"
+#include "core/parallel.h"
+#include "core/progress.h"
+#include "core/sha256.h"
+#include "data/manifest.h"
+#include "mesh/geometry.h"
+#include "mesh/io.h"
+#include "mesh/validate.h"
+
+#ifndef PR_VERSION_STRING
+#define PR_VERSION_STRING "unknown"
+#endif
+
+namespace pr {
+namespace fs = std::filesystem;
+namespace {
+
+enum class RawFormat { mesh_file, tosca_mat, tosca_ascii };
+
+// One raw shape to prepare: where it comes from and what it will be called.
+struct RawShape {
+  std::string id;
+  std::string label;
+  RawFormat format = RawFormat::mesh_file;
+  fs::path source;     // mesh file, .mat, or .vert
+  fs::path triangles;  // .tri for the ASCII TOSCA release
+  std::string reference_id;  // ground-truth target ("" = no ground truth)
+};
+
+struct PreparedShape {
+  ShapeEntry entry;
+  int raw_vertex_count = 0;
+  // Raw vertex index of every kept vertex (validation may drop unreferenced vertices and small
+  // components, which shifts the numbering that the ground truth relies on).
+  std::vector<int> raw_index;
+};
+
+std::string generator_string(const std::string& what) {
+  return std::string("paper_repro ") + PR_VERSION_STRING + " " + what;
+}
+
+std::string lowercase_extension(const fs::path& path) {
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext;
+}
+
+// ---- ASCII TOSCA (.vert / .tri) ----------------------------------------------------------------
+
+// Parses every non-blank line of `path` as exactly `columns` numbers.
+std::vector<double> read_number_rows(const fs::path& path, int columns) {
+  std::string text;
+  try {
+    text = read_file(path);
+  } catch (const InvalidInputError&) {
+    throw DatasetError(path.string() + ": cannot open file");
+  }
+  std::vector<double> values;
+  std::size_t pos = 0;
+  int line_number = 0;
+  while (pos < text.size()) {
+    std::size_t end = text.find('\n', pos);
+    if (end == std::string::npos) end = text.size();
+    ++line_number;
+    const char* cursor = text.data() + pos;
+    const char* line_end = text.data() + end;
+    int found = 0;
+    while (true) {
+      while (cursor < line_end && (*cursor == ' ' || *cursor == '\t' || *cursor == '\r')) ++cursor;
+      if (cursor >= line_end) break;
+      double value = 0;
+      const auto [next, ec] = std::from_chars(cursor, line_end, value);
+      if (ec != std::errc())
+        throw DatasetError(path.string() + ": line " + std::to_string(line_number) + ": not a number");
+      values.push_back(value);
+      ++found;
+      cursor = next;
+    }
+    if (found != 0 && found != columns)
+      throw DatasetError(path.string() + ": line " + std::to_string(line_number) + ": expected " +
+                         std::to_string(columns) + " numbers, found " + std::to_string(found));
+    pos = end + 1;
+  }
+  return values;
+}
+
+// 1-based triangle indices (as stored by both TOSCA releases) → 0-based faces.
+Eigen::MatrixX3i one_based_faces(const std::vector<double>& values, std::size_t rows, bool column_major,
+                                 const fs::path& source) {
+  Eigen::MatrixX3i faces(static_cast<Eigen::Index>(rows), 3);
+  for (std::size_t r = 0; r < rows; ++r)
+    for (int c = 0; c < 3; ++c) {
+      const double value = column_major ? values[static_cast<std::size_t>(c) * rows + r] : values[r * 3 + c];
+      if (value != static_cast<double>(static_cast<long long>(value)) || value < 1 || value > 2147483647.0)
+        throw DatasetError(source.string() + ": triangle " + std::to_string(r) +
+                           ": expected 1-based integer vertex indices, got " + std::to_string(value));
+      faces(static_cast<Eigen::Index>(r), c) = static_cast<int>(value) - 1;
+    }
+  return faces;
+}
+
+TriMesh read_tosca_ascii(const fs::path& vert_path, const fs::path& tri_path) {
+  const std::vector<double> coords = read_number_rows(vert_path, 3);
+  const std::vector<double> tris = read_number_rows(tri_path, 3);
+  if (coords.empty()) throw DatasetError(vert_path.string() + ": no vertices");
+  if (tris.empty()) throw DatasetError(tri_path.string() + ": no triangles");
+  TriMesh mesh;
+  const std::size_t n = coords.size() / 3;
+  mesh.V.resize(static_cast<Eigen::Index>(n), 3);
+  for (std::size_t i = 0; i < n; ++i)
+    for (int c = 0; c < 3; ++c) mesh.V(static_cast<Eigen::Index>(i), c) = coords[i * 3 + c];
+  mesh.F = one_based_faces(tris, tris.size() / 3, false, tri_path);
+  return mesh;
+}
+
+// ---- .mat TOSCA (matio) ------------------------------------------------------------------------
+
+// matio keeps no documented thread-safety guarantee; reading is a small part of preparation.
+std::mutex g_matio_mutex;
+
+struct MatFileCloser {
+  void operator()(mat_t* mat) const { Mat_Close(mat); }
+};
+struct MatVarFreer {
+  void operator()(matvar_t* var) const { Mat_VarFree(var); }
+};
+
+// Element values of a real numeric MATLAB array, converted to double (column-major order).
+std::vector<double> mat_numeric_values(const matvar_t* var, const fs::path& path, const std::string& what) {
+  if (var->isComplex) throw DatasetError(path.string() + ": " + what + ": complex data is not supported");
+  std::size_t count = 1;
+  for (int d = 0; d < var->rank; ++d) count *= var->dims[d];
+  if (count > 0 && var->data == nullptr) throw DatasetError(path.string() + ": " + what + ": no data");
+  std::vector<double> values(count);
+  auto convert = [&](const auto* data) {
+    for (std::size_t i = 0; i < count; ++i) values[i] = static_cast<double>(data[i]);
+  };
+  switch (var->class_type) {
+    case MAT_C_DOUBLE: convert(static_cast<const double*>(var->data)); break;
+    case MAT_C_SINGLE: convert(static_cast<const float*>(var->data)); break;
+    case MAT_C_INT8: convert(static_cast<const std::int8_t*>(var->data)); break;
+    case MAT_C_UINT8: convert(static_cast<const std::uint8_t*>(var->data)); break;
+    case MAT_C_INT16: convert(static_cast<const std::int16_t*>(var->data)); break;
+    case MAT_C_UINT16: convert(static_cast<const std::uint16_t*>(var->data)); break;
+    case MAT_C_INT32: convert(static_cast<const std::int32_t*>(var->data)); break;
+    case MAT_C_UINT32: convert(static_cast<const std::uint32_t*>(var->data)); break;
+    case MAT_C_INT64: convert(static_cast<const std::int64_t*>(var->data)); break;
+    case MAT_C_UINT64: convert(static_cast<const std::uint64_t*>(var->data)); break;
+    default: throw DatasetError(path.string() + ": " + what + ": expected a numeric array");
+  }
+  return values;
+}
+
+TriMesh read_tosca_mat(const fs::path& path) {
+  std::lock_guard lock(g_matio_mutex);
+  std::unique_ptr<mat_t, MatFileCloser> mat(Mat_Open(path.c_str(), MAT_ACC_RDONLY));
+  if (!mat) throw DatasetError(path.string() + ": cannot open as a MATLAB .mat file");
+  std::unique_ptr<matvar_t, MatVarFreer> surface(Mat_VarRead(mat.get(), "surface"));
+  if (!surface) {
+    // Some re-packaged copies use another variable name: take the first struct with the fields.
+    Mat_Rewind(mat.get());
+    while (matvar_t* var = Mat_VarReadNext(mat.get())) {
+      std::unique_ptr<matvar_t, MatVarFreer> candidate(var);
+      if (candidate->class_type == MAT_C_STRUCT &&
+          Mat_VarGetStructFieldByName(candidate.get(), "TRIV", 0) != nullptr) {
+        surface = std::move(candidate);
+        break;
+      }
+    }
+  }
+  if (!surface)
+    throw DatasetError(path.string() + ": no struct 'surface' with fields X, Y, Z, TRIV (TOSCA .mat layout)");
+  if (surface->class_type != MAT_C_STRUCT)
+    throw DatasetError(path.string() + ": variable 'surface' is not a struct");
+  auto field = [&](const char* name) {
+    const matvar_t* var = Mat_VarGetStructFieldByName(surface.get(), name, 0);
+    if (!var) throw DatasetError(path.string() + ": struct 'surface' has no field '" + name + "'");
+    return var;
+  };
+  const std::vector<double> x = mat_numeric_values(field("X"), path, "surface.X");
+  const std::vector<double> y = mat_numeric_values(field("Y"), path, "surface.Y");
+  const std::vector<double> z = mat_numeric_values(field("Z"), path, "surface.Z");
+  if (x.empty() || x.size() != y.size() || x.size() != z.size())
+    throw DatasetError(path.string() + ": surface.X/Y/Z must be non-empty and of equal length (" +
+                       std::to_string(x.size()) + ", " + std::to_string(y.size()) + ", " +
+                       std::to_string(z.size()) + ")");
+  const matvar_t* triv = field("TRIV");
+  const std::vector<double> tri_values = mat_numeric_values(triv, path, "surface.TRIV");
+  if (triv->rank != 2 || (triv->dims[1] != 3 && triv->dims[0] != 3) || tri_values.empty())
+    throw DatasetError(path.string() + ": surface.TRIV: expected an m×3 array");
+  // MATLAB arrays are column-major; accept the transposed 3×m layout too.
+  const bool rows_are_triangles = triv->dims[1] == 3;
+  const std::size_t m = rows_are_triangles ? triv->dims[0] : triv->dims[1];
+  TriMesh mesh;
+  mesh.V.resize(static_cast<Eigen::Index>(x.size()), 3);
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const auto row = static_cast<Eigen::Index>(i);
+    mesh.V(row, 0) = x[i];
+    mesh.V(row, 1) = y[i];
+    mesh.V(row, 2) = z[i];
+  }
+  mesh.F = one_based_faces(tri_values, m, rows_are_triangles, path);
+  return mesh;
+}
+
+TriMesh read_raw(const RawShape& raw) {
+  switch (raw.format) {
+    case RawFormat::tosca_mat: return read_tosca_mat(raw.source);
+    case RawFormat::tosca_ascii: return read_tosca_ascii(raw.source, raw.triangles);
+    case RawFormat::mesh_file: break;
+  }
+  return read_mesh(raw.source);
+}
+
+// ---- shared pipeline ---------------------------------------------------------------------------
+
+// Raw index of each vertex that survived validation. Validation keeps the surviving vertices in
+// their original order, so a forward walk suffices; an exact-coordinate lookup covers anything else.
+std::vector<int> recover_raw_indices(const Eigen::MatrixX3d& raw, const Eigen::MatrixX3d& kept) {
+  std::vector<int> index(static_cast<std::size_t>(kept.rows()), -1);
+  Eigen::Index cursor = 0;
+  bool walk_ok = true;
+  for (Eigen::Index j = 0; j < kept.rows() && walk_ok; ++j) {
+    while (cursor < raw.rows() && raw.row(cursor) != kept.row(j)) ++cursor;
+    if (cursor == raw.rows()) walk_ok = false;
+    else index[static_cast<std::size_t>(j)] = static_cast<int>(cursor++);
+  }
+  if (walk_ok) return index;
+  std::map<std::array<double, 3>, int> by_position;  // -1 marks an ambiguous (duplicated) position
+  for (Eigen::Index i = 0; i < raw.rows(); ++i) {
+    const auto [it, inserted] = by_position.emplace(std::array{raw(i, 0), raw(i, 1), raw(i, 2)}, static_cast<int>(i));
+    if (!inserted) it->second = -1;
+  }
+  for (Eigen::Index j = 0; j < kept.rows(); ++j) {
+    const auto it = by_position.find(std::array{kept(j, 0), kept(j, 1), kept(j, 2)});
+    index[static_cast<std::size_t>(j)] = it == by_position.end() ? -1 : it->second;
+  }
+  return index;
+}
+
+PreparedShape prepare_one(const RawShape& raw, const fs::path& dataset_dir) {
+  TriMesh mesh = read_raw(raw);
+  PreparedShape prepared;
+  prepared.raw_vertex_count = mesh.num_vertices();
+  const Eigen::MatrixX3d raw_positions = mesh.V;
+  ValidationOptions validation;
+  validation.components = ComponentPolicy::keep_largest;
+  const ValidationReport report = validate_mesh(mesh, raw.source.string(), validation);
+  for (const std::string& warning : report.warnings) log_warning(warning);
+  prepared.raw_index = mesh.num_vertices() == prepared.raw_vertex_count
+                           ? std::vector<int>()  // nothing removed: identity, stored implicitly
+                           : recover_raw_indices(raw_positions, mesh.V);
+  center_and_normalize_area(mesh);
+
+  ShapeEntry& entry = prepared.entry;
+  entry.id = raw.id;
+  entry.file = "meshes/" + raw.id + ".off";
+  entry.label = raw.label;
+  entry.split = "all";
+  const fs::path mesh_path = dataset_dir / entry.file;
+  write_off(mesh_path, mesh);
+  entry.sha256 = sha256_file(mesh_path);
+  entry.vertices = mesh.num_vertices();
+  entry.faces = mesh.num_faces();
+  entry.source = raw.source.string();
+  return prepared;
+}
+
+int raw_index_of(const PreparedShape& shape, std::size_t kept_vertex) {
+  return shape.raw_index.empty() ? static_cast<int>(kept_vertex) : shape.raw_index[kept_vertex];
+}
+
+// Ground truth by shared raw numbering: vertex j of a shape corresponds to the reference vertex
+// that has the same raw index (−1 when that vertex was removed from the reference).
+void write_shared_topology_gt(std::vector<PreparedShape>& shapes, const std::vector<RawShape>& raws,
+                              const fs::path& dataset_dir) {
+  std::map<std::string, std::size_t> index_of_id;
+  for (std::size_t i = 0; i < shapes.size(); ++i) index_of_id[shapes[i].entry.id] = i;
+  std::map<std::string, std::vector<int>> reference_lookup;  // raw index → reference vertex
+  std::set<std::string> warned_missing;
+  for (std::size_t i = 0; i < shapes.size(); ++i) {
+    const std::string& reference_id = raws[i].reference_id;
+    if (reference_id.empty()) continue;
+    const auto ref = index_of_id.find(reference_id);
+    if (ref == index_of_id.end()) {
+      if (warned_missing.insert(reference_id).second)
+        log_warning("reference shape '" + reference_id + "' not found: no ground truth for shapes labelled '" +
+                    raws[i].label + "'");
+      continue;
+    }
+    const PreparedShape& reference = shapes[ref->second];
+    PreparedShape& shape = shapes[i];
+    if (shape.raw_vertex_count != reference.raw_vertex_count) {
+      log_warning(shape.entry.source + ": " + std::to_string(shape.raw_vertex_count) +
+                  " raw vertices but reference '" + reference_id + "' has " +
+                  std::to_string(reference.raw_vertex_count) + ": no shared numbering, no ground truth");
+      continue;
+    }
+    auto [lookup, inserted] = reference_lookup.try_emplace(reference_id);
+    if (inserted) {
+      lookup->second.assign(static_cast<std::size_t>(reference.raw_vertex_count), -1);
+      for (int v = 0; v < reference.entry.vertices; ++v) {
+        const int raw_index = raw_index_of(reference, static_cast<std::size_t>(v));
+        if (raw_index >= 0) lookup->second[static_cast<std::size_t>(raw_index)] = v;
+      }
+    }
+    std::vector<int> correspondence(static_cast<std::size_t>(shape.entry.vertices), -1);
+    for (std::size_t v = 0; v < correspondence.size(); ++v) {
+      const int raw_index = raw_index_of(shape, v);
+      if (raw_index >= 0) correspondence[v] = lookup->second[static_cast<std::size_t>(raw_index)];
+    }
+    shape.entry.correspondence_file = "gt/" + shape.entry.id + ".txt";
+    write_vertex_ints(dataset_dir / shape.entry.correspondence_file, correspondence);
+  }
+}
+
+// Returns the manifest path, or nullopt when the dataset must be (re)built.
+std::optional<fs::path> existing_manifest(const fs::path& dataset_dir, const PrepareOptions& options) {
+  const fs::path manifest_path = dataset_dir / "manifest.yaml";
+  if (!fs::exists(manifest_path)) return std::nullopt;
+  if (!options.overwrite) {
+    log_info(manifest_path.string() + ": already prepared (pass overwrite to rebuild)");
+    return manifest_path;
+  }
+  // Remove the manifest first: if this run is interrupted, nothing claims the half-rebuilt files.
+  fs::remove(manifest_path);
+  fs::remove_all(dataset_dir / "meshes");
+  fs::remove_all(dataset_dir / "gt");
+  return std::nullopt;
+}
+
+fs::path run_preparation(Manifest manifest, const std::vector<RawShape>& raws, const PrepareOptions& options,
+                         bool shared_topology_gt) {
+  const fs::path dataset_dir = options.data_root / manifest.name;
+  if (auto existing = existing_manifest(dataset_dir, options)) return *existing;
+  fs::create_directories(dataset_dir / "meshes");
+  std::vector<PreparedShape> prepared(raws.size());
+  {
+    Progress progress("data:prepare " + manifest.name, raws.size(), "shapes");
+    // Each shape writes only its own files and slot, so the output does not depend on threads.
+    parallel_for(raws.size(), [&](std::size_t i) {
+      prepared[i] = prepare_one(raws[i], dataset_dir);
+      progress.tick();
+    });
+  }
+  if (shared_topology_gt) write_shared_topology_gt(prepared, raws, dataset_dir);
+  for (PreparedShape& shape : prepared) manifest.shapes.push_back(std::move(shape.entry));
+  const fs::path manifest_path = dataset_dir / "manifest.yaml";
+  write_manifest(manifest_path, manifest);  // last, atomically
+  log_info(manifest_path.string() + ": " + std::to_string(manifest.shapes.size()) + " shapes, " +
+           std::to_string(manifest.num_classes()) + " labels");
+  return manifest_path;
+}
+
+void require_directory(const fs::path& dir, const std::string& expected) {
+  if (!fs::is_directory(dir))
+    throw DatasetError(dir.string() + ": " + (fs::exists(dir) ? "not a directory" : "does not exist") +
+                       " (expected " + expected + ")");
+}
+
+// Files under `dir` (recursively), sorted by path so the order never depends on the file system.
+std::vector<fs::path> files_under(const fs::path& dir) {
+  std::vector<fs::path> files;
+  for (const auto& item : fs::recursive_directory_iterator(dir, fs::directory_options::follow_directory_symlink))
+    if (item.is_regular_file()) files.push_back(item.path());
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+}  // namespace
+
+fs::path default_data_root() {
+  const char* env = std::getenv("PAPER_REPRO_DATA");
+  if (env != nullptr && *env != '\0') return fs::path(env);
+  return fs::path("data");
+}
+
+fs::path prepare_faust_reg(const fs::path& raw_dir, const PrepareOptions& options) {
+  const std::string expected = "the MPI-FAUST download";
+  require_directory(raw_dir, expected);
+  // Accept the MPI-FAUST root, its parent (the unpacked zip) or the registrations folder itself.
+  const std::regex pattern(R"(tr_reg_(\d+)\.ply)", std::regex::icase);
+  std::vector<std::pair<int, fs::path>> found;
+  for (const fs::path& candidate : {raw_dir / "training" / "registrations", raw_dir / "MPI-FAUST" / "training" / "registrations", raw_dir}) {
+    if (!fs::is_directory(candidate)) continue;
+    for (const auto& item : fs::directory_iterator(candidate)) {
+      std::smatch match;
+      const std::string filename = item.path().filename().string();
+      if (item.is_regular_file() && std::regex_match(filename, match, pattern))
+        found.emplace_back(std::stoi(match[1].str()), item.path());
+    }
+    if (!found.empty()) break;
+  }
+  if (found.empty())
+    throw DatasetError(raw_dir.string() + ": no training/registrations/tr_reg_*.ply files found (expected " +
+                       expected + ")");
+  std::sort(found.begin(), found.end());
+  for (std::size_t i = 1; i < found.size(); ++i)
+    if (found[i].first == found[i - 1].first)
+      throw DatasetError(found[i].second.string() + ": duplicates " + found[i - 1].second.string());
+  if (found.size() != 100)
+    log_warning(raw_dir.string() + ": found " + std::to_string(found.size()) +
+                " FAUST registrations (the paper uses all 100)");
+
+  std::vector<RawShape> raws;
+  char id[32];
+  std::snprintf(id, sizeof id, "tr_reg_%03d", found.front().first);
+  const std::string reference_id = id;
+  for (const auto& [index, path] : found) {
+    RawShape raw;
+    std::snprintf(id, sizeof id, "tr_reg_%03d", index);
+    raw.id = id;
+    raw.label = "subject_" + std::to_string(index / 10);  // FAUST: 10 subjects × 10 poses, in order
+    raw.source = path;
+    raw.reference_id = reference_id;
+    raws.push_back(std::move(raw));
+  }
+
+  Manifest manifest;
+  manifest.name = "faust_reg";
+  manifest.description =
+      "MPI-FAUST registered training meshes (Bogo et al. 2014), labels = subject (index / 10); "
+      "ground truth = identity through the shared registration template, indexing " + reference_id;
+  manifest.label_kind = "subject";
+  manifest.reference_id = reference_id;
+  manifest.generator = generator_string("prepare_faust_reg");
+  return run_preparation(std::move(manifest), raws, options, true);
+}
+
+fs::path prepare_tosca(const fs::path& raw_dir, const PrepareOptions& options) {
+  const std::string expected = "the TOSCA high-resolution download: <name>.mat or <name>.vert + <name>.tri";
+  require_directory(raw_dir, expected);
+  std::map<std::string, RawShape> by_stem;
+  for (const fs::path& path : files_under(raw_dir)) {
+    const std::string ext = lowercase_extension(path);
+    if (ext != ".mat" && ext != ".vert") continue;
+    RawShape raw;
+    raw.id = path.stem().string();
+    raw.source = path;
+    if (ext == ".mat") {
+      raw.format = RawFormat::tosca_mat;
+    } else {
+      raw.format = RawFormat::tosca_ascii;
+      raw.triangles = fs::path(path).replace_extension(".tri");
+      if (!fs::exists(raw.triangles))
+        throw DatasetError(path.string() + ": no matching " + raw.triangles.filename().string() + " beside it");
+    }
+    const auto existing = by_stem.find(raw.id);
+    if (existing != by_stem.end()) {
+      // Both releases unpacked side by side: prefer the .mat (binary doubles, no text rounding).
+      if (existing->second.format == RawFormat::tosca_mat || raw.format != RawFormat::tosca_mat) continue;
+    }
+    by_stem[raw.id] = std::move(raw);
+  }
+  if (by_stem.empty())
+    throw DatasetError(raw_dir.string() + ": no TOSCA shapes found (expected " + expected + ")");
+
+  // Order: by class, then by the numeric suffix (cat2 before cat10).
+  std::vector<std::pair<std::pair<std::string, long>, RawShape>> ordered;
+  for (auto& [stem, raw] : by_stem) {
+    std::size_t digits = stem.size();
+    while (digits > 0 && std::isdigit(static_cast<unsigned char>(stem[digits - 1]))) --digits;
+    if (digits == 0) throw DatasetError(raw.source.string() + ": file name has no class prefix (expected e.g. cat0)");
+    raw.label = stem.substr(0, digits);
+    raw.reference_id = raw.label + "0";  // the class's null shape
+    const long number = digits < stem.size() ? std::stol(stem.substr(digits)) : -1;
+    ordered.push_back({{raw.label, number}, std::move(raw)});
+  }
+  std::sort(ordered.begin(), ordered.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<RawShape> raws;
+  for (auto& item : ordered) raws.push_back(std::move(item.second));
+
+  Manifest manifest;
+  manifest.name = "tosca";
+  manifest.description =
+      "TOSCA high-resolution (Bronstein et al. 2008), labels = class (file stem without trailing "
+      "digits); ground truth per class: gt/<id>.txt indexes the vertices of the class's null shape "
+      "'<class>0' (shared vertex numbering), so reference_id is per class, not global";
+  manifest.label_kind = "class";
+  manifest.generator = generator_string("prepare_tosca");
+  return run_preparation(std::move(manifest), raws, options, true);
+}
+
+fs::path import_dataset(const std::string& name, const fs::path& dir, const std::string& label_regex,
+                        const PrepareOptions& options) {
+  static const std::regex valid_name(R"([A-Za-z0-9][A-Za-z0-9_.-]*)");
+  if (!std::regex_match(name, valid_name) || name == "raw")
+    throw InvalidInputError("dataset name '" + name + "': expected letters, digits, '_', '-' or '.' (not 'raw')");
+  std::regex label_pattern;
+  try {
+    label_pattern = std::regex(label_regex);
+  } catch (const std::regex_error& e) {
+    throw InvalidInputError("label regex '" + label_regex + "': " + e.what());
+  }
+  require_directory(dir, "a folder of .off/.ply/.obj meshes");
+  const fs::path dataset_dir = options.data_root / name;
+  const fs::path output_dir = fs::weakly_canonical(dataset_dir);
+
+  std::vector<RawShape> raws;
+  std::map<std::string, fs::path> seen_ids;
+  for (const fs::path& path : files_under(dir)) {
+    const std::string ext = lowercase_extension(path);
+    if (ext != ".off" && ext != ".ply" && ext != ".obj") continue;
+    // Never re-import our own output when the output folder lies inside the input folder.
+    const fs::path canonical = fs::weakly_canonical(path);
+    const auto [mismatch, unused] = std::mismatch(output_dir.begin(), output_dir.end(), canonical.begin(), canonical.end());
+    if (mismatch == output_dir.end()) continue;
+
+    const std::string stem = path.stem().string();
+    std::smatch match;
+    if (!std::regex_search(stem, match, label_pattern))
+      throw DatasetError(path.string() + ": file stem '" + stem + "' does not match label regex '" + label_regex + "'");
+    const std::string label = match.size() > 1 ? match[1].str() : match[0].str();
+    if (label.empty())
+      throw DatasetError(path.string() + ": label regex '" + label_regex + "' gives an empty label for '" + stem + "'");
+    RawShape raw;
+    std::string id = fs::relative(path, dir).replace_extension().generic_string();
+    std::replace(id.begin(), id.end(), '/', '_');
+    const auto [previous, inserted] = seen_ids.emplace(id, path);
+    if (!inserted)
+      throw DatasetError(path.string() + ": shape id '" + id + "' also used by " + previous->second.string());
+    raw.id = id;
+    raw.label = label;
+    raw.source = path;
+    raws.push_back(std::move(raw));
+  }
+  if (raws.empty()) throw DatasetError(dir.string() + ": no .off/.ply/.obj files found");
+
+  Manifest manifest;
+  manifest.name = name;
+  manifest.description = "imported from " + dir.string() + ", labels from regex '" + label_regex +
+                         "' on the file stem; no ground-truth correspondence";
+  manifest.label_kind = "class";
+  manifest.generator = generator_string("import_dataset --label-regex '" + label_regex + "'");
+  return run_preparation(std::move(manifest), raws, options, false);
+}
+
+const char* to_string(DatasetState state) {
+  switch (state) {
+    case DatasetState::missing: return "missing";
+    case DatasetState::raw_present: return "raw_present";
+    case DatasetState::prepared: return "prepared";
+  }
+  return "unknown";
+}
+
+std::vector<DatasetStatus> dataset_status(const fs::path& data_root) {
+  // Paper, Data availability paragraph (sources), Table tab:datasets (roles).
+  const std::vector<std::pair<std::string, std::string>> known = {
+      {"faust_reg",
+       "MPI-FAUST from http://faust.is.tue.mpg.de (registration required); unpack into raw/faust_reg, then "
+       "`paper_repro data prepare faust-reg --raw <dir>`"},
+      {"tosca",
+       "TOSCA high-resolution (.mat or ASCII .vert/.tri) from http://tosca.cs.technion.ac.il/book/resources_data.html; "
+       "unpack into raw/tosca, then `paper_repro data prepare tosca --raw <dir>`"},
+      {"kids",
+       "Kids (Rodola et al. 2014) from https://cvg.cit.tum.de/data/datasets/kids; import the meshes with a "
+       "label regex on the file name (import_dataset), 32 shapes, 2 labels in the paper"},
+      {"shrec20b",
+       "SHREC'20 non-isometric correspondence benchmark, subset B, high-resolution models, from "
+       "http://robertodyke.com/shrec2020/; import with a label regex (import_dataset), 14 shapes, 11 labels in the paper"},
+      {"scape",
+       "SCAPE registered meshes (not used for class retrieval: a single label; correspondence-oriented use only); "
+       "import with import_dataset"},
+  };
+  std::vector<DatasetStatus> result;
+  for (const auto& [name, hint] : known) {
+    DatasetStatus status;
+    status.name = name;
+    status.download_hint = hint;
+    const fs::path manifest_path = data_root / name / "manifest.yaml";
+    const fs::path raw_dir = data_root / "raw" / name;
+    if (fs::exists(manifest_path)) {
+      status.state = DatasetState::prepared;
+      status.where = manifest_path;
+      try {
+        status.shapes = static_cast<int>(read_manifest(manifest_path).shapes.size());
+      } catch (const std::exception& e) {
+        status.problem = e.what();
+      }
+    } else if (fs::is_directory(raw_dir)) {
+      status.state = DatasetState::raw_present;
+      status.where = raw_dir;
+    } else {
+      status.state = DatasetState::missing;
+      status.where = raw_dir;
+    }
+    result.push_back(std::move(status));
+  }
+  return result;
+}
+
+}  // namespace pr
