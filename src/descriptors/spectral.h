@@ -8,6 +8,9 @@
 
 namespace pr {
 
+// A "zero mode" is an eigenpair with λ ≤ 1e-8·max|λ| (φ₀, one per connected component).
+// Ratios (scaled HKS, SI-HKS) factor out e^{−λ_min t} so that large times do not underflow to 0/0.
+
 enum class HksTimeGrid {
   pyfm,   // geomspace(4 ln10/λ_max, 4 ln10/λ_1, n)   (λ_1: first eigenvalue > 1e-8 relative)
   fixed,  // t = t0·base^τ, τ = 0..n−1 (Shape Google style; options.fixed_t0, fixed_base)
@@ -26,7 +29,7 @@ Mat hks(const Spectrum& spectrum, const HksOptions& options = {});  // #V×num_t
 
 enum class WksEnergyGrid {
   pyfm,   // σ = 7(log λ_max − log λ_1)/n, e = linspace(log λ_1 + 2σ, log λ_max − 2σ, n)
-  aubry,  // e = linspace(log λ_1, log λ_max/1.02, n), σ = variance_factor·(e₂ − e₁)
+  aubry,  // e = linspace(log λ_1, log λ_max/1.02, n), σ = variance_factor·(e₂ − e₁); λ_1 = first kept
 };
 
 struct WksOptions {
@@ -48,6 +51,7 @@ struct SihksOptions {
   bool drop_dc = true;       // skip the DC bin (1-based index 1 in Bronstein's Omega)
   bool keep_zero_mode = false;  // λ₀ contributes nothing to the derivative numerator
 };
+// τ = tau_min:tau_step:tau_max (MATLAB colon, 241 samples by default); |DFT| bins 1..F (0..F−1 with DC).
 Mat sihks(const Spectrum& spectrum, const SihksOptions& options = {});  // #V×num_frequencies
 
 }  // namespace pr

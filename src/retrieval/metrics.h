@@ -12,12 +12,12 @@ Mat cosine_distance_matrix(const Mat& codes);
 struct RetrievalScores {
   double map = 0;           // mean average precision over all queries
   double top1 = 0;          // fraction of queries whose nearest other shape shares its label
-  std::vector<double> average_precision;  // per query
+  std::vector<double> average_precision;  // per query; NaN for a query with R = 0
 };
 
 // Leave-one-out: the query itself is excluded from its ranking. Ranking is by ascending
 // distance, ties broken by the lower shape index (deterministic). AP = Σ_k rel_k·P@k / R with
-// R = |class| − 1; a query with R = 0 is skipped (and not counted in the mean).
+// R = |class| − 1; a query with R = 0 is skipped (not counted in the mAP or top-1 mean).
 RetrievalScores evaluate_retrieval(const Mat& distances, const std::vector<int>& labels);
 
 // Late distance fusion: Σ_i w_i · D_i / median(off-diagonal D_i) (scale-free weights).
