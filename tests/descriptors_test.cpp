@@ -1,0 +1,275 @@
+// Local descriptors: DGM (Algorithm 1), seed moments, normalisation; spectral descriptors at the end.
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <ctime>
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "core/errors.h"
+#include "core/parallel.h"
+#include "core/rng.h"
+#include "descriptors/dgm.h"
+#include "descriptors/moments.h"
+#include "descriptors/normalization.h"
+#include "mesh/geometry.h"
+#include "mesh/io.h"
+#include "operators/factorization.h"
+#include "operators/laplacian.h"
+#include "test_meshes.h"
+
+namespace {
+
+using namespace pr;
+
+// new vertex i is old vertex perm[i]; faces are renumbered accordingly.
+TriMesh permuted_mesh(const TriMesh& mesh, const std::vector<int>& perm) {
+  std::vector<int> old_to_new(perm.size());
+  for (std::size_t i = 0; i < perm.size(); ++i) old_to_new[static_cast<std::size_t>(perm[i])] = static_cast<int>(i);
+  TriMesh out;
+  out.V.resize(mesh.V.rows(), 3);
+  for (std::size_t i = 0; i < perm.size(); ++i) out.V.row(static_cast<Eigen::Index>(i)) = mesh.V.row(perm[i]);
+  out.F = mesh.F;
+  for (Eigen::Index f = 0; f < out.F.rows(); ++f)
+    for (int c = 0; c < 3; ++c) out.F(f, c) = old_to_new[static_cast<std::size_t>(mesh.F(f, c))];
+  return out;
+}
+
+DgmResult dgm_of(const TriMesh& mesh, const DgmOptions& options) {
+  return compute_dgm(mesh, cotan_stiffness(mesh), lumped_mass(mesh), edge_graph(mesh), options);
+}
+
+struct PermutationCheck {
+  double relative_error;  // ‖D(perm) mapped back − D‖ / ‖D‖
+  bool same_seeds;        // the relabelled seeds are the original seeds, in order
+};
+
+PermutationCheck permutation_check(const TriMesh& mesh, const DgmOptions& options, std::uint64_t seed) {
+  Rng rng(seed);
+  const std::vector<int> perm = random_permutation(mesh.num_vertices(), rng);
+  const DgmResult original = dgm_of(mesh, options);
+  const DgmResult relabelled = dgm_of(permuted_mesh(mesh, perm), options);
+  Mat mapped_back(original.moments.rows(), original.moments.cols());
+  for (std::size_t i = 0; i < perm.size(); ++i)
+    mapped_back.row(perm[i]) = relabelled.moments.row(static_cast<Eigen::Index>(i));
+  bool same_seeds = original.seeds.size() == relabelled.seeds.size();
+  for (std::size_t i = 0; same_seeds && i < original.seeds.size(); ++i)
+    same_seeds = perm[static_cast<std::size_t>(relabelled.seeds[i])] == original.seeds[i];
+  return {(mapped_back - original.moments).norm() / original.moments.norm(), same_seeds};
+}
+
+}  // namespace
+
+TEST_CASE("seed_moments against hand-computed population moments") {
+  // Row 0: [1, 2, 3, 6]: mean 3, deviations (−2, −1, 0, 3): m2 = 14/4, m3 = 18/4, m4 = 98/4.
+  // Row 1: constant → skewness and kurtosis defined as 0. Row 2: symmetric → skewness 0.
+  const Mat fields{{1.0, 2.0, 3.0, 6.0}, {2.0, 2.0, 2.0, 2.0}, {-1.0, 1.0, -1.0, 1.0}};
+  const Mat m = seed_moments(fields);
+  REQUIRE(m.rows() == 3);
+  REQUIRE(m.cols() == 6);
+  CHECK(m(0, 0) == doctest::Approx(3.0));
+  CHECK(m(0, 1) == doctest::Approx(3.5));
+  CHECK(m(0, 2) == doctest::Approx(4.5 / std::pow(3.5, 1.5)));
+  CHECK(m(0, 3) == doctest::Approx(24.5 / (3.5 * 3.5) - 3.0));
+  CHECK(m(0, 4) == 1.0);
+  CHECK(m(0, 5) == 6.0);
+  const std::vector<double> constant_row = {2.0, 0.0, 0.0, 0.0, 2.0, 2.0};
+  for (int c = 0; c < 6; ++c) CHECK(m(1, c) == constant_row[static_cast<std::size_t>(c)]);
+  CHECK(m(2, 1) == doctest::Approx(1.0));
+  CHECK(m(2, 2) == doctest::Approx(0.0));
+  CHECK(m(2, 3) == doctest::Approx(-2.0));  // two-point distribution: excess kurtosis 1 − 3
+
+  // A subset keeps the requested order.
+  const Mat subset = seed_moments(fields, {Moment::max, Moment::mean});
+  REQUIRE(subset.cols() == 2);
+  CHECK(subset.col(0) == m.col(5));
+  CHECK(subset.col(1) == m.col(0));
+  CHECK_THROWS_AS(seed_moments(Mat(3, 0)), InvalidInputError);
+
+  for (const Moment moment : kAllMoments) CHECK(moment_from_string(to_string(moment)) == moment);
+  CHECK_THROWS_AS(moment_from_string("std"), InvalidInputError);
+}
+
+TEST_CASE("z-score + signed log normalisation") {
+  Rng rng(11);
+  Mat X(50, 3);
+  for (Eigen::Index i = 0; i < X.rows(); ++i) X.row(i) << 100.0 + 5.0 * rng.normal(), std::exp(3.0 * rng.normal()), 7.0;
+  const FeatureStandardizer standardizer = FeatureStandardizer::fit(X);
+  const Mat Z = standardizer.apply(X);
+  for (int c = 0; c < 2; ++c) {
+    CHECK(Z.col(c).mean() == doctest::Approx(0.0).epsilon(1e-12).scale(1.0));
+    CHECK(std::sqrt(Z.col(c).squaredNorm() / 50.0) == doctest::Approx(1.0).epsilon(1e-12));
+  }
+  CHECK(standardizer.std(2) == 1.0);  // constant column: centred only
+  CHECK(Z.col(2).cwiseAbs().maxCoeff() == 0.0);
+
+  // signed_log is odd and equals log(1 + z) on z ≥ 0.
+  const Mat S = signed_log(Z);
+  CHECK((signed_log(-Z) + S).cwiseAbs().maxCoeff() == 0.0);
+  CHECK(signed_log(Mat::Constant(1, 1, std::exp(1.0) - 1.0))(0, 0) == doctest::Approx(1.0));
+  CHECK((zscore_signed_log(X) - S).cwiseAbs().maxCoeff() == 0.0);
+  // Fitted statistics are reused on other data (dataset-scope z-score).
+  const Mat shifted = standardizer.apply(X.array() + 1.0);
+  CHECK(shifted(0, 0) == doctest::Approx(Z(0, 0) + 1.0 / standardizer.std(0)));
+  CHECK_THROWS_AS(standardizer.apply(Mat(2, 4)), InvalidInputError);
+  CHECK_THROWS_AS(FeatureStandardizer::fit(Mat(0, 3)), InvalidInputError);
+}
+
+TEST_CASE("compute_dgm assembles Algorithm 1 scale-major from its parts") {
+  const TriMesh mesh = test::icosphere(2);
+  const SparseMatrix L = cotan_stiffness(mesh);
+  const Vec mass = lumped_mass(mesh);
+  const EdgeGraph graph = edge_graph(mesh);
+  DgmOptions options;
+  options.seed_count = 10;
+  options.moments = {Moment::mean, Moment::variance, Moment::min};
+  const DgmResult dgm = compute_dgm(mesh, L, mass, graph, options);
+  REQUIRE(dgm.moments.rows() == mesh.num_vertices());
+  REQUIRE(dgm.moments.cols() == 3 * 4);
+  REQUIRE(dgm.raw_stats.size() == 4);
+  CHECK(dgm.seeds == farthest_point_seeds(mesh, graph, 10, SeedMode::euclidean_deterministic));
+  const HeatResponseSolver solver(L, mass, options.heat);
+  for (int j = 0; j < 4; ++j) {
+    CAPTURE(j);
+    Mat fields = solver.raw_responses(j, dgm.seeds);
+    CHECK(dgm.raw_stats[static_cast<std::size_t>(j)].max == raw_response_stats(fields).max);
+    varadhan_transform(fields);
+    CHECK((dgm.moments.middleCols(3 * j, 3) - seed_moments(fields, options.moments)).norm() == 0.0);
+  }
+  // Nearest-seed response is 0 at every seed (Eq. 2 maps the maximum, at the source, to 0).
+  for (const int s : dgm.seeds) CHECK(dgm.moments(s, 2) == 0.0);
+  // Larger scales diffuse further: the mean distance-like field changes with t.
+  CHECK((dgm.moments.col(0) - dgm.moments.col(9)).norm() > 1e-3);
+}
+
+TEST_CASE("compute_dgm does not depend on the thread count") {
+  const TriMesh mesh = test::icosphere(3);
+  const SparseMatrix L = cotan_stiffness(mesh);
+  const Vec mass = lumped_mass(mesh);
+  const EdgeGraph graph = edge_graph(mesh);
+  const int previous_threads = thread_count();
+  for (const HeatSystem system : {HeatSystem::as_written, HeatSystem::paper}) {
+    CAPTURE(to_string(system));
+    DgmOptions options;
+    options.heat.system = system;
+    set_thread_count(1);
+    const DgmResult serial = compute_dgm(mesh, L, mass, graph, options);
+    set_thread_count(4);
+    const DgmResult parallel = compute_dgm(mesh, L, mass, graph, options);
+    CHECK(serial.seeds == parallel.seeds);
+    CHECK((serial.moments - parallel.moments).cwiseAbs().maxCoeff() == 0.0);
+    for (std::size_t j = 0; j < serial.raw_stats.size(); ++j)
+      CHECK(serial.raw_stats[j].negative_fraction == parallel.raw_stats[j].negative_fraction);
+  }
+  set_thread_count(previous_threads);
+}
+
+TEST_CASE("DGM is invariant to vertex numbering for the deterministic seed modes") {
+  // Radial noise removes the sphere's symmetries so the test exercises the solve, not ties.
+  TriMesh mesh = test::icosphere(3);
+  Rng noise(21);
+  for (int v = 0; v < mesh.num_vertices(); ++v) mesh.V.row(v) *= 1.0 + 0.05 * noise.uniform(-1.0, 1.0);
+  for (const HeatSystem system : {HeatSystem::as_written, HeatSystem::paper}) {
+    for (const SeedMode mode : {SeedMode::euclidean_deterministic, SeedMode::geodesic_deterministic}) {
+      CAPTURE(to_string(system));
+      CAPTURE(to_string(mode));
+      DgmOptions options;
+      options.heat.system = system;
+      options.seed_mode = mode;
+      const PermutationCheck check = permutation_check(mesh, options, 99);
+      CHECK(check.same_seeds);
+      CHECK(check.relative_error <= 1e-9);
+    }
+  }
+  // A grid is full of exact distance ties: only the coordinate-lexicographic tie-break keeps the
+  // seeds, hence the descriptor, independent of the numbering.
+  const TriMesh grid = test::grid(12, 10);
+  for (const SeedMode mode : {SeedMode::euclidean_deterministic, SeedMode::geodesic_deterministic}) {
+    CAPTURE(to_string(mode));
+    DgmOptions options;
+    options.seed_mode = mode;
+    const PermutationCheck check = permutation_check(grid, options, 4);
+    CHECK(check.same_seeds);
+    CHECK(check.relative_error <= 1e-9);
+  }
+  // The random first seed is a vertex index, so relabelling changes the seeds and the descriptor.
+  DgmOptions random;
+  random.seed_mode = SeedMode::euclidean_random;
+  const PermutationCheck check = permutation_check(mesh, random, 99);
+  CHECK_FALSE(check.same_seeds);
+  CHECK(check.relative_error > 1e-3);
+}
+
+TEST_CASE("DGM on a real scanned mesh is invariant to vertex numbering") {
+  TriMesh mesh = load_mesh(test::cgal_mesh("elk.off"));
+  center_and_normalize_area(mesh);
+  DgmOptions options;
+  options.seed_mode = SeedMode::geodesic_deterministic;
+  const PermutationCheck check = permutation_check(mesh, options, 5);
+  CHECK(check.same_seeds);
+  CHECK(check.relative_error <= 1e-9);
+}
+
+// Timing of compute_dgm against its bare lower bound (4 factorisations + 4 block solves of 24
+// columns), one thread, best of 5 in thread CPU time (the 2-core machine is shared, so wall time
+// measures the other jobs). Not part of the suite: run with
+// `descriptors_test --no-skip -tc="*timing*"`.
+TEST_CASE("DGM timing on a ~7k-vertex mesh" * doctest::skip()) {
+  TriMesh mesh = load_mesh(test::cgal_mesh("lion.off"));
+  center_and_normalize_area(mesh);
+  const SparseMatrix L = cotan_stiffness(mesh);
+  const Vec mass = lumped_mass(mesh);
+  const EdgeGraph graph = edge_graph(mesh);
+  const int previous_threads = thread_count();
+  set_thread_count(1);
+  limit_blas_threads();
+  const auto thread_seconds = [] {
+    timespec now{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
+    return static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec);
+  };
+  const auto since = [&](double start) { return thread_seconds() - start; };
+  const int repeats = 5;
+  for (const HeatSystem system : {HeatSystem::as_written, HeatSystem::paper}) {
+    for (const SeedMode mode : {SeedMode::euclidean_deterministic, SeedMode::geodesic_deterministic}) {
+      DgmOptions options;
+      options.heat.system = system;
+      options.seed_mode = mode;
+      const FactorizationKind kind =
+          system == HeatSystem::as_written ? options.heat.spd_factorization : options.heat.indefinite_factorization;
+      const double sign = system == HeatSystem::as_written ? 1.0 : -1.0;
+      const std::vector<int> seeds = farthest_point_seeds(mesh, graph, 24, mode);
+      Mat rhs = Mat::Zero(mesh.num_vertices(), 24);
+      for (int i = 0; i < 24; ++i) rhs(seeds[static_cast<std::size_t>(i)], i) = 1.0;
+      std::vector<SparseMatrix> systems;
+      for (const double t : options.heat.scales) {
+        SparseMatrix A = sign * t * L;
+        for (Eigen::Index i = 0; i < mass.size(); ++i) A.coeffRef(i, i) += mass(i) + options.heat.epsilon;
+        systems.push_back(A);
+      }
+      double best_dgm = 1e300, best_bound = 1e300, best_seeds = 1e300;
+      for (int r = 0; r < repeats; ++r) {
+        double t0 = thread_seconds();
+        const DgmResult dgm = compute_dgm(mesh, L, mass, graph, options);
+        best_dgm = std::min(best_dgm, since(t0));
+        t0 = thread_seconds();
+        CHECK(farthest_point_seeds(mesh, graph, 24, mode) == dgm.seeds);
+        best_seeds = std::min(best_seeds, since(t0));
+        t0 = thread_seconds();
+        for (const SparseMatrix& A : systems) {
+          const SparseFactorization factor(A, kind);
+          CHECK(factor.solve(rhs).rows() == mesh.num_vertices());
+        }
+        best_bound = std::min(best_bound, since(t0));
+      }
+      std::printf("%s/%s, %d vertices, 1 thread, CPU time: compute_dgm %.4f s, its seed selection %.4f s, "
+                  "bound (4 factorisations + 4 solves) %.4f s\n",
+                  to_string(system).c_str(), to_string(mode).c_str(), mesh.num_vertices(), best_dgm, best_seeds,
+                  best_bound);
+    }
+  }
+  set_thread_count(previous_threads);
+}
+
+// --- spectral descriptors (HKS/WKS/SI-HKS) ---

@@ -1,0 +1,318 @@
+// Seeds (paper, "Seed Selection"), implicit heat responses (Eq. 1) and the Varadhan transform (Eq. 2).
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <set>
+#include <utility>
+#include <vector>
+
+#include "core/errors.h"
+#include "core/rng.h"
+#include "fields/heat_response.h"
+#include "fields/seeds.h"
+#include "mesh/geometry.h"
+#include "mesh/io.h"
+#include "operators/laplacian.h"
+#include "test_meshes.h"
+
+namespace {
+
+using namespace pr;
+
+// CSR graph from an undirected weighted edge list.
+EdgeGraph graph_from_edges(int n, const std::vector<std::tuple<int, int, double>>& edges) {
+  std::vector<std::vector<std::pair<int, double>>> adjacency(static_cast<std::size_t>(n));
+  for (const auto& [a, b, w] : edges) {
+    adjacency[static_cast<std::size_t>(a)].emplace_back(b, w);
+    adjacency[static_cast<std::size_t>(b)].emplace_back(a, w);
+  }
+  EdgeGraph graph;
+  graph.offsets.push_back(0);
+  for (const auto& list : adjacency) {
+    for (const auto& [v, w] : list) {
+      graph.neighbors.push_back(v);
+      graph.lengths.push_back(w);
+    }
+    graph.offsets.push_back(static_cast<int>(graph.neighbors.size()));
+  }
+  return graph;
+}
+
+// An icosphere with radial noise: no exact symmetries, so distances have no ties.
+TriMesh bumpy_sphere(int levels, std::uint64_t seed) {
+  TriMesh mesh = test::icosphere(levels);
+  Rng rng(seed);
+  for (int v = 0; v < mesh.num_vertices(); ++v) mesh.V.row(v) *= 1.0 + 0.1 * rng.uniform(-1.0, 1.0);
+  return mesh;
+}
+
+// new vertex i is old vertex perm[i]; faces are renumbered accordingly.
+TriMesh permuted(const TriMesh& mesh, const std::vector<int>& perm) {
+  std::vector<int> old_to_new(perm.size());
+  for (std::size_t i = 0; i < perm.size(); ++i) old_to_new[static_cast<std::size_t>(perm[i])] = static_cast<int>(i);
+  TriMesh out;
+  out.V.resize(mesh.V.rows(), 3);
+  for (std::size_t i = 0; i < perm.size(); ++i) out.V.row(static_cast<Eigen::Index>(i)) = mesh.V.row(perm[i]);
+  out.F = mesh.F;
+  for (Eigen::Index f = 0; f < out.F.rows(); ++f)
+    for (int c = 0; c < 3; ++c) out.F(f, c) = old_to_new[static_cast<std::size_t>(mesh.F(f, c))];
+  return out;
+}
+
+Vec euclidean_nearest_seed_distance(const TriMesh& mesh, const std::vector<int>& seeds) {
+  Vec d = Vec::Constant(mesh.num_vertices(), std::numeric_limits<double>::infinity());
+  for (const int s : seeds)
+    for (int v = 0; v < mesh.num_vertices(); ++v) d(v) = std::min(d(v), (mesh.V.row(v) - mesh.V.row(s)).norm());
+  return d;
+}
+
+SparseMatrix system_matrix(const SparseMatrix& L, const Vec& mass, double t, double epsilon, double sign) {
+  SparseMatrix A = sign * t * L;
+  for (Eigen::Index i = 0; i < mass.size(); ++i) A.coeffRef(i, i) += mass(i) + epsilon;
+  return A;
+}
+
+}  // namespace
+
+TEST_CASE("dijkstra_distances equals hand-computed distances on a small graph") {
+  // 0 -1.0- 1 -2.0- 2 -1.0- 3, shortcut 0 -4.0- 2 (longer than the path through 1), 4 isolated.
+  const EdgeGraph graph = graph_from_edges(5, {{0, 1, 1.0}, {1, 2, 2.0}, {0, 2, 4.0}, {2, 3, 1.0}});
+  const Vec from0 = dijkstra_distances(graph, {0});
+  CHECK(from0(0) == 0.0);
+  CHECK(from0(1) == 1.0);
+  CHECK(from0(2) == 3.0);
+  CHECK(from0(3) == 4.0);
+  CHECK(std::isinf(from0(4)));
+  const Vec from03 = dijkstra_distances(graph, {0, 3});
+  CHECK(from03(1) == 1.0);
+  CHECK(from03(2) == 1.0);
+  CHECK(from03(3) == 0.0);
+  CHECK_THROWS_AS(dijkstra_distances(graph, {5}), InvalidInputError);
+}
+
+TEST_CASE("dijkstra on the edge graph of a grid follows axis and diagonal edges") {
+  // grid() splits each square by the diagonal (i,j)-(i+1,j+1): the graph distance from the origin
+  // is |i−j| + √2·min(i,j).
+  const TriMesh mesh = test::grid(5, 4);
+  const Vec d = dijkstra_distances(edge_graph(mesh), {0});
+  for (int j = 0; j <= 4; ++j)
+    for (int i = 0; i <= 5; ++i)
+      CHECK(d(j * 6 + i) == doctest::Approx(std::abs(i - j) + std::sqrt(2.0) * std::min(i, j)).epsilon(1e-14));
+}
+
+TEST_CASE("farthest point seeds: distinct, farthest-first, max-min at every step") {
+  const TriMesh mesh = bumpy_sphere(3, 5);
+  const EdgeGraph graph = edge_graph(mesh);
+  const int k = 24;
+  for (const SeedMode mode :
+       {SeedMode::euclidean_deterministic, SeedMode::geodesic_deterministic, SeedMode::euclidean_random}) {
+    CAPTURE(to_string(mode));
+    const std::vector<int> seeds = farthest_point_seeds(mesh, graph, k, mode);
+    REQUIRE(seeds.size() == static_cast<std::size_t>(k));
+    CHECK(std::set<int>(seeds.begin(), seeds.end()).size() == static_cast<std::size_t>(k));
+    for (int i = 1; i < k; ++i) {
+      const std::vector<int> earlier(seeds.begin(), seeds.begin() + i);
+      const Vec nearest = mode == SeedMode::geodesic_deterministic ? dijkstra_distances(graph, earlier)
+                                                                   : euclidean_nearest_seed_distance(mesh, earlier);
+      CHECK(nearest(seeds[static_cast<std::size_t>(i)]) >= nearest.maxCoeff() - 1e-12);
+    }
+  }
+
+  // First seeds: farthest from the vertex centroid; double-sweep endpoint; Rng draw.
+  const std::vector<int> euclidean = farthest_point_seeds(mesh, graph, k, SeedMode::euclidean_deterministic);
+  const Vec to_centroid = (mesh.V.rowwise() - mesh.V.colwise().mean()).rowwise().norm();
+  CHECK(to_centroid(euclidean[0]) >= to_centroid.maxCoeff() - 1e-12);
+
+  const std::vector<int> geodesic = farthest_point_seeds(mesh, graph, k, SeedMode::geodesic_deterministic);
+  int lexicographic_smallest = 0;
+  for (int v = 1; v < mesh.num_vertices(); ++v) {
+    const auto a = mesh.V.row(v), b = mesh.V.row(lexicographic_smallest);
+    if (std::lexicographical_compare(a.begin(), a.end(), b.begin(), b.end())) lexicographic_smallest = v;
+  }
+  Eigen::Index sweep_end = 0, diameter_end = 0;
+  dijkstra_distances(graph, {lexicographic_smallest}).maxCoeff(&sweep_end);
+  const Vec from_sweep_end = dijkstra_distances(graph, {static_cast<int>(sweep_end)});
+  from_sweep_end.maxCoeff(&diameter_end);
+  CHECK(geodesic[0] == diameter_end);
+
+  const std::vector<int> random13 = farthest_point_seeds(mesh, graph, k, SeedMode::euclidean_random, 13);
+  CHECK(random13[0] == static_cast<int>(Rng(13).below(static_cast<std::uint64_t>(mesh.num_vertices()))));
+  CHECK(random13 != farthest_point_seeds(mesh, graph, k, SeedMode::euclidean_random, 14));
+
+  CHECK_THROWS_AS(farthest_point_seeds(mesh, graph, 0, SeedMode::euclidean_deterministic), InvalidInputError);
+  CHECK_THROWS_AS(farthest_point_seeds(mesh, graph, mesh.num_vertices() + 1, SeedMode::euclidean_deterministic),
+                  InvalidInputError);
+}
+
+TEST_CASE("deterministic seeds break exact ties lexicographically and ignore vertex numbering") {
+  // A grid is full of exact ties: four corners are equally far from the centroid (2.5, 2.5).
+  const TriMesh mesh = test::grid(5, 5);
+  const EdgeGraph graph = edge_graph(mesh);
+  const auto euclidean = farthest_point_seeds(mesh, graph, 12, SeedMode::euclidean_deterministic);
+  CHECK(euclidean[0] == 0);  // corner (0, 0) is lexicographically smallest
+  CHECK(mesh.V.row(euclidean[1]) == Eigen::RowVector3d(5, 5, 0));  // the opposite corner
+
+  Rng rng(7);
+  const std::vector<int> perm = random_permutation(mesh.num_vertices(), rng);
+  const TriMesh shuffled = permuted(mesh, perm);
+  const EdgeGraph shuffled_graph = edge_graph(shuffled);
+  for (const SeedMode mode : {SeedMode::euclidean_deterministic, SeedMode::geodesic_deterministic}) {
+    CAPTURE(to_string(mode));
+    const auto original = farthest_point_seeds(mesh, graph, 12, mode);
+    const auto relabelled = farthest_point_seeds(shuffled, shuffled_graph, 12, mode);
+    for (std::size_t i = 0; i < original.size(); ++i) CHECK(perm[static_cast<std::size_t>(relabelled[i])] == original[i]);
+  }
+}
+
+TEST_CASE("seeds on a real scanned mesh") {
+  const TriMesh mesh = load_mesh(test::cgal_mesh("pig.off"));
+  const EdgeGraph graph = edge_graph(mesh);
+  const auto seeds = farthest_point_seeds(mesh, graph, 24, SeedMode::geodesic_deterministic);
+  CHECK(std::set<int>(seeds.begin(), seeds.end()).size() == 24);
+  // Geodesic FPS covers the surface: every vertex is within the 24th seed's max-min distance.
+  const Vec nearest = dijkstra_distances(graph, seeds);
+  const Vec before_last = dijkstra_distances(graph, std::vector<int>(seeds.begin(), seeds.end() - 1));
+  CHECK(nearest.maxCoeff() <= before_last(seeds.back()) + 1e-12);
+}
+
+TEST_CASE("as_written heat system: small residual, nonnegative responses") {
+  const TriMesh mesh = test::icosphere(3);
+  const SparseMatrix L = cotan_stiffness(mesh);
+  const Vec mass = lumped_mass(mesh);
+  HeatResponseOptions options;
+  const HeatResponseSolver solver(L, mass, options);
+  REQUIRE(solver.num_scales() == 4);
+  const std::vector<int> seeds = {0, 17, 300, 641};
+  for (int j = 0; j < solver.num_scales(); ++j) {
+    CAPTURE(j);
+    const Mat u = solver.raw_responses(j, seeds);
+    REQUIRE(u.rows() == mesh.num_vertices());
+    REQUIRE(u.cols() == 4);
+    const SparseMatrix A = system_matrix(L, mass, options.scales[static_cast<std::size_t>(j)], options.epsilon, 1.0);
+    Mat rhs = Mat::Zero(mesh.num_vertices(), 4);
+    for (int i = 0; i < 4; ++i) rhs(seeds[static_cast<std::size_t>(i)], i) = 1.0;
+    CHECK((A * u - rhs).norm() <= 1e-10 * rhs.norm());
+    CHECK(raw_response_stats(u).negative_fraction < 0.01);
+    // The response peaks at its seed (a point source of an M-matrix-like system).
+    for (int i = 0; i < 4; ++i) {
+      Eigen::Index peak = 0;
+      u.col(i).maxCoeff(&peak);
+      CHECK(peak == seeds[static_cast<std::size_t>(i)]);
+    }
+  }
+  CHECK_THROWS_AS(solver.raw_responses(4, seeds), InvalidInputError);
+  CHECK_THROWS_AS(solver.raw_responses(0, {mesh.num_vertices()}), InvalidInputError);
+}
+
+TEST_CASE("paper heat system on a unit-area sphere: indefinite, many negative responses") {
+  // METHODS.md §12: M − tL is indefinite once 1/t falls inside the spectrum of (L, M).
+  TriMesh mesh = test::icosphere(3);
+  center_and_normalize_area(mesh);
+  const SparseMatrix L = cotan_stiffness(mesh);
+  const Vec mass = lumped_mass(mesh);
+  HeatResponseOptions options;
+  options.system = HeatSystem::paper;
+  const HeatResponseSolver solver(L, mass, options);
+  const std::vector<int> seeds = farthest_point_seeds(mesh, edge_graph(mesh), 8, SeedMode::euclidean_deterministic);
+  double negative_fraction = 0;
+  for (int j = 0; j < solver.num_scales(); ++j) {
+    const Mat u = solver.raw_responses(j, seeds);
+    const SparseMatrix A = system_matrix(L, mass, options.scales[static_cast<std::size_t>(j)], options.epsilon, -1.0);
+    Mat rhs = Mat::Zero(mesh.num_vertices(), static_cast<Eigen::Index>(seeds.size()));
+    for (std::size_t i = 0; i < seeds.size(); ++i) rhs(seeds[i], static_cast<Eigen::Index>(i)) = 1.0;
+    CHECK((A * u - rhs).norm() <= 1e-8 * u.norm());
+    negative_fraction += raw_response_stats(u).negative_fraction / solver.num_scales();
+  }
+  CHECK(negative_fraction > 0.1);
+}
+
+TEST_CASE("multistep responses: steps = 1 is Eq. 1, steps = 2 applies A⁻¹M once more") {
+  const TriMesh mesh = test::icosphere(2);
+  const SparseMatrix L = cotan_stiffness(mesh);
+  const Vec mass = lumped_mass(mesh);
+  HeatResponseOptions one_step;
+  one_step.scales = {0.05};
+  HeatResponseOptions explicit_one = one_step;
+  explicit_one.steps = 1;
+  HeatResponseOptions two_steps = one_step;
+  two_steps.steps = 2;
+  const std::vector<int> seeds = {3, 50, 99};
+  const Mat u1 = HeatResponseSolver(L, mass, one_step).raw_responses(0, seeds);
+  CHECK((HeatResponseSolver(L, mass, explicit_one).raw_responses(0, seeds) - u1).norm() == 0.0);
+  const Mat u2 = HeatResponseSolver(L, mass, two_steps).raw_responses(0, seeds);
+  const SparseMatrix A = system_matrix(L, mass, 0.05, one_step.epsilon, 1.0);
+  CHECK((A * u2 - mass.asDiagonal() * u1).norm() <= 1e-10 * (mass.asDiagonal() * u1).norm());
+  CHECK((u2 - u1).norm() > 1e-3 * u1.norm());  // the second step does diffuse further
+
+  HeatResponseOptions bad = one_step;
+  bad.steps = 0;
+  CHECK_THROWS_AS(HeatResponseSolver(L, mass, bad), InvalidInputError);
+  bad = one_step;
+  bad.scales = {-0.1};
+  CHECK_THROWS_AS(HeatResponseSolver(L, mass, bad), InvalidInputError);
+  CHECK_THROWS_AS(HeatResponseSolver(L, Vec::Ones(3), one_step), InvalidInputError);
+}
+
+TEST_CASE("quantile_linear matches numpy's default percentile") {
+  CHECK(quantile_linear(Vec{{1.0, 2.0, 3.0, 4.0}}, 0.95) == doctest::Approx(3.85).epsilon(1e-15));
+  CHECK(quantile_linear(Vec{{4.0, 1.0, 3.0, 2.0}}, 0.95) == doctest::Approx(3.85).epsilon(1e-15));
+  CHECK(quantile_linear(Vec{{1.0, 2.0, 3.0, 4.0}}, 0.5) == 2.5);
+  // np.percentile([3, 1, 4, 1, 5, 9, 2, 6], 95) = 7.95
+  CHECK(quantile_linear(Vec{{3.0, 1.0, 4.0, 1.0, 5.0, 9.0, 2.0, 6.0}}, 0.95) == doctest::Approx(7.95).epsilon(1e-15));
+  CHECK(quantile_linear(Vec{{3.0, 1.0, 4.0}}, 0.0) == 1.0);
+  CHECK(quantile_linear(Vec{{3.0, 1.0, 4.0}}, 1.0) == 4.0);
+  CHECK(quantile_linear(Vec{{5.0}}, 0.95) == 5.0);
+  CHECK_THROWS_AS(quantile_linear(Vec(), 0.5), InvalidInputError);
+  CHECK_THROWS_AS(quantile_linear(Vec{{1.0}}, 1.5), InvalidInputError);
+}
+
+TEST_CASE("varadhan transform (Eq. 2): min 0, q95 1, decreasing in the response") {
+  Rng rng(3);
+  Mat u(200, 3);
+  for (Eigen::Index i = 0; i < u.size(); ++i) u.data()[i] = std::exp(rng.uniform(-20.0, 0.0));
+  for (int i = 0; i < 20; ++i) u(i, 1) = -rng.uniform();  // clipped negative entries
+  const Mat original = u;
+  varadhan_transform(u);
+  for (Eigen::Index c = 0; c < u.cols(); ++c) {
+    CAPTURE(c);
+    CHECK(u.col(c).minCoeff() == 0.0);
+    CHECK(quantile_linear(u.col(c), 0.95) == doctest::Approx(1.0).epsilon(1e-9));
+    // Sorted by decreasing response, the transformed values never decrease.
+    std::vector<Eigen::Index> order(static_cast<std::size_t>(u.rows()));
+    std::iota(order.begin(), order.end(), 0);
+    std::sort(order.begin(), order.end(), [&](Eigen::Index a, Eigen::Index b) { return original(a, c) > original(b, c); });
+    bool monotone = true;
+    for (std::size_t i = 1; i < order.size(); ++i) monotone = monotone && u(order[i - 1], c) <= u(order[i], c);
+    CHECK(monotone);
+  }
+  // The maximum response maps to 0 and every clipped (negative) entry to the same largest value.
+  Eigen::Index peak = 0;
+  original.col(1).maxCoeff(&peak);
+  CHECK(u(peak, 1) == 0.0);
+  CHECK(u(0, 1) == u.col(1).maxCoeff());
+  CHECK(u(19, 1) == u(0, 1));
+  // Hand value: u = [1, e^-1, e^-2, 0] → ψ − min ψ ≈ [0, 1, 2, 27.63], q95 by interpolation.
+  Mat small{{1.0}, {std::exp(-1.0)}, {std::exp(-2.0)}, {0.0}};
+  varadhan_transform(small);
+  const double psi_clipped = -std::log(1e-12) + std::log(1.0 / (1.0 + 1e-12) + 1e-12);
+  const double q95 = 2.0 + 0.85 * (psi_clipped - 2.0);
+  CHECK(small(1, 0) == doctest::Approx(1.0 / q95).epsilon(1e-9));
+  CHECK(small(2, 0) == doctest::Approx(2.0 / q95).epsilon(1e-9));
+}
+
+TEST_CASE("raw_response_stats and name conversions") {
+  const Mat u{{1.0, -2.0}, {0.5, 3.0}, {-0.1, 0.0}};
+  const RawResponseStats stats = raw_response_stats(u);
+  CHECK(stats.negative_fraction == doctest::Approx(2.0 / 6.0));
+  CHECK(stats.min == -2.0);
+  CHECK(stats.max == 3.0);
+  for (const HeatSystem s : {HeatSystem::as_written, HeatSystem::paper}) CHECK(heat_system_from_string(to_string(s)) == s);
+  for (const SeedMode m :
+       {SeedMode::euclidean_deterministic, SeedMode::geodesic_deterministic, SeedMode::euclidean_random})
+    CHECK(seed_mode_from_string(to_string(m)) == m);
+  CHECK_THROWS_AS(heat_system_from_string("psd"), InvalidInputError);
+  CHECK_THROWS_AS(seed_mode_from_string("random"), InvalidInputError);
+}
