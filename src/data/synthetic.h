@@ -1,0 +1,81 @@
+#pragma once
+// The built-in synthetic benchmark: articulated, closed surfaces built from skeletons, generated
+// deterministically (same options → byte-identical files) and cached after the first run.
+// Two views, mirroring the paper's two main benchmarks:
+//   synth_faust_reg: one humanoid class, 10 subjects × 10 poses, one shared template topology,
+//                    labels = subject, exact ground-truth correspondence (identity).
+//   synth_tosca:     all classes, ~80 shapes, each independently remeshed (varying vertex
+//                    counts), labels = class, ground truth by projection onto the class template.
+#include <Eigen/Core>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "mesh/trimesh.h"
+
+namespace pr {
+
+struct SyntheticOptions {
+  std::uint64_t seed = 13;
+  double target_edge_length = 0.0;  // area-normalised units; 0 = default 0.02 (about 3,400 vertices per shape)
+  int faust_subjects = 10;
+  int faust_poses = 10;
+  int tosca_shapes = 80;
+  // Variation levels (defaults chosen so retrieval is neither trivial nor hopeless; tunable).
+  double subject_variation = 0.15;       // per-bone length factor in 1 ± v; limb girth 1 ± 0.6 v, global girth 1 ± 0.5 v
+  double pose_variation = 1.0;           // scales every joint's maximum rotation angle
+  double pose_subject_jitter = 0.15;     // per-subject deviation from a shared pose (fraction of the range)
+  double noise_fraction = 0.002;         // normal noise amplitude, fraction of the mean edge length
+  double tosca_edge_jitter = 0.2;        // synth_tosca target edge length drawn in (1 ± jitter)·target
+  // For checking the ground truth: also write posed/<id>.off, the posed class template of each
+  // synth_tosca shape in that shape's normalised frame (same topology as the class template).
+  bool write_posed_templates = false;
+};
+
+struct SyntheticSummary {
+  std::string view;
+  int shapes = 0;
+  int classes = 0;  // distinct labels (subjects for synth_faust_reg)
+  double mean_vertices = 0;
+  // Mean over shapes of mean_e |l_pose − l_rest| / l_rest, posed vs. the same subject at rest on the
+  // template topology (before noise, remeshing and normalisation).
+  double mean_edge_length_distortion = 0;
+  double seconds = 0;  // generation wall time; 0 when the cached folder was reused
+};
+
+inline const std::vector<std::string> kSyntheticViews = {"synth_faust_reg", "synth_tosca"};
+
+// Writes <root>/<view>/manifest.yaml (+ meshes/, gt/, side/) unless a complete copy generated
+// with the same options already exists there. Returns the manifest path.
+std::filesystem::path ensure_synthetic_view(const std::filesystem::path& root, const std::string& view,
+                                            const SyntheticOptions& options = {},
+                                            SyntheticSummary* summary = nullptr);
+
+// Building blocks, exposed for tests (implemented in synthetic_mesher.cpp, the CGAL unit).
+namespace synthetic_detail {
+
+using SignedDistance = std::function<double(const Eigen::Vector3d&)>;
+
+struct ImplicitMeshingOptions {
+  Eigen::Vector3d inside_point = Eigen::Vector3d::Zero();  // must be inside (sdf < 0)
+  double bounding_radius = 1;                               // sphere about inside_point enclosing the surface
+  double facet_size = 0.05;                                 // CGAL radius bound
+  double facet_distance = 0.005;                            // CGAL distance bound
+  double angle_bound_degrees = 30;
+  std::uint64_t seed = 1;                                   // CGAL's initial-point generator
+};
+
+// CGAL surface mesher (Manifold_tag) on the zero level set of `sdf`; outward-oriented.
+TriMesh mesh_implicit_surface(const SignedDistance& sdf, const ImplicitMeshingOptions& options);
+// CGAL Polygon_mesh_processing::isotropic_remeshing of a closed manifold mesh.
+TriMesh isotropic_remesh(const TriMesh& mesh, double target_edge_length, int iterations);
+// For each point: the corner of `surface`'s closest face that is nearest to the closest point
+// (AABB tree). Optionally the point-to-surface distance.
+std::vector<int> nearest_corner_of_closest_face(const TriMesh& surface, const Eigen::MatrixX3d& points,
+                                                std::vector<double>* distances = nullptr);
+
+}  // namespace synthetic_detail
+
+}  // namespace pr
