@@ -35,16 +35,16 @@ pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
 find_package(CGAL CONFIG REQUIRED)
 include(CGAL_Eigen3_support)
 
-if(NOT TARGET SuiteSparse::CHOLMOD)
-  find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
-  find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
-  find_library(SUITESPARSECONFIG_LIBRARY suitesparseconfig REQUIRED)
-  add_library(SuiteSparse::CHOLMOD UNKNOWN IMPORTED)
-  set_target_properties(SuiteSparse::CHOLMOD PROPERTIES
-    IMPORTED_LOCATION "${CHOLMOD_LIBRARY}"
-    INTERFACE_INCLUDE_DIRECTORIES "${CHOLMOD_INCLUDE_DIR}"
-    INTERFACE_LINK_LIBRARIES "${SUITESPARSECONFIG_LIBRARY}")
-endif()
+# CHOLMOD through our own imported target rather than Ceres's SuiteSparse::CHOLMOD: Ceres's
+# FindSuiteSparse links ATLAS's libf77blas explicitly, which then wins over the BLAS chosen by
+# Debian's alternatives (OpenBLAS when libopenblas0-pthread is installed). libcholmod's own
+# dependency on libblas.so.3 keeps that choice with the system.
+find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+find_library(SUITESPARSECONFIG_LIBRARY suitesparseconfig REQUIRED)
+add_library(pr_cholmod INTERFACE)
+target_include_directories(pr_cholmod INTERFACE ${CHOLMOD_INCLUDE_DIR})
+target_link_libraries(pr_cholmod INTERFACE ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY})
 find_path(UMFPACK_INCLUDE_DIR umfpack.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(UMFPACK_LIBRARY umfpack REQUIRED)
 find_library(AMD_LIBRARY amd REQUIRED)
@@ -86,5 +86,4 @@ add_subdirectory(src/data)
 add_subdirectory(src/repro)
 add_subdirectory(experiments)
 add_subdirectory(paper_repro)
-add_subdirectory(bench)
 add_subdirectory(tests)

@@ -171,6 +171,21 @@ TEST_CASE("render_latex: ranking uses displayed values and the next distinct val
   CHECK(finer.find("\\second{0.3604} \\\\\n\\best{0.3601} \\\\\n0.5000 \\\\\n") != std::string::npos);
 }
 
+TEST_CASE("render_latex: rank_across_rows marks the best column of each row (tab:efficiency style)") {
+  Table table;
+  Column name;
+  name.ranked = false;
+  Column time;
+  time.metrics = {{"sec./shape", Direction::lower}};
+  table.columns = {name, time, time, time};
+  table.rows = {row("", {Cell::text("a"), Cell::number(0.655), Cell::number(2.059), Cell::number(1.925)}),
+                row("", {Cell::text("b"), Cell::number(7.6), Cell::number(7.4), Cell::number(3.4)})};
+  table.rank_across_rows = true;
+  const std::string tex = render_latex(table, {});
+  CHECK(tex.find("a & \\best{0.655} & 2.059 & \\second{1.925} \\\\") != std::string::npos);
+  CHECK(tex.find("b & 7.600 & \\second{7.400} & \\best{3.400} \\\\") != std::string::npos);
+}
+
 TEST_CASE("render_latex: unranked columns and single-entry groups carry no marks; bad shapes throw") {
   Table table;
   Column column;

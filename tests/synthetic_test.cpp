@@ -1,5 +1,6 @@
 // The built-in synthetic benchmark: determinism, mesh validity, shared topology, ground truth.
 #include <doctest/doctest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -30,7 +31,8 @@ pr::SyntheticOptions small_options() {
 }
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("pr_synthetic_test_" + name);
+  // Per process: ctest runs each test case as its own process, possibly concurrently.
+  const fs::path dir = fs::temp_directory_path() / ("pr_synthetic_test_" + std::to_string(::getpid()) + "_" + name);
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;

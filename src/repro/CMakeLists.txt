@@ -1,8 +1,9 @@
 # Experiment infrastructure: table writer, content-addressed cache, literate YAML configs, run records.
-# (registry.cpp and pipeline.cpp join SOURCES when they exist.)
+# On top: descriptor methods from YAML, the workspace (datasets, cached descriptors), shared
+# protocols and the experiment registry/runner.
 pr_add_module(repro
-  SOURCES table.cpp cache.cpp config.cpp record.cpp
-  PUBLIC_DEPS pr_core nlohmann_json::nlohmann_json
+  SOURCES table.cpp cache.cpp config.cpp record.cpp methods.cpp workspace.cpp protocols.cpp registry.cpp
+  PUBLIC_DEPS pr_core pr_data pr_descriptors pr_aggregate pr_retrieval nlohmann_json::nlohmann_json
   PRIVATE_DEPS yaml-cpp fmt::fmt)
 
 # Build facts (version, configure-time commit, compiler, flags) for .tex headers and run records.

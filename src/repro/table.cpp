@@ -107,36 +107,46 @@ void validate(const Table& table) {
   }
 }
 
-// marks[(row, column, part)]: per ranked column and directed part, within each rank group.
+// marks[(row, column, part)]. Default: per ranked column and directed part, within each rank group
+// of rows. With rank_across_rows: per row and part index, among the ranked columns (e.g. the
+// fastest method of each dataset row in tab:efficiency).
 std::map<std::tuple<std::size_t, std::size_t, std::size_t>, Mark> compute_marks(const Table& table) {
-  std::map<std::tuple<std::size_t, std::size_t, std::size_t>, Mark> marks;
+  using Cellref = std::tuple<std::size_t, std::size_t, std::size_t>;  // row, column, part
+  std::map<std::string, std::pair<Direction, std::vector<std::pair<Cellref, double>>>> groups;
   for (std::size_t c = 0; c < table.columns.size(); ++c) {
     const Column& column = table.columns[c];
     if (!column.ranked) continue;
     for (std::size_t p = 0; p < column.metrics.size(); ++p) {
       const Direction direction = part_direction(column, p);
       if (direction == Direction::none) continue;
-      std::map<std::string, std::vector<std::pair<std::size_t, double>>> groups;
       for (std::size_t r = 0; r < table.rows.size(); ++r) {
         const Cell& cell = table.rows[r].cells[c];
         if (p >= cell.parts.size()) continue;
         if (const auto shown = displayed_value(cell.parts[p])) {
-          groups[table.rows[r].rank_group].emplace_back(r, *shown);
+          const std::string key = table.rank_across_rows
+                                      ? "row " + std::to_string(r) + " part " + std::to_string(p)
+                                      : "col " + std::to_string(c) + " part " + std::to_string(p) + " group " +
+                                            table.rows[r].rank_group;
+          auto& group = groups[key];
+          group.first = direction;
+          group.second.emplace_back(Cellref{r, c, p}, *shown);
         }
       }
-      for (const auto& [group, entries] : groups) {
-        if (entries.size() < 2) continue;
-        std::set<double> distinct;
-        for (const auto& entry : entries) distinct.insert(entry.second);
-        std::vector<double> ordered(distinct.begin(), distinct.end());
-        if (direction == Direction::higher) std::reverse(ordered.begin(), ordered.end());
-        for (const auto& [row, shown] : entries) {
-          if (shown == ordered[0]) {
-            marks[{row, c, p}] = Mark::best;
-          } else if (ordered.size() > 1 && shown == ordered[1]) {
-            marks[{row, c, p}] = Mark::second;
-          }
-        }
+    }
+  }
+  std::map<Cellref, Mark> marks;
+  for (const auto& [key, group] : groups) {
+    const auto& [direction, entries] = group;
+    if (entries.size() < 2) continue;
+    std::set<double> distinct;
+    for (const auto& entry : entries) distinct.insert(entry.second);
+    std::vector<double> ordered(distinct.begin(), distinct.end());
+    if (direction == Direction::higher) std::reverse(ordered.begin(), ordered.end());
+    for (const auto& [ref, shown] : entries) {
+      if (shown == ordered[0]) {
+        marks[ref] = Mark::best;
+      } else if (ordered.size() > 1 && shown == ordered[1]) {
+        marks[ref] = Mark::second;
       }
     }
   }

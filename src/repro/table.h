@@ -50,6 +50,7 @@ struct Table {
   std::vector<Column> columns;
   std::vector<Row> rows;
   std::vector<int> midrule_after;   // extra \midrule after these row indices
+  bool rank_across_rows = false;    // rank the ranked columns of each row instead of each column
   std::vector<std::string> notes;   // emitted as % comment lines under the header
 };
 

@@ -1,0 +1,28 @@
+#pragma once
+// Helpers shared by experiment modules: the methods × datasets retrieval grid that several tables
+// use, and small cell builders. Formatting stays in repro/table.
+#include <string>
+#include <vector>
+
+#include "repro/protocols.h"
+#include "repro/record.h"
+
+namespace pr::experiments {
+
+struct NamedMethod {
+  std::string name;
+  DescriptorSpec spec;
+};
+// Reads a list of {name, descriptor, with?} entries; `extra_keys` are further keys the caller reads.
+std::vector<NamedMethod> read_methods(ExperimentContext& context, const ConfigNode& list,
+                                     const std::vector<std::string>& extra_keys = {});
+
+// Cell "mAP / top-1" for a retrieval result, or "n/a" parts when the dataset is unavailable.
+Cell map_top1_cell(const RetrievalScores* scores);
+Column dataset_metric_column(const DatasetColumn& column, std::vector<std::pair<std::string, Direction>> metrics);
+
+// Records reproduced values and, for real datasets with published values, the comparison.
+void record_value(ExperimentOutput& output, const nlohmann::json& published, const DatasetColumn& column,
+                  const std::string& row, const nlohmann::json& reproduced);
+
+}  // namespace pr::experiments

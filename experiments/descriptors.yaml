@@ -1,0 +1,92 @@
+# Local descriptor definitions shared by the experiment configs (`descriptor: <name>`).
+#
+# Paper, "Implementation defaults": 24 seeds, four DGM scales {0.01, 0.03, 0.07, 0.15}, a six-channel
+# moment set, 48 spectral eigenpairs for HKS/WKS/SI-HKS, 24 HKS times or WKS bins. Everything the
+# paper leaves open is written out below with the value the paper experiments use and why
+# (METHODS.md §2-4 and §12). Changing a value here changes the cache key, so results are recomputed.
+#
+# Every mesh is centred and scaled to unit total area before any descriptor (paper, Notation:
+# "meshes are area-normalized by the benchmark preprocessing code").
+
+dgm:
+  family: dgm
+  # Lumped mass: barycentric A_f/3 per corner (pyFM, geometry-central, CGAL). The paper says only
+  # "lumped mass matrix"; `voronoi` (Meyer mixed areas) is the alternative.
+  mass: barycentric
+  seeds:
+    count: 24                        # paper: k = 24
+    # Paper, Seed Selection: deterministic Euclidean FPS is listed first in Algorithm 1 and is the
+    # mode whose FAUST-Reg seed sweep (0.350 at k=24) sits closest to the fair-VLAD DGM row.
+    # Alternatives: geodesic_deterministic, euclidean_random (variance probe only).
+    mode: euclidean_deterministic
+    random_seed: 13                  # used only by euclidean_random; paper runtime seed 13
+  heat:
+    scales: [0.01, 0.03, 0.07, 0.15]  # paper: four DGM scales
+    epsilon: 1.0e-8                   # paper Eq. 1: eps = 1e-8
+    # METHODS.md §12, the sign of L in Eq. 1. `as_written` = M + tL_psd (SPD, the Notation section's
+    # stiffness L); `paper` = M - tL_psd (indefinite, libigl-sign cotmatrix). Only `paper` reproduces
+    # the paper's own tab:heat-response-diagnostics (mean negative fraction 0.47, responses ~1e4),
+    # so the paper experiments use it. tab:heat-response-diagnostics reports both.
+    system: paper
+    # The indefinite system cannot use Cholesky: UMFPACK LU with partial pivoting.
+    # (spd_factorization: cholmod_supernodal is used when system = as_written.)
+    indefinite_factorization: umfpack_lu
+    steps: 1                          # one implicit step; tab:heat-steps varies it
+  # Paper: m_t(x) = [mean, variance, skew, kurtosis, min, max]; population moments, excess kurtosis.
+  moments: [mean, variance, skewness, kurtosis, min, max]
+  # Paper: "feature-wise z-score normalization and signed-log compression". The scope is open
+  # (METHODS.md §12). Algorithm 1 step 6 calls it a *fixed* descriptor normalisation applied at
+  # extraction, i.e. per shape; `dataset` (statistics over the fitting shapes) is the alternative.
+  normalization: per_shape
+
+hks:
+  family: hks
+  mass: barycentric
+  spectrum:
+    count: 48                        # paper: 48 eigenpairs
+    shift: -0.01                     # shift-invert sigma (pyFM's eigsh sigma = -0.01)
+  count: 24                          # paper: 24 HKS times
+  # pyFM's grid geomspace(4 ln10/lambda_max, 4 ln10/lambda_1, 24): the paper's functional-map
+  # diagnostics name pyFM, so its signature conventions are the natural reading. Alternative: fixed.
+  grid: pyfm
+  keep_zero_mode: true               # pyFM keeps phi_0 (Rodola's calc_HKS drops it)
+  scaled: true                       # pyFM mesh_HKS divides by the heat trace
+  # Local z-score/signed-log before aggregation is open (METHODS.md §12); the spectral baselines are
+  # used as their reference implementations define them, i.e. without it. Alternative: per_shape.
+  normalization: none
+
+wks:
+  family: wks
+  mass: barycentric
+  spectrum:
+    count: 48
+    shift: -0.01
+  count: 24                          # paper: 24 WKS bins
+  # With only 24 energies pyFM's formula puts 2 sigma beyond half the log-range and its grid comes
+  # out reversed and narrow (METHODS.md §12); Aubry's grid does not, so the paper runs use `aubry`.
+  grid: aubry
+  variance_factor: 6.0               # Aubry: sigma = 6 * energy step (wks_variance = 6)
+  zero_cutoff: 1.0e-5                # drop lambda <= 1e-5 (the zero mode)
+  scaled: true                       # divide by C_e, as both references do
+  normalization: none
+
+sihks:
+  family: sihks
+  mass: barycentric
+  spectrum:
+    count: 48
+    shift: -0.01
+  # Bronstein & Kokkinos: t = t0 * alpha^tau, analytic d/dtau log h, |FFT| over tau. With t0 = 1 the
+  # grid is nearly degenerate on unit-area meshes (lambda_1 ~ 10 makes h flat after tau ~ 2), so the
+  # SHREC'11 setting t0 = 0.01, tau in [0, 15] step 1/16 is used.
+  alpha: 2.0
+  t0: 0.01
+  tau_min: 0.0
+  tau_max: 15.0
+  tau_step: 0.0625
+  count: 24                          # 24 frequency bins, matching the 24 HKS times / WKS bins
+  drop_dc: true                      # the DC bin carries the scale-dependent mean: skip it
+  # Bronstein's sihks.m sums over all eigenpairs: phi_0 adds nothing to the numerator but keeps the
+  # denominator from being dominated by lambda_1 at large tau (without it sc grows like lambda_1 t).
+  keep_zero_mode: true
+  normalization: none

@@ -1,0 +1,16 @@
+#pragma once
+// One function per paper table/figure; register_paper_experiments() adds them all to the registry.
+#include "repro/registry.h"
+
+namespace pr::experiments {
+
+ExperimentOutput run_tab_fair_vlad(ExperimentContext& context);
+ExperimentOutput run_tab_native(ExperimentContext& context);
+ExperimentOutput run_tab_efficiency(ExperimentContext& context);
+ExperimentOutput run_tab_datasets(ExperimentContext& context);
+
+}  // namespace pr::experiments
+
+namespace pr {
+void register_paper_experiments();
+}

@@ -1,0 +1,16 @@
+#include "experiments.h"
+
+namespace pr {
+
+void register_paper_experiments() {
+  using namespace experiments;
+  static bool done = false;
+  if (done) return;
+  done = true;
+  register_experiment({"tab:fair-vlad", run_tab_fair_vlad});
+  register_experiment({"tab:native", run_tab_native});
+  register_experiment({"tab:efficiency", run_tab_efficiency});
+  register_experiment({"tab:datasets", run_tab_datasets});
+}
+
+}  // namespace pr

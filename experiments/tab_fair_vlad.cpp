@@ -1,0 +1,53 @@
+// tab:fair-vlad: every descriptor through the same VLAD (16 clusters) + PCA-96 + cosine protocol.
+#include "common.h"
+#include "experiments.h"
+
+namespace pr::experiments {
+
+ExperimentOutput run_tab_fair_vlad(ExperimentContext& context) {
+  const ConfigNode& config = context.config;
+  auto columns = read_dataset_columns(context, config["datasets"]);
+  const auto methods = read_methods(context, config["methods"]);
+  const AggregationProtocol protocol = parse_aggregation(config["aggregation"]);
+  config.get_choice("fit", {"all"}, "all");
+  config.allow({"caption", "published", "tolerance"});
+  config.reject_unknown();
+  open_datasets(context, columns);
+
+  ExperimentOutput output;
+  describe_datasets(context, columns, output);
+  context.record.set("methods", [&] {
+    nlohmann::json j = nlohmann::json::array();
+    for (const auto& m : methods) j.push_back({{"name", m.name}, {"descriptor", m.spec.to_json()}});
+    return j;
+  }());
+  context.record.set("aggregation", to_json(protocol));
+  const nlohmann::json published = published_values(context);
+
+  Table table;
+  table.label = "tab:fair-vlad";
+  table.caption = config["caption"].as_string();
+  table.columns.push_back(Column{"method", {}, "l", false});
+  for (const auto& column : columns)
+    table.columns.push_back(dataset_metric_column(column, {{"mAP", Direction::higher}, {"top-1", Direction::higher}}));
+
+  std::vector<Row> rows(methods.size());
+  for (std::size_t m = 0; m < methods.size(); ++m) rows[m].cells.push_back(Cell::text(methods[m].name));
+  for (const auto& column : columns) {
+    for (std::size_t m = 0; m < methods.size(); ++m) {
+      if (!column.manifest) {
+        rows[m].cells.push_back(map_top1_cell(nullptr));
+        continue;
+      }
+      const RetrievalRun run = run_retrieval(context.workspace, *column.manifest, methods[m].spec, protocol);
+      rows[m].cells.push_back(map_top1_cell(&run.scores));
+      record_value(output, published, column, methods[m].name,
+                   {{"map", run.scores.map}, {"top1", run.scores.top1}});
+    }
+  }
+  table.rows = std::move(rows);
+  output.table = std::move(table);
+  return output;
+}
+
+}  // namespace pr::experiments

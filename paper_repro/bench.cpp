@@ -1,0 +1,137 @@
+// paper_repro bench: times the hot stages on one mesh against their bare lower bounds, in one run,
+// and reports ratios (absolute seconds vary between machines; ratios measured together do not).
+//   DGM (complete descriptor: seeds, 4 factorisations, block solves, Eq. 2, moments) vs the bare
+//   bound: 4 factorisations + 4 × 24-column block solves of the same systems with the same
+//   factorisation; for both heat systems of METHODS.md §12.
+//   HKS / WKS / SI-HKS (48-eigenpair spectrum + signature) vs the bare 48-eigenpair eigensolve.
+#include <fmt/core.h>
+
+#include <algorithm>
+#include <chrono>
+#include <functional>
+#include <iostream>
+
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "core/errors.h"
+#include "core/fs.h"
+#include "descriptors/dgm.h"
+#include "descriptors/spectral.h"
+#include "mesh/geometry.h"
+#include "mesh/io.h"
+#include "operators/factorization.h"
+#include "operators/spectrum.h"
+#include "repro/record.h"
+#include "repro/workspace.h"
+
+namespace pr::cli {
+namespace {
+
+double median_seconds(int repeats, const std::function<void()>& body) {
+  body();  // warm-up: page faults, first-touch allocations
+  std::vector<double> times;
+  for (int r = 0; r < repeats; ++r) {
+    const auto start = std::chrono::steady_clock::now();
+    body();
+    times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  }
+  std::sort(times.begin(), times.end());
+  return times[times.size() / 2];
+}
+
+// The bare lower bound of the DGM field stage: assemble, factorise and block-solve each scale.
+void bare_field_stage(const ShapeGeometry& g, const DgmOptions& options, const std::vector<int>& seeds) {
+  const int n = g.mesh.num_vertices();
+  const double sign = options.heat.system == HeatSystem::as_written ? 1.0 : -1.0;
+  const FactorizationKind kind = options.heat.system == HeatSystem::as_written
+                                     ? options.heat.spd_factorization
+                                     : options.heat.indefinite_factorization;
+  SparseMatrix identity(n, n);
+  identity.setIdentity();
+  Mat rhs = Mat::Zero(n, static_cast<Eigen::Index>(seeds.size()));
+  for (std::size_t i = 0; i < seeds.size(); ++i) rhs(seeds[i], static_cast<Eigen::Index>(i)) = 1.0;
+  const SparseMatrix M = SparseMatrix(g.mass(MassType::barycentric).asDiagonal());
+  for (double t : options.heat.scales) {
+    const SparseMatrix A = M + (sign * t) * g.L + options.heat.epsilon * identity;
+    const SparseFactorization factor(A, kind);
+    const Mat u = factor.solve(rhs);
+    if (!u.allFinite()) throw NumericalError("bench: non-finite solve");
+  }
+}
+
+}  // namespace
+
+int bench_command(const GlobalOptions& global, const BenchOptions& options) {
+  TriMesh mesh;
+  std::string source;
+  if (!options.mesh.empty()) {
+    mesh = load_mesh(options.mesh);
+    center_and_normalize_area(mesh);
+    source = options.mesh;
+  } else {
+    WorkspaceOptions ws_options;
+    ws_options.data_root = global.data_root;
+    ws_options.cache_root = global.cache_dir;
+    Workspace workspace(ws_options);
+    const Manifest& dataset = workspace.dataset("synth_faust_reg");
+    mesh = workspace.geometry(dataset, 0).mesh;
+    source = "synth_faust_reg/" + dataset.shapes[0].id;
+  }
+  const int repeats = std::max(1, options.repeats);
+  nlohmann::json report = {{"mesh", source}, {"vertices", mesh.num_vertices()}, {"faces", mesh.num_faces()},
+                           {"repeats", repeats}, {"threads", global.threads}};
+  std::cout << fmt::format("bench: {} ({} vertices, {} faces), median of {} runs\n", source, mesh.num_vertices(),
+                           mesh.num_faces(), repeats);
+
+  ShapeGeometry g;
+  const double t_operators = median_seconds(repeats, [&] { g = make_geometry(mesh); });
+  std::cout << fmt::format("  {:<44} {:8.4f} s\n", "operators (cotan L, lumped M, edge graph)", t_operators);
+  report["operators_seconds"] = t_operators;
+
+  for (HeatSystem system : {HeatSystem::as_written, HeatSystem::paper}) {
+    DgmOptions dgm;
+    dgm.heat.system = system;
+    const std::vector<int> seeds = farthest_point_seeds(g.mesh, g.graph, dgm.seed_count, dgm.seed_mode, dgm.random_seed);
+    const double t_dgm = median_seconds(repeats, [&] {
+      const DgmResult r = compute_dgm(g.mesh, g.L, g.mass(MassType::barycentric), g.graph, dgm);
+      if (r.moments.rows() != g.mesh.num_vertices()) throw std::logic_error("bad DGM");
+    });
+    const double t_bound = median_seconds(repeats, [&] { bare_field_stage(g, dgm, seeds); });
+    const std::string name = to_string(system);
+    const std::string factor = to_string(system == HeatSystem::as_written ? dgm.heat.spd_factorization
+                                                                           : dgm.heat.indefinite_factorization);
+    std::cout << fmt::format("  {:<44} {:8.4f} s\n", "DGM complete, system=" + name, t_dgm);
+    std::cout << fmt::format("  {:<44} {:8.4f} s   ratio DGM/bound = {:.2f}\n",
+                             "bare bound (4 x " + factor + " + 96 solves)", t_bound, t_dgm / t_bound);
+    report["dgm"][name] = {{"dgm_seconds", t_dgm}, {"bound_seconds", t_bound}, {"ratio", t_dgm / t_bound},
+                           {"factorization", factor}};
+  }
+
+  SpectrumOptions spectrum_options;
+  Spectrum spectrum;
+  const double t_eig = median_seconds(repeats, [&] {
+    spectrum = compute_spectrum(g.L, g.mass(MassType::barycentric), spectrum_options);
+  });
+  std::cout << fmt::format("  {:<44} {:8.4f} s\n", "bare eigensolve (48 eigenpairs)", t_eig);
+  report["eigensolve_seconds"] = t_eig;
+  const std::vector<std::pair<std::string, std::function<Mat(const Spectrum&)>>> signatures = {
+      {"HKS", [](const Spectrum& s) { return hks(s); }},
+      {"WKS", [](const Spectrum& s) { return wks(s); }},
+      {"SI-HKS", [](const Spectrum& s) { return sihks(s); }}};
+  for (const auto& [name, signature] : signatures) {
+    const double t_full = median_seconds(repeats, [&] {
+      const Spectrum s = compute_spectrum(g.L, g.mass(MassType::barycentric), spectrum_options);
+      const Mat d = signature(s);
+      if (d.rows() != g.mesh.num_vertices()) throw std::logic_error("bad signature");
+    });
+    std::cout << fmt::format("  {:<44} {:8.4f} s   ratio / eigensolve = {:.2f}\n", name + " (spectrum + signature)",
+                             t_full, t_full / t_eig);
+    report["spectral"][name] = {{"seconds", t_full}, {"ratio", t_full / t_eig}};
+  }
+  report["environment"] = environment_report();
+  if (!options.json.empty()) write_file_atomic(options.json, report.dump(2));
+  return 0;
+}
+
+}  // namespace pr::cli

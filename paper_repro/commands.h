@@ -1,0 +1,43 @@
+#pragma once
+// The subcommands of paper_repro; main.cpp only parses arguments.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace pr {
+struct SyntheticOptions;
+}
+
+namespace pr::cli {
+
+SyntheticOptions synthetic_preset(const std::string& size);
+
+struct GlobalOptions {
+  std::filesystem::path data_root;
+  std::filesystem::path cache_dir;
+  std::filesystem::path output_dir = "results";
+  int threads = 0;
+  bool quiet = false;
+  bool no_cache = false;
+  std::string synthetic_size = "default";  // built-in benchmark preset: default | small (tests)
+};
+
+struct BenchOptions {
+  std::string mesh;
+  int repeats = 5;
+  std::string json;
+};
+
+int list_command();
+int run_labels(const std::vector<std::string>& labels, const GlobalOptions& global,
+               const std::vector<std::string>& datasets, const std::string& config);
+int run_all(const GlobalOptions& global);
+int data_prepare(const GlobalOptions& global, const std::string& name, const std::string& raw, bool overwrite);
+int data_import(const GlobalOptions& global, const std::string& name, const std::string& dir,
+                const std::string& regex, bool overwrite);
+int data_status(const GlobalOptions& global);
+int cache_command(const GlobalOptions& global, const std::string& action);
+int cite_command();
+int bench_command(const GlobalOptions& global, const BenchOptions& options);
+
+}  // namespace pr::cli

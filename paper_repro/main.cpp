@@ -1,0 +1,142 @@
+// paper_repro: the command-line program. Thin: parses arguments and calls src/repro.
+#include <CLI/CLI.hpp>
+#include <fmt/core.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+
+#include "repro/build_info.h"
+#include "core/errors.h"
+#include "core/log.h"
+#include "core/parallel.h"
+#include "data/prepare.h"
+#include "experiments.h"
+#include "operators/factorization.h"
+#include "repro/cache.h"
+#include "repro/record.h"
+#include "repro/registry.h"
+#include "commands.h"
+
+namespace {
+
+std::filesystem::path default_cache_dir() {
+  if (const char* env = std::getenv("PAPER_REPRO_CACHE"); env && *env) return env;
+  if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg && *xdg) return std::filesystem::path(xdg) / "paper_repro";
+  if (const char* home = std::getenv("HOME"); home && *home) return std::filesystem::path(home) / ".cache" / "paper_repro";
+  return ".cache/paper_repro";
+}
+
+std::vector<std::string> split_list(const std::string& text) {
+  std::vector<std::string> items;
+  std::string current;
+  for (char c : text) {
+    if (c == ',') {
+      if (!current.empty()) items.push_back(current);
+      current.clear();
+    } else if (c != ' ') {
+      current.push_back(c);
+    }
+  }
+  if (!current.empty()) items.push_back(current);
+  return items;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"paper_repro " + std::string(pr::build_info::kVersion) +
+               ": regenerates the tables and figures of \"Auditing Training-Free 3D Shape Retrieval with "
+               "Diffused Geodesic Moments\""};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", std::string(pr::build_info::kVersion));
+
+  pr::cli::GlobalOptions global;
+  global.data_root = pr::default_data_root();
+  global.cache_dir = default_cache_dir();
+  app.add_option("--data-root", global.data_root,
+                 "prepared datasets (default: $PAPER_REPRO_DATA or ./data)");
+  app.add_option("--cache-dir", global.cache_dir,
+                 "content-addressed cache (default: $PAPER_REPRO_CACHE, $XDG_CACHE_HOME/paper_repro or ~/.cache/paper_repro)");
+  app.add_option("--out", global.output_dir, "output folder for tables and figures (default: ./results)");
+  app.add_option("--threads", global.threads, "worker threads (0 = all cores; results do not depend on it)");
+  app.add_flag("--quiet,-q", global.quiet, "no progress lines");
+  app.add_flag("--no-cache", global.no_cache, "recompute everything, write nothing to the cache");
+  app.add_option("--synthetic-size", global.synthetic_size, "built-in benchmark size: default, or small (for tests)")
+      ->check(CLI::IsMember({"default", "small"}));
+
+  auto* list = app.add_subcommand("list", "list the paper's tables and figures and whether each is implemented");
+
+  std::string label, datasets, config;
+  auto* table = app.add_subcommand("table", "regenerate one table, e.g. `paper_repro table tab:fair-vlad`");
+  table->add_option("label", label, "table label from the paper")->required();
+  table->add_option("--datasets", datasets, "comma-separated dataset names replacing the config's (e.g. faust_reg,tosca)");
+  table->add_option("--config", config, "use this YAML instead of experiments/<module>.yaml");
+  auto* figure = app.add_subcommand("figure", "regenerate one figure");
+  figure->add_option("label", label, "figure label from the paper")->required();
+  figure->add_option("--datasets", datasets, "comma-separated dataset names");
+  figure->add_option("--config", config, "use this YAML instead of experiments/<module>.yaml");
+  auto* all = app.add_subcommand("all", "regenerate every implemented table and figure");
+
+  auto* data = app.add_subcommand("data", "prepare datasets from your own downloads");
+  data->require_subcommand(1);
+  std::string data_name, raw_dir, label_regex;
+  bool overwrite = false;
+  auto* prepare = data->add_subcommand("prepare", "prepare a dataset the paper uses (faust-reg, tosca)");
+  prepare->add_option("name", data_name, "faust-reg or tosca")->required();
+  prepare->add_option("--raw", raw_dir, "folder of the original download")->required();
+  prepare->add_flag("--overwrite", overwrite, "replace an existing prepared copy");
+  auto* import = data->add_subcommand("import", "import any folder of OFF/PLY/OBJ meshes as a dataset");
+  import->add_option("name", data_name, "dataset name to create")->required();
+  import->add_option("--dir", raw_dir, "folder of meshes (searched recursively)")->required();
+  import->add_option("--label-regex", label_regex, "regex on the file stem; group 1 (or the match) is the label")->required();
+  import->add_flag("--overwrite", overwrite, "replace an existing prepared copy");
+  auto* status = data->add_subcommand("status", "which datasets are missing, raw or prepared");
+
+  auto* cache = app.add_subcommand("cache", "inspect or clear the cache");
+  std::string cache_action = "info";
+  cache->add_option("action", cache_action, "info | verify | clear")->check(CLI::IsMember({"info", "verify", "clear"}));
+  auto* env = app.add_subcommand("env", "print the environment report recorded in every run");
+  auto* cite = app.add_subcommand("cite", "print BibTeX for the software and the paper (from CITATION.cff)");
+
+  pr::cli::BenchOptions bench_options;
+  auto* bench = app.add_subcommand("bench", "time the hot stages against their bare lower bounds");
+  bench->add_option("--mesh", bench_options.mesh, "mesh to time (default: a 6,890-vertex synthetic humanoid)");
+  bench->add_option("--repeats", bench_options.repeats, "timed repetitions per stage (median reported)");
+  bench->add_option("--json", bench_options.json, "also write the measurements to this JSON file");
+
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    pr::set_quiet(global.quiet);
+    pr::set_thread_count(global.threads);
+    pr::limit_blas_threads();
+    pr::register_paper_experiments();
+
+    if (*list) return pr::cli::list_command();
+    if (*table || *figure) {
+      pr::catalogue_entry(label, *table ? "table" : "figure");
+      return pr::cli::run_labels({label}, global, split_list(datasets), config);
+    }
+    if (*all) return pr::cli::run_all(global);
+    if (*data) {
+      if (*prepare) return pr::cli::data_prepare(global, data_name, raw_dir, overwrite);
+      if (*import) return pr::cli::data_import(global, data_name, raw_dir, label_regex, overwrite);
+      if (*status) return pr::cli::data_status(global);
+    }
+    if (*cache) return pr::cli::cache_command(global, cache_action);
+    if (*env) {
+      std::cout << pr::environment_report().dump(2) << "\n";
+      return 0;
+    }
+    if (*cite) return pr::cli::cite_command();
+    if (*bench) return pr::cli::bench_command(global, bench_options);
+  } catch (const pr::InvalidInputError& e) {
+    std::fprintf(stderr, "paper_repro: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "paper_repro: error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,77 @@
+#include "aggregate/encoding.h"
+
+#include <algorithm>
+#include <numeric>
+
+#include "aggregate/pooling.h"
+#include "core/errors.h"
+#include "core/parallel.h"
+#include "core/rng.h"
+
+namespace pr {
+
+std::string to_string(AggregationKind kind) { return kind == AggregationKind::vlad ? "vlad" : "pooling"; }
+
+Vec FittedEncoder::encode_raw(const Mat& local) const {
+  if (protocol.kind == AggregationKind::pooling) return pool_mean_std_max(local);
+  return vlad_encode(*codebook, local, protocol.vlad);
+}
+
+Mat FittedEncoder::encode(const std::vector<Mat>& locals) const {
+  if (locals.empty()) return Mat();
+  std::vector<Vec> codes(locals.size());
+  parallel_for(locals.size(), [&](std::size_t i) { codes[i] = encode_raw(locals[i]); });
+  Mat stacked(static_cast<Eigen::Index>(codes.size()), codes.front().size());
+  for (std::size_t i = 0; i < codes.size(); ++i) stacked.row(static_cast<Eigen::Index>(i)) = codes[i].transpose();
+  return pca ? pca->transform(stacked) : stacked;
+}
+
+FittedEncoder fit_encoder(const std::vector<Mat>& locals, const std::vector<int>& fit_in,
+                          const AggregationProtocol& protocol) {
+  if (locals.empty()) throw InvalidInputError("fit_encoder: no shapes");
+  std::vector<int> fit = fit_in;
+  if (fit.empty()) {
+    fit.resize(locals.size());
+    std::iota(fit.begin(), fit.end(), 0);
+  }
+  FittedEncoder encoder;
+  encoder.protocol = protocol;
+  if (protocol.kind == AggregationKind::vlad) {
+    // Sample rows of each fitting shape; each shape draws from its own stream.
+    const Rng base(protocol.sample_seed);
+    std::vector<std::vector<int>> rows(fit.size());
+    Eigen::Index total = 0;
+    for (std::size_t j = 0; j < fit.size(); ++j) {
+      const int n = static_cast<int>(locals[static_cast<std::size_t>(fit[j])].rows());
+      if (protocol.samples_per_shape <= 0 || protocol.samples_per_shape >= n) {
+        rows[j].resize(static_cast<std::size_t>(n));
+        std::iota(rows[j].begin(), rows[j].end(), 0);
+      } else {
+        Rng rng = base.split(static_cast<std::uint64_t>(fit[j]));
+        std::vector<int> perm = random_permutation(n, rng);
+        perm.resize(static_cast<std::size_t>(protocol.samples_per_shape));
+        std::sort(perm.begin(), perm.end());
+        rows[j] = std::move(perm);
+      }
+      total += static_cast<Eigen::Index>(rows[j].size());
+    }
+    const Eigen::Index dims = locals[static_cast<std::size_t>(fit[0])].cols();
+    Mat sample(total, dims);
+    Eigen::Index at = 0;
+    for (std::size_t j = 0; j < fit.size(); ++j) {
+      const Mat& X = locals[static_cast<std::size_t>(fit[j])];
+      for (int r : rows[j]) sample.row(at++) = X.row(r);
+    }
+    encoder.codebook = kmeans_fit(sample, protocol.kmeans);
+  }
+  if (protocol.pca_dimensions > 0) {
+    std::vector<Mat> fit_locals;
+    for (int i : fit) fit_locals.push_back(locals[static_cast<std::size_t>(i)]);
+    FittedEncoder raw = encoder;  // codes before projection
+    const Mat codes = raw.encode(fit_locals);
+    encoder.pca = pca_fit(codes, PcaOptions{protocol.pca_dimensions, protocol.pca_whiten});
+  }
+  return encoder;
+}
+
+}  // namespace pr

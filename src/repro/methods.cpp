@@ -1,0 +1,202 @@
+#include "repro/methods.h"
+
+#include "core/errors.h"
+#include "repro/config.h"
+
+namespace pr {
+namespace {
+
+MassType parse_mass(const ConfigNode& node) {
+  const std::string mass = node.get_choice("mass", {"barycentric", "voronoi"}, "barycentric");
+  return mass == "voronoi" ? MassType::voronoi : MassType::barycentric;
+}
+
+std::string mass_name(MassType mass) { return mass == MassType::voronoi ? "voronoi" : "barycentric"; }
+
+void parse_spectrum(const ConfigNode& node, SpectrumOptions& spectrum) {
+  if (!node.has("spectrum")) return;
+  const ConfigNode s = node["spectrum"];
+  spectrum.count = static_cast<int>(s.get_int("count", spectrum.count));
+  spectrum.shift = s.get_double("shift", spectrum.shift);
+  spectrum.tolerance = s.get_double("tolerance", spectrum.tolerance);
+  if (spectrum.count < 2) s.fail("count must be at least 2");
+  if (spectrum.shift >= 0) s.fail("shift must be negative so that L - shift*M is positive definite");
+  s.reject_unknown();
+}
+
+NormalizationScope parse_normalization(const ConfigNode& node) {
+  const std::string scope = node.get_choice("normalization", {"none", "per_shape", "dataset"}, "none");
+  if (scope == "per_shape") return NormalizationScope::per_shape;
+  if (scope == "dataset") return NormalizationScope::dataset;
+  return NormalizationScope::none;
+}
+
+nlohmann::json spectrum_json(const SpectrumOptions& s) {
+  return {{"count", s.count}, {"shift", s.shift}, {"tolerance", s.tolerance}};
+}
+
+}  // namespace
+
+std::string to_string(DescriptorFamily family) {
+  switch (family) {
+    case DescriptorFamily::dgm: return "dgm";
+    case DescriptorFamily::hks: return "hks";
+    case DescriptorFamily::wks: return "wks";
+    case DescriptorFamily::sihks: return "sihks";
+  }
+  return "?";
+}
+
+std::string to_string(NormalizationScope scope) {
+  switch (scope) {
+    case NormalizationScope::none: return "none";
+    case NormalizationScope::per_shape: return "per_shape";
+    case NormalizationScope::dataset: return "dataset";
+  }
+  return "?";
+}
+
+int descriptor_stage_version(DescriptorFamily family) {
+  switch (family) {
+    case DescriptorFamily::dgm: return 1;
+    case DescriptorFamily::hks: return 1;
+    case DescriptorFamily::wks: return 1;
+    case DescriptorFamily::sihks: return 1;
+  }
+  return 0;
+}
+
+DescriptorSpec parse_descriptor_spec(const ConfigNode& node) {
+  DescriptorSpec spec;
+  spec.family_name = node.get_choice("family", {"dgm", "hks", "wks", "sihks"}, "");
+  if (spec.family_name.empty()) node.fail("missing key 'family' (one of dgm, hks, wks, sihks)");
+  spec.mass = parse_mass(node);
+  spec.normalization = parse_normalization(node);
+  node.allow({"name", "note"});
+  if (spec.family_name == "dgm") {
+    spec.family = DescriptorFamily::dgm;
+    DgmOptions& o = spec.dgm;
+    if (node.has("seeds")) {
+      const ConfigNode s = node["seeds"];
+      o.seed_count = static_cast<int>(s.get_int("count", o.seed_count));
+      o.seed_mode = seed_mode_from_string(s.get_choice(
+          "mode", {"euclidean_deterministic", "geodesic_deterministic", "euclidean_random"},
+          to_string(o.seed_mode)));
+      o.random_seed = static_cast<std::uint64_t>(s.get_int("random_seed", static_cast<std::int64_t>(o.random_seed)));
+      if (o.seed_count < 1) s.fail("count must be positive");
+      s.reject_unknown();
+    }
+    if (node.has("heat")) {
+      const ConfigNode h = node["heat"];
+      if (h.has("scales")) o.heat.scales = h["scales"].as_doubles();
+      o.heat.epsilon = h.get_double("epsilon", o.heat.epsilon);
+      o.heat.system = heat_system_from_string(h.get_choice("system", {"as_written", "paper"}, to_string(o.heat.system)));
+      o.heat.steps = static_cast<int>(h.get_int("steps", o.heat.steps));
+      if (h.has("spd_factorization"))
+        o.heat.spd_factorization = factorization_from_string(h["spd_factorization"].as_string());
+      if (h.has("indefinite_factorization"))
+        o.heat.indefinite_factorization = factorization_from_string(h["indefinite_factorization"].as_string());
+      if (o.heat.scales.empty()) h.fail("scales must not be empty");
+      for (double t : o.heat.scales)
+        if (!(t > 0)) h.fail("scales must be positive");
+      if (o.heat.steps < 1) h.fail("steps must be at least 1");
+      h.reject_unknown();
+    }
+    if (node.has("moments")) {
+      o.moments.clear();
+      for (const std::string& m : node["moments"].as_strings()) o.moments.push_back(moment_from_string(m));
+      if (o.moments.empty()) node.fail("moments must not be empty");
+    }
+  } else {
+    parse_spectrum(node, spec.spectrum);
+    if (spec.family_name == "hks") {
+      spec.family = DescriptorFamily::hks;
+      HksOptions& o = spec.hks;
+      o.num_times = static_cast<int>(node.get_int("count", o.num_times));
+      o.grid = node.get_choice("grid", {"pyfm", "fixed"}, o.grid == HksTimeGrid::pyfm ? "pyfm" : "fixed") == "pyfm"
+                   ? HksTimeGrid::pyfm : HksTimeGrid::fixed;
+      o.keep_zero_mode = node.get_bool("keep_zero_mode", o.keep_zero_mode);
+      o.scaled = node.get_bool("scaled", o.scaled);
+      o.fixed_t0 = node.get_double("fixed_t0", o.fixed_t0);
+      o.fixed_base = node.get_double("fixed_base", o.fixed_base);
+    } else if (spec.family_name == "wks") {
+      spec.family = DescriptorFamily::wks;
+      WksOptions& o = spec.wks;
+      o.num_energies = static_cast<int>(node.get_int("count", o.num_energies));
+      o.grid = node.get_choice("grid", {"pyfm", "aubry"}, o.grid == WksEnergyGrid::pyfm ? "pyfm" : "aubry") == "pyfm"
+                   ? WksEnergyGrid::pyfm : WksEnergyGrid::aubry;
+      o.variance_factor = node.get_double("variance_factor", o.variance_factor);
+      o.zero_cutoff = node.get_double("zero_cutoff", o.zero_cutoff);
+      o.scaled = node.get_bool("scaled", o.scaled);
+    } else {
+      spec.family = DescriptorFamily::sihks;
+      SihksOptions& o = spec.sihks;
+      o.alpha = node.get_double("alpha", o.alpha);
+      o.t0 = node.get_double("t0", o.t0);
+      o.tau_min = node.get_double("tau_min", o.tau_min);
+      o.tau_max = node.get_double("tau_max", o.tau_max);
+      o.tau_step = node.get_double("tau_step", o.tau_step);
+      o.num_frequencies = static_cast<int>(node.get_int("count", o.num_frequencies));
+      o.drop_dc = node.get_bool("drop_dc", o.drop_dc);
+      o.keep_zero_mode = node.get_bool("keep_zero_mode", o.keep_zero_mode);
+      if (!(o.tau_max > o.tau_min) || !(o.tau_step > 0)) node.fail("need tau_max > tau_min and tau_step > 0");
+    }
+  }
+  node.reject_unknown();
+  return spec;
+}
+
+nlohmann::json DescriptorSpec::raw_key_json() const {
+  nlohmann::json j = {{"family", family_name}, {"mass", mass_name(mass)}};
+  switch (family) {
+    case DescriptorFamily::dgm: {
+      const DgmOptions& o = dgm;
+      std::vector<std::string> moments;
+      for (Moment m : o.moments) moments.push_back(to_string(m));
+      j["seeds"] = {{"count", o.seed_count}, {"mode", to_string(o.seed_mode)}, {"random_seed", o.random_seed}};
+      j["heat"] = {{"scales", o.heat.scales},
+                   {"epsilon", o.heat.epsilon},
+                   {"system", to_string(o.heat.system)},
+                   {"steps", o.heat.steps}};
+      // The factorisation changes round-off only; it is recorded but part of the key for honesty.
+      j["heat"]["factorization"] = o.heat.system == HeatSystem::as_written ? to_string(o.heat.spd_factorization)
+                                                                           : to_string(o.heat.indefinite_factorization);
+      j["moments"] = moments;
+      break;
+    }
+    case DescriptorFamily::hks:
+      j["spectrum"] = spectrum_json(spectrum);
+      j["count"] = hks.num_times;
+      j["grid"] = hks.grid == HksTimeGrid::pyfm ? "pyfm" : "fixed";
+      j["keep_zero_mode"] = hks.keep_zero_mode;
+      j["scaled"] = hks.scaled;
+      if (hks.grid == HksTimeGrid::fixed) j["fixed"] = {hks.fixed_t0, hks.fixed_base};
+      break;
+    case DescriptorFamily::wks:
+      j["spectrum"] = spectrum_json(spectrum);
+      j["count"] = wks.num_energies;
+      j["grid"] = wks.grid == WksEnergyGrid::pyfm ? "pyfm" : "aubry";
+      j["variance_factor"] = wks.variance_factor;
+      j["zero_cutoff"] = wks.zero_cutoff;
+      j["scaled"] = wks.scaled;
+      break;
+    case DescriptorFamily::sihks:
+      j["spectrum"] = spectrum_json(spectrum);
+      j["alpha"] = sihks.alpha;
+      j["t0"] = sihks.t0;
+      j["tau"] = {sihks.tau_min, sihks.tau_max, sihks.tau_step};
+      j["count"] = sihks.num_frequencies;
+      j["drop_dc"] = sihks.drop_dc;
+      j["keep_zero_mode"] = sihks.keep_zero_mode;
+      break;
+  }
+  return j;
+}
+
+nlohmann::json DescriptorSpec::to_json() const {
+  nlohmann::json j = raw_key_json();
+  j["normalization"] = to_string(normalization);
+  return j;
+}
+
+}  // namespace pr

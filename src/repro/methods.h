@@ -1,0 +1,52 @@
+#pragma once
+// Descriptor methods as configured in YAML: one spec type for every local descriptor family, with
+// all options resolved (defaults filled in) so the canonical JSON is a complete cache key.
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "core/types.h"
+#include "descriptors/dgm.h"
+#include "descriptors/spectral.h"
+#include "operators/laplacian.h"
+#include "operators/spectrum.h"
+
+namespace pr {
+
+class ConfigNode;
+
+enum class DescriptorFamily { dgm, hks, wks, sihks };
+std::string to_string(DescriptorFamily family);
+
+enum class NormalizationScope {
+  none,       // raw local descriptor
+  per_shape,  // z-score statistics of the shape itself, then signed log
+  dataset,    // z-score statistics pooled over the fitting shapes of the dataset, then signed log
+};
+std::string to_string(NormalizationScope scope);
+
+struct DescriptorSpec {
+  std::string family_name;  // "dgm", ...
+  DescriptorFamily family = DescriptorFamily::dgm;
+  MassType mass = MassType::barycentric;
+  DgmOptions dgm;
+  SpectrumOptions spectrum;
+  HksOptions hks;
+  WksOptions wks;
+  SihksOptions sihks;
+  NormalizationScope normalization = NormalizationScope::none;
+
+  bool needs_spectrum() const { return family != DescriptorFamily::dgm; }
+  // Everything that determines the raw local descriptor (not the normalisation), for cache keys.
+  nlohmann::json raw_key_json() const;
+  nlohmann::json to_json() const;  // raw_key_json + normalisation
+};
+
+// Parses a descriptor mapping (see experiments/descriptors.yaml); unknown keys are errors.
+DescriptorSpec parse_descriptor_spec(const ConfigNode& node);
+
+// Version of the raw-descriptor maths per family; bump when a formula changes so caches refresh.
+int descriptor_stage_version(DescriptorFamily family);
+
+}  // namespace pr

@@ -1,0 +1,176 @@
+#include "repro/protocols.h"
+
+#include <map>
+
+#include "core/errors.h"
+#include "core/sha256.h"
+#include "repro/record.h"
+
+namespace pr {
+namespace {
+
+void merge_into(nlohmann::json& base, const nlohmann::json& overlay) {
+  if (!base.is_object() || !overlay.is_object()) {
+    base = overlay;
+    return;
+  }
+  for (auto it = overlay.begin(); it != overlay.end(); ++it) merge_into(base[it.key()], it.value());
+}
+
+ConfigNode descriptor_library(ExperimentContext& context) {
+  return ConfigNode::load_file(context.experiments_dir / "descriptors.yaml");
+}
+
+}  // namespace
+
+DescriptorSpec named_descriptor(ExperimentContext& context, const std::string& name) {
+  const ConfigNode library = descriptor_library(context);
+  if (!library.has(name)) {
+    std::string message = "unknown descriptor '" + name + "'";
+    const auto hints = close_matches(name, library.keys());
+    if (!hints.empty()) message += " (did you mean '" + hints.front() + "'?)";
+    library.fail(message);
+  }
+  return parse_descriptor_spec(library[name]);
+}
+
+DescriptorSpec descriptor_from_method(ExperimentContext& context, const ConfigNode& method) {
+  const std::string name = method["descriptor"].as_string();
+  if (!method.has("with")) return named_descriptor(context, name);
+  const ConfigNode library = descriptor_library(context);
+  if (!library.has(name)) method.fail("unknown descriptor '" + name + "' (see descriptors.yaml)");
+  nlohmann::json merged = library[name].to_json();
+  merge_into(merged, method["with"].to_json());
+  const ConfigNode node =
+      ConfigNode::parse(merged.dump(), method.source() + ": " + method.path() + " (" + name + " with overrides)");
+  return parse_descriptor_spec(node);
+}
+
+AggregationProtocol parse_aggregation(const ConfigNode& node) {
+  AggregationProtocol p;
+  p.kind = node.get_choice("kind", {"pooling", "vlad"}, "vlad") == "vlad" ? AggregationKind::vlad
+                                                                         : AggregationKind::pooling;
+  p.kmeans.clusters = static_cast<int>(node.get_int("clusters", p.kmeans.clusters));
+  p.kmeans.seed = static_cast<std::uint64_t>(node.get_int("seed", static_cast<std::int64_t>(p.kmeans.seed)));
+  p.kmeans.max_iterations = static_cast<int>(node.get_int("max_iterations", p.kmeans.max_iterations));
+  p.kmeans.restarts = static_cast<int>(node.get_int("restarts", p.kmeans.restarts));
+  p.samples_per_shape = static_cast<int>(node.get_int("samples_per_shape", p.samples_per_shape));
+  p.sample_seed = static_cast<std::uint64_t>(node.get_int("sample_seed", static_cast<std::int64_t>(p.sample_seed)));
+  if (node.has("normalization")) {
+    const auto steps = node["normalization"].as_strings();
+    p.vlad.signed_sqrt = p.vlad.intra_l2 = p.vlad.global_l2 = false;
+    for (const auto& s : steps) {
+      if (s == "signed_sqrt") p.vlad.signed_sqrt = true;
+      else if (s == "intra_l2") p.vlad.intra_l2 = true;
+      else if (s == "l2") p.vlad.global_l2 = true;
+      else node["normalization"].fail("unknown VLAD normalisation step '" + s + "' (signed_sqrt, intra_l2, l2)");
+    }
+  }
+  p.pca_dimensions = static_cast<int>(node.get_int("pca_dimensions", p.pca_dimensions));
+  p.pca_whiten = node.get_bool("pca_whiten", p.pca_whiten);
+  if (p.kmeans.clusters < 1) node.fail("clusters must be positive");
+  node.reject_unknown();
+  return p;
+}
+
+nlohmann::json to_json(const AggregationProtocol& p) {
+  std::vector<std::string> norm;
+  if (p.vlad.signed_sqrt) norm.push_back("signed_sqrt");
+  if (p.vlad.intra_l2) norm.push_back("intra_l2");
+  if (p.vlad.global_l2) norm.push_back("l2");
+  nlohmann::json j = {{"kind", to_string(p.kind)}, {"pca_dimensions", p.pca_dimensions}, {"pca_whiten", p.pca_whiten}};
+  if (p.kind == AggregationKind::vlad) {
+    j["clusters"] = p.kmeans.clusters;
+    j["seed"] = p.kmeans.seed;
+    j["max_iterations"] = p.kmeans.max_iterations;
+    j["restarts"] = p.kmeans.restarts;
+    j["samples_per_shape"] = p.samples_per_shape;
+    j["sample_seed"] = p.sample_seed;
+    j["normalization"] = norm;
+  }
+  return j;
+}
+
+std::string display_name(const std::string& name) {
+  static const std::map<std::string, std::string> names = {
+      {"faust_reg", "FAUST-Reg"}, {"tosca", "TOSCA"},   {"kids", "Kids"},
+      {"shrec20b", "SHREC20B"},   {"scape", "SCAPE"},   {"synth_faust_reg", "Synth-FAUST-Reg"},
+      {"synth_tosca", "Synth-TOSCA"}};
+  auto it = names.find(name);
+  return it == names.end() ? name : it->second;
+}
+
+std::vector<DatasetColumn> read_dataset_columns(ExperimentContext& context, const ConfigNode& list) {
+  std::vector<DatasetColumn> columns;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const ConfigNode item = list.at(i);
+    DatasetColumn column;
+    column.role = item["role"].as_string();
+    column.name = item["name"].as_string();
+    item.reject_unknown();
+    columns.push_back(column);
+  }
+  if (!context.dataset_override.empty()) {
+    if (context.dataset_override.size() > columns.size())
+      throw InvalidInputError("--datasets names " + std::to_string(context.dataset_override.size()) +
+                              " datasets but " + context.config_path.string() + " has only " +
+                              std::to_string(columns.size()) + " dataset columns");
+    for (std::size_t i = 0; i < context.dataset_override.size(); ++i) columns[i].name = context.dataset_override[i];
+  }
+  for (auto& column : columns) column.display = display_name(column.name);
+  return columns;
+}
+
+void open_datasets(ExperimentContext& context, std::vector<DatasetColumn>& columns) {
+  for (auto& column : columns) {
+    column.unavailable = context.workspace.unavailable_reason(column.name);
+    if (column.unavailable.empty()) column.manifest = &context.workspace.dataset(column.name);
+  }
+}
+
+RetrievalRun run_retrieval(Workspace& workspace, const Manifest& dataset, const DescriptorSpec& spec,
+                           const AggregationProtocol& protocol, const std::vector<int>& fit) {
+  const std::vector<Mat> locals = workspace.local_descriptors(dataset, spec, fit);
+  RetrievalRun run;
+  run.encoder = fit_encoder(locals, fit, protocol);
+  run.codes = run.encoder.encode(locals);
+  run.scores = evaluate_retrieval(cosine_distance_matrix(run.codes), dataset.label_indices());
+  return run;
+}
+
+void describe_datasets(ExperimentContext& context, const std::vector<DatasetColumn>& columns,
+                       ExperimentOutput& output) {
+  nlohmann::json datasets = nlohmann::json::array();
+  for (const auto& column : columns) {
+    nlohmann::json d = {{"role", column.role}, {"name", column.name}};
+    if (!column.manifest) {
+      d["available"] = false;
+      d["reason"] = column.unavailable;
+      output.header_lines.push_back(column.name + ": not available, column left empty: " + column.unavailable);
+    } else {
+      const Manifest& m = *column.manifest;
+      d["available"] = true;
+      d["synthetic"] = m.synthetic;
+      d["shapes"] = m.shapes.size();
+      d["classes"] = m.num_classes();
+      d["manifest_sha256"] = sha256_file(m.folder / "manifest.yaml");
+      d["generator"] = m.generator;
+      if (m.synthetic)
+        output.header_lines.push_back(column.name +
+                                      ": built-in synthetic stand-in for " + column.role +
+                                      " -- not the real dataset; no published value is compared");
+      else
+        output.header_lines.push_back(column.name + ": prepared dataset, manifest sha256 " +
+                                      d["manifest_sha256"].get<std::string>());
+    }
+    datasets.push_back(d);
+  }
+  context.record.set("datasets", datasets);
+}
+
+nlohmann::json published_values(ExperimentContext& context) {
+  if (!context.config.has("published")) return nlohmann::json::object();
+  return context.config["published"].to_json();
+}
+
+}  // namespace pr

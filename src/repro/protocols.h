@@ -1,0 +1,56 @@
+#pragma once
+// Building blocks shared by the experiment modules: descriptor and aggregation specs from YAML,
+// dataset columns (with the synthetic/absent distinction), and the retrieval protocol
+// local descriptors → encoder fit → global codes → cosine distances → mAP / top-1.
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "aggregate/encoding.h"
+#include "repro/methods.h"
+#include "repro/registry.h"
+#include "retrieval/metrics.h"
+
+namespace pr {
+
+// A method entry of an experiment config: `descriptor: <name>` refers to experiments/descriptors.yaml;
+// an optional `with:` mapping overrides fields of it (deep merge).
+DescriptorSpec descriptor_from_method(ExperimentContext& context, const ConfigNode& method);
+DescriptorSpec named_descriptor(ExperimentContext& context, const std::string& name);
+
+AggregationProtocol parse_aggregation(const ConfigNode& node);
+nlohmann::json to_json(const AggregationProtocol& protocol);
+
+struct DatasetColumn {
+  std::string name;      // dataset name, e.g. synth_tosca
+  std::string role;      // what the config calls the column: faust_reg, tosca, ...
+  std::string display;   // header text, e.g. "FAUST-Reg" or "Synth. TOSCA"
+  const Manifest* manifest = nullptr;  // null when unavailable
+  std::string unavailable;             // reason, when manifest is null
+  bool synthetic() const { return manifest && manifest->synthetic; }
+};
+
+// Reads `datasets:` (a list of {role, name}) and applies --datasets (a list of names that replace
+// the configured ones in order). No I/O, so a config error is reported before any data is touched.
+std::vector<DatasetColumn> read_dataset_columns(ExperimentContext& context, const ConfigNode& list);
+// Opens each column's dataset (generating a synthetic view on first use). Unavailable datasets are
+// kept with a reason, never fatal.
+void open_datasets(ExperimentContext& context, std::vector<DatasetColumn>& columns);
+std::string display_name(const std::string& dataset_name);
+
+struct RetrievalRun {
+  RetrievalScores scores;
+  Mat codes;
+  FittedEncoder encoder;
+};
+RetrievalRun run_retrieval(Workspace& workspace, const Manifest& dataset, const DescriptorSpec& spec,
+                           const AggregationProtocol& protocol, const std::vector<int>& fit = {});
+
+// Header comments, record entries and published-value comparison common to every table.
+void describe_datasets(ExperimentContext& context, const std::vector<DatasetColumn>& columns,
+                       ExperimentOutput& output);
+// The config's `published:` block, as JSON (empty object if absent).
+nlohmann::json published_values(ExperimentContext& context);
+
+}  // namespace pr

@@ -1,0 +1,174 @@
+#include "repro/registry.h"
+
+#include <chrono>
+#include <cstdlib>
+#include <map>
+
+#include "repro/build_info.h"
+#include "core/errors.h"
+#include "core/fs.h"
+#include "core/log.h"
+#include "core/sha256.h"
+#include "repro/record.h"
+
+namespace pr {
+namespace {
+
+std::map<std::string, Experiment>& registry() {
+  static std::map<std::string, Experiment> experiments;
+  return experiments;
+}
+
+std::vector<std::string> catalogue_labels(const std::string& kind) {
+  std::vector<std::string> labels;
+  for (const auto& entry : paper_catalogue())
+    if (kind.empty() || entry.kind == kind) labels.push_back(entry.label);
+  return labels;
+}
+
+}  // namespace
+
+const std::vector<CatalogueEntry>& paper_catalogue() {
+  static const std::vector<CatalogueEntry> catalogue = {
+      {"fig:protocol-audit", "figure", "protocol cascade audit diagram"},
+      {"tab:positioning", "table", "positioning of descriptor families"},
+      {"fig:field-channels", "figure", "representative DGM fields and moment channels"},
+      {"tab:efficiency", "table", "average descriptor runtime per shape"},
+      {"tab:datasets", "table", "datasets and protocols"},
+      {"tab:native", "table", "native implementation retrieval mAP"},
+      {"tab:fair-vlad", "table", "aggregation-matched VLAD retrieval (main fair comparison)"},
+      {"tab:extended-baselines", "table", "extended VLAD-cosine baselines (GMSD, heat-kernel approximations)"},
+      {"tab:robustness-fixed", "table", "fixed-severity robustness (mAP drop)"},
+      {"tab:seed-stability", "table", "seed-count and seed-initialisation stability"},
+      {"fig:native-fair", "figure", "native versus aggregation-matched retrieval"},
+      {"tab:vlad-repeat", "table", "VLAD codebook repeat stability"},
+      {"tab:protocol-cascade", "table", "protocol cascade audit (signed mAP effects)"},
+      {"fig:robustness-curves", "figure", "frozen-codebook robustness curves"},
+      {"fig:dimensionality", "figure", "dimensionality sensitivity of the fair pipeline"},
+      {"tab:dgm-linear", "table", "nonlinear DGM normalisation versus linear whitening"},
+      {"tab:pyfm-correspondence", "table", "functional maps + ZoomOut correspondence diagnostic"},
+      {"tab:followup-design-probes", "table", "follow-up design probes"},
+      {"tab:spectral-compressibility", "table", "spectral compressibility diagnostic"},
+      {"tab:pyfm-bandwidth", "table", "DGM bandwidth diagnostic"},
+      {"tab:synchronized-seed-dgm", "table", "ground-truth seed synchronisation diagnostic"},
+      {"tab:csas-extended", "table", "expanded CSAS diagnostic"},
+      {"tab:extended-timing", "table", "extraction time of the extended baselines"},
+      {"tab:codebook-transfer", "table", "DGM-VLAD codebook transfer"},
+      {"tab:split-codebook-protocol", "table", "split-aware codebook protocol check"},
+      {"tab:robustness-full-grid", "table", "full robustness severity grid"},
+      {"tab:field-time", "table", "field and time-scale ablation"},
+      {"tab:field-mode-heat-method", "table", "heat-method geodesic field diagnostic"},
+      {"tab:heat-response-diagnostics", "table", "raw implicit heat-response diagnostics"},
+      {"tab:heat-steps", "table", "one-step versus multistep implicit heat responses"},
+      {"tab:moment-tensor", "table", "moment-set and tensor-branch ablation"},
+      {"tab:information-compression", "table", "moment compression and soft-Voronoi diagnostics"},
+      {"tab:ph-diagnostic", "table", "0-D persistent-homology diagnostic"},
+      {"tab:seed-permutation", "table", "vertex-reordering stability"},
+      {"tab:mechanism-probes", "table", "mechanism probes"},
+      {"tab:negative-insights", "table", "negative results as design evidence"},
+      {"tab:symmetry-side", "table", "left/right side proxy diagnostic"},
+      {"tab:foundation-probe", "table", "foundation-feature probe"},
+  };
+  return catalogue;
+}
+
+std::string module_name(const std::string& label) {
+  std::string name = label;
+  for (char& c : name)
+    if (c == ':' || c == '-') c = '_';
+  return name;
+}
+
+void register_experiment(Experiment experiment) {
+  const std::string label = experiment.label;
+  catalogue_entry(label);  // only the paper's labels can be registered
+  registry()[label] = std::move(experiment);
+}
+
+const Experiment* find_experiment(const std::string& label) {
+  auto it = registry().find(label);
+  return it == registry().end() ? nullptr : &it->second;
+}
+
+bool is_implemented(const std::string& label) { return find_experiment(label) != nullptr; }
+
+const CatalogueEntry& catalogue_entry(const std::string& label, const std::string& kind) {
+  for (const auto& entry : paper_catalogue())
+    if (entry.label == label && (kind.empty() || entry.kind == kind)) return entry;
+  std::string message = "unknown " + (kind.empty() ? std::string("table or figure") : kind) + " label '" + label + "'";
+  const auto suggestions = close_matches(label, catalogue_labels(kind));
+  if (!suggestions.empty()) {
+    message += "; did you mean: ";
+    for (std::size_t i = 0; i < suggestions.size(); ++i) message += (i ? ", " : "") + suggestions[i];
+    message += "?";
+  }
+  message += " (`paper_repro list` shows all labels)";
+  throw UnknownNameError(message);
+}
+
+std::filesystem::path default_experiments_dir() {
+  if (const char* env = std::getenv("PAPER_REPRO_EXPERIMENTS"); env && *env) return env;
+  return std::filesystem::path(build_info::kSourceDir) / "experiments";
+}
+
+RunResult run_experiment(const std::string& label, const RunOptions& options, Workspace& workspace) {
+  const CatalogueEntry& entry = catalogue_entry(label);
+  const Experiment* experiment = find_experiment(label);
+  if (!experiment)
+    throw UnknownNameError(entry.kind + " " + label + " is not implemented yet (`paper_repro list` shows the status)");
+  const auto start = std::chrono::steady_clock::now();
+  const std::string module = module_name(label);
+  const std::filesystem::path config_path =
+      options.config ? *options.config : options.experiments_dir / (module + ".yaml");
+  if (!std::filesystem::exists(config_path))
+    throw InvalidInputError(config_path.string() + ": experiment config not found");
+  const std::string config_text = read_file(config_path);
+
+  RunRecord record(label, entry.kind);
+  ExperimentContext context{workspace, record, ConfigNode::parse(config_text, config_path.string()),
+                            config_path, options.experiments_dir, options.datasets,
+                            options.output_dir / "figures"};
+  record.set("config_path", config_path.string());
+  record.set("config_sha256", sha256_hex(config_text));
+  record.set("dataset_override", options.datasets);
+  log_info("[" + label + "] running " + module + " with " + config_path.string());
+
+  const auto cache_before = workspace.cache().stats();
+  ExperimentOutput output = experiment->run(context);
+
+  RunResult result;
+  result.label = label;
+  result.files = output.files;
+  const std::string folder = entry.kind == "table" ? "tables" : "figures";
+  const std::filesystem::path base = options.output_dir / folder / module;
+  result.json = base.string() + ".json";
+  if (output.table) {
+    TexHeader header = make_tex_header(config_path.filename().string(), sha256_hex(config_text));
+    header.lines.insert(header.lines.end(), output.header_lines.begin(), output.header_lines.end());
+    result.tex = base.string() + ".tex";
+    write_file_atomic(result.tex, render_latex(*output.table, header));
+    if (!is_quiet()) std::fprintf(stderr, "%s", render_text(*output.table).c_str());
+  }
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  record.set("values", output.values);
+  record.set("outputs", {{"tex", result.tex.string()}, {"files", [&] {
+                           std::vector<std::string> files;
+                           for (const auto& f : result.files) files.push_back(f.string());
+                           return files;
+                         }()}});
+  record.set("header_lines", output.header_lines);
+  record.set("wall_seconds", result.seconds);
+  nlohmann::json cache_stats = nlohmann::json::object();
+  for (const auto& [stage, s] : workspace.cache().stats()) {
+    CacheStageStats before;  // this run's share only (paper_repro all shares one workspace)
+    if (auto it = cache_before.find(stage); it != cache_before.end()) before = it->second;
+    cache_stats[stage] = {{"hits", s.hits - before.hits}, {"misses", s.misses - before.misses},
+                          {"corrupt", s.corrupt - before.corrupt},
+                          {"compute_seconds", s.compute_seconds - before.compute_seconds}};
+  }
+  record.set("cache", cache_stats);
+  write_file_atomic(result.json, record.dump());
+  return result;
+}
+
+}  // namespace pr

@@ -1,0 +1,84 @@
+#pragma once
+// The experiment registry: the paper's catalogue of 33 tables and 5 figures, the experiment
+// modules that implement them (experiments/<module>.cpp + .yaml), and the runner that turns a
+// label into a .tex table (or PDF/PNG figure) plus a .json run record.
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "repro/config.h"
+#include "repro/table.h"
+#include "repro/workspace.h"
+
+namespace pr {
+
+class RunRecord;
+
+struct CatalogueEntry {
+  std::string label;  // "tab:fair-vlad"
+  std::string kind;   // "table" or "figure"
+  std::string title;  // short description
+};
+// In the order they appear in paper.tex.
+const std::vector<CatalogueEntry>& paper_catalogue();
+std::string module_name(const std::string& label);  // "tab:fair-vlad" -> "tab_fair_vlad"
+
+struct ExperimentContext {
+  Workspace& workspace;
+  RunRecord& record;
+  ConfigNode config;                       // the experiment's literate YAML
+  std::filesystem::path config_path;
+  std::filesystem::path experiments_dir;   // for shared configs (descriptors.yaml)
+  std::vector<std::string> dataset_override;  // --datasets
+  std::filesystem::path output_dir;        // figures write here
+};
+
+struct ExperimentOutput {
+  std::optional<Table> table;
+  std::vector<std::filesystem::path> files;  // figure outputs (PDF, PNG, CSV)
+  std::vector<std::string> header_lines;     // extra "% ..." lines in the .tex header
+  nlohmann::json values = nlohmann::json::object();  // the numbers, for the run record and verify
+};
+
+using ExperimentFn = std::function<ExperimentOutput(ExperimentContext&)>;
+
+struct Experiment {
+  std::string label;
+  ExperimentFn run;
+};
+
+void register_experiment(Experiment experiment);
+const Experiment* find_experiment(const std::string& label);
+bool is_implemented(const std::string& label);
+// Throws UnknownNameError("unknown table label 'tab:fair-vald'; did you mean: tab:fair-vlad?").
+const CatalogueEntry& catalogue_entry(const std::string& label, const std::string& kind = "");
+
+struct RunOptions {
+  WorkspaceOptions workspace;
+  std::filesystem::path output_dir = "results";
+  std::filesystem::path experiments_dir;         // where <module>.yaml live
+  std::optional<std::filesystem::path> config;   // --config override
+  std::vector<std::string> datasets;             // --datasets override
+};
+
+struct RunResult {
+  std::string label;
+  std::filesystem::path tex;   // tables
+  std::filesystem::path json;
+  std::vector<std::filesystem::path> files;
+  double seconds = 0;
+};
+
+// Runs one experiment end to end; outputs are written atomically under output_dir/tables or
+// output_dir/figures. `workspace` may be shared across runs (paper_repro all).
+RunResult run_experiment(const std::string& label, const RunOptions& options, Workspace& workspace);
+
+// Default location of the experiment configs: $PAPER_REPRO_EXPERIMENTS, else the source tree's
+// experiments/ folder recorded at build time.
+std::filesystem::path default_experiments_dir();
+
+}  // namespace pr

@@ -1,0 +1,239 @@
+#include "repro/workspace.h"
+
+#include <chrono>
+
+#include "core/errors.h"
+#include "core/log.h"
+#include "core/parallel.h"
+#include "core/progress.h"
+#include "descriptors/normalization.h"
+#include "mesh/geometry.h"
+#include "repro/record.h"
+
+namespace pr {
+namespace {
+
+constexpr int kSpectrumStageVersion = 1;
+
+std::string spectrum_key(const ShapeGeometry& g, const SpectrumOptions& o, MassType mass) {
+  const nlohmann::json config = {{"count", o.count}, {"shift", o.shift}, {"tolerance", o.tolerance},
+                                 {"mass", mass == MassType::voronoi ? "voronoi" : "barycentric"}};
+  return cache_key("spectrum", kSpectrumStageVersion, config, {g.hash});
+}
+
+// Spectrum <-> one matrix: row 0 holds the eigenvalues, rows 1..n the eigenvectors.
+Mat pack_spectrum(const Spectrum& s) {
+  Mat packed(s.vectors.rows() + 1, s.vectors.cols());
+  packed.row(0) = s.values.transpose();
+  packed.bottomRows(s.vectors.rows()) = s.vectors;
+  return packed;
+}
+
+Spectrum unpack_spectrum(const Mat& packed) {
+  Spectrum s;
+  s.values = packed.row(0).transpose();
+  s.vectors = packed.bottomRows(packed.rows() - 1);
+  return s;
+}
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
+ShapeGeometry make_geometry(TriMesh mesh) {
+  ShapeGeometry g;
+  g.hash = mesh_hash(mesh);
+  g.L = cotan_stiffness(mesh);
+  g.mass_barycentric = lumped_mass(mesh, MassType::barycentric);
+  g.mass_voronoi = lumped_mass(mesh, MassType::voronoi);
+  g.graph = edge_graph(mesh);
+  g.mesh = std::move(mesh);
+  return g;
+}
+
+Spectrum compute_shape_spectrum(const ShapeGeometry& g, const SpectrumOptions& options, MassType mass) {
+  return compute_spectrum(g.L, g.mass(mass), options);
+}
+
+Mat compute_local_descriptor(const ShapeGeometry& g, const DescriptorSpec& spec, const Spectrum* spectrum) {
+  Spectrum owned;
+  if (spec.needs_spectrum() && spectrum == nullptr) {
+    owned = compute_shape_spectrum(g, spec.spectrum, spec.mass);
+    spectrum = &owned;
+  }
+  switch (spec.family) {
+    case DescriptorFamily::dgm:
+      return compute_dgm(g.mesh, g.L, g.mass(spec.mass), g.graph, spec.dgm).moments;
+    case DescriptorFamily::hks: return hks(*spectrum, spec.hks);
+    case DescriptorFamily::wks: return wks(*spectrum, spec.wks);
+    case DescriptorFamily::sihks: return sihks(*spectrum, spec.sihks);
+  }
+  throw std::logic_error("unknown descriptor family");
+}
+
+Workspace::Workspace(WorkspaceOptions options, RunRecord* record)
+    : options_(std::move(options)), cache_(options_.cache_root / "entries", options_.use_cache), record_(record) {}
+
+bool Workspace::is_synthetic_name(const std::string& name) {
+  for (const auto& view : kSyntheticViews)
+    if (view == name) return true;
+  return false;
+}
+
+std::string Workspace::unavailable_reason(const std::string& name) const {
+  if (is_synthetic_name(name)) return "";
+  if (name.rfind("synth_", 0) == 0)
+    return "unknown synthetic view '" + name + "' (built-in views: synth_faust_reg, synth_tosca)";
+  const auto manifest = options_.data_root / name / "manifest.yaml";
+  if (std::filesystem::exists(manifest)) return "";
+  std::string hint = name;
+  for (char& c : hint)
+    if (c == '_') c = '-';
+  return "dataset '" + name + "' is not prepared under " + options_.data_root.string() +
+         " (run `paper_repro data prepare " + hint + " --raw <download dir>`, or see `paper_repro data status`)";
+}
+
+const Manifest& Workspace::dataset(const std::string& name) {
+  {
+    std::lock_guard lock(mutex_);
+    auto it = datasets_.find(name);
+    if (it != datasets_.end()) return *it->second;
+  }
+  const std::string reason = unavailable_reason(name);
+  if (!reason.empty()) throw DatasetError(reason);
+  std::filesystem::path manifest_path;
+  if (is_synthetic_name(name)) {
+    const auto start = std::chrono::steady_clock::now();
+    manifest_path = ensure_synthetic_view(options_.cache_root / "synthetic", name, options_.synthetic);
+    if (record_) record_->add_stage_time("synthetic:" + name, seconds_since(start));
+  } else {
+    manifest_path = options_.data_root / name / "manifest.yaml";
+  }
+  auto manifest = std::make_unique<Manifest>(read_manifest(manifest_path));
+  std::lock_guard lock(mutex_);
+  auto [it, inserted] = datasets_.emplace(name, std::move(manifest));
+  return *it->second;
+}
+
+const ShapeGeometry& Workspace::geometry(const Manifest& dataset, std::size_t index) {
+  const std::string key = dataset.name + "/" + std::to_string(index);
+  std::mutex* shape_lock;
+  {
+    std::lock_guard lock(mutex_);
+    auto it = geometry_.find(key);
+    if (it != geometry_.end()) return *it->second;
+    shape_lock = &geometry_locks_[key];
+  }
+  std::lock_guard shape_guard(*shape_lock);  // one loader per shape; others wait for it
+  {
+    std::lock_guard lock(mutex_);
+    auto it = geometry_.find(key);
+    if (it != geometry_.end()) return *it->second;
+  }
+  const auto start = std::chrono::steady_clock::now();
+  auto g = std::make_shared<const ShapeGeometry>(make_geometry(load_shape(dataset, index)));
+  if (record_) record_->add_stage_time("load+operators", seconds_since(start));
+  std::lock_guard lock(mutex_);
+  return *geometry_.emplace(key, std::move(g)).first->second;
+}
+
+std::shared_ptr<const Spectrum> Workspace::spectrum(const Manifest& dataset, std::size_t index,
+                                                    const SpectrumOptions& options, MassType mass) {
+  const ShapeGeometry& g = geometry(dataset, index);
+  const Mat packed = cache_.matrix("spectrum", spectrum_key(g, options, mass),
+                                   [&] { return pack_spectrum(compute_shape_spectrum(g, options, mass)); });
+  return std::make_shared<const Spectrum>(unpack_spectrum(packed));
+}
+
+std::string Workspace::raw_descriptor_key(const ShapeGeometry& g, const DescriptorSpec& spec) const {
+  return cache_key("descriptor-" + to_string(spec.family), descriptor_stage_version(spec.family),
+                   spec.raw_key_json(), {g.hash});
+}
+
+Mat Workspace::compute_raw(const ShapeGeometry& g, const Spectrum* spectrum, const DescriptorSpec& spec,
+                           nlohmann::json* details) const {
+  if (spec.family != DescriptorFamily::dgm) return compute_local_descriptor(g, spec, spectrum);
+  const DgmResult result = compute_dgm(g.mesh, g.L, g.mass(spec.mass), g.graph, spec.dgm);
+  if (details) {
+    nlohmann::json stats = nlohmann::json::array();
+    for (const RawResponseStats& s : result.raw_stats)
+      stats.push_back({{"negative_fraction", s.negative_fraction}, {"min", s.min}, {"max", s.max}});
+    *details = {{"seeds", result.seeds}, {"raw_response_stats", stats}};
+  }
+  return result.moments;
+}
+
+Mat Workspace::raw_local_descriptor(const Manifest& dataset, std::size_t index, const DescriptorSpec& spec) {
+  const ShapeGeometry& g = geometry(dataset, index);
+  const std::string key = raw_descriptor_key(g, spec);
+  nlohmann::json details;
+  Mat raw = cache_.matrix("descriptor-" + to_string(spec.family), key, [&] {
+    std::shared_ptr<const Spectrum> spectrum;
+    if (spec.needs_spectrum()) spectrum = this->spectrum(dataset, index, spec.spectrum, spec.mass);
+    return compute_raw(g, spectrum.get(), spec, &details);
+  });
+  if (!details.is_null()) cache_.store_blob("dgm_details", key, details.dump());
+  return raw;
+}
+
+nlohmann::json Workspace::dgm_details(const Manifest& dataset, std::size_t index, const DescriptorSpec& spec) {
+  const ShapeGeometry& g = geometry(dataset, index);
+  const std::string key = raw_descriptor_key(g, spec);
+  if (auto blob = cache_.load_blob("dgm_details", key)) return nlohmann::json::parse(*blob);
+  nlohmann::json details;
+  compute_raw(g, nullptr, spec, &details);
+  cache_.store_blob("dgm_details", key, details.dump());
+  return details;
+}
+
+std::vector<Mat> Workspace::local_descriptors(const Manifest& dataset, const DescriptorSpec& spec,
+                                              const std::vector<int>& fit_indices) {
+  const std::size_t n = dataset.shapes.size();
+  std::vector<Mat> locals(n);
+  {
+    Progress progress("descriptors " + to_string(spec.family) + " " + dataset.name, n, "shapes");
+    parallel_for(n, [&](std::size_t i) {
+      locals[i] = raw_local_descriptor(dataset, i, spec);
+      progress.tick();
+    });
+  }
+  switch (spec.normalization) {
+    case NormalizationScope::none: break;
+    case NormalizationScope::per_shape:
+      for (Mat& X : locals) X = zscore_signed_log(X);
+      break;
+    case NormalizationScope::dataset: {
+      std::vector<int> fit = fit_indices;
+      if (fit.empty())
+        for (std::size_t i = 0; i < n; ++i) fit.push_back(static_cast<int>(i));
+      Eigen::Index rows = 0;
+      for (int i : fit) rows += locals[static_cast<std::size_t>(i)].rows();
+      Mat pooled(rows, locals.front().cols());
+      Eigen::Index at = 0;
+      for (int i : fit) {
+        const Mat& X = locals[static_cast<std::size_t>(i)];
+        pooled.middleRows(at, X.rows()) = X;
+        at += X.rows();
+      }
+      const FeatureStandardizer standardizer = FeatureStandardizer::fit(pooled);
+      for (Mat& X : locals) X = signed_log(standardizer.apply(X));
+      break;
+    }
+  }
+  return locals;
+}
+
+double Workspace::time_extraction(const Manifest& dataset, std::size_t index, const DescriptorSpec& spec) {
+  TriMesh mesh = geometry(dataset, index).mesh;
+  // Timed from the loaded mesh: operator assembly, spectrum (spectral families) and descriptor.
+  const auto start = std::chrono::steady_clock::now();
+  const ShapeGeometry g = make_geometry(std::move(mesh));
+  const Mat descriptor = compute_local_descriptor(g, spec, nullptr);
+  const double seconds = seconds_since(start);
+  if (descriptor.rows() != g.mesh.num_vertices()) throw std::logic_error("descriptor has the wrong row count");
+  return seconds;
+}
+
+}  // namespace pr

@@ -1,0 +1,99 @@
+#pragma once
+// The workspace an experiment runs in: dataset resolution (prepared real data or the built-in
+// synthetic benchmark), per-shape geometry and operators (memoised), and cached spectra and local
+// descriptors. Experiments ask it for descriptors; the cache makes repeats free.
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "core/types.h"
+#include "data/manifest.h"
+#include "data/synthetic.h"
+#include "mesh/trimesh.h"
+#include "operators/laplacian.h"
+#include "operators/spectrum.h"
+#include "repro/cache.h"
+#include "repro/methods.h"
+
+namespace pr {
+
+class RunRecord;
+
+struct ShapeGeometry {
+  TriMesh mesh;
+  std::string hash;    // mesh_hash(mesh)
+  SparseMatrix L;      // cotangent stiffness (PSD)
+  Vec mass_barycentric;
+  Vec mass_voronoi;
+  EdgeGraph graph;
+  const Vec& mass(MassType type) const { return type == MassType::voronoi ? mass_voronoi : mass_barycentric; }
+};
+
+struct WorkspaceOptions {
+  std::filesystem::path data_root;   // prepared datasets: <data_root>/<name>/manifest.yaml
+  std::filesystem::path cache_root;  // content-addressed cache + generated synthetic benchmark
+  bool use_cache = true;
+  SyntheticOptions synthetic;
+};
+
+class Workspace {
+ public:
+  explicit Workspace(WorkspaceOptions options, RunRecord* record = nullptr);
+
+  const WorkspaceOptions& options() const { return options_; }
+  Cache& cache() { return cache_; }
+  RunRecord* record() { return record_; }
+
+  static bool is_synthetic_name(const std::string& name);
+  // Why a dataset cannot be used ("" if it can): e.g. "not prepared: run `paper_repro data prepare kids --raw <dir>`".
+  std::string unavailable_reason(const std::string& name) const;
+  // The dataset's manifest (synthetic views are generated on first use). DatasetError if missing.
+  const Manifest& dataset(const std::string& name);
+
+  const ShapeGeometry& geometry(const Manifest& dataset, std::size_t index);
+  std::shared_ptr<const Spectrum> spectrum(const Manifest& dataset, std::size_t index,
+                                           const SpectrumOptions& options, MassType mass);
+
+  // The raw (unnormalised) local descriptor of one shape: #V×d, cached on disk.
+  Mat raw_local_descriptor(const Manifest& dataset, std::size_t index, const DescriptorSpec& spec);
+  // DGM side outputs (seeds, raw response statistics per scale) of the cached computation.
+  nlohmann::json dgm_details(const Manifest& dataset, std::size_t index, const DescriptorSpec& spec);
+
+  // Local descriptors of every shape, normalised as the spec says (dataset scope: z-score
+  // statistics pooled over `fit_indices`, all shapes if empty). Computed in parallel over shapes
+  // with a progress line.
+  std::vector<Mat> local_descriptors(const Manifest& dataset, const DescriptorSpec& spec,
+                                     const std::vector<int>& fit_indices = {});
+
+  // Computes one shape's descriptor from scratch (no cache), including the spectrum for spectral
+  // families; returns seconds. Used by tab:efficiency and `paper_repro bench`.
+  double time_extraction(const Manifest& dataset, std::size_t index, const DescriptorSpec& spec);
+
+ private:
+  std::string raw_descriptor_key(const ShapeGeometry& g, const DescriptorSpec& spec) const;
+  Mat compute_raw(const ShapeGeometry& g, const Spectrum* spectrum, const DescriptorSpec& spec,
+                  nlohmann::json* details) const;
+
+  WorkspaceOptions options_;
+  Cache cache_;
+  RunRecord* record_;
+  std::mutex mutex_;
+  std::map<std::string, std::unique_ptr<Manifest>> datasets_;
+  std::map<std::string, std::shared_ptr<const ShapeGeometry>> geometry_;  // key: dataset/index
+  std::map<std::string, std::mutex> geometry_locks_;
+};
+
+// Shape geometry from a mesh (operators assembled here, so every consumer uses the same ones).
+ShapeGeometry make_geometry(TriMesh mesh);
+// The full pipeline for one mesh outside any dataset (bench, tests).
+Mat compute_local_descriptor(const ShapeGeometry& geometry, const DescriptorSpec& spec,
+                             const Spectrum* spectrum = nullptr);
+Spectrum compute_shape_spectrum(const ShapeGeometry& geometry, const SpectrumOptions& options, MassType mass);
+
+}  // namespace pr
