@@ -37,6 +37,15 @@ Column dataset_metric_column(const DatasetColumn& column, std::vector<std::pair<
   return c;
 }
 
+void record_heat_resonance(ExperimentContext& context, const DatasetColumn& column,
+                           const std::vector<NamedMethod>& methods) {
+  for (const auto& method : methods) {
+    if (method.spec.family != DescriptorFamily::dgm) continue;
+    context.record.at("heat_resonance")[column.name][method.name] =
+        heat_resonance_report(context.workspace, *column.manifest, method.spec);
+  }
+}
+
 void record_value(ExperimentOutput& output, const nlohmann::json& published, const DatasetColumn& column,
                   const std::string& row, const nlohmann::json& reproduced) {
   nlohmann::json entry = {{"dataset", column.name}, {"reproduced", reproduced}};

@@ -21,6 +21,11 @@ std::vector<NamedMethod> read_methods(ExperimentContext& context, const ConfigNo
 Cell map_top1_cell(const RetrievalScores* scores);
 Column dataset_metric_column(const DatasetColumn& column, std::vector<std::pair<std::string, Direction>> metrics);
 
+// For every DGM method: the heat system used and the distance of 1/t to the nearest eigenvalue,
+// into the run record under heat_resonance.<dataset>.<method>.
+void record_heat_resonance(ExperimentContext& context, const DatasetColumn& column,
+                           const std::vector<NamedMethod>& methods);
+
 // Records reproduced values and, for real datasets with published values, the comparison.
 void record_value(ExperimentOutput& output, const nlohmann::json& published, const DatasetColumn& column,
                   const std::string& row, const nlohmann::json& reproduced);

@@ -34,6 +34,7 @@ ExperimentOutput run_tab_fair_vlad(ExperimentContext& context) {
   std::vector<Row> rows(methods.size());
   for (std::size_t m = 0; m < methods.size(); ++m) rows[m].cells.push_back(Cell::text(methods[m].name));
   for (const auto& column : columns) {
+    if (column.manifest) record_heat_resonance(context, column, methods);
     for (std::size_t m = 0; m < methods.size(); ++m) {
       if (!column.manifest) {
         rows[m].cells.push_back(map_top1_cell(nullptr));

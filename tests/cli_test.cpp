@@ -2,6 +2,9 @@
 #include <doctest/doctest.h>
 
 #include <array>
+#include <cmath>
+#include <map>
+#include <vector>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -127,4 +130,89 @@ TEST_CASE("cite prints BibTeX for the software and the paper") {
   CHECK(out.output.find("@software{paper_repro") != std::string::npos);
   CHECK(out.output.find("Diffused Geodesic Moments") != std::string::npos);
   CHECK(out.output.find("Du, Zhicheng") != std::string::npos);
+}
+
+namespace {
+
+// Writes an ASCII OFF ellipsoid (octahedron subdivided once) stretched along x.
+void write_ellipsoid_off(const fs::path& path, double stretch, double wobble) {
+  std::vector<std::array<double, 3>> v = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  std::vector<std::array<int, 3>> f = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4},
+                                       {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
+  for (int level = 0; level < 3; ++level) {
+    std::map<std::pair<int, int>, int> mid;
+    auto midpoint = [&](int a, int b) {
+      auto key = std::make_pair(std::min(a, b), std::max(a, b));
+      if (auto it = mid.find(key); it != mid.end()) return it->second;
+      std::array<double, 3> m{};
+      double n = 0;
+      for (int c = 0; c < 3; ++c) n += std::pow((m[c] = 0.5 * (v[a][c] + v[b][c])), 2);
+      for (int c = 0; c < 3; ++c) m[c] /= std::sqrt(n);
+      v.push_back(m);
+      return mid[key] = static_cast<int>(v.size()) - 1;
+    };
+    std::vector<std::array<int, 3>> next;
+    for (const auto& t : f) {
+      const int a = midpoint(t[0], t[1]), b = midpoint(t[1], t[2]), c = midpoint(t[2], t[0]);
+      next.push_back({t[0], a, c});
+      next.push_back({t[1], b, a});
+      next.push_back({t[2], c, b});
+      next.push_back({a, b, c});
+    }
+    f = next;
+  }
+  std::ofstream out(path);
+  out << "OFF\n" << v.size() << " " << f.size() << " 0\n";
+  for (std::size_t i = 0; i < v.size(); ++i)
+    out << v[i][0] * stretch * (1 + wobble * std::sin(7.0 * i)) << " " << v[i][1] << " " << v[i][2] << "\n";
+  for (const auto& t : f) out << "3 " << t[0] << " " << t[1] << " " << t[2] << "\n";
+}
+
+}  // namespace
+
+TEST_CASE("data import + a table on the imported dataset, end to end") {
+  const fs::path dir = scratch("import");
+  fs::create_directories(dir / "raw");
+  for (int i = 0; i < 4; ++i) {
+    write_ellipsoid_off(dir / "raw" / ("round_" + std::to_string(i) + ".off"), 1.0, 0.01 * i);
+    write_ellipsoid_off(dir / "raw" / ("long_" + std::to_string(i) + ".off"), 2.0, 0.01 * i);
+  }
+  const std::string roots = "--quiet --data-root " + (dir / "data").string() + " --cache-dir " +
+                            (dir / "cache").string() + " --out " + (dir / "out").string() + " ";
+  const Outcome imported = run(roots + "data import toy --dir " + (dir / "raw").string() +
+                               " --label-regex '^([a-z]+)_[0-9]+$'");
+  REQUIRE_MESSAGE(imported.exit_code == 0, imported.output);
+  CHECK(fs::exists(dir / "data" / "toy" / "manifest.yaml"));
+  const Outcome status = run(roots + "data status");
+  CHECK(status.output.find("faust_reg") != std::string::npos);
+  const Outcome table = run(roots + "table tab:native --datasets toy");
+  REQUIRE_MESSAGE(table.exit_code == 0, table.output);
+  const std::string tex = slurp(dir / "out" / "tables" / "tab_native.tex");
+  CHECK(tex.find("toy: prepared dataset") != std::string::npos);
+  CHECK(tex.find("toy") != std::string::npos);
+}
+
+TEST_CASE("bad meshes and missing downloads fail with the file and the reason") {
+  const fs::path dir = scratch("bad-input");
+  fs::create_directories(dir / "raw");
+  std::ofstream(dir / "raw" / "bad_0.off") << "OFF\n3 1 0\n0 0 0\n1 nan 0\n0 1 0\n3 0 1 2\n";
+  const std::string roots = "--quiet --data-root " + (dir / "data").string() + " ";
+  const Outcome nan = run(roots + "data import broken --dir " + (dir / "raw").string() + " --label-regex '^(bad)'");
+  CHECK(nan.exit_code != 0);
+  CHECK(nan.output.find("bad_0.off") != std::string::npos);
+  CHECK(nan.output.find("non-finite") != std::string::npos);
+  CHECK_FALSE(fs::exists(dir / "data" / "broken" / "manifest.yaml"));
+
+  std::ofstream(dir / "raw" / "bad_0.off", std::ios::trunc)
+      << "OFF\n5 3 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n1 1 1\n3 0 1 2\n3 0 1 3\n3 0 1 4\n";
+  const Outcome manifold = run(roots + "data import broken --dir " + (dir / "raw").string() + " --label-regex '^(bad)'");
+  CHECK(manifold.exit_code != 0);
+  CHECK(manifold.output.find("non-manifold edge") != std::string::npos);
+
+  const Outcome missing = run(roots + "data prepare faust-reg --raw " + (dir / "nowhere").string());
+  CHECK(missing.exit_code != 0);
+  CHECK(missing.output.find("nowhere") != std::string::npos);
+  const Outcome unknown = run(roots + "data prepare kidz --raw " + (dir / "raw").string());
+  CHECK(unknown.exit_code != 0);
+  CHECK(unknown.output.find("kidz") != std::string::npos);
 }

@@ -7,12 +7,17 @@
 #include <cstdio>
 #include <vector>
 
+#include <Eigen/Geometry>
+
 #include "core/errors.h"
 #include "core/parallel.h"
 #include "core/rng.h"
 #include "descriptors/dgm.h"
 #include "descriptors/moments.h"
 #include "descriptors/normalization.h"
+#include "descriptors/tensor.h"
+#include "fields/geodesic_fields.h"
+#include "fields/heat_method.h"
 #include "mesh/geometry.h"
 #include "mesh/io.h"
 #include "operators/factorization.h"
@@ -267,6 +272,220 @@ TEST_CASE("DGM timing on a ~7k-vertex mesh" * doctest::skip()) {
                   "bound (4 factorisations + 4 solves) %.4f s\n",
                   to_string(system).c_str(), to_string(mode).c_str(), mesh.num_vertices(), best_dgm, best_seeds,
                   best_bound);
+    }
+  }
+  set_thread_count(previous_threads);
+}
+
+// --- DGM field modes, adaptive scales, tensor branch, PCA whitening (field ablations) ---
+
+namespace {
+
+TriMesh noisy_sphere(int levels, std::uint64_t seed) {
+  TriMesh mesh = test::icosphere(levels);
+  Rng noise(seed);
+  for (int v = 0; v < mesh.num_vertices(); ++v) mesh.V.row(v) *= 1.0 + 0.05 * noise.uniform(-1.0, 1.0);
+  return mesh;
+}
+
+}  // namespace
+
+TEST_CASE("DGM distance fields: moments of log(1 + d/t) per scale, from one distance matrix") {
+  const TriMesh mesh = noisy_sphere(3, 21);
+  const EdgeGraph graph = edge_graph(mesh);
+  for (const DgmField field : {DgmField::graph_geodesic, DgmField::heat_method_geodesic}) {
+    CAPTURE(to_string(field));
+    DgmOptions options;
+    options.field = field;
+    options.seed_mode = SeedMode::geodesic_deterministic;
+    const DgmResult dgm = dgm_of(mesh, options);
+    REQUIRE(dgm.moments.cols() == dgm_channel_count(options));
+    REQUIRE(dgm.moments.cols() == 24);
+    CHECK(dgm.scales == options.heat.scales);
+    const Mat distances = field == DgmField::graph_geodesic ? graph_geodesic_distances(graph, dgm.seeds)
+                                                            : HeatMethodSolver(mesh).distances(dgm.seeds);
+    for (std::size_t j = 0; j < options.heat.scales.size(); ++j) {
+      const Mat expected = seed_moments(log_distance_field(distances, options.heat.scales[j]));
+      CHECK((dgm.moments.middleCols(static_cast<Eigen::Index>(6 * j), 6) - expected).cwiseAbs().maxCoeff() == 0.0);
+      CHECK(dgm.raw_stats[j].negative_fraction == 0.0);
+      CHECK(dgm.raw_stats[j].max == doctest::Approx(distances.maxCoeff()));
+    }
+    // A distance field is not the implicit response: the modes really differ.
+    DgmOptions implicit = options;
+    implicit.field = DgmField::implicit_heat;
+    CHECK((dgm_of(mesh, implicit).moments - dgm.moments).norm() > 0.1 * dgm.moments.norm());
+  }
+  CHECK(dgm_field_from_string("heat_method_geodesic") == DgmField::heat_method_geodesic);
+  CHECK_THROWS_AS(dgm_field_from_string("heat"), InvalidInputError);
+}
+
+TEST_CASE("DGM distance fields are invariant to vertex numbering for deterministic seeds") {
+  const TriMesh mesh = noisy_sphere(3, 21);
+  for (const SeedMode mode : {SeedMode::euclidean_deterministic, SeedMode::geodesic_deterministic}) {
+    CAPTURE(to_string(mode));
+    DgmOptions options;
+    options.seed_mode = mode;
+    options.field = DgmField::graph_geodesic;
+    const PermutationCheck graph_check = permutation_check(mesh, options, 99);
+    CHECK(graph_check.same_seeds);
+    CHECK(graph_check.relative_error <= 1e-12);
+    options.field = DgmField::heat_method_geodesic;
+    const PermutationCheck heat_check = permutation_check(mesh, options, 99);
+    MESSAGE(to_string(mode) << ": heat-method DGM permutation rel. error " << heat_check.relative_error);
+    CHECK(heat_check.same_seeds);
+    CHECK(heat_check.relative_error <= 1e-9);  // CGAL's SimplicialLDLT ordering follows the numbering
+  }
+}
+
+TEST_CASE("adaptive_scales: pyFM's log-spaced HKS grid between 4ln10/λ_max and 4ln10/λ_1") {
+  Vec eigenvalues(5);
+  eigenvalues << 1e-13, 2.0, 5.0, 9.0, 40.0;  // the constant mode is skipped
+  const std::vector<double> scales = adaptive_scales(eigenvalues, 4);
+  REQUIRE(scales.size() == 4);
+  const double c = 4.0 * std::log(10.0);
+  CHECK(scales.front() == doctest::Approx(c / 40.0).epsilon(1e-12));
+  CHECK(scales.back() == doctest::Approx(c / 2.0).epsilon(1e-12));
+  for (std::size_t i = 1; i < scales.size(); ++i) {
+    CHECK(scales[i] > scales[i - 1]);
+    CHECK(scales[i] / scales[i - 1] == doctest::Approx(std::pow(20.0, 1.0 / 3.0)).epsilon(1e-12));  // log-spaced
+  }
+  CHECK(adaptive_scales(eigenvalues, 1) == std::vector<double>{c / 2.0});
+  Vec one_positive(2);
+  one_positive << 0.0, 3.0;
+  CHECK_THROWS_AS(adaptive_scales(one_positive, 4), InvalidInputError);
+  CHECK_THROWS_AS(adaptive_scales(eigenvalues, 0), InvalidInputError);
+
+  // Wired into compute_dgm: the adaptive scales replace the fixed ones, same channel count.
+  const TriMesh mesh = noisy_sphere(2, 3);
+  DgmOptions options;
+  options.scales_from_spectrum = true;
+  CHECK_THROWS_AS(dgm_of(mesh, options), InvalidInputError);
+  const DgmResult adaptive =
+      compute_dgm(mesh, cotan_stiffness(mesh), lumped_mass(mesh), edge_graph(mesh), options, eigenvalues);
+  CHECK(adaptive.scales == scales);
+  CHECK(adaptive.moments.cols() == dgm_channel_count(options));
+  DgmOptions fixed;
+  fixed.heat.scales = scales;
+  CHECK((dgm_of(mesh, fixed).moments - adaptive.moments).cwiseAbs().maxCoeff() == 0.0);
+}
+
+TEST_CASE("seed covariance invariants by hand") {
+  // Two seeds at (±1, 0, 0) seen with equal fields: weights ½ each, C = e_x e_xᵀ.
+  Eigen::MatrixX3d seeds(2, 3);
+  seeds << 1, 0, 0, -1, 0, 0;
+  Mat fields(2, 2);
+  fields << 0.5, 0.5,   // equidistant vertex
+      0.0, 5.0;         // vertex at seed 0: weight of seed 1 is e^{−50}
+  const Mat inv = seed_covariance_invariants(fields, seeds, 0.1);
+  REQUIRE(inv.cols() == kTensorChannels);
+  CHECK(inv(0, 0) == doctest::Approx(1.0).epsilon(1e-12));
+  CHECK(std::abs(inv(0, 1)) <= 1e-12);
+  CHECK(std::abs(inv(0, 2)) <= 1e-12);
+  CHECK(inv(1, 0) == doctest::Approx(4.0 * std::exp(-50.0)).epsilon(1e-6));  // 4 w₀w₁ ≈ 4e^{−50}
+  // Three seeds of an equilateral triangle at equal weights: a rank-two C with λ1 = λ2.
+  Eigen::MatrixX3d triangle(3, 3);
+  triangle << 1, 0, 0, -0.5, std::sqrt(3.0) / 2, 0, -0.5, -std::sqrt(3.0) / 2, 0;
+  const Mat equal = seed_covariance_invariants(Mat::Constant(1, 3, 0.3), triangle, 0.1);
+  CHECK(equal(0, 0) == doctest::Approx(0.5).epsilon(1e-12));
+  CHECK(equal(0, 1) == doctest::Approx(0.5).epsilon(1e-12));
+  CHECK(std::abs(equal(0, 2)) <= 1e-12);
+  CHECK_THROWS_AS(seed_covariance_invariants(fields, triangle, 0.1), InvalidInputError);
+  CHECK_THROWS_AS(seed_covariance_invariants(fields, seeds, 0.0), InvalidInputError);
+}
+
+TEST_CASE("DGM tensor branch: appends 3 channels per scale, invariant to rotating the mesh") {
+  const TriMesh mesh = noisy_sphere(3, 21);
+  const Eigen::Matrix3d rotation =
+      (Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()) * Eigen::AngleAxisd(1.9, Eigen::Vector3d::UnitZ()))
+          .toRotationMatrix();
+  TriMesh rotated = mesh;
+  rotated.V = (mesh.V * rotation.transpose()).eval();
+  for (const DgmField field : {DgmField::implicit_heat, DgmField::graph_geodesic}) {
+    CAPTURE(to_string(field));
+    DgmOptions options;
+    options.field = field;
+    const DgmResult plain = dgm_of(mesh, options);
+    options.tensor_branch = true;
+    const DgmResult with_tensor = dgm_of(mesh, options);
+    REQUIRE(with_tensor.moments.cols() == dgm_channel_count(options));
+    REQUIRE(with_tensor.moments.cols() == 24 + 3 * 4);
+    CHECK((with_tensor.moments.leftCols(24) - plain.moments).cwiseAbs().maxCoeff() == 0.0);
+    const Mat tensor = with_tensor.moments.rightCols(12);
+    CHECK(tensor.minCoeff() >= 0.0);
+    for (int j = 0; j < 4; ++j) {  // λ1 ≥ λ2 ≥ λ3 within every scale block
+      CHECK((tensor.col(3 * j).array() >= tensor.col(3 * j + 1).array()).all());
+      CHECK((tensor.col(3 * j + 1).array() >= tensor.col(3 * j + 2).array()).all());
+    }
+    CHECK(tensor.col(0).maxCoeff() > 1e-3);  // not a degenerate all-zero channel
+    const DgmResult turned = dgm_of(rotated, options);
+    CHECK(turned.seeds == with_tensor.seeds);
+    const double relative = (turned.moments - with_tensor.moments).norm() / with_tensor.moments.norm();
+    CHECK(relative <= 1e-9);
+  }
+}
+
+TEST_CASE("PcaWhitener: identity covariance on its fitting data, deterministic, floored") {
+  Rng rng(8);
+  const Eigen::Index n = 500, d = 5;
+  Mat latent(n, d);
+  for (Eigen::Index i = 0; i < n; ++i)
+    for (Eigen::Index j = 0; j < d; ++j) latent(i, j) = rng.normal();
+  Mat mixing(d, d);
+  for (Eigen::Index i = 0; i < d; ++i)
+    for (Eigen::Index j = 0; j < d; ++j) mixing(i, j) = rng.uniform(-2.0, 2.0);
+  Mat X = latent * mixing;
+  X.col(2).array() += 7.0;
+  const PcaWhitener whitener = PcaWhitener::fit(X);
+  const Mat Y = whitener.apply(X);
+  REQUIRE(Y.cols() == d);
+  const Vec mean = Y.colwise().mean().transpose();
+  const Mat covariance = (Y.rowwise() - mean.transpose()).transpose() * (Y.rowwise() - mean.transpose()) / double(n);
+  CHECK(mean.cwiseAbs().maxCoeff() <= 1e-10);
+  CHECK((covariance - Mat::Identity(d, d)).cwiseAbs().maxCoeff() <= 1e-9);
+  for (Eigen::Index i = 1; i < d; ++i) CHECK(whitener.eigenvalues(i) <= whitener.eigenvalues(i - 1));
+  // Pooled fit over per-shape blocks is the fit over the stacked rows.
+  const PcaWhitener pooled = PcaWhitener::fit(std::vector<Mat>{X.topRows(200), X.bottomRows(300)});
+  CHECK((pooled.apply(X) - Y).cwiseAbs().maxCoeff() <= 1e-9);
+  // A constant column gets eigenvalue ~0: floored, so it is not amplified into noise.
+  Mat with_constant(n, d + 1);
+  with_constant << X, Vec::Constant(n, 3.0);
+  const Mat Z = PcaWhitener::fit(with_constant).apply(with_constant);
+  CHECK(Z.allFinite());
+  CHECK(Z.col(d).cwiseAbs().maxCoeff() <= 1e-3);
+  CHECK_THROWS_AS(whitener.apply(with_constant), InvalidInputError);
+  CHECK_THROWS_AS(PcaWhitener::fit(Mat(0, 3)), InvalidInputError);
+}
+
+// Timing of the field modes on a ~3.6k-vertex mesh, 24 seeds, one thread, best of 3 (thread CPU
+// time). Not part of the suite: `descriptors_test --no-skip -tc="*field-mode timing*"`.
+TEST_CASE("DGM field-mode timing" * doctest::skip()) {
+  TriMesh mesh = load_mesh(test::cgal_mesh("retinal.off"));
+  center_and_normalize_area(mesh);
+  const SparseMatrix L = cotan_stiffness(mesh);
+  const Vec mass = lumped_mass(mesh);
+  const EdgeGraph graph = edge_graph(mesh);
+  const int previous_threads = thread_count();
+  set_thread_count(1);
+  limit_blas_threads();
+  const auto thread_seconds = [] {
+    timespec now{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
+    return static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec);
+  };
+  for (const DgmField field : {DgmField::implicit_heat, DgmField::graph_geodesic, DgmField::heat_method_geodesic}) {
+    for (const bool tensor : {false, true}) {
+      DgmOptions options;
+      options.field = field;
+      options.tensor_branch = tensor;
+      double best = 1e300;
+      for (int r = 0; r < 3; ++r) {
+        const double t0 = thread_seconds();
+        const DgmResult dgm = compute_dgm(mesh, L, mass, graph, options);
+        best = std::min(best, thread_seconds() - t0);
+        CHECK(dgm.moments.allFinite());
+      }
+      std::printf("%s%s, %d vertices, 24 seeds, 1 thread: compute_dgm %.4f s CPU\n", to_string(field).c_str(),
+                  tensor ? " + tensor" : "", mesh.num_vertices(), best);
     }
   }
   set_thread_count(previous_threads);

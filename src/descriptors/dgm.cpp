@@ -1,12 +1,67 @@
 #include "descriptors/dgm.h"
 
+#include <cmath>
+#include <string>
+
 #include "core/errors.h"
 #include "core/parallel.h"
+#include "fields/geodesic_fields.h"
 
 namespace pr {
 
-DgmResult compute_dgm(const TriMesh& mesh, const SparseMatrix& L, const Vec& mass, const EdgeGraph& graph,
-                      const DgmOptions& options) {
+std::string to_string(DgmField field) {
+  switch (field) {
+    case DgmField::implicit_heat: return "implicit_heat";
+    case DgmField::graph_geodesic: return "graph_geodesic";
+    case DgmField::heat_method_geodesic: return "heat_method_geodesic";
+  }
+  return "unknown";
+}
+
+DgmField dgm_field_from_string(const std::string& name) {
+  for (const DgmField field : {DgmField::implicit_heat, DgmField::graph_geodesic, DgmField::heat_method_geodesic}) {
+    if (to_string(field) == name) return field;
+  }
+  throw InvalidInputError("DGM field '" + name + "': expected implicit_heat, graph_geodesic or heat_method_geodesic");
+}
+
+std::vector<double> adaptive_scales(const Vec& eigenvalues, int count) {
+  if (count < 1) throw InvalidInputError("adaptive_scales: count " + std::to_string(count) + " must be at least 1");
+  if (eigenvalues.size() == 0) throw InvalidInputError("adaptive_scales: no eigenvalues");
+  const double lambda_max = eigenvalues.maxCoeff();
+  const double threshold = 1e-8 * lambda_max;
+  double lambda_1 = lambda_max;
+  int positive = 0;
+  for (Eigen::Index i = 0; i < eigenvalues.size(); ++i) {
+    if (eigenvalues(i) > threshold && lambda_max > 0.0) {
+      ++positive;
+      lambda_1 = std::min(lambda_1, eigenvalues(i));
+    }
+  }
+  if (positive < 2) {
+    throw InvalidInputError("adaptive_scales: need at least two positive eigenvalues, got " + std::to_string(positive));
+  }
+  // pyFM's HKS grid: t = 4 ln 10 / λ makes exp(−λ t) = 1e-4, i.e. the mode λ has decayed away.
+  const double log_t_min = std::log(4.0 * std::log(10.0) / lambda_max);
+  const double log_t_max = std::log(4.0 * std::log(10.0) / lambda_1);
+  if (count == 1) return {std::exp(log_t_max)};
+  std::vector<double> scales(static_cast<std::size_t>(count));
+  for (int i = 0; i < count; ++i) {
+    const double fraction = static_cast<double>(i) / static_cast<double>(count - 1);
+    scales[static_cast<std::size_t>(i)] = std::exp(log_t_min + fraction * (log_t_max - log_t_min));
+  }
+  return scales;
+}
+
+int dgm_channel_count(const DgmOptions& options) {
+  const int num_scales = static_cast<int>(options.heat.scales.size());
+  return static_cast<int>(options.moments.size()) * num_scales + (options.tensor_branch ? kTensorChannels * num_scales : 0);
+}
+
+namespace {
+
+DgmResult compute_dgm_impl(const TriMesh& mesh, const SparseMatrix& L, const Vec& mass, const EdgeGraph& graph,
+                           const DgmOptions& options, const Vec* eigenvalues) {
   if (options.moments.empty()) throw InvalidInputError("compute_dgm: no moment channels requested");
   if (options.heat.scales.empty()) throw InvalidInputError("compute_dgm: no diffusion scales given");
   if (L.rows() != mesh.num_vertices()) {
@@ -14,27 +69,71 @@ DgmResult compute_dgm(const TriMesh& mesh, const SparseMatrix& L, const Vec& mas
                             std::to_string(mesh.num_vertices()) + " vertices");
   }
   DgmResult result;
+  result.scales = options.heat.scales;
+  if (options.scales_from_spectrum) {
+    if (eigenvalues == nullptr) {
+      throw InvalidInputError("compute_dgm: scales_from_spectrum needs the eigenvalues (use the overload taking them)");
+    }
+    result.scales = adaptive_scales(*eigenvalues, static_cast<int>(options.heat.scales.size()));
+  }
   // Algorithm 1, step 2.
   result.seeds = farthest_point_seeds(mesh, graph, options.seed_count, options.seed_mode, options.random_seed);
-  const int num_scales = static_cast<int>(options.heat.scales.size());
+  // Distance modes: one distance matrix per shape, transformed per scale below.
+  Mat distances;
+  if (options.field == DgmField::graph_geodesic) {
+    distances = graph_geodesic_distances(graph, result.seeds);
+  } else if (options.field == DgmField::heat_method_geodesic) {
+    HeatMethodSolver solver(mesh, options.heat_method_mode);
+    distances = solver.distances(result.seeds);
+  }
+  const RawResponseStats distance_stats =
+      options.field == DgmField::implicit_heat ? RawResponseStats{} : raw_response_stats(distances);
+  Eigen::MatrixX3d seed_positions(static_cast<Eigen::Index>(result.seeds.size()), 3);
+  for (std::size_t s = 0; s < result.seeds.size(); ++s)
+    seed_positions.row(static_cast<Eigen::Index>(s)) = mesh.V.row(result.seeds[s]);
+
+  const int num_scales = static_cast<int>(result.scales.size());
   const Eigen::Index channels = static_cast<Eigen::Index>(options.moments.size());
-  result.moments.resize(mesh.num_vertices(), channels * num_scales);
+  const Eigen::Index tensor_offset = channels * num_scales;
+  result.moments.resize(mesh.num_vertices(), tensor_offset + (options.tensor_branch ? kTensorChannels * num_scales : 0));
   result.raw_stats.resize(static_cast<std::size_t>(num_scales));
   // Steps 3–5 per scale: factorise once, block-solve all seeds, transform, take moments. Each scale
   // has its own solver (freed when done: one factor in memory per worker, still in cache for the
   // solve) and writes only its own column block and stats slot.
   parallel_for(static_cast<std::size_t>(num_scales), [&](std::size_t j) {
-    HeatResponseOptions single_scale = options.heat;
-    single_scale.scales = {options.heat.scales[j]};
-    const HeatResponseSolver solver(L, mass, single_scale);
-    Mat fields = solver.raw_responses(0, result.seeds);
-    result.raw_stats[j] = raw_response_stats(fields);
-    varadhan_transform(fields);  // Eq. 2
+    Mat fields;
+    if (options.field == DgmField::implicit_heat) {
+      HeatResponseOptions single_scale = options.heat;
+      single_scale.scales = {result.scales[j]};
+      const HeatResponseSolver solver(L, mass, single_scale);
+      fields = solver.raw_responses(0, result.seeds);
+      result.raw_stats[j] = raw_response_stats(fields);
+      varadhan_transform(fields);  // Eq. 2
+    } else {
+      fields = log_distance_field(distances, result.scales[j]);  // φ = normalised log(1 + d/t)
+      result.raw_stats[j] = distance_stats;
+    }
     // Step 6 (concatenation), scale-major: [m_{t0}(mean..max), m_{t1}(...), ...].
     result.moments.middleCols(static_cast<Eigen::Index>(j) * channels, channels) =
         seed_moments(fields, options.moments);
+    if (options.tensor_branch) {
+      result.moments.middleCols(tensor_offset + static_cast<Eigen::Index>(j) * kTensorChannels, kTensorChannels) =
+          seed_covariance_invariants(fields, seed_positions, options.tensor_temperature);
+    }
   });
   return result;
+}
+
+}  // namespace
+
+DgmResult compute_dgm(const TriMesh& mesh, const SparseMatrix& L, const Vec& mass, const EdgeGraph& graph,
+                      const DgmOptions& options) {
+  return compute_dgm_impl(mesh, L, mass, graph, options, nullptr);
+}
+
+DgmResult compute_dgm(const TriMesh& mesh, const SparseMatrix& L, const Vec& mass, const EdgeGraph& graph,
+                      const DgmOptions& options, const Vec& eigenvalues) {
+  return compute_dgm_impl(mesh, L, mass, graph, options, &eigenvalues);
 }
 
 }  // namespace pr

@@ -2,9 +2,12 @@
 // Diffused Geodesic Moments (Algorithm 1): seeds → implicit responses (Eq. 1) → distance-like
 // fields (Eq. 2) → moments over seeds per scale → concatenation over scales.
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "descriptors/moments.h"
+#include "descriptors/tensor.h"
+#include "fields/heat_method.h"
 #include "fields/heat_response.h"
 #include "fields/seeds.h"
 #include "mesh/trimesh.h"
@@ -12,22 +15,59 @@
 
 namespace pr {
 
+// The seed field φ_{s,t} fed to the moments (paper, "Seed-Conditioned Fields"; tab:field-time).
+enum class DgmField {
+  implicit_heat,         // default: Eq. 1 response, Eq. 2 transform
+  graph_geodesic,        // Dijkstra edge-graph distances d, then log_distance_field(d, t)
+  heat_method_geodesic,  // CGAL heat-method distances d (options.heat_method_mode), then log_distance_field(d, t)
+};
+std::string to_string(DgmField field);
+DgmField dgm_field_from_string(const std::string& name);  // throws InvalidInputError
+
+// Adaptive spectral time scales (tab:field-time, "adaptive_spectrum"). The text gives no rule; this
+// one is pyFM's HKS time grid: `count` scales log-spaced from t_min = 4 ln 10 / λ_max to
+// t_max = 4 ln 10 / λ_1, ascending, where λ_max is the largest given eigenvalue and λ_1 the smallest
+// one above 1e-8·λ_max (skips the constant mode(s)). On a unit-area sphere with 48 eigenpairs this
+// gives t ∈ [0.017, 0.37] against the fixed {0.01, 0.03, 0.07, 0.15}. count = 1 returns t_max.
+// Throws InvalidInputError if count < 1 or fewer than two eigenvalues are positive.
+std::vector<double> adaptive_scales(const Vec& eigenvalues, int count);
+
 struct DgmOptions {
-  HeatResponseOptions heat;  // scales, ε, system sign, steps
+  HeatResponseOptions heat;  // scales, ε, system sign, steps (only scales matter for distance fields)
   int seed_count = 24;       // paper: k = 24
   SeedMode seed_mode = SeedMode::euclidean_deterministic;
   std::uint64_t random_seed = 13;  // used by euclidean_random only
   std::vector<Moment> moments = kAllMoments;
+  DgmField field = DgmField::implicit_heat;
+  HeatMethodMode heat_method_mode = HeatMethodMode::intrinsic_delaunay;  // heat_method_geodesic only
+  // Replace heat.scales by adaptive_scales(eigenvalues, heat.scales.size()): needs the overload of
+  // compute_dgm that takes the eigenvalues.
+  bool scales_from_spectrum = false;
+  // Append kTensorChannels (λ1 ≥ λ2 ≥ λ3 of the seed covariance, descriptors/tensor.h) per scale.
+  bool tensor_branch = false;
+  double tensor_temperature = kDefaultTensorTemperature;
 };
 
 struct DgmResult {
-  Mat moments;                             // #V×(|moments|·|scales|), raw (not normalised)
+  // #V×dgm_channel_count, raw (not normalised). Columns: the moments scale-major
+  // [m_{t0}(mean..max), m_{t1}(...), ...], then, with tensor_branch, the invariants scale-major
+  // [λ1 λ2 λ3 at t0, at t1, ...].
+  Mat moments;
   std::vector<int> seeds;
-  std::vector<RawResponseStats> raw_stats;  // one per scale, before clipping
+  // One per scale. implicit_heat: the raw responses before clipping; distance fields: the raw
+  // distance matrix (the same for every scale).
+  std::vector<RawResponseStats> raw_stats;
+  std::vector<double> scales;  // the scales actually used (fixed or adaptive)
 };
 
-// Column order: scale-major, i.e. [m_{t0}(mean..max), m_{t1}(...), ...].
+// |moments|·|scales| + (tensor_branch ? kTensorChannels·|scales| : 0).
+int dgm_channel_count(const DgmOptions& options);
+
 DgmResult compute_dgm(const TriMesh& mesh, const SparseMatrix& L, const Vec& mass,
                       const EdgeGraph& graph, const DgmOptions& options);
+// The same, with the spectrum (L φ = λ M φ, ascending) for scales_from_spectrum; the eigenvalues
+// are ignored when scales_from_spectrum is false.
+DgmResult compute_dgm(const TriMesh& mesh, const SparseMatrix& L, const Vec& mass,
+                      const EdgeGraph& graph, const DgmOptions& options, const Vec& eigenvalues);
 
 }  // namespace pr

@@ -2,7 +2,10 @@
 
 #include <map>
 
+#include <algorithm>
+
 #include "core/errors.h"
+#include "core/parallel.h"
 #include "core/sha256.h"
 #include "repro/record.h"
 
@@ -111,11 +114,16 @@ std::vector<DatasetColumn> read_dataset_columns(ExperimentContext& context, cons
     columns.push_back(column);
   }
   if (!context.dataset_override.empty()) {
-    if (context.dataset_override.size() > columns.size())
-      throw InvalidInputError("--datasets names " + std::to_string(context.dataset_override.size()) +
-                              " datasets but " + context.config_path.string() + " has only " +
-                              std::to_string(columns.size()) + " dataset columns");
-    for (std::size_t i = 0; i < context.dataset_override.size(); ++i) columns[i].name = context.dataset_override[i];
+    // --datasets replaces the column list; column i keeps the role (the paper's column) of the
+    // config's column i, extra names are their own role.
+    std::vector<DatasetColumn> replaced;
+    for (std::size_t i = 0; i < context.dataset_override.size(); ++i) {
+      DatasetColumn column;
+      column.name = context.dataset_override[i];
+      column.role = i < columns.size() ? columns[i].role : column.name;
+      replaced.push_back(column);
+    }
+    columns = std::move(replaced);
   }
   for (auto& column : columns) column.display = display_name(column.name);
   return columns;
@@ -136,6 +144,39 @@ RetrievalRun run_retrieval(Workspace& workspace, const Manifest& dataset, const 
   run.codes = run.encoder.encode(locals);
   run.scores = evaluate_retrieval(cosine_distance_matrix(run.codes), dataset.label_indices());
   return run;
+}
+
+nlohmann::json heat_resonance_report(Workspace& workspace, const Manifest& dataset, const DescriptorSpec& spec) {
+  const std::vector<double>& scales = spec.dgm.heat.scales;
+  const std::size_t n = dataset.shapes.size();
+  std::vector<std::vector<double>> distance(scales.size(), std::vector<double>(n));
+  std::vector<int> beyond(scales.size(), 0);  // 1/t above the largest computed eigenvalue
+  std::vector<std::vector<char>> above(scales.size(), std::vector<char>(n, 0));
+  parallel_for(n, [&](std::size_t i) {
+    const auto spectrum = workspace.spectrum(dataset, i, SpectrumOptions{}, spec.mass);
+    for (std::size_t j = 0; j < scales.size(); ++j) {
+      const double inverse = 1.0 / scales[j];
+      distance[j][i] = (spectrum->values.array() - inverse).abs().minCoeff();
+      above[j][i] = inverse > spectrum->values.maxCoeff();
+    }
+  });
+  nlohmann::json report = {{"system", to_string(spec.dgm.heat.system)},
+                           {"eigenpairs", SpectrumOptions{}.count},
+                           {"scales", nlohmann::json::array()}};
+  for (std::size_t j = 0; j < scales.size(); ++j) {
+    std::vector<double> d = distance[j];
+    std::sort(d.begin(), d.end());
+    for (char a : above[j]) beyond[j] += a;
+    const double inverse = 1.0 / scales[j];
+    report["scales"].push_back({{"t", scales[j]},
+                                {"inverse_t", inverse},
+                                {"min_distance", d.front()},
+                                {"median_distance", d[d.size() / 2]},
+                                {"max_distance", d.back()},
+                                {"min_relative_distance", d.front() / inverse},
+                                {"shapes_with_inverse_t_beyond_spectrum", beyond[j]}});
+  }
+  return report;
 }
 
 void describe_datasets(ExperimentContext& context, const std::vector<DatasetColumn>& columns,

@@ -31,8 +31,8 @@ struct DatasetColumn {
   bool synthetic() const { return manifest && manifest->synthetic; }
 };
 
-// Reads `datasets:` (a list of {role, name}) and applies --datasets (a list of names that replace
-// the configured ones in order). No I/O, so a config error is reported before any data is touched.
+// Reads `datasets:` (a list of {role, name}) and applies --datasets (a list of names that replaces
+// the configured columns; column i keeps the role of the config's column i). No I/O, so a config error is reported before any data is touched.
 std::vector<DatasetColumn> read_dataset_columns(ExperimentContext& context, const ConfigNode& list);
 // Opens each column's dataset (generating a synthetic view on first use). Unavailable datasets are
 // kept with a reason, never fatal.
@@ -46,6 +46,11 @@ struct RetrievalRun {
 };
 RetrievalRun run_retrieval(Workspace& workspace, const Manifest& dataset, const DescriptorSpec& spec,
                            const AggregationProtocol& protocol, const std::vector<int>& fit = {});
+
+// METHODS.md §12: for each DGM scale t, the distance of 1/t to the nearest generalised eigenvalue
+// of (L, M) over the dataset's shapes (min / median / max, absolute and relative to 1/t). The
+// `paper` system is singular where the distance is 0. Uses the cached 48-eigenpair spectra.
+nlohmann::json heat_resonance_report(Workspace& workspace, const Manifest& dataset, const DescriptorSpec& spec);
 
 // Header comments, record entries and published-value comparison common to every table.
 void describe_datasets(ExperimentContext& context, const std::vector<DatasetColumn>& columns,
