@@ -9,7 +9,7 @@ PACKAGES=(
   libopenmesh-dev libcgal-dev libcgal-demo libpcl-dev libopen3d-dev open3d-gui-data
   libyaml-cpp-dev libceres-dev doctest-dev libcli11-dev libfmt-dev nlohmann-json3-dev
   libtbb-dev libmatio-dev libbenchmark-dev
-  gnuplot-nox xvfb xauth
+  gnuplot-nox xvfb xauth libcairo2-dev
 )
 
 SUDO=""

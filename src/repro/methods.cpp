@@ -25,9 +25,11 @@ void parse_spectrum(const ConfigNode& node, SpectrumOptions& spectrum) {
 }
 
 NormalizationScope parse_normalization(const ConfigNode& node) {
-  const std::string scope = node.get_choice("normalization", {"none", "per_shape", "dataset"}, "none");
+  const std::string scope =
+      node.get_choice("normalization", {"none", "per_shape", "dataset", "pca_whiten"}, "none");
   if (scope == "per_shape") return NormalizationScope::per_shape;
   if (scope == "dataset") return NormalizationScope::dataset;
+  if (scope == "pca_whiten") return NormalizationScope::pca_whiten;
   return NormalizationScope::none;
 }
 
@@ -52,6 +54,7 @@ std::string to_string(NormalizationScope scope) {
     case NormalizationScope::none: return "none";
     case NormalizationScope::per_shape: return "per_shape";
     case NormalizationScope::dataset: return "dataset";
+    case NormalizationScope::pca_whiten: return "pca_whiten";
   }
   return "?";
 }
@@ -102,6 +105,14 @@ DescriptorSpec parse_descriptor_spec(const ConfigNode& node) {
       if (o.heat.steps < 1) h.fail("steps must be at least 1");
       h.reject_unknown();
     }
+    o.field = dgm_field_from_string(
+        node.get_choice("field", {"implicit_heat", "graph_geodesic", "heat_method_geodesic"}, to_string(o.field)));
+    if (node.has("heat_method_mode"))
+      o.heat_method_mode = heat_method_mode_from_string(node["heat_method_mode"].as_string());
+    o.scales_from_spectrum = node.get_bool("scales_from_spectrum", o.scales_from_spectrum);
+    o.tensor_branch = node.get_bool("tensor_branch", o.tensor_branch);
+    o.tensor_temperature = node.get_double("tensor_temperature", o.tensor_temperature);
+    if (o.scales_from_spectrum) parse_spectrum(node, spec.spectrum);
     if (node.has("moments")) {
       o.moments.clear();
       for (const std::string& m : node["moments"].as_strings()) o.moments.push_back(moment_from_string(m));
@@ -162,6 +173,13 @@ nlohmann::json DescriptorSpec::raw_key_json() const {
       j["heat"]["factorization"] = o.heat.system == HeatSystem::as_written ? to_string(o.heat.spd_factorization)
                                                                            : to_string(o.heat.indefinite_factorization);
       j["moments"] = moments;
+      j["field"] = to_string(o.field);
+      if (o.field == DgmField::heat_method_geodesic) j["heat_method_mode"] = to_string(o.heat_method_mode);
+      if (o.scales_from_spectrum) {
+        j["scales_from_spectrum"] = true;
+        j["spectrum"] = spectrum_json(spectrum);
+      }
+      if (o.tensor_branch) j["tensor"] = {{"temperature", o.tensor_temperature}};
       break;
     }
     case DescriptorFamily::hks:

@@ -23,6 +23,7 @@ enum class NormalizationScope {
   none,       // raw local descriptor
   per_shape,  // z-score statistics of the shape itself, then signed log
   dataset,    // z-score statistics pooled over the fitting shapes of the dataset, then signed log
+  pca_whiten, // DGM-Linear (tab:dgm-linear): PCA whitening fitted on the fitting shapes' raw channels
 };
 std::string to_string(NormalizationScope scope);
 
@@ -37,7 +38,7 @@ struct DescriptorSpec {
   SihksOptions sihks;
   NormalizationScope normalization = NormalizationScope::none;
 
-  bool needs_spectrum() const { return family != DescriptorFamily::dgm; }
+  bool needs_spectrum() const { return family != DescriptorFamily::dgm || dgm.scales_from_spectrum; }
   // Everything that determines the raw local descriptor (not the normalisation), for cache keys.
   nlohmann::json raw_key_json() const;
   nlohmann::json to_json() const;  // raw_key_json + normalisation

@@ -65,7 +65,8 @@ Mat compute_local_descriptor(const ShapeGeometry& g, const DescriptorSpec& spec,
   }
   switch (spec.family) {
     case DescriptorFamily::dgm:
-      return compute_dgm(g.mesh, g.L, g.mass(spec.mass), g.graph, spec.dgm).moments;
+      return spectrum ? compute_dgm(g.mesh, g.L, g.mass(spec.mass), g.graph, spec.dgm, spectrum->values).moments
+                      : compute_dgm(g.mesh, g.L, g.mass(spec.mass), g.graph, spec.dgm).moments;
     case DescriptorFamily::hks: return hks(*spectrum, spec.hks);
     case DescriptorFamily::wks: return wks(*spectrum, spec.wks);
     case DescriptorFamily::sihks: return sihks(*spectrum, spec.sihks);
@@ -155,12 +156,13 @@ std::string Workspace::raw_descriptor_key(const ShapeGeometry& g, const Descript
 Mat Workspace::compute_raw(const ShapeGeometry& g, const Spectrum* spectrum, const DescriptorSpec& spec,
                            nlohmann::json* details) const {
   if (spec.family != DescriptorFamily::dgm) return compute_local_descriptor(g, spec, spectrum);
-  const DgmResult result = compute_dgm(g.mesh, g.L, g.mass(spec.mass), g.graph, spec.dgm);
+  const DgmResult result = spectrum ? compute_dgm(g.mesh, g.L, g.mass(spec.mass), g.graph, spec.dgm, spectrum->values)
+                                    : compute_dgm(g.mesh, g.L, g.mass(spec.mass), g.graph, spec.dgm);
   if (details) {
     nlohmann::json stats = nlohmann::json::array();
     for (const RawResponseStats& s : result.raw_stats)
       stats.push_back({{"negative_fraction", s.negative_fraction}, {"min", s.min}, {"max", s.max}});
-    *details = {{"seeds", result.seeds}, {"raw_response_stats", stats}};
+    *details = {{"seeds", result.seeds}, {"scales", result.scales}, {"raw_response_stats", stats}};
   }
   return result.moments;
 }
@@ -183,7 +185,9 @@ nlohmann::json Workspace::dgm_details(const Manifest& dataset, std::size_t index
   const std::string key = raw_descriptor_key(g, spec);
   if (auto blob = cache_.load_blob("dgm_details", key)) return nlohmann::json::parse(*blob);
   nlohmann::json details;
-  compute_raw(g, nullptr, spec, &details);
+  std::shared_ptr<const Spectrum> spectrum;
+  if (spec.needs_spectrum()) spectrum = this->spectrum(dataset, index, spec.spectrum, spec.mass);
+  compute_raw(g, spectrum.get(), spec, &details);
   cache_.store_blob("dgm_details", key, details.dump());
   return details;
 }
@@ -219,6 +223,15 @@ std::vector<Mat> Workspace::local_descriptors(const Manifest& dataset, const Des
       }
       const FeatureStandardizer standardizer = FeatureStandardizer::fit(pooled);
       for (Mat& X : locals) X = signed_log(standardizer.apply(X));
+      break;
+    }
+    case NormalizationScope::pca_whiten: {
+      std::vector<Mat> blocks;
+      if (fit_indices.empty()) blocks = locals;
+      else
+        for (int i : fit_indices) blocks.push_back(locals[static_cast<std::size_t>(i)]);
+      const PcaWhitener whitener = PcaWhitener::fit(blocks);
+      for (Mat& X : locals) X = whitener.apply(X);
       break;
     }
   }
