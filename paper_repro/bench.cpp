@@ -16,6 +16,7 @@
 #include "commands.h"
 #include "core/errors.h"
 #include "core/fs.h"
+#include "data/synthetic.h"
 #include "descriptors/dgm.h"
 #include "descriptors/spectral.h"
 #include "mesh/geometry.h"
@@ -70,13 +71,9 @@ int bench_command(const GlobalOptions& global, const BenchOptions& options) {
     center_and_normalize_area(mesh);
     source = options.mesh;
   } else {
-    WorkspaceOptions ws_options;
-    ws_options.data_root = global.data_root;
-    ws_options.cache_root = global.cache_dir;
-    Workspace workspace(ws_options);
-    const Manifest& dataset = workspace.dataset("synth_faust_reg");
-    mesh = workspace.geometry(dataset, 0).mesh;
-    source = "synth_faust_reg/" + dataset.shapes[0].id;
+    // FAUST's vertex count, on the synthetic humanoid (the paper's tab:efficiency reference).
+    mesh = synthetic_benchmark_mesh(6890);
+    source = "synthetic humanoid template";
   }
   const int repeats = std::max(1, options.repeats);
   nlohmann::json report = {{"mesh", source}, {"vertices", mesh.num_vertices()}, {"faces", mesh.num_faces()},

@@ -3,13 +3,17 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <set>
+#include <utility>
+#include <vector>
 #include <string>
 
 #include "core/errors.h"
 #include "core/fs.h"
+#include "core/parallel.h"
 #include "data/manifest.h"
 #include "data/synthetic.h"
 #include "mesh/geometry.h"
@@ -24,7 +28,7 @@ pr::SyntheticOptions small_options() {
   pr::SyntheticOptions options;
   options.faust_subjects = 2;
   options.faust_poses = 2;
-  options.tosca_shapes = 9;
+  options.tosca_shapes = 11;  // one shape per class
   options.target_edge_length = 0.04;  // a few hundred vertices per shape keeps the test fast
   options.write_posed_templates = true;
   return options;
@@ -50,8 +54,10 @@ const Generated& generated(int copy) {
   if (!done[copy]) {
     Generated& g = copies[copy];
     g.root = fresh_dir("copy" + std::to_string(copy));
+    pr::set_thread_count(copy + 1);  // 1 vs. 2 threads: the output must not depend on it
     pr::ensure_synthetic_view(g.root, "synth_faust_reg", small_options(), &g.faust);
     pr::ensure_synthetic_view(g.root, "synth_tosca", small_options(), &g.tosca);
+    pr::set_thread_count(0);
     done[copy] = true;
   }
   return copies[copy];
@@ -84,7 +90,7 @@ void check_mesh(const fs::path& path) {
 
 }  // namespace
 
-TEST_CASE("synthetic generation is byte-identical across runs") {
+TEST_CASE("synthetic generation is byte-identical across runs and thread counts") {
   const Generated& a = generated(0);
   const Generated& b = generated(1);
   int compared = 0;
@@ -95,7 +101,7 @@ TEST_CASE("synthetic generation is byte-identical across runs") {
     CHECK_MESSAGE(pr::read_file(item.path()) == pr::read_file(b.root / relative), relative.string());
     ++compared;
   }
-  CHECK(compared > 3 * (4 + 9));  // meshes, gt and side files of both views, manifests, stamps
+  CHECK(compared > 3 * (4 + 11));  // meshes, gt and side files of both views, manifests, stamps
 }
 
 TEST_CASE("synthetic cache: a matching stamp reuses the folder, a missing stamp regenerates") {
@@ -153,12 +159,27 @@ TEST_CASE("synth_faust_reg: shared topology, subject labels, identity correspond
   CHECK(g.faust.mean_vertices == doctest::Approx(reference.num_vertices()));
 }
 
-TEST_CASE("synth_tosca: >= 8 classes, independent remeshing, projected correspondence") {
+TEST_CASE("synth_tosca: 11 classes with near-duplicates, independent remeshing, projected correspondence") {
   const Generated& g = generated(0);
   const pr::Manifest manifest = pr::read_manifest(g.root / "synth_tosca" / "manifest.yaml");
-  REQUIRE(manifest.shapes.size() == 9);
+  REQUIRE(manifest.shapes.size() == 11);
   CHECK(manifest.label_kind == "class");
-  CHECK(manifest.num_classes() >= 8);
+  CHECK(manifest.num_classes() == 11);
+  // Near-duplicate classes (TOSCA's three humans, dog vs. wolf) have their own templates whose
+  // builds differ (identical skeletons would mesh to identical files), but only mildly.
+  const auto template_of = [&](const std::string& label) {
+    return pr::read_mesh(manifest.folder / ("meshes/template_" + label + ".off"));
+  };
+  for (const auto& [a, b] : std::vector<std::pair<std::string, std::string>>{
+           {"human_a", "human_b"}, {"human_a", "human_c"}, {"dog", "wolf"}}) {
+    const pr::TriMesh ta = template_of(a), tb = template_of(b);
+    const Eigen::RowVector3d extent_a = ta.V.colwise().maxCoeff() - ta.V.colwise().minCoeff();
+    const Eigen::RowVector3d extent_b = tb.V.colwise().maxCoeff() - tb.V.colwise().minCoeff();
+    const double relative = (extent_a - extent_b).norm() / extent_a.norm();
+    const std::string pair = a + " vs " + b;
+    CHECK_MESSAGE(relative > 1e-3, pair);
+    CHECK_MESSAGE(relative < 0.3, pair);
+  }
   CHECK(manifest.reference_id.empty());
   std::set<int> vertex_counts;
   bool saw_left = false, saw_right = false;
@@ -212,4 +233,17 @@ TEST_CASE("synth_tosca: >= 8 classes, independent remeshing, projected correspon
   CHECK(saw_left);
   CHECK(saw_right);
   CHECK(g.tosca.mean_edge_length_distortion < 0.1);
+}
+
+TEST_CASE("synthetic_benchmark_mesh hits its vertex count within 1%") {
+  const int target = 6890;  // FAUST's vertex count, what `paper_repro bench` times (~3 s here)
+  const pr::TriMesh mesh = pr::synthetic_benchmark_mesh(target);
+  CHECK(std::abs(mesh.num_vertices() - target) <= target / 100);
+  CHECK(boundary_edge_count(mesh) == 0);
+  CHECK(pr::surface_area(mesh) == doctest::Approx(1.0).epsilon(1e-9));
+  CHECK(pr::area_weighted_centroid(mesh).norm() < 1e-9);
+  pr::TriMesh copy = mesh;
+  pr::ValidationOptions options;
+  options.components = pr::ComponentPolicy::refuse;
+  CHECK(pr::validate_mesh(copy, "benchmark", options).component_count == 1);
 }

@@ -32,7 +32,9 @@ using Eigen::Matrix3d;
 using Eigen::Vector3d;
 using synthetic_detail::ImplicitMeshingOptions;
 
-constexpr const char* kGeneratorVersion = "pr-synthetic 1";
+// Bump whenever the generated files change for unchanged options (it is part of the cache hash).
+// 2: per-shape nuisance (girth/length, bumps), near-duplicate TOSCA classes, subtler subjects.
+constexpr const char* kGeneratorVersion = "pr-synthetic 2";
 // Area-normalised target edge length: a unit-area mesh of near-equilateral triangles with edge l
 // has about 1 / (0.866 l²) vertices; CGAL's remeshing lands a little below the target, so 0.02
 // gives about 3,500 vertices per shape.
@@ -40,6 +42,9 @@ constexpr double kDefaultTargetEdge = 0.02;
 constexpr int kRemeshIterations = 5;
 
 constexpr double kPi = 3.14159265358979323846;
+// Rng stream of the class-level proportions of near-duplicate TOSCA-like classes (the other
+// stream families are listed with the views below).
+constexpr std::uint64_t kStreamVariant = 6ull << 20;
 double radians(double degrees) { return degrees * kPi / 180.0; }
 
 // ---------------------------------------------------------------------------------------------
@@ -341,6 +346,14 @@ Skeleton make_dog() {
   return b.build();
 }
 
+// A wolf is a dog's plan with a wolf's build: taller and longer, thicker neck, longer snout, a
+// heavier tail carried low. A near-duplicate class, like TOSCA's dog and wolf.
+Skeleton make_wolf() {
+  SkeletonBuilder b("wolf", 0.045);
+  add_quadruped(b, {0.58, 0.9, 0.15, 0.17, 0.048, 0.22, 0.085, 42, 0.115, 0.17, 0.42, 0.045, -10, 3}, true);
+  return b.build();
+}
+
 Skeleton make_horse() {
   SkeletonBuilder b("horse", 0.08);
   add_quadruped(b, {1.35, 1.5, 0.27, 0.3, 0.065, 0.7, 0.13, 55, 0.15, 0.38, 0.65, 0.065, -30, 3}, true);
@@ -390,22 +403,6 @@ Skeleton make_dinosaur() {
   return b.build();
 }
 
-Skeleton make_insect() {
-  SkeletonBuilder b("insect", 0.03);
-  const int thorax = b.ellipsoid({0, 0.3, 0}, {0.12, 0.09, 0.16}, -1, {0, 0.3, 0});
-  b.ellipsoid({0, 0.33, -0.38}, {0.15, 0.12, 0.26}, thorax, {0, 0.32, -0.14}, {{kX, -15, 15}, {kY, -15, 15}});
-  b.ellipsoid({0, 0.33, 0.25}, {0.09, 0.08, 0.09}, thorax, {0, 0.32, 0.14}, {{kX, -20, 20}, {kY, -25, 25}});
-  const std::array<double, 3> rows = {0.1, 0.0, -0.1};
-  const std::array<double, 3> splay = {0.09, 0.0, -0.09};
-  for (int i = 0; i < 3; ++i) {
-    const double z = rows[static_cast<std::size_t>(i)], dz = splay[static_cast<std::size_t>(i)];
-    b.chain({{0.07, 0.28, z}, {0.28, 0.43, z + dz}, {0.42, 0.12, z + 1.5 * dz}, {0.48, 0.035, z + 1.8 * dz}},
-            {0.04, 0.034, 0.029, 0.026}, thorax,
-            {{{kY, -12, 12}, {kZ, -15, 15}}, {{kZ, -20, 20}}, {{kZ, -20, 15}}}, true);
-  }
-  return b.build();
-}
-
 Skeleton make_bird() {
   SkeletonBuilder b("bird", 0.03);
   const int body = b.ellipsoid({0, 0.5, 0}, {0.13, 0.13, 0.22}, -1, {0, 0.5, 0});
@@ -423,34 +420,6 @@ Skeleton make_bird() {
   return b.build();
 }
 
-Skeleton make_octopus() {
-  SkeletonBuilder b("octopus", 0.04);
-  const int base = b.ellipsoid({0, 0.25, 0}, {0.2, 0.13, 0.2}, -1, {0, 0.25, 0});
-  b.ellipsoid({0, 0.55, -0.06}, {0.2, 0.27, 0.22}, base, {0, 0.35, 0}, {{kX, -20, 20}, {kZ, -20, 20}});
-  // Eight tentacles at 22.5° + 45° k, symmetric about x = 0; mirrored pairs share proportions.
-  const std::array<double, 5> radial = {0.13, 0.33, 0.53, 0.72, 0.88};
-  const std::array<double, 5> height = {0.2, 0.09, 0.05, 0.06, 0.11};
-  const std::array<double, 5> radius = {0.06, 0.047, 0.037, 0.029, 0.024};
-  for (int k = 0; k < 4; ++k) {
-    const double phi = radians(22.5 + 45.0 * (k < 2 ? k : k + 4));  // the +x half: 22.5, 67.5, −67.5, −22.5
-    const Vector3d out(std::cos(phi), 0, std::sin(phi));
-    const Vector3d tangent = kY.cross(out);
-    std::vector<Vector3d> points;
-    for (std::size_t i = 0; i < radial.size(); ++i) points.push_back(radial[i] * out + height[i] * kY);
-    b.chain(points, std::vector<double>(radius.begin(), radius.end()), base,
-            {{{tangent, -25, 25}, {kY, -14, 14}}}, true);
-  }
-  return b.build();
-}
-
-std::vector<Skeleton> all_classes() {
-  return {make_human(), make_dog(), make_horse(), make_cat(), make_centaur(),
-          make_gorilla(), make_insect(), make_bird(), make_octopus(), make_dinosaur()};
-}
-
-// TOSCA-like uneven class sizes (weights of the classes above, in order).
-const std::array<double, 10> kClassWeights = {14, 9, 8, 11, 6, 5, 7, 7, 6, 7};
-
 // ---------------------------------------------------------------------------------------------
 // Templates, subjects and poses
 // ---------------------------------------------------------------------------------------------
@@ -464,7 +433,9 @@ struct ClassTemplate {
   TriMesh rest;  // mean proportions, rest pose, skeleton units
   SkinWeights weights;
   std::vector<int> side;
+  std::vector<double> thickness;  // per vertex: skinning-weighted thickness of its parts
   double mean_edge = 0;
+  double rest_area = 0;
 };
 
 double part_thickness(const Part& part) { return part.ellipsoid ? part.radii.minCoeff() : std::min(part.ra, part.rb); }
@@ -564,7 +535,11 @@ double target_edge(const SyntheticOptions& options) {
   return options.target_edge_length > 0 ? options.target_edge_length : kDefaultTargetEdge;
 }
 
-ClassTemplate build_template(Skeleton skeleton, const SyntheticOptions& options, std::uint64_t seed) {
+// CGAL surface mesh of the skeleton's implicit surface, finer than `edge_fraction` (the
+// area-normalised edge length the caller will remesh to) so remeshing projects onto an
+// accurate surface. Its scale comes from the summed part areas (an overestimate, overlaps count
+// twice); callers take the remeshing target from the area actually meshed.
+TriMesh mesh_skeleton_dense(const Skeleton& skeleton, double edge_fraction, std::uint64_t seed) {
   const Bounds bounds = skeleton_bounds(skeleton);
   const Vector3d inside = skeleton.parts[0].ellipsoid ? skeleton.parts[0].a : skeleton.parts[0].pivot;
   double radius = 0;
@@ -574,22 +549,28 @@ ClassTemplate build_template(Skeleton skeleton, const SyntheticOptions& options,
     radius = std::max(radius, (p - inside).norm());
   }
   const synthetic_detail::SignedDistance sdf = [&skeleton](const Vector3d& p) { return skeleton_sdf(skeleton, p); };
-  // The mesher samples finer than the target so remeshing projects onto an accurate surface.
-  // Its scale comes from the summed part areas (an overestimate, overlaps count twice), the
-  // remeshing target from the area actually meshed.
   ImplicitMeshingOptions mesher;
   mesher.inside_point = inside;
   mesher.bounding_radius = radius * 1.05;
-  mesher.facet_size = 0.7 * target_edge(options) * std::sqrt(summed_part_area(skeleton));
+  mesher.facet_size = 0.7 * edge_fraction * std::sqrt(summed_part_area(skeleton));
   mesher.facet_distance = 0.07 * mesher.facet_size;
   mesher.seed = seed;
-  const TriMesh dense = synthetic_detail::mesh_implicit_surface(sdf, mesher);
+  return synthetic_detail::mesh_implicit_surface(sdf, mesher);
+}
+
+ClassTemplate build_template(Skeleton skeleton, const SyntheticOptions& options, std::uint64_t seed) {
+  const TriMesh dense = mesh_skeleton_dense(skeleton, target_edge(options), seed);
   const double edge = target_edge(options) * std::sqrt(surface_area(dense));
   ClassTemplate result;
   result.rest = synthetic_detail::isotropic_remesh(dense, edge, kRemeshIterations);
   require_valid(result.rest, "synthetic template '" + skeleton.name + "'");
   result.weights = skinning_weights(skeleton, result.rest);
   result.mean_edge = mean_edge_length(result.rest);
+  result.rest_area = surface_area(result.rest);
+  result.thickness.assign(static_cast<std::size_t>(result.rest.num_vertices()), 0.0);
+  for (std::size_t v = 0; v < result.thickness.size(); ++v)
+    for (const auto& [i, w] : result.weights.per_vertex[v])
+      result.thickness[v] += w * part_thickness(skeleton.parts[static_cast<std::size_t>(i)]);
   // Side from the rest-pose lateral coordinate; the skeletons are symmetric about x = 0.
   const double band = 0.75 * result.mean_edge;
   result.side.resize(static_cast<std::size_t>(result.rest.num_vertices()));
@@ -620,14 +601,37 @@ Matrix3d part_axis_scaling(const Part& part, double along, double radial) {
   return along * d * d.transpose() + radial * (Matrix3d::Identity() - d * d.transpose());
 }
 
-Subject make_subject(const Skeleton& skeleton, double variation, Rng& rng) {
-  // Per proportion group: bone length and girth factors in [1 − v, 1 + v], plus a global girth.
-  std::vector<double> along(static_cast<std::size_t>(skeleton.groups)), radial(along.size());
+// Per proportion group: bone length and girth factors.
+struct Proportions {
+  std::vector<double> along, radial;
+};
+
+// Between-subject (or between-class) build: per group, bone length 1 ± v and girth 1 ± 0.6 v,
+// times a global girth 1 ± 0.5 v.
+Proportions random_proportions(const Skeleton& skeleton, double variation, Rng& rng) {
+  Proportions out;
+  out.along.resize(static_cast<std::size_t>(skeleton.groups));
+  out.radial.resize(out.along.size());
   const double girth = 1.0 + 0.5 * variation * rng.uniform(-1, 1);
-  for (std::size_t g = 0; g < along.size(); ++g) {
-    along[g] = 1.0 + variation * rng.uniform(-1, 1);
-    radial[g] = girth * (1.0 + 0.6 * variation * rng.uniform(-1, 1));
+  for (std::size_t g = 0; g < out.along.size(); ++g) {
+    out.along[g] = 1.0 + variation * rng.uniform(-1, 1);
+    out.radial[g] = girth * (1.0 + 0.6 * variation * rng.uniform(-1, 1));
   }
+  return out;
+}
+
+// Per-shape non-isometric nuisance (real scans: muscles flex, soft tissue and skin stretch with
+// the pose): independent per group and per shape, girth 1 ± n and bone length 1 ± 0.4 n,
+// multiplied onto the subject's own proportions.
+Proportions with_nuisance(Proportions proportions, double nuisance, Rng& rng) {
+  for (std::size_t g = 0; g < proportions.along.size(); ++g) {
+    proportions.radial[g] *= 1.0 + nuisance * rng.uniform(-1, 1);
+    proportions.along[g] *= 1.0 + 0.4 * nuisance * rng.uniform(-1, 1);
+  }
+  return proportions;
+}
+
+Subject make_subject(const Skeleton& skeleton, const Proportions& proportions) {
   Subject subject;
   const std::size_t n = skeleton.parts.size();
   subject.pivot.resize(n);
@@ -636,7 +640,7 @@ Subject make_subject(const Skeleton& skeleton, double variation, Rng& rng) {
   for (std::size_t i = 0; i < n; ++i) {
     const Part& part = skeleton.parts[i];
     const auto g = static_cast<std::size_t>(part.group);
-    subject.stretch[i] = part_axis_scaling(part, along[g], radial[g]);
+    subject.stretch[i] = part_axis_scaling(part, proportions.along[g], proportions.radial[g]);
     subject.rest_pivot[i] = part.pivot;
     if (part.parent < 0) {
       subject.pivot[i] = part.pivot;
@@ -747,6 +751,96 @@ void add_normal_noise(TriMesh& mesh, double amplitude, Rng& rng) {
   for (int v = 0; v < mesh.num_vertices(); ++v) mesh.V.row(v) += amplitude * rng.uniform(-1, 1) * normals.row(v);
 }
 
+// Smooth low-frequency bumps (bulging or flattened soft tissue): kBumps Gaussian blobs centred
+// on random template vertices, width kBumpWidth·sqrt(template area) measured on the rest
+// template (so a bump stays on its body part), height up to `nuisance` times the local part
+// thickness, displaced along the normal. Applied to the reproportioned shape before posing.
+constexpr int kBumps = 12;
+constexpr double kBumpWidth = 0.06;
+
+void add_bumps(TriMesh& mesh, const ClassTemplate& tpl, double nuisance, Rng& rng) {
+  if (nuisance <= 0) return;
+  const int n = tpl.rest.num_vertices();
+  const double sigma = kBumpWidth * std::sqrt(tpl.rest_area);
+  std::vector<Vector3d> centre(kBumps);
+  std::vector<double> height(kBumps);
+  for (int k = 0; k < kBumps; ++k) {
+    const auto v = static_cast<Eigen::Index>(rng.below(static_cast<std::uint64_t>(n)));
+    centre[static_cast<std::size_t>(k)] = tpl.rest.V.row(v).transpose();
+    height[static_cast<std::size_t>(k)] = nuisance * tpl.thickness[static_cast<std::size_t>(v)] * rng.uniform(-1, 1);
+  }
+  const Eigen::MatrixX3d normals = vertex_normals(mesh);
+  for (int v = 0; v < n; ++v) {
+    const Vector3d x = tpl.rest.V.row(v).transpose();
+    double offset = 0;
+    for (int k = 0; k < kBumps; ++k)
+      offset += height[static_cast<std::size_t>(k)] *
+                std::exp(-(x - centre[static_cast<std::size_t>(k)]).squaredNorm() / (2 * sigma * sigma));
+    mesh.V.row(v) += offset * normals.row(v);
+  }
+}
+
+// Class-level proportions: a copy of `skeleton` whose parts are rescaled per proportion group
+// (bone length `along[g]`, girth `radial[g]`), children re-attached to their rescaled parents.
+// Used for near-duplicate classes (TOSCA's three humans, dog vs. wolf), which share a limb
+// structure and differ only in build, so each still gets its own independently meshed template.
+Skeleton proportioned(Skeleton skeleton, std::string name, const Proportions& proportions) {
+  const std::vector<Part> rest = skeleton.parts;
+  for (std::size_t i = 0; i < rest.size(); ++i) {
+    const Part& old_part = rest[i];
+    Part& part = skeleton.parts[i];
+    const auto g = static_cast<std::size_t>(old_part.group);
+    const Matrix3d stretch = part_axis_scaling(old_part, proportions.along[g], proportions.radial[g]);
+    if (old_part.parent >= 0) {
+      const auto p = static_cast<std::size_t>(old_part.parent);
+      const Matrix3d parent_stretch = part_axis_scaling(rest[p], proportions.along[static_cast<std::size_t>(rest[p].group)],
+                                                        proportions.radial[static_cast<std::size_t>(rest[p].group)]);
+      part.pivot = skeleton.parts[p].pivot + parent_stretch * (old_part.pivot - rest[p].pivot);
+    }
+    const auto map = [&](const Vector3d& x) -> Vector3d { return part.pivot + stretch * (x - old_part.pivot); };
+    part.a = map(old_part.a);
+    if (old_part.ellipsoid) {
+      part.radii = (stretch * old_part.radii.asDiagonal()).colwise().norm().transpose();  // axis-aligned stretch
+    } else {
+      part.b = map(old_part.b);
+      part.ra = old_part.ra * proportions.radial[g];
+      part.rb = old_part.rb * proportions.radial[g];
+    }
+  }
+  skeleton.name = std::move(name);
+  return skeleton;
+}
+
+Skeleton make_variant(const Skeleton& base, std::string name, double variation, Rng rng) {
+  return proportioned(base, std::move(name), random_proportions(base, variation, rng));
+}
+
+// TOSCA-like class list. Like TOSCA (three human actors; cat, dog, wolf, horse on one quadruped
+// plan), several classes share a limb structure and differ only in build, so class retrieval
+// is not decided by the skeleton's structure alone; 8 distinct limb structures remain (human,
+// dog/wolf, cat, horse, centaur, gorilla, bird, dinosaur). The three humans draw class-level
+// proportion factors of amplitude `variant_variation` (seeded by the benchmark seed); the wolf
+// is a dog plan with its own hand-set build.
+std::vector<Skeleton> tosca_classes(double variant_variation, std::uint64_t seed) {
+  const Skeleton human = make_human();
+  const Rng base(seed);
+  return {make_variant(human, "human_a", variant_variation, base.split(kStreamVariant + 0)),
+          make_variant(human, "human_b", variant_variation, base.split(kStreamVariant + 1)),
+          make_variant(human, "human_c", variant_variation, base.split(kStreamVariant + 2)),
+          make_cat(),
+          make_dog(),
+          make_wolf(),
+          make_horse(),
+          make_centaur(),
+          make_gorilla(),
+          make_bird(),
+          make_dinosaur()};
+}
+
+// TOSCA-like uneven class sizes (weights of the classes above, in order; TOSCA itself has
+// michael 20, victoria 12, david 7, cat 11, dog 9, wolf 3, horse 8, centaur 6, gorilla 4).
+const std::array<double, 11> kClassWeights = {16, 10, 7, 10, 8, 4, 7, 5, 4, 5, 4};
+
 // ---------------------------------------------------------------------------------------------
 // Views
 // ---------------------------------------------------------------------------------------------
@@ -759,6 +853,7 @@ std::string options_hash(const std::string& view, const SyntheticOptions& o) {
   h.update_u64(static_cast<std::uint64_t>(o.tosca_shapes));
   h.update_f64(o.subject_variation).update_f64(o.pose_variation).update_f64(o.pose_subject_jitter);
   h.update_f64(o.noise_fraction).update_f64(o.tosca_edge_jitter);
+  h.update_f64(o.shape_nuisance).update_f64(o.tosca_shape_variation).update_f64(o.tosca_variant_variation);
   h.update_u64(o.write_posed_templates ? 1 : 0);
   return h.hex_digest();
 }
@@ -770,7 +865,15 @@ std::string generator_string(const SyntheticOptions& o) {
       << " faust_subjects=" << o.faust_subjects << " faust_poses=" << o.faust_poses
       << " tosca_shapes=" << o.tosca_shapes << " subject_variation=" << o.subject_variation
       << " pose_variation=" << o.pose_variation << " pose_subject_jitter=" << o.pose_subject_jitter
-      << " noise_fraction=" << o.noise_fraction << " tosca_edge_jitter=" << o.tosca_edge_jitter;
+      << " noise_fraction=" << o.noise_fraction << " tosca_edge_jitter=" << o.tosca_edge_jitter
+      << " shape_nuisance=" << o.shape_nuisance << " tosca_shape_variation=" << o.tosca_shape_variation
+      << " tosca_variant_variation=" << o.tosca_variant_variation;
+  return out.str();
+}
+
+std::string format_number(double value) {
+  std::ostringstream out;
+  out << value;
   return out.str();
 }
 
@@ -823,30 +926,29 @@ void write_template(const std::filesystem::path& folder, const ClassTemplate& tp
   write_off(folder / ("meshes/template_" + tpl.skeleton.name + ".off"), mesh);
 }
 
-std::vector<ClassTemplate> build_templates(const std::vector<std::size_t>& class_indices, const SyntheticOptions& options,
+std::vector<ClassTemplate> build_templates(const std::vector<Skeleton>& classes, const SyntheticOptions& options,
                                            const std::string& view) {
-  const std::vector<Skeleton> classes = all_classes();
-  std::vector<ClassTemplate> templates(class_indices.size());
-  Progress progress("synthetic:templates " + view, class_indices.size(), "classes");
-  parallel_for(class_indices.size(), [&](std::size_t i) {
-    templates[i] = build_template(classes[class_indices[i]], options, mesher_seed(options, class_indices[i]));
+  std::vector<ClassTemplate> templates(classes.size());
+  Progress progress("synthetic:templates " + view, classes.size(), "classes");
+  parallel_for(classes.size(), [&](std::size_t i) {
+    templates[i] = build_template(classes[i], options, mesher_seed(options, i));
     progress.tick();
   });
   return templates;
 }
 
 void generate_faust(const std::filesystem::path& folder, const SyntheticOptions& options, SyntheticSummary& summary) {
-  const std::vector<ClassTemplate> templates = build_templates({0}, options, "synth_faust_reg");
+  const std::vector<ClassTemplate> templates = build_templates({make_human()}, options, "synth_faust_reg");
   const ClassTemplate& tpl = templates[0];
   write_template(folder, tpl);
   const Rng base(options.seed);
   const int subjects = options.faust_subjects, poses = options.faust_poses;
-  std::vector<Subject> subject_params;
-  std::vector<TriMesh> subject_meshes;
+  std::vector<Proportions> subject_proportions;
+  std::vector<TriMesh> subject_meshes;  // each subject at rest, without nuisance
   for (int s = 0; s < subjects; ++s) {
     Rng rng = base.split(kStreamFaustSubject + static_cast<std::uint64_t>(s));
-    subject_params.push_back(make_subject(tpl.skeleton, options.subject_variation, rng));
-    subject_meshes.push_back(apply_subject(tpl, subject_params.back()));
+    subject_proportions.push_back(random_proportions(tpl.skeleton, options.subject_variation, rng));
+    subject_meshes.push_back(apply_subject(tpl, make_subject(tpl.skeleton, subject_proportions.back())));
   }
   // FAUST-like: every subject performs the same poses, up to a small personal deviation.
   std::vector<PoseParameters> shared_poses;
@@ -864,9 +966,13 @@ void generate_faust(const std::filesystem::path& folder, const SyntheticOptions&
     const int s = static_cast<int>(index) / poses, p = static_cast<int>(index) % poses;
     Rng rng = base.split(kStreamFaustShape + index);
     const PoseParameters pose = jitter_pose(shared_poses[static_cast<std::size_t>(p)], options.pose_subject_jitter, rng);
-    const auto& subject_mesh = subject_meshes[static_cast<std::size_t>(s)];
-    TriMesh posed = apply_pose(subject_mesh, tpl, subject_params[static_cast<std::size_t>(s)], pose, options.pose_variation);
-    written[index].distortion = edge_distortion(posed, subject_mesh, edges);
+    // This scan's subject: the subject's build times this shape's nuisance, then bumps.
+    const Subject subject =
+        make_subject(tpl.skeleton, with_nuisance(subject_proportions[static_cast<std::size_t>(s)], options.shape_nuisance, rng));
+    TriMesh shaped = apply_subject(tpl, subject);
+    add_bumps(shaped, tpl, options.shape_nuisance, rng);
+    TriMesh posed = apply_pose(shaped, tpl, subject, pose, options.pose_variation);
+    written[index].distortion = edge_distortion(posed, subject_meshes[static_cast<std::size_t>(s)], edges);
     add_normal_noise(posed, options.noise_fraction * mean_edge_length(posed), rng);
     const std::string id = "s" + two_digits(s) + "_p" + two_digits(p);
     written[index].entry = write_shape(folder, id, "subject_" + two_digits(s), std::move(posed), identity, tpl.side);
@@ -878,7 +984,9 @@ void generate_faust(const std::filesystem::path& folder, const SyntheticOptions&
   manifest.description =
       "Built-in synthetic stand-in for FAUST-Reg: one humanoid template topology, " + std::to_string(subjects) +
       " subjects x " + std::to_string(poses) +
-      " poses (proportions by per-bone scaling, poses by linear blend skinning); labels are subjects; "
+      " poses (subject proportions by per-bone scaling, variation " + format_number(options.subject_variation) +
+      "; per-shape non-isometric nuisance " + format_number(options.shape_nuisance) +
+      " on girth, bone length and smooth bumps; poses by linear blend skinning); labels are subjects; "
       "correspondence is the identity onto meshes/template_human.off.";
   manifest.label_kind = "subject";
   manifest.synthetic = true;
@@ -920,9 +1028,9 @@ std::vector<int> tosca_class_sizes(int total) {
 
 void generate_tosca(const std::filesystem::path& folder, const SyntheticOptions& options, SyntheticSummary& summary) {
   const std::vector<int> sizes = tosca_class_sizes(options.tosca_shapes);
-  std::vector<std::size_t> class_indices(sizes.size());
-  std::iota(class_indices.begin(), class_indices.end(), 0);
-  const std::vector<ClassTemplate> templates = build_templates(class_indices, options, "synth_tosca");
+  const std::vector<Skeleton> all = tosca_classes(options.tosca_variant_variation, options.seed);
+  const std::vector<Skeleton> classes(all.begin(), all.begin() + static_cast<std::ptrdiff_t>(sizes.size()));
+  const std::vector<ClassTemplate> templates = build_templates(classes, options, "synth_tosca");
   for (const ClassTemplate& tpl : templates) write_template(folder, tpl);
 
   struct Job {
@@ -942,11 +1050,15 @@ void generate_tosca(const std::filesystem::path& folder, const SyntheticOptions&
     const Job& job = jobs[index];
     const ClassTemplate& tpl = templates[job.class_slot];
     Rng rng = base.split(kStreamToscaShape + 1000 * job.class_slot + static_cast<std::uint64_t>(job.index_in_class));
-    const Subject subject = make_subject(tpl.skeleton, options.subject_variation, rng);
-    const TriMesh subject_mesh = apply_subject(tpl, subject);
+    // A TOSCA class is one character: a small per-shape build spread, then the per-shape nuisance.
+    const Proportions build = random_proportions(tpl.skeleton, options.tosca_shape_variation, rng);
+    const Subject subject = make_subject(tpl.skeleton, with_nuisance(build, options.shape_nuisance, rng));
+    TriMesh shaped = apply_subject(tpl, subject);
+    add_bumps(shaped, tpl, options.shape_nuisance, rng);
     const PoseParameters pose = random_pose(tpl.skeleton, rng);
-    const TriMesh posed = apply_pose(subject_mesh, tpl, subject, pose, options.pose_variation);
-    written[index].distortion = edge_distortion(posed, subject_mesh, edges[job.class_slot]);
+    const TriMesh posed = apply_pose(shaped, tpl, subject, pose, options.pose_variation);
+    const TriMesh at_rest = apply_subject(tpl, make_subject(tpl.skeleton, build));
+    written[index].distortion = edge_distortion(posed, at_rest, edges[job.class_slot]);
     // Independent remeshing at a jittered resolution: a new topology and vertex count per shape.
     const double jitter = 1.0 + options.tosca_edge_jitter * rng.uniform(-1, 1);
     const double edge = target_edge(options) * jitter * std::sqrt(surface_area(posed));
@@ -974,7 +1086,10 @@ void generate_tosca(const std::filesystem::path& folder, const SyntheticOptions&
   manifest.description =
       "Built-in synthetic stand-in for TOSCA: " + std::to_string(jobs.size()) + " articulated shapes in " +
       std::to_string(sizes.size()) +
-      " classes, each independently remeshed; labels are classes. The correspondence file of a shape "
+      " classes (8 limb structures; near-duplicate classes: human_a/b/c differ by class-level proportions, "
+      "variation " + format_number(options.tosca_variant_variation) + ", dog/wolf by a hand-set build; per-shape build spread " +
+      format_number(options.tosca_shape_variation) + " and non-isometric nuisance " + format_number(options.shape_nuisance) +
+      "), each independently remeshed; labels are classes. The correspondence file of a shape "
       "indexes the vertices of its class template meshes/template_<label>.off (ground truth by "
       "projection onto the posed template); there is no single reference shape.";
   manifest.label_kind = "class";
@@ -1008,7 +1123,8 @@ void check_options(const SyntheticOptions& o) {
     throw InvalidInputError("synthetic options: target_edge_length must be in [0, 0.2] (area-normalised units)");
   if (o.subject_variation < 0 || o.subject_variation > 0.5 || o.pose_variation < 0 || o.pose_variation > 1.5 ||
       o.pose_subject_jitter < 0 || o.noise_fraction < 0 || o.noise_fraction > 0.05 || o.tosca_edge_jitter < 0 ||
-      o.tosca_edge_jitter > 0.5)
+      o.tosca_edge_jitter > 0.5 || o.shape_nuisance < 0 || o.shape_nuisance > 0.3 || o.tosca_shape_variation < 0 ||
+      o.tosca_shape_variation > 0.5 || o.tosca_variant_variation < 0 || o.tosca_variant_variation > 0.5)
     throw InvalidInputError("synthetic options: a variation level is out of its range");
 }
 
@@ -1052,6 +1168,33 @@ std::filesystem::path ensure_synthetic_view(const std::filesystem::path& root, c
            std::to_string(result.mean_edge_length_distortion));
   if (summary) *summary = result;
   return manifest_path;
+}
+
+TriMesh synthetic_benchmark_mesh(int target_vertices, std::uint64_t seed) {
+  if (target_vertices < 100 || target_vertices > 2000000)
+    throw InvalidInputError("synthetic_benchmark_mesh: target_vertices must be in [100, 2000000]");
+  const Skeleton human = make_human();
+  SyntheticOptions options;
+  options.seed = seed;
+  // Unit area, near-equilateral triangles: about two faces of area (√3/4) l² per vertex.
+  const double target = static_cast<double>(target_vertices);
+  const double unit_edge = std::sqrt(2.0 / (std::sqrt(3.0) * target));
+  const TriMesh dense = mesh_skeleton_dense(human, unit_edge, mesher_seed(options, 0));
+  double edge = unit_edge * std::sqrt(surface_area(dense));
+  TriMesh best;
+  for (int attempt = 0; attempt < 6; ++attempt) {
+    TriMesh mesh = synthetic_detail::isotropic_remesh(dense, edge, kRemeshIterations);
+    const double count = mesh.num_vertices();
+    if (best.num_vertices() == 0 || std::abs(count - target) < std::abs(best.num_vertices() - target)) best = std::move(mesh);
+    if (std::abs(count - target) <= 0.01 * target) break;
+    edge *= std::sqrt(count / target);  // vertex count scales as 1 / l²
+  }
+  if (std::abs(best.num_vertices() - target) > 0.01 * target)
+    log_warning("synthetic_benchmark_mesh: " + std::to_string(best.num_vertices()) + " vertices, target " +
+                std::to_string(target_vertices));
+  center_and_normalize_area(best);
+  require_valid(best, "synthetic benchmark mesh");
+  return best;
 }
 
 }  // namespace pr

@@ -4,7 +4,8 @@
 // Two views, mirroring the paper's two main benchmarks:
 //   synth_faust_reg: one humanoid class, 10 subjects × 10 poses, one shared template topology,
 //                    labels = subject, exact ground-truth correspondence (identity).
-//   synth_tosca:     all classes, ~80 shapes, each independently remeshed (varying vertex
+//   synth_tosca:     11 classes (8 limb structures, with near-duplicates like TOSCA's three
+//                    humans and dog/wolf), 80 shapes, each independently remeshed (varying vertex
 //                    counts), labels = class, ground truth by projection onto the class template.
 #include <Eigen/Core>
 #include <cstdint>
@@ -24,7 +25,12 @@ struct SyntheticOptions {
   int faust_poses = 10;
   int tosca_shapes = 80;
   // Variation levels (defaults chosen so retrieval is neither trivial nor hopeless; tunable).
-  double subject_variation = 0.15;       // per-bone length factor in 1 ± v; limb girth 1 ± 0.6 v, global girth 1 ± 0.5 v
+  // Real FAUST subjects differ subtly while each scan carries non-isometric pose nuisance, and
+  // real TOSCA has near-duplicate classes; the defaults mimic both (see synthetic.cpp).
+  double subject_variation = 0.10;       // synth_faust_reg subjects: per-bone length 1 ± v; limb girth 1 ± 0.6 v, global girth 1 ± 0.5 v
+  double shape_nuisance = 0.06;          // per shape and bone group: girth 1 ± n, length 1 ± 0.4 n; smooth bumps up to n·thickness
+  double tosca_shape_variation = 0.04;   // synth_tosca: per-shape build spread within a class (same scheme as subject_variation)
+  double tosca_variant_variation = 0.07; // synth_tosca: class-level build separating human_a/b/c (TOSCA's three humans)
   double pose_variation = 1.0;           // scales every joint's maximum rotation angle
   double pose_subject_jitter = 0.15;     // per-subject deviation from a shared pose (fraction of the range)
   double noise_fraction = 0.002;         // normal noise amplitude, fraction of the mean edge length
@@ -39,8 +45,9 @@ struct SyntheticSummary {
   int shapes = 0;
   int classes = 0;  // distinct labels (subjects for synth_faust_reg)
   double mean_vertices = 0;
-  // Mean over shapes of mean_e |l_pose − l_rest| / l_rest, posed vs. the same subject at rest on the
-  // template topology (before noise, remeshing and normalisation).
+  // Mean over shapes of mean_e |l_pose − l_rest| / l_rest, posed (with its per-shape nuisance) vs.
+  // the same subject at rest without nuisance, on the template topology (before noise, remeshing
+  // and normalisation): articulation plus the non-isometric nuisance.
   double mean_edge_length_distortion = 0;
   double seconds = 0;  // generation wall time; 0 when the cached folder was reused
 };
@@ -52,6 +59,11 @@ inline const std::vector<std::string> kSyntheticViews = {"synth_faust_reg", "syn
 std::filesystem::path ensure_synthetic_view(const std::filesystem::path& root, const std::string& view,
                                             const SyntheticOptions& options = {},
                                             SyntheticSummary* summary = nullptr);
+
+// The humanoid class template (rest pose, mean proportions), isotropically remeshed so that its
+// vertex count is within 1% of `target_vertices` (iterating on the edge length); closed,
+// validated, centred and area-normalised. For timing at a realistic size (FAUST: 6,890).
+TriMesh synthetic_benchmark_mesh(int target_vertices, std::uint64_t seed = 13);
 
 // Building blocks, exposed for tests (implemented in synthetic_mesher.cpp, the CGAL unit).
 namespace synthetic_detail {

@@ -45,6 +45,10 @@ std::string to_string(DescriptorFamily family) {
     case DescriptorFamily::hks: return "hks";
     case DescriptorFamily::wks: return "wks";
     case DescriptorFamily::sihks: return "sihks";
+    case DescriptorFamily::gmsd: return "gmsd";
+    case DescriptorFamily::hks_cheb: return "hks_cheb";
+    case DescriptorFamily::hks_pade: return "hks_pade";
+    case DescriptorFamily::hks_mr: return "hks_mr";
   }
   return "?";
 }
@@ -65,14 +69,20 @@ int descriptor_stage_version(DescriptorFamily family) {
     case DescriptorFamily::hks: return 1;
     case DescriptorFamily::wks: return 1;
     case DescriptorFamily::sihks: return 1;
+    case DescriptorFamily::gmsd: return 1;
+    case DescriptorFamily::hks_cheb: return 1;
+    case DescriptorFamily::hks_pade: return 1;
+    case DescriptorFamily::hks_mr: return 1;
   }
   return 0;
 }
 
 DescriptorSpec parse_descriptor_spec(const ConfigNode& node) {
   DescriptorSpec spec;
-  spec.family_name = node.get_choice("family", {"dgm", "hks", "wks", "sihks"}, "");
-  if (spec.family_name.empty()) node.fail("missing key 'family' (one of dgm, hks, wks, sihks)");
+  spec.family_name = node.get_choice(
+      "family", {"dgm", "hks", "wks", "sihks", "gmsd", "hks_cheb", "hks_pade", "hks_mr"}, "");
+  if (spec.family_name.empty())
+    node.fail("missing key 'family' (one of dgm, hks, wks, sihks, gmsd, hks_cheb, hks_pade, hks_mr)");
   spec.mass = parse_mass(node);
   spec.normalization = parse_normalization(node);
   node.allow({"name", "note"});
@@ -118,9 +128,44 @@ DescriptorSpec parse_descriptor_spec(const ConfigNode& node) {
       for (const std::string& m : node["moments"].as_strings()) o.moments.push_back(moment_from_string(m));
       if (o.moments.empty()) node.fail("moments must not be empty");
     }
+  } else if (spec.family_name == "hks_cheb" || spec.family_name == "hks_pade" || spec.family_name == "hks_mr") {
+    spec.family = spec.family_name == "hks_cheb"   ? DescriptorFamily::hks_cheb
+                  : spec.family_name == "hks_pade" ? DescriptorFamily::hks_pade
+                                                   : DescriptorFamily::hks_mr;
+    spec.approx_times = node["times"].as_doubles();
+    if (spec.approx_times.empty()) node.fail("times must not be empty");
+    for (double t : spec.approx_times)
+      if (!(t > 0)) node.fail("times must be positive");
+    spec.cheb.degree = static_cast<int>(node.get_int("degree", spec.cheb.degree));
+    const int probes = static_cast<int>(node.get_int("probes", spec.cheb.probes));
+    spec.cheb.probes = spec.pade.probes = probes;
+    const auto seed = static_cast<std::uint64_t>(node.get_int("seed", static_cast<std::int64_t>(spec.cheb.seed)));
+    spec.cheb.seed = spec.pade.seed = seed;
+    spec.pade.steps = static_cast<int>(node.get_int("steps", spec.pade.steps));
+    spec.mr.landmarks = static_cast<int>(node.get_int("landmarks", spec.mr.landmarks));
   } else {
     parse_spectrum(node, spec.spectrum);
-    if (spec.family_name == "hks") {
+    if (spec.family_name == "gmsd") {
+      spec.family = DescriptorFamily::gmsd;
+      const std::string signature = node.get_choice("signature", {"hks", "wks"}, "hks");
+      spec.gmsd_signature = signature == "hks" ? DescriptorFamily::hks : DescriptorFamily::wks;
+      // The signature's own options, as in descriptors.yaml's hks / wks entries.
+      if (node.has("signature_options")) {
+        nlohmann::json inner = node["signature_options"].to_json();
+        inner["family"] = signature;
+        const DescriptorSpec base = parse_descriptor_spec(
+            ConfigNode::parse(inner.dump(), node.source() + ": " + node.path() + ".signature_options"));
+        spec.hks = base.hks;
+        spec.wks = base.wks;
+      }
+      GmsdOptions& g = spec.gmsd;
+      g.log_signature = node.get_bool("log_signature", g.log_signature);
+      g.uniform_in_log_scale = node.get_bool("uniform_in_log_scale", true);
+      if (!g.uniform_in_log_scale) node.fail("uniform_in_log_scale: false needs the time values; not supported from YAML");
+      g.ring_weighting = node.get_choice("ring_weighting", {"uniform", "area"}, "uniform") == "area"
+                             ? GmsdRingWeighting::area : GmsdRingWeighting::uniform;
+      g.include_center = node.get_bool("include_center", g.include_center);
+    } else if (spec.family_name == "hks") {
       spec.family = DescriptorFamily::hks;
       HksOptions& o = spec.hks;
       o.num_times = static_cast<int>(node.get_int("count", o.num_times));
@@ -206,6 +251,32 @@ nlohmann::json DescriptorSpec::raw_key_json() const {
       j["count"] = sihks.num_frequencies;
       j["drop_dc"] = sihks.drop_dc;
       j["keep_zero_mode"] = sihks.keep_zero_mode;
+      break;
+    case DescriptorFamily::gmsd: {
+      DescriptorSpec base = *this;
+      base.family = gmsd_signature;
+      base.family_name = to_string(gmsd_signature);
+      j["signature"] = base.raw_key_json();
+      j["log_signature"] = gmsd.log_signature;
+      j["ring_weighting"] = gmsd.ring_weighting == GmsdRingWeighting::area ? "area" : "uniform";
+      j["include_center"] = gmsd.include_center;
+      break;
+    }
+    case DescriptorFamily::hks_cheb:
+      j["times"] = approx_times;
+      j["degree"] = cheb.degree;
+      j["probes"] = cheb.probes;
+      j["seed"] = cheb.seed;
+      break;
+    case DescriptorFamily::hks_pade:
+      j["times"] = approx_times;
+      j["steps"] = pade.steps;
+      j["probes"] = pade.probes;
+      j["seed"] = pade.seed;
+      break;
+    case DescriptorFamily::hks_mr:
+      j["times"] = approx_times;
+      j["landmarks"] = mr.landmarks;
       break;
   }
   return j;

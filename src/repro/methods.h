@@ -8,6 +8,8 @@
 
 #include "core/types.h"
 #include "descriptors/dgm.h"
+#include "descriptors/gmsd.h"
+#include "descriptors/heat_approximation.h"
 #include "descriptors/spectral.h"
 #include "operators/laplacian.h"
 #include "operators/spectrum.h"
@@ -16,7 +18,13 @@ namespace pr {
 
 class ConfigNode;
 
-enum class DescriptorFamily { dgm, hks, wks, sihks };
+enum class DescriptorFamily {
+  dgm, hks, wks, sihks,
+  gmsd,      // six GMSD moments over an HKS or WKS signature (gmsd_signature)
+  hks_cheb,  // eigensolver-free heat-kernel diagonal approximations at `approx_times`
+  hks_pade,
+  hks_mr,
+};
 std::string to_string(DescriptorFamily family);
 
 enum class NormalizationScope {
@@ -36,9 +44,23 @@ struct DescriptorSpec {
   HksOptions hks;
   WksOptions wks;
   SihksOptions sihks;
+  GmsdOptions gmsd;
+  DescriptorFamily gmsd_signature = DescriptorFamily::hks;  // hks or wks
+  std::vector<double> approx_times;  // hks_cheb / hks_pade / hks_mr target times
+  HksChebyshevOptions cheb;
+  HksPadeOptions pade;
+  HksMultiresolutionOptions mr;
   NormalizationScope normalization = NormalizationScope::none;
 
-  bool needs_spectrum() const { return family != DescriptorFamily::dgm || dgm.scales_from_spectrum; }
+  bool needs_spectrum() const {
+    switch (family) {
+      case DescriptorFamily::dgm: return dgm.scales_from_spectrum;
+      case DescriptorFamily::hks_cheb:
+      case DescriptorFamily::hks_pade:
+      case DescriptorFamily::hks_mr: return false;  // the point of these baselines
+      default: return true;
+    }
+  }
   // Everything that determines the raw local descriptor (not the normalisation), for cache keys.
   nlohmann::json raw_key_json() const;
   nlohmann::json to_json() const;  // raw_key_json + normalisation

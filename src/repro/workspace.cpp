@@ -70,6 +70,22 @@ Mat compute_local_descriptor(const ShapeGeometry& g, const DescriptorSpec& spec,
     case DescriptorFamily::hks: return hks(*spectrum, spec.hks);
     case DescriptorFamily::wks: return wks(*spectrum, spec.wks);
     case DescriptorFamily::sihks: return sihks(*spectrum, spec.sihks);
+    case DescriptorFamily::gmsd: {
+      const Mat signature = spec.gmsd_signature == DescriptorFamily::hks ? hks(*spectrum, spec.hks) : wks(*spectrum, spec.wks);
+      return gmsd(signature, g.graph, g.mass(spec.mass), spec.gmsd);
+    }
+    case DescriptorFamily::hks_cheb: {
+      const Vec times = Eigen::Map<const Vec>(spec.approx_times.data(), static_cast<Eigen::Index>(spec.approx_times.size()));
+      return hks_chebyshev(g.L, g.mass(spec.mass), times, spec.cheb);
+    }
+    case DescriptorFamily::hks_pade: {
+      const Vec times = Eigen::Map<const Vec>(spec.approx_times.data(), static_cast<Eigen::Index>(spec.approx_times.size()));
+      return hks_pade(g.L, g.mass(spec.mass), times, spec.pade);
+    }
+    case DescriptorFamily::hks_mr: {
+      const Vec times = Eigen::Map<const Vec>(spec.approx_times.data(), static_cast<Eigen::Index>(spec.approx_times.size()));
+      return hks_multiresolution(g.mesh, g.graph, g.L, g.mass(spec.mass), times, spec.mr);
+    }
   }
   throw std::logic_error("unknown descriptor family");
 }
