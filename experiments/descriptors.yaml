@@ -90,3 +90,66 @@ sihks:
   # denominator from being dominated by lambda_1 at large tau (without it sc grows like lambda_1 t).
   keep_zero_mode: true
   normalization: none
+
+# --- Extended baselines (paper, "Moment and heat-approximation baselines"; tab:extended-baselines) ---
+
+gmsd_hks:
+  family: gmsd
+  # Paper: "a six-term GMSD-style baseline from the public definition: temporal mean, variance and
+  # skewness over the signature scale axis, plus one-ring conditional expectation and variance".
+  # No public code exists (METHODS.md §5); the open choices are pinned here:
+  signature: hks
+  signature_options: {count: 24, grid: pyfm, keep_zero_mode: true, scaled: true}  # the `hks` entry above
+  mass: barycentric
+  spectrum: {count: 48, shift: -0.01}
+  # log(s): HKS spans orders of magnitude over t, so raw-value moments would be dominated by the
+  # smallest times; in log space a global factor only shifts the mean.
+  log_signature: true
+  uniform_in_log_scale: true   # the HKS/WKS grids are log-spaced: uniform sample weights
+  ring_weighting: uniform      # one-ring statistics as plain neighbourhood averages
+  include_center: true         # x belongs to N(x) (closed star)
+  normalization: none
+
+gmsd_wks:
+  family: gmsd
+  signature: wks
+  signature_options: {count: 24, grid: aubry, variance_factor: 6.0, zero_cutoff: 1.0e-5, scaled: true}
+  mass: barycentric
+  spectrum: {count: 48, shift: -0.01}
+  log_signature: true
+  uniform_in_log_scale: true
+  ring_weighting: uniform
+  include_center: true
+  normalization: none
+
+# Paper, Implementation defaults: "The heat-approximation baselines use the same four reported
+# scales, 24 target times, 8 Hutchinson probes, Chebyshev degree 24, 4 backward-Euler/Pade steps,
+# and 384 landmarks". tab:extended-timing lists local dim 4 for Cheb/Pade and 24 for the MR proxy,
+# so Cheb and Pade run at the four DGM scales and the MR proxy at 24 times.
+hks_cheb:
+  family: hks_cheb
+  mass: barycentric
+  times: [0.01, 0.03, 0.07, 0.15]
+  degree: 24
+  probes: 8
+  seed: 13
+  normalization: none
+
+hks_pade:
+  family: hks_pade
+  mass: barycentric
+  times: [0.01, 0.03, 0.07, 0.15]
+  steps: 4
+  probes: 8
+  seed: 13
+  normalization: none
+
+hks_mr:
+  family: hks_mr
+  mass: barycentric
+  # 24 times, geometric with ratio 1.206, over the range pyFM's grid gives on unit-area meshes (4 ln10/lambda_48
+  # to 4 ln10/lambda_1); no spectrum may be computed for this baseline, so the range is fixed.
+  times: [0.0150, 0.0181, 0.0218, 0.0263, 0.0317, 0.0383, 0.0462, 0.0557, 0.0672, 0.0811, 0.0978, 0.1180,
+          0.1424, 0.1717, 0.2072, 0.2500, 0.3016, 0.3639, 0.4390, 0.5297, 0.6390, 0.7710, 0.9302, 1.1223]
+  landmarks: 384
+  normalization: none

@@ -4,7 +4,9 @@
 
 namespace pr::experiments {
 
+ExperimentOutput run_method_grid(ExperimentContext& context);  // methods × datasets, mAP / top-1
 ExperimentOutput run_tab_fair_vlad(ExperimentContext& context);
+ExperimentOutput run_tab_extended_baselines(ExperimentContext& context);
 ExperimentOutput run_tab_native(ExperimentContext& context);
 ExperimentOutput run_tab_efficiency(ExperimentContext& context);
 ExperimentOutput run_tab_datasets(ExperimentContext& context);

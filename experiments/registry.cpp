@@ -9,6 +9,7 @@ void register_paper_experiments() {
   done = true;
   register_experiment({"tab:fair-vlad", run_tab_fair_vlad});
   register_experiment({"tab:native", run_tab_native});
+  register_experiment({"tab:extended-baselines", run_tab_extended_baselines});
   register_experiment({"tab:efficiency", run_tab_efficiency});
   register_experiment({"tab:datasets", run_tab_datasets});
 }

@@ -1,10 +1,11 @@
-// tab:fair-vlad: every descriptor through the same VLAD (16 clusters) + PCA-96 + cosine protocol.
+// tab:fair-vlad and tab:extended-baselines: every descriptor through the same VLAD (16 clusters)
+// + PCA-96 + cosine protocol; rows = methods, columns = datasets, cells = mAP / top-1.
 #include "common.h"
 #include "experiments.h"
 
 namespace pr::experiments {
 
-ExperimentOutput run_tab_fair_vlad(ExperimentContext& context) {
+ExperimentOutput run_method_grid(ExperimentContext& context) {
   const ConfigNode& config = context.config;
   auto columns = read_dataset_columns(context, config["datasets"]);
   const auto methods = read_methods(context, config["methods"]);
@@ -25,7 +26,7 @@ ExperimentOutput run_tab_fair_vlad(ExperimentContext& context) {
   const nlohmann::json published = published_values(context);
 
   Table table;
-  table.label = "tab:fair-vlad";
+  table.label = context.label;
   table.caption = config["caption"].as_string();
   table.columns.push_back(Column{"method", {}, "l", false});
   for (const auto& column : columns)
@@ -51,4 +52,9 @@ ExperimentOutput run_tab_fair_vlad(ExperimentContext& context) {
   return output;
 }
 
+}  // namespace pr::experiments
+
+namespace pr::experiments {
+ExperimentOutput run_tab_fair_vlad(ExperimentContext& context) { return run_method_grid(context); }
+ExperimentOutput run_tab_extended_baselines(ExperimentContext& context) { return run_method_grid(context); }
 }  // namespace pr::experiments

@@ -16,6 +16,7 @@
 #include "commands.h"
 #include "core/errors.h"
 #include "core/fs.h"
+#include "core/parallel.h"
 #include "data/synthetic.h"
 #include "descriptors/dgm.h"
 #include "descriptors/spectral.h"
@@ -41,7 +42,8 @@ double median_seconds(int repeats, const std::function<void()>& body) {
   return times[times.size() / 2];
 }
 
-// The bare lower bound of the DGM field stage: assemble, factorise and block-solve each scale.
+// The bare lower bound of the DGM field stage: assemble, factorise and block-solve each scale,
+// with the same parallelism over scales as compute_dgm (so the ratio compares like with like).
 void bare_field_stage(const ShapeGeometry& g, const DgmOptions& options, const std::vector<int>& seeds) {
   const int n = g.mesh.num_vertices();
   const double sign = options.heat.system == HeatSystem::as_written ? 1.0 : -1.0;
@@ -53,12 +55,13 @@ void bare_field_stage(const ShapeGeometry& g, const DgmOptions& options, const s
   Mat rhs = Mat::Zero(n, static_cast<Eigen::Index>(seeds.size()));
   for (std::size_t i = 0; i < seeds.size(); ++i) rhs(seeds[i], static_cast<Eigen::Index>(i)) = 1.0;
   const SparseMatrix M = SparseMatrix(g.mass(MassType::barycentric).asDiagonal());
-  for (double t : options.heat.scales) {
+  parallel_for(options.heat.scales.size(), [&](std::size_t j) {
+    const double t = options.heat.scales[j];
     const SparseMatrix A = M + (sign * t) * g.L + options.heat.epsilon * identity;
     const SparseFactorization factor(A, kind);
     const Mat u = factor.solve(rhs);
     if (!u.allFinite()) throw NumericalError("bench: non-finite solve");
-  }
+  });
 }
 
 }  // namespace
@@ -78,8 +81,8 @@ int bench_command(const GlobalOptions& global, const BenchOptions& options) {
   const int repeats = std::max(1, options.repeats);
   nlohmann::json report = {{"mesh", source}, {"vertices", mesh.num_vertices()}, {"faces", mesh.num_faces()},
                            {"repeats", repeats}, {"threads", global.threads}};
-  std::cout << fmt::format("bench: {} ({} vertices, {} faces), median of {} runs\n", source, mesh.num_vertices(),
-                           mesh.num_faces(), repeats);
+  std::cout << fmt::format("bench: {} ({} vertices, {} faces), median of {} runs, {} threads\n", source,
+                           mesh.num_vertices(), mesh.num_faces(), repeats, thread_count());
 
   ShapeGeometry g;
   const double t_operators = median_seconds(repeats, [&] { g = make_geometry(mesh); });

@@ -3,6 +3,8 @@
 #include <map>
 
 #include <algorithm>
+#include <cstring>
+#include <optional>
 
 #include "core/errors.h"
 #include "core/parallel.h"
@@ -136,11 +138,85 @@ void open_datasets(ExperimentContext& context, std::vector<DatasetColumn>& colum
   }
 }
 
+namespace {
+
+constexpr int kEncoderStageVersion = 1;
+
+void append_matrix(std::string& out, const Mat& m) {
+  const std::string bytes = serialize_matrix(m);
+  const std::uint64_t size = bytes.size();
+  out.append(reinterpret_cast<const char*>(&size), sizeof(size));
+  out += bytes;
+}
+
+Mat take_matrix(const std::string& in, std::size_t& at) {
+  std::uint64_t size = 0;
+  if (at + sizeof(size) > in.size()) throw std::runtime_error("encoder blob truncated");
+  std::memcpy(&size, in.data() + at, sizeof(size));
+  at += sizeof(size);
+  if (at + size > in.size()) throw std::runtime_error("encoder blob truncated");
+  Mat m = deserialize_matrix(in.substr(at, size));
+  at += size;
+  return m;
+}
+
+// Fitted codebook + projection as one cache blob: [centroids][pca mean][pca components][pca variances].
+std::string serialize_encoder(const FittedEncoder& e) {
+  std::string out;
+  append_matrix(out, e.codebook ? e.codebook->centroids : Mat());
+  append_matrix(out, e.pca ? Mat(e.pca->mean) : Mat());
+  append_matrix(out, e.pca ? e.pca->components : Mat());
+  append_matrix(out, e.pca ? Mat(e.pca->variances) : Mat());
+  return out;
+}
+
+FittedEncoder deserialize_encoder(const std::string& blob, const AggregationProtocol& protocol) {
+  FittedEncoder e;
+  e.protocol = protocol;
+  std::size_t at = 0;
+  const Mat centroids = take_matrix(blob, at);
+  const Mat mean = take_matrix(blob, at), components = take_matrix(blob, at), variances = take_matrix(blob, at);
+  if (protocol.kind == AggregationKind::vlad) {
+    e.codebook = KMeansModel{};
+    e.codebook->centroids = centroids;
+  }
+  if (protocol.pca_dimensions > 0) {
+    e.pca = PcaModel{};
+    e.pca->mean = mean.col(0);
+    e.pca->components = components;
+    e.pca->variances = variances.col(0);
+    e.pca->whiten = protocol.pca_whiten;
+  }
+  return e;
+}
+
+}  // namespace
+
 RetrievalRun run_retrieval(Workspace& workspace, const Manifest& dataset, const DescriptorSpec& spec,
                            const AggregationProtocol& protocol, const std::vector<int>& fit) {
   const std::vector<Mat> locals = workspace.local_descriptors(dataset, spec, fit);
+  std::optional<StageTimer> timer;
+  if (workspace.record()) timer.emplace(*workspace.record(), "aggregate+retrieval:" + to_string(protocol.kind));
+  // The fitted codebook + projection is a cache entry keyed by the fitting shapes' descriptor keys,
+  // the normalisation and the protocol, so re-runs and other tables with the same fit reuse it.
+  std::vector<std::string> upstream;
+  const std::size_t n = dataset.shapes.size();
+  if (fit.empty())
+    for (std::size_t i = 0; i < n; ++i) upstream.push_back(workspace.descriptor_key(dataset, i, spec));
+  else
+    for (int i : fit) upstream.push_back(workspace.descriptor_key(dataset, static_cast<std::size_t>(i), spec));
+  // Dataset-scope normalisations are fitted on the same shapes, so all shapes' keys matter then.
+  if (!fit.empty() && spec.normalization != NormalizationScope::none && spec.normalization != NormalizationScope::per_shape)
+    for (std::size_t i = 0; i < n; ++i) upstream.push_back(workspace.descriptor_key(dataset, i, spec));
+  const nlohmann::json config = {{"protocol", to_json(protocol)},
+                                 {"normalization", to_string(spec.normalization)},
+                                 {"fit", fit}};
+  const std::string key = cache_key("encoder", kEncoderStageVersion, config, upstream);
   RetrievalRun run;
-  run.encoder = fit_encoder(locals, fit, protocol);
+  const std::string blob = workspace.cache().blob("encoder", key, [&] {
+    return serialize_encoder(fit_encoder(locals, fit, protocol));
+  });
+  run.encoder = deserialize_encoder(blob, protocol);
   run.codes = run.encoder.encode(locals);
   run.scores = evaluate_retrieval(cosine_distance_matrix(run.codes), dataset.label_indices());
   return run;
@@ -153,11 +229,11 @@ nlohmann::json heat_resonance_report(Workspace& workspace, const Manifest& datas
   std::vector<int> beyond(scales.size(), 0);  // 1/t above the largest computed eigenvalue
   std::vector<std::vector<char>> above(scales.size(), std::vector<char>(n, 0));
   parallel_for(n, [&](std::size_t i) {
-    const auto spectrum = workspace.spectrum(dataset, i, SpectrumOptions{}, spec.mass);
+    const Vec values = workspace.eigenvalues(dataset, i, SpectrumOptions{}, spec.mass);
     for (std::size_t j = 0; j < scales.size(); ++j) {
       const double inverse = 1.0 / scales[j];
-      distance[j][i] = (spectrum->values.array() - inverse).abs().minCoeff();
-      above[j][i] = inverse > spectrum->values.maxCoeff();
+      distance[j][i] = (values.array() - inverse).abs().minCoeff();
+      above[j][i] = inverse > values.maxCoeff();
     }
   });
   nlohmann::json report = {{"system", to_string(spec.dgm.heat.system)},

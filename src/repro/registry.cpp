@@ -125,7 +125,7 @@ RunResult run_experiment(const std::string& label, const RunOptions& options, Wo
   const std::string config_text = read_file(config_path);
 
   RunRecord record(label, entry.kind);
-  ExperimentContext context{workspace, record, ConfigNode::parse(config_text, config_path.string()),
+  ExperimentContext context{label, workspace, record, ConfigNode::parse(config_text, config_path.string()),
                             config_path, options.experiments_dir, options.datasets,
                             options.output_dir / "figures"};
   record.set("config_path", config_path.string());
@@ -134,7 +134,15 @@ RunResult run_experiment(const std::string& label, const RunOptions& options, Wo
   log_info("[" + label + "] running " + module + " with " + config_path.string());
 
   const auto cache_before = workspace.cache().stats();
-  ExperimentOutput output = experiment->run(context);
+  workspace.set_record(&record);
+  ExperimentOutput output;
+  try {
+    output = experiment->run(context);
+  } catch (...) {
+    workspace.set_record(nullptr);
+    throw;
+  }
+  workspace.set_record(nullptr);
 
   RunResult result;
   result.label = label;

@@ -28,6 +28,7 @@ const std::vector<CatalogueEntry>& paper_catalogue();
 std::string module_name(const std::string& label);  // "tab:fair-vlad" -> "tab_fair_vlad"
 
 struct ExperimentContext {
+  std::string label;                       // the table/figure being made
   Workspace& workspace;
   RunRecord& record;
   ConfigNode config;                       // the experiment's literate YAML

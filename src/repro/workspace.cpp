@@ -1,6 +1,7 @@
 #include "repro/workspace.h"
 
 #include <chrono>
+#include <optional>
 
 #include "core/errors.h"
 #include "core/log.h"
@@ -164,6 +165,16 @@ std::shared_ptr<const Spectrum> Workspace::spectrum(const Manifest& dataset, std
   return std::make_shared<const Spectrum>(unpack_spectrum(packed));
 }
 
+Vec Workspace::eigenvalues(const Manifest& dataset, std::size_t index, const SpectrumOptions& options,
+                           MassType mass) {
+  const ShapeGeometry& g = geometry(dataset, index);
+  const std::string key = cache_key("eigenvalues", kSpectrumStageVersion, {{"of", spectrum_key(g, options, mass)}});
+  const Mat values = cache_.matrix("eigenvalues", key, [&] {
+    return Mat(this->spectrum(dataset, index, options, mass)->values);
+  });
+  return values.col(0);
+}
+
 std::string Workspace::raw_descriptor_key(const ShapeGeometry& g, const DescriptorSpec& spec) const {
   return cache_key("descriptor-" + to_string(spec.family), descriptor_stage_version(spec.family),
                    spec.raw_key_json(), {g.hash});
@@ -181,6 +192,10 @@ Mat Workspace::compute_raw(const ShapeGeometry& g, const Spectrum* spectrum, con
     *details = {{"seeds", result.seeds}, {"scales", result.scales}, {"raw_response_stats", stats}};
   }
   return result.moments;
+}
+
+std::string Workspace::descriptor_key(const Manifest& dataset, std::size_t index, const DescriptorSpec& spec) {
+  return raw_descriptor_key(geometry(dataset, index), spec);
 }
 
 Mat Workspace::raw_local_descriptor(const Manifest& dataset, std::size_t index, const DescriptorSpec& spec) {
@@ -212,6 +227,8 @@ std::vector<Mat> Workspace::local_descriptors(const Manifest& dataset, const Des
                                               const std::vector<int>& fit_indices) {
   const std::size_t n = dataset.shapes.size();
   std::vector<Mat> locals(n);
+  std::optional<StageTimer> timer;
+  if (record_) timer.emplace(*record_, "descriptors:" + to_string(spec.family) + ":" + dataset.name);
   {
     Progress progress("descriptors " + to_string(spec.family) + " " + dataset.name, n, "shapes");
     parallel_for(n, [&](std::size_t i) {

@@ -49,6 +49,8 @@ class Workspace {
   const WorkspaceOptions& options() const { return options_; }
   Cache& cache() { return cache_; }
   RunRecord* record() { return record_; }
+  // Stage timings go to this record (the runner sets it for each experiment of `paper_repro all`).
+  void set_record(RunRecord* record) { record_ = record; }
 
   static bool is_synthetic_name(const std::string& name);
   // Why a dataset cannot be used ("" if it can): e.g. "not prepared: run `paper_repro data prepare kids --raw <dir>`".
@@ -59,9 +61,13 @@ class Workspace {
   const ShapeGeometry& geometry(const Manifest& dataset, std::size_t index);
   std::shared_ptr<const Spectrum> spectrum(const Manifest& dataset, std::size_t index,
                                            const SpectrumOptions& options, MassType mass);
+  // The eigenvalues alone, cached as their own small entry (diagnostics need only these).
+  Vec eigenvalues(const Manifest& dataset, std::size_t index, const SpectrumOptions& options, MassType mass);
 
   // The raw (unnormalised) local descriptor of one shape: #V×d, cached on disk.
   Mat raw_local_descriptor(const Manifest& dataset, std::size_t index, const DescriptorSpec& spec);
+  // Cache key of a shape's raw local descriptor (upstream key of fitted models such as codebooks).
+  std::string descriptor_key(const Manifest& dataset, std::size_t index, const DescriptorSpec& spec);
   // DGM side outputs (seeds, raw response statistics per scale) of the cached computation.
   nlohmann::json dgm_details(const Manifest& dataset, std::size_t index, const DescriptorSpec& spec);
 
