@@ -81,7 +81,7 @@ int run_all(const GlobalOptions& global) {
   int failures = 0, ran = 0;
   for (const auto& entry : paper_catalogue()) {
     if (!is_implemented(entry.label)) {
-      log_info("[all] skipping " + entry.label + " (not implemented yet)");
+      log_info("[all] skipping " + entry.label + " (no experiment module yet)");
       continue;
     }
     try {

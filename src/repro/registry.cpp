@@ -115,7 +115,7 @@ RunResult run_experiment(const std::string& label, const RunOptions& options, Wo
   const CatalogueEntry& entry = catalogue_entry(label);
   const Experiment* experiment = find_experiment(label);
   if (!experiment)
-    throw UnknownNameError(entry.kind + " " + label + " is not implemented yet (`paper_repro list` shows the status)");
+    throw UnknownNameError(entry.kind + " " + label + " has no experiment module yet (`paper_repro list` shows the status)");
   const auto start = std::chrono::steady_clock::now();
   const std::string module = module_name(label);
   const std::filesystem::path config_path =
