@@ -28,6 +28,8 @@ methods:
 
 aggregation:
   kind: vlad
+  # Codebook: k-means++ seeding + Lloyd iterations, the project's own small implementation
+  # (src/aggregate/kmeans.h), chosen so the fit is readable and bitwise thread-independent.
   clusters: 16              # paper: VLAD with 16 clusters
   seed: 13                  # paper: runtime seed 13 (k-means++ initialisation)
   restarts: 1               # one k-means++ initialisation; tab:vlad-repeat measures the variance

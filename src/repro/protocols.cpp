@@ -272,6 +272,11 @@ void describe_datasets(ExperimentContext& context, const std::vector<DatasetColu
       d["classes"] = m.num_classes();
       d["manifest_sha256"] = sha256_file(m.folder / "manifest.yaml");
       d["generator"] = m.generator;
+      if (const auto summary = context.workspace.synthetic_summary(column.name))
+        d["synthetic_summary"] = {{"shapes", summary->shapes},
+                                  {"classes", summary->classes},
+                                  {"mean_vertices", summary->mean_vertices},
+                                  {"mean_edge_length_distortion", summary->mean_edge_length_distortion}};
       if (m.synthetic)
         output.header_lines.push_back(column.name +
                                       ": built-in synthetic stand-in for " + column.role +

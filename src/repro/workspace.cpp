@@ -124,8 +124,11 @@ const Manifest& Workspace::dataset(const std::string& name) {
   std::filesystem::path manifest_path;
   if (is_synthetic_name(name)) {
     const auto start = std::chrono::steady_clock::now();
-    manifest_path = ensure_synthetic_view(options_.cache_root / "synthetic", name, options_.synthetic);
+    SyntheticSummary summary;
+    manifest_path = ensure_synthetic_view(options_.cache_root / "synthetic", name, options_.synthetic, &summary);
     if (record_) record_->add_stage_time("synthetic:" + name, seconds_since(start));
+    std::lock_guard lock(mutex_);
+    synthetic_summaries_[name] = summary;
   } else {
     manifest_path = options_.data_root / name / "manifest.yaml";
   }
@@ -133,6 +136,13 @@ const Manifest& Workspace::dataset(const std::string& name) {
   std::lock_guard lock(mutex_);
   auto [it, inserted] = datasets_.emplace(name, std::move(manifest));
   return *it->second;
+}
+
+std::optional<SyntheticSummary> Workspace::synthetic_summary(const std::string& name) const {
+  std::lock_guard lock(mutex_);
+  auto it = synthetic_summaries_.find(name);
+  if (it == synthetic_summaries_.end()) return std::nullopt;
+  return it->second;
 }
 
 const ShapeGeometry& Workspace::geometry(const Manifest& dataset, std::size_t index) {

@@ -57,6 +57,8 @@ class Workspace {
   std::string unavailable_reason(const std::string& name) const;
   // The dataset's manifest (synthetic views are generated on first use). DatasetError if missing.
   const Manifest& dataset(const std::string& name);
+  // Generation summary of a synthetic view opened by dataset() (shapes, vertices, edge distortion).
+  std::optional<SyntheticSummary> synthetic_summary(const std::string& name) const;
 
   const ShapeGeometry& geometry(const Manifest& dataset, std::size_t index);
   std::shared_ptr<const Spectrum> spectrum(const Manifest& dataset, std::size_t index,
@@ -89,8 +91,9 @@ class Workspace {
   WorkspaceOptions options_;
   Cache cache_;
   RunRecord* record_;
-  std::mutex mutex_;
+  mutable std::mutex mutex_;
   std::map<std::string, std::unique_ptr<Manifest>> datasets_;
+  std::map<std::string, SyntheticSummary> synthetic_summaries_;
   std::map<std::string, std::shared_ptr<const ShapeGeometry>> geometry_;  // key: dataset/index
   std::map<std::string, std::mutex> geometry_locks_;
 };
