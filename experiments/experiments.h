@@ -10,6 +10,7 @@ ExperimentOutput run_tab_extended_baselines(ExperimentContext& context);
 ExperimentOutput run_tab_native(ExperimentContext& context);
 ExperimentOutput run_tab_efficiency(ExperimentContext& context);
 ExperimentOutput run_tab_datasets(ExperimentContext& context);
+ExperimentOutput run_tab_heat_response_diagnostics(ExperimentContext& context);
 
 }  // namespace pr::experiments
 

@@ -12,6 +12,7 @@ void register_paper_experiments() {
   register_experiment({"tab:extended-baselines", run_tab_extended_baselines});
   register_experiment({"tab:efficiency", run_tab_efficiency});
   register_experiment({"tab:datasets", run_tab_datasets});
+  register_experiment({"tab:heat-response-diagnostics", run_tab_heat_response_diagnostics});
 }
 
 }  // namespace pr

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <map>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -218,4 +220,20 @@ TEST_CASE("bad meshes and missing downloads fail with the file and the reason") 
   const Outcome unknown = run(roots + "data prepare kidz --raw " + (dir / "raw").string());
   CHECK(unknown.exit_code != 0);
   CHECK(unknown.output.find("kidz") != std::string::npos);
+}
+
+TEST_CASE("tab:heat-response-diagnostics separates the two signs of L (METHODS.md §12)") {
+  const fs::path dir = scratch("heat-response");
+  const Outcome out = run(kSmall + "--cache-dir " + (dir / "cache").string() + " --out " + (dir / "out").string() +
+                          " table tab:heat-response-diagnostics");
+  REQUIRE_MESSAGE(out.exit_code == 0, out.output);
+  const auto record = nlohmann::json::parse(slurp(dir / "out" / "tables" / "tab_heat_response_diagnostics.json"));
+  for (const std::string role : {"faust_reg", "tosca"}) {
+    const auto& paper = record["values"][role]["M - tL (paper)"]["reproduced"];
+    const auto& written = record["values"][role]["M + tL (as written)"]["reproduced"];
+    // The indefinite system gives the paper's "roughly half negative" responses; the SPD one almost none.
+    CHECK(paper["mean_negative_fraction"].get<double>() > 0.3);
+    CHECK(paper["min_response"].get<double>() < -100.0);
+    CHECK(written["mean_negative_fraction"].get<double>() < 0.01);
+  }
 }
