@@ -28,18 +28,6 @@ namespace {
 
 using namespace pr;
 
-// new vertex i is old vertex perm[i]; faces are renumbered accordingly.
-TriMesh permuted_mesh(const TriMesh& mesh, const std::vector<int>& perm) {
-  std::vector<int> old_to_new(perm.size());
-  for (std::size_t i = 0; i < perm.size(); ++i) old_to_new[static_cast<std::size_t>(perm[i])] = static_cast<int>(i);
-  TriMesh out;
-  out.V.resize(mesh.V.rows(), 3);
-  for (std::size_t i = 0; i < perm.size(); ++i) out.V.row(static_cast<Eigen::Index>(i)) = mesh.V.row(perm[i]);
-  out.F = mesh.F;
-  for (Eigen::Index f = 0; f < out.F.rows(); ++f)
-    for (int c = 0; c < 3; ++c) out.F(f, c) = old_to_new[static_cast<std::size_t>(mesh.F(f, c))];
-  return out;
-}
 
 DgmResult dgm_of(const TriMesh& mesh, const DgmOptions& options) {
   return compute_dgm(mesh, cotan_stiffness(mesh), lumped_mass(mesh), edge_graph(mesh), options);
@@ -54,7 +42,7 @@ PermutationCheck permutation_check(const TriMesh& mesh, const DgmOptions& option
   Rng rng(seed);
   const std::vector<int> perm = random_permutation(mesh.num_vertices(), rng);
   const DgmResult original = dgm_of(mesh, options);
-  const DgmResult relabelled = dgm_of(permuted_mesh(mesh, perm), options);
+  const DgmResult relabelled = dgm_of(test::permuted_mesh(mesh, perm), options);
   Mat mapped_back(original.moments.rows(), original.moments.cols());
   for (std::size_t i = 0; i < perm.size(); ++i)
     mapped_back.row(perm[i]) = relabelled.moments.row(static_cast<Eigen::Index>(i));
@@ -214,67 +202,6 @@ TEST_CASE("DGM on a real scanned mesh is invariant to vertex numbering") {
   const PermutationCheck check = permutation_check(mesh, options, 5);
   CHECK(check.same_seeds);
   CHECK(check.relative_error <= 1e-9);
-}
-
-// Timing of compute_dgm against its bare lower bound (4 factorisations + 4 block solves of 24
-// columns), one thread, best of 5 in thread CPU time (the 2-core machine is shared, so wall time
-// measures the other jobs). Not part of the suite: run with
-// `descriptors_test --no-skip -tc="*timing*"`.
-TEST_CASE("DGM timing on a ~7k-vertex mesh" * doctest::skip()) {
-  TriMesh mesh = load_mesh(test::cgal_mesh("lion.off"));
-  center_and_normalize_area(mesh);
-  const SparseMatrix L = cotan_stiffness(mesh);
-  const Vec mass = lumped_mass(mesh);
-  const EdgeGraph graph = edge_graph(mesh);
-  const int previous_threads = thread_count();
-  set_thread_count(1);
-  limit_blas_threads();
-  const auto thread_seconds = [] {
-    timespec now{};
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
-    return static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec);
-  };
-  const auto since = [&](double start) { return thread_seconds() - start; };
-  const int repeats = 5;
-  for (const HeatSystem system : {HeatSystem::as_written, HeatSystem::paper}) {
-    for (const SeedMode mode : {SeedMode::euclidean_deterministic, SeedMode::geodesic_deterministic}) {
-      DgmOptions options;
-      options.heat.system = system;
-      options.seed_mode = mode;
-      const FactorizationKind kind =
-          system == HeatSystem::as_written ? options.heat.spd_factorization : options.heat.indefinite_factorization;
-      const double sign = system == HeatSystem::as_written ? 1.0 : -1.0;
-      const std::vector<int> seeds = farthest_point_seeds(mesh, graph, 24, mode);
-      Mat rhs = Mat::Zero(mesh.num_vertices(), 24);
-      for (int i = 0; i < 24; ++i) rhs(seeds[static_cast<std::size_t>(i)], i) = 1.0;
-      std::vector<SparseMatrix> systems;
-      for (const double t : options.heat.scales) {
-        SparseMatrix A = sign * t * L;
-        for (Eigen::Index i = 0; i < mass.size(); ++i) A.coeffRef(i, i) += mass(i) + options.heat.epsilon;
-        systems.push_back(A);
-      }
-      double best_dgm = 1e300, best_bound = 1e300, best_seeds = 1e300;
-      for (int r = 0; r < repeats; ++r) {
-        double t0 = thread_seconds();
-        const DgmResult dgm = compute_dgm(mesh, L, mass, graph, options);
-        best_dgm = std::min(best_dgm, since(t0));
-        t0 = thread_seconds();
-        CHECK(farthest_point_seeds(mesh, graph, 24, mode) == dgm.seeds);
-        best_seeds = std::min(best_seeds, since(t0));
-        t0 = thread_seconds();
-        for (const SparseMatrix& A : systems) {
-          const SparseFactorization factor(A, kind);
-          CHECK(factor.solve(rhs).rows() == mesh.num_vertices());
-        }
-        best_bound = std::min(best_bound, since(t0));
-      }
-      std::printf("%s/%s, %d vertices, 1 thread, CPU time: compute_dgm %.4f s, its seed selection %.4f s, "
-                  "bound (4 factorisations + 4 solves) %.4f s\n",
-                  to_string(system).c_str(), to_string(mode).c_str(), mesh.num_vertices(), best_dgm, best_seeds,
-                  best_bound);
-    }
-  }
-  set_thread_count(previous_threads);
 }
 
 // --- DGM field modes, adaptive scales, tensor branch, PCA whitening (field ablations) ---
@@ -454,41 +381,6 @@ TEST_CASE("PcaWhitener: identity covariance on its fitting data, deterministic, 
   CHECK(Z.col(d).cwiseAbs().maxCoeff() <= 1e-3);
   CHECK_THROWS_AS(whitener.apply(with_constant), InvalidInputError);
   CHECK_THROWS_AS(PcaWhitener::fit(Mat(0, 3)), InvalidInputError);
-}
-
-// Timing of the field modes on a ~3.6k-vertex mesh, 24 seeds, one thread, best of 3 (thread CPU
-// time). Not part of the suite: `descriptors_test --no-skip -tc="*field-mode timing*"`.
-TEST_CASE("DGM field-mode timing" * doctest::skip()) {
-  TriMesh mesh = load_mesh(test::cgal_mesh("retinal.off"));
-  center_and_normalize_area(mesh);
-  const SparseMatrix L = cotan_stiffness(mesh);
-  const Vec mass = lumped_mass(mesh);
-  const EdgeGraph graph = edge_graph(mesh);
-  const int previous_threads = thread_count();
-  set_thread_count(1);
-  limit_blas_threads();
-  const auto thread_seconds = [] {
-    timespec now{};
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
-    return static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec);
-  };
-  for (const DgmField field : {DgmField::implicit_heat, DgmField::graph_geodesic, DgmField::heat_method_geodesic}) {
-    for (const bool tensor : {false, true}) {
-      DgmOptions options;
-      options.field = field;
-      options.tensor_branch = tensor;
-      double best = 1e300;
-      for (int r = 0; r < 3; ++r) {
-        const double t0 = thread_seconds();
-        const DgmResult dgm = compute_dgm(mesh, L, mass, graph, options);
-        best = std::min(best, thread_seconds() - t0);
-        CHECK(dgm.moments.allFinite());
-      }
-      std::printf("%s%s, %d vertices, 24 seeds, 1 thread: compute_dgm %.4f s CPU\n", to_string(field).c_str(),
-                  tensor ? " + tensor" : "", mesh.num_vertices(), best);
-    }
-  }
-  set_thread_count(previous_threads);
 }
 
 // --- spectral descriptors (HKS/WKS/SI-HKS) ---

@@ -49,18 +49,6 @@ TriMesh bumpy_sphere(int levels, std::uint64_t seed) {
   return mesh;
 }
 
-// new vertex i is old vertex perm[i]; faces are renumbered accordingly.
-TriMesh permuted(const TriMesh& mesh, const std::vector<int>& perm) {
-  std::vector<int> old_to_new(perm.size());
-  for (std::size_t i = 0; i < perm.size(); ++i) old_to_new[static_cast<std::size_t>(perm[i])] = static_cast<int>(i);
-  TriMesh out;
-  out.V.resize(mesh.V.rows(), 3);
-  for (std::size_t i = 0; i < perm.size(); ++i) out.V.row(static_cast<Eigen::Index>(i)) = mesh.V.row(perm[i]);
-  out.F = mesh.F;
-  for (Eigen::Index f = 0; f < out.F.rows(); ++f)
-    for (int c = 0; c < 3; ++c) out.F(f, c) = old_to_new[static_cast<std::size_t>(mesh.F(f, c))];
-  return out;
-}
 
 Vec euclidean_nearest_seed_distance(const TriMesh& mesh, const std::vector<int>& seeds) {
   Vec d = Vec::Constant(mesh.num_vertices(), std::numeric_limits<double>::infinity());
@@ -157,7 +145,7 @@ TEST_CASE("deterministic seeds break exact ties lexicographically and ignore ver
 
   Rng rng(7);
   const std::vector<int> perm = random_permutation(mesh.num_vertices(), rng);
-  const TriMesh shuffled = permuted(mesh, perm);
+  const TriMesh shuffled = test::permuted_mesh(mesh, perm);
   const EdgeGraph shuffled_graph = edge_graph(shuffled);
   for (const SeedMode mode : {SeedMode::euclidean_deterministic, SeedMode::geodesic_deterministic}) {
     CAPTURE(to_string(mode));

@@ -384,35 +384,3 @@ TEST_CASE("limit_blas_threads pins OpenBLAS to one thread") {
     MESSAGE("BLAS is not OpenBLAS; nothing to pin");
   }
 }
-
-// Timings for the report, not a test: run with `operators_test --no-skip -tc=timing*`.
-TEST_CASE("timing of the operator stages" * doctest::skip()) {
-  pr::limit_blas_threads();
-  // Process CPU time: single-threaded BLAS, and it is far less disturbed by a busy machine than wall time.
-  auto now = [] { return std::clock(); };
-  auto seconds = [](std::clock_t a, std::clock_t b) { return static_cast<double>(b - a) / CLOCKS_PER_SEC; };
-  std::vector<NamedMesh> meshes = {{"icosphere(5)", pr::test::icosphere(5)}};
-  for (const char* name : {"bull.off", "camel.off", "armadillo.off"}) {
-    TriMesh mesh = pr::read_mesh(pr::test::cgal_mesh(name));
-    pr::center_and_normalize_area(mesh);  // as in the pipeline: σ = −0.01 presumes unit area
-    meshes.push_back({name, std::move(mesh)});
-  }
-  for (const auto& [name, mesh] : meshes) {
-    const auto t0 = now();
-    const SparseMatrix L = pr::cotan_stiffness(mesh);
-    const Vec mass = pr::lumped_mass(mesh, pr::MassType::voronoi);
-    const auto t1 = now();
-    const SparseMatrix A = diagonal(mass) + 0.01 * L;
-    const auto t2 = now();
-    const pr::SparseFactorization factor(A, pr::FactorizationKind::cholmod_supernodal);
-    const auto t3 = now();
-    const Mat X = factor.solve(random_block(mesh.num_vertices(), 24, 1));
-    const auto t4 = now();
-    const pr::Spectrum spectrum = pr::compute_spectrum(L, mass);
-    const auto t5 = now();
-    std::printf("%-14s %6d verts (CPU s): cotan+mass %.4f s, factor %.4f s, 24-col solve %.4f s, 48 eigenpairs %.4f s"
-                " (λ47 = %.4g, |X| = %.3g)\n",
-                name.c_str(), mesh.num_vertices(), seconds(t0, t1), seconds(t2, t3), seconds(t3, t4),
-                seconds(t4, t5), spectrum.values(47), X.norm());
-  }
-}

@@ -69,6 +69,19 @@ inline TriMesh grid(int nx, int ny) {
   return mesh;
 }
 
+// The same surface with renumbered vertices: new vertex i is old vertex perm[i], faces follow.
+inline TriMesh permuted_mesh(const TriMesh& mesh, const std::vector<int>& perm) {
+  std::vector<int> old_to_new(perm.size());
+  for (std::size_t i = 0; i < perm.size(); ++i) old_to_new[static_cast<std::size_t>(perm[i])] = static_cast<int>(i);
+  TriMesh out;
+  out.V.resize(mesh.V.rows(), 3);
+  for (std::size_t i = 0; i < perm.size(); ++i) out.V.row(static_cast<Eigen::Index>(i)) = mesh.V.row(perm[i]);
+  out.F = mesh.F;
+  for (Eigen::Index f = 0; f < out.F.rows(); ++f)
+    for (int c = 0; c < 3; ++c) out.F(f, c) = old_to_new[static_cast<std::size_t>(mesh.F(f, c))];
+  return out;
+}
+
 // Path to a mesh of libcgal-demo's data set, e.g. cgal_mesh("bunny00.off").
 inline std::filesystem::path cgal_mesh(const std::string& name) {
   return std::filesystem::path(PR_CGAL_DATA_DIR) / "data" / "meshes" / name;
