@@ -15,6 +15,25 @@ std::vector<NamedMethod> read_methods(ExperimentContext& context, const ConfigNo
   return methods;
 }
 
+ScoreGrid retrieval_grid(ExperimentContext& context, const std::vector<DatasetColumn>& columns,
+                         const std::vector<NamedMethod>& methods,
+                         const std::function<const AggregationProtocol&(std::size_t method)>& protocol_of,
+                         ExperimentOutput& output) {
+  const nlohmann::json published = published_values(context);
+  ScoreGrid grid(columns.size(), std::vector<std::optional<RetrievalScores>>(methods.size()));
+  for (std::size_t c = 0; c < columns.size(); ++c) {
+    const DatasetColumn& column = columns[c];
+    if (!column.manifest) continue;
+    record_heat_resonance(context, column, methods);
+    for (std::size_t m = 0; m < methods.size(); ++m) {
+      const RetrievalRun run = run_retrieval(context.workspace, *column.manifest, methods[m].spec, protocol_of(m));
+      grid[c][m] = run.scores;
+      record_value(output, published, column, methods[m].name, {{"map", run.scores.map}, {"top1", run.scores.top1}});
+    }
+  }
+  return grid;
+}
+
 Cell map_top1_cell(const RetrievalScores* scores) {
   Cell cell;
   if (!scores) {

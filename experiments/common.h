@@ -1,6 +1,8 @@
 #pragma once
 // Helpers shared by experiment modules: the methods × datasets retrieval grid that several tables
 // use, and small cell builders. Formatting stays in repro/table.
+#include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,6 +18,15 @@ struct NamedMethod {
 // Reads a list of {name, descriptor, with?} entries; `extra_keys` are further keys the caller reads.
 std::vector<NamedMethod> read_methods(ExperimentContext& context, const ConfigNode& list,
                                      const std::vector<std::string>& extra_keys = {});
+
+// The methods × datasets retrieval grid shared by several tables: scores[column][method] (empty for
+// an unavailable dataset). Records each value (with its published counterpart) and, for DGM
+// methods, the 1/t-to-spectrum distances.
+using ScoreGrid = std::vector<std::vector<std::optional<RetrievalScores>>>;
+ScoreGrid retrieval_grid(ExperimentContext& context, const std::vector<DatasetColumn>& columns,
+                         const std::vector<NamedMethod>& methods,
+                         const std::function<const AggregationProtocol&(std::size_t method)>& protocol_of,
+                         ExperimentOutput& output);
 
 // Cell "mAP / top-1" for a retrieval result, or "n/a" parts when the dataset is unavailable.
 Cell map_top1_cell(const RetrievalScores* scores);

@@ -23,7 +23,6 @@ ExperimentOutput run_method_grid(ExperimentContext& context) {
     return j;
   }());
   context.record.set("aggregation", to_json(protocol));
-  const nlohmann::json published = published_values(context);
 
   Table table;
   table.label = context.label;
@@ -32,20 +31,13 @@ ExperimentOutput run_method_grid(ExperimentContext& context) {
   for (const auto& column : columns)
     table.columns.push_back(dataset_metric_column(column, {{"mAP", Direction::higher}, {"top-1", Direction::higher}}));
 
+  const ScoreGrid scores =
+      retrieval_grid(context, columns, methods, [&](std::size_t) -> const AggregationProtocol& { return protocol; }, output);
   std::vector<Row> rows(methods.size());
-  for (std::size_t m = 0; m < methods.size(); ++m) rows[m].cells.push_back(Cell::text(methods[m].name));
-  for (const auto& column : columns) {
-    if (column.manifest) record_heat_resonance(context, column, methods);
-    for (std::size_t m = 0; m < methods.size(); ++m) {
-      if (!column.manifest) {
-        rows[m].cells.push_back(map_top1_cell(nullptr));
-        continue;
-      }
-      const RetrievalRun run = run_retrieval(context.workspace, *column.manifest, methods[m].spec, protocol);
-      rows[m].cells.push_back(map_top1_cell(&run.scores));
-      record_value(output, published, column, methods[m].name,
-                   {{"map", run.scores.map}, {"top1", run.scores.top1}});
-    }
+  for (std::size_t m = 0; m < methods.size(); ++m) {
+    rows[m].cells.push_back(Cell::text(methods[m].name));
+    for (std::size_t c = 0; c < columns.size(); ++c)
+      rows[m].cells.push_back(map_top1_cell(scores[c][m] ? &*scores[c][m] : nullptr));
   }
   table.rows = std::move(rows);
   output.table = std::move(table);

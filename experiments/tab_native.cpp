@@ -29,27 +29,20 @@ ExperimentOutput run_tab_native(ExperimentContext& context) {
   nlohmann::json aggregation_json;
   for (const auto& [name, protocol] : aggregations) aggregation_json[name] = to_json(protocol);
   context.record.set("aggregations", aggregation_json);
-  const nlohmann::json published = published_values(context);
 
   Table table;
   table.label = "tab:native";
   table.caption = config["caption"].as_string();
   table.columns.push_back(Column{"method", {}, "l", false});
   for (const auto& column : columns) table.columns.push_back(dataset_metric_column(column, {{"mAP", Direction::higher}}));
+  const ScoreGrid scores = retrieval_grid(
+      context, columns, methods,
+      [&](std::size_t m) -> const AggregationProtocol& { return aggregations.at(method_aggregation[m]); }, output);
   std::vector<Row> rows(methods.size());
-  for (std::size_t m = 0; m < methods.size(); ++m) rows[m].cells.push_back(Cell::text(methods[m].name));
-  for (const auto& column : columns) {
-    if (column.manifest) record_heat_resonance(context, column, methods);
-    for (std::size_t m = 0; m < methods.size(); ++m) {
-      if (!column.manifest) {
-        rows[m].cells.push_back(Cell::text("n/a"));
-        continue;
-      }
-      const RetrievalRun run = run_retrieval(context.workspace, *column.manifest, methods[m].spec,
-                                             aggregations.at(method_aggregation[m]));
-      rows[m].cells.push_back(Cell::number(run.scores.map));
-      record_value(output, published, column, methods[m].name, {{"map", run.scores.map}, {"top1", run.scores.top1}});
-    }
+  for (std::size_t m = 0; m < methods.size(); ++m) {
+    rows[m].cells.push_back(Cell::text(methods[m].name));
+    for (std::size_t c = 0; c < columns.size(); ++c)
+      rows[m].cells.push_back(scores[c][m] ? Cell::number(scores[c][m]->map) : Cell::text("n/a"));
   }
   table.rows = std::move(rows);
   output.table = std::move(table);
