@@ -1,5 +1,7 @@
 #include "common.h"
 
+#include "core/progress.h"
+
 namespace pr::experiments {
 
 std::vector<NamedMethod> read_methods(ExperimentContext& context, const ConfigNode& list,
@@ -13,6 +15,28 @@ std::vector<NamedMethod> read_methods(ExperimentContext& context, const ConfigNo
     methods.push_back(std::move(method));
   }
   return methods;
+}
+
+std::vector<Variant> read_variants(ExperimentContext& context, const ConfigNode& list,
+                                   const std::vector<std::string>& label_keys,
+                                   const std::vector<std::string>& extra_keys) {
+  std::vector<Variant> variants;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const ConfigNode item = list.at(i);
+    Variant variant;
+    for (const auto& key : label_keys) {
+      variant.labels.push_back(item[key].as_string());
+      variant.key += (variant.key.empty() ? "" : " / ") + variant.labels.back();
+    }
+    variant.spec = descriptor_from_method(context, item);
+    item.allow(extra_keys);
+    item.reject_unknown();
+    for (const auto& other : variants)
+      if (other.key == variant.key) item.fail("duplicate variant '" + variant.key + "'");
+    variants.push_back(std::move(variant));
+  }
+  if (variants.empty()) list.fail("needs at least one entry");
+  return variants;
 }
 
 ScoreGrid retrieval_grid(ExperimentContext& context, const std::vector<DatasetColumn>& columns,
@@ -74,6 +98,52 @@ void record_value(ExperimentOutput& output, const nlohmann::json& published, con
     entry["published"] = published[column.role][row];
   }
   output.values[column.role][row] = entry;
+}
+
+std::vector<NamedAggregation> read_aggregations(const ConfigNode& node) {
+  std::vector<NamedAggregation> aggregations;
+  for (const std::string& key : node.keys()) aggregations.push_back({key, parse_aggregation(node[key])});
+  if (aggregations.empty()) node.fail("needs at least one aggregation");
+  return aggregations;
+}
+
+nlohmann::json to_json(const std::vector<NamedAggregation>& aggregations) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& [name, protocol] : aggregations) j[name] = to_json(protocol);
+  return j;
+}
+
+TimingOptions read_timing(const ConfigNode& node) {
+  TimingOptions timing;
+  timing.shapes = static_cast<int>(node.get_int("shapes", timing.shapes));
+  timing.decimals = static_cast<int>(node.get_int("decimals", timing.decimals));
+  if (timing.shapes < 0) node.fail("shapes must be >= 0 (0 = all)");
+  if (timing.decimals < 0 || timing.decimals > 6) node.fail("decimals must be in 0..6");
+  node.reject_unknown();
+  return timing;
+}
+
+std::vector<std::size_t> spread_indices(std::size_t n, int count) {
+  const std::size_t k = count <= 0 ? n : std::min(n, static_cast<std::size_t>(count));
+  std::vector<std::size_t> indices;
+  for (std::size_t i = 0; i < k; ++i) indices.push_back(i * n / k);
+  return indices;
+}
+
+double mean_extraction_seconds(ExperimentContext& context, const Manifest& dataset, const DescriptorSpec& spec,
+                               const TimingOptions& timing, const std::string& label) {
+  const auto indices = spread_indices(dataset.shapes.size(), timing.shapes);
+  Progress progress("timing " + label + " on " + dataset.name, indices.size(), "extractions");
+  double total = 0;
+  for (std::size_t index : indices) {
+    total += context.workspace.time_extraction(dataset, index, spec);
+    progress.tick();
+  }
+  return indices.empty() ? 0.0 : total / static_cast<double>(indices.size());
+}
+
+Cell number_or_na(const std::optional<double>& value, int decimals) {
+  return value ? Cell::number(*value, decimals) : Cell::text("n/a");
 }
 
 }  // namespace pr::experiments

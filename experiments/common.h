@@ -37,6 +37,43 @@ Column dataset_metric_column(const DatasetColumn& column, std::vector<std::pair<
 void record_heat_resonance(ExperimentContext& context, const DatasetColumn& column,
                            const std::vector<NamedMethod>& methods);
 
+// A row variant of an ablation table: printed labels (one per `label_keys` entry, in order) and a
+// descriptor (`descriptor:` + optional `with:` overrides). `key` (labels joined by " / ") names the
+// variant in the run record and in `published:`.
+struct Variant {
+  std::vector<std::string> labels;
+  DescriptorSpec spec;
+  std::string key;
+};
+std::vector<Variant> read_variants(ExperimentContext& context, const ConfigNode& list,
+                                   const std::vector<std::string>& label_keys,
+                                   const std::vector<std::string>& extra_keys = {});
+
+// `aggregations:` — a mapping name → aggregation protocol (parse_aggregation), in file order (the
+// order rows are printed in).
+struct NamedAggregation {
+  std::string name;
+  AggregationProtocol protocol;
+};
+std::vector<NamedAggregation> read_aggregations(const ConfigNode& node);
+nlohmann::json to_json(const std::vector<NamedAggregation>& aggregations);
+
+// `timing:` block of tables with a runtime column.
+struct TimingOptions {
+  int shapes = 10;    // shapes timed per dataset, spread evenly over the manifest (0 = all)
+  int decimals = 2;   // printed decimals of the seconds
+};
+TimingOptions read_timing(const ConfigNode& node);
+// `count` manifest indices spread evenly over n shapes (count <= 0 or >= n: all of them).
+std::vector<std::size_t> spread_indices(std::size_t n, int count);
+// Mean wall seconds of a fresh (uncached) extraction per shape over the spread indices; `label`
+// names the method in the progress line.
+double mean_extraction_seconds(ExperimentContext& context, const Manifest& dataset, const DescriptorSpec& spec,
+                               const TimingOptions& timing, const std::string& label);
+
+// A cell with one number, or "n/a" when absent.
+Cell number_or_na(const std::optional<double>& value, int decimals = 3);
+
 // Records reproduced values and, for real datasets with published values, the comparison.
 void record_value(ExperimentOutput& output, const nlohmann::json& published, const DatasetColumn& column,
                   const std::string& row, const nlohmann::json& reproduced);

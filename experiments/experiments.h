@@ -11,6 +11,12 @@ ExperimentOutput run_tab_native(ExperimentContext& context);
 ExperimentOutput run_tab_efficiency(ExperimentContext& context);
 ExperimentOutput run_tab_datasets(ExperimentContext& context);
 ExperimentOutput run_tab_heat_response_diagnostics(ExperimentContext& context);
+ExperimentOutput run_tab_extended_timing(ExperimentContext& context);
+ExperimentOutput run_tab_field_time(ExperimentContext& context);
+ExperimentOutput run_tab_field_mode_heat_method(ExperimentContext& context);
+ExperimentOutput run_tab_heat_steps(ExperimentContext& context);
+ExperimentOutput run_tab_moment_tensor(ExperimentContext& context);
+ExperimentOutput run_tab_dgm_linear(ExperimentContext& context);
 
 }  // namespace pr::experiments
 

@@ -13,6 +13,12 @@ void register_paper_experiments() {
   register_experiment({"tab:efficiency", run_tab_efficiency});
   register_experiment({"tab:datasets", run_tab_datasets});
   register_experiment({"tab:heat-response-diagnostics", run_tab_heat_response_diagnostics});
+  register_experiment({"tab:extended-timing", run_tab_extended_timing});
+  register_experiment({"tab:field-time", run_tab_field_time});
+  register_experiment({"tab:field-mode-heat-method", run_tab_field_mode_heat_method});
+  register_experiment({"tab:heat-steps", run_tab_heat_steps});
+  register_experiment({"tab:moment-tensor", run_tab_moment_tensor});
+  register_experiment({"tab:dgm-linear", run_tab_dgm_linear});
 }
 
 }  // namespace pr

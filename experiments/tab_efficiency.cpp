@@ -1,6 +1,5 @@
 // tab:efficiency: measured extraction seconds per shape, rows = datasets, columns = methods.
 #include "common.h"
-#include "core/progress.h"
 #include "experiments.h"
 
 namespace pr::experiments {
@@ -9,10 +8,7 @@ ExperimentOutput run_tab_efficiency(ExperimentContext& context) {
   const ConfigNode& config = context.config;
   auto columns = read_dataset_columns(context, config["datasets"]);
   const auto methods = read_methods(context, config["methods"]);
-  const ConfigNode timing = config["timing"];
-  const int max_shapes = static_cast<int>(timing.get_int("shapes", 20));
-  const int decimals = static_cast<int>(timing.get_int("decimals", 3));
-  timing.reject_unknown();
+  const TimingOptions timing = read_timing(config["timing"]);
   config.allow({"caption", "published"});
   config.reject_unknown();
   open_datasets(context, columns);
@@ -38,20 +34,10 @@ ExperimentOutput run_tab_efficiency(ExperimentContext& context) {
       table.rows.push_back(row);
       continue;
     }
-    const int n = static_cast<int>(column.manifest->shapes.size());
-    const int count = max_shapes <= 0 ? n : std::min(n, max_shapes);
-    std::vector<std::size_t> indices;
-    for (int i = 0; i < count; ++i) indices.push_back(static_cast<std::size_t>(static_cast<long>(i) * n / count));
-    Progress progress("timing " + column.name, indices.size() * methods.size(), "extractions");
+    const int count = static_cast<int>(spread_indices(column.manifest->shapes.size(), timing.shapes).size());
     for (const auto& method : methods) {
-      double total = 0;
-      for (std::size_t index : indices) {
-        total += context.workspace.time_extraction(*column.manifest, index, method.spec);
-        progress.tick();
-      }
-      const double mean = total / static_cast<double>(indices.size());
-      Cell cell = Cell::number(mean, decimals);
-      row.cells.push_back(cell);
+      const double mean = mean_extraction_seconds(context, *column.manifest, method.spec, timing, method.name);
+      row.cells.push_back(Cell::number(mean, timing.decimals));
       record_value(output, published, column, method.name, {{"seconds_per_shape", mean}, {"shapes_timed", count}});
     }
     table.rows.push_back(row);

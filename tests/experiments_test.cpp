@@ -3,17 +3,25 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <optional>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
 
 #include "aggregate/encoding.h"
 #include "core/errors.h"
+#include "core/log.h"
 #include "core/parallel.h"
 #include "core/rng.h"
 #include "core/sha256.h"
+#include "experiments.h"
 #include "data/manifest.h"
 #include "mesh/geometry.h"
 #include "mesh/io.h"
 #include "repro/config.h"
 #include "repro/methods.h"
+#include "repro/registry.h"
 #include "repro/workspace.h"
 #include "test_meshes.h"
 
@@ -159,4 +167,132 @@ TEST_CASE("encoding: VLAD + PCA codes separate the two classes and a frozen enco
   // Fitting on a subset uses only those shapes.
   const FittedEncoder subset = fit_encoder(locals, {0, 3}, protocol);
   CHECK(subset.pca->components.cols() <= 1);  // 2 fitting shapes → rank ≤ 1
+}
+
+namespace {
+
+// The small built-in benchmark (as `--synthetic-size small`), shared by the cross-table checks.
+RunOptions small_benchmark_run(const fs::path& root) {
+  set_quiet(true);  // progress lines would drown the test report
+  RunOptions options;
+  options.workspace.cache_root = root / "cache";
+  options.workspace.data_root = root / "data";
+  options.workspace.synthetic.faust_subjects = 3;
+  options.workspace.synthetic.faust_poses = 3;
+  options.workspace.synthetic.tosca_shapes = 18;
+  options.output_dir = root / "out";
+  options.experiments_dir = default_experiments_dir();
+  return options;
+}
+
+nlohmann::json run_and_read(const std::string& label, RunOptions options, Workspace& workspace,
+                            const std::optional<std::string>& config_text = std::nullopt) {
+  if (config_text) {
+    const fs::path path = options.output_dir / "configs" / (label.substr(4) + ".yaml");
+    fs::create_directories(path.parent_path());
+    std::ofstream(path) << *config_text;
+    options.config = path;
+  }
+  const RunResult result = run_experiment(label, options, workspace);
+  std::ifstream in(result.json);
+  return nlohmann::json::parse(in)["values"];
+}
+
+// The experiment's own YAML with the timed shapes cut to two (timings are not what is checked here).
+std::string with_two_timed_shapes(const std::string& module) {
+  std::ifstream in(default_experiments_dir() / (module + ".yaml"));
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string yaml = text.str();
+  const auto at = yaml.find("shapes: 10");
+  REQUIRE(at != std::string::npos);
+  yaml.replace(at, 10, "shapes: 2");
+  return yaml;
+}
+
+double reproduced(const nlohmann::json& values, const std::string& role, const std::string& row,
+                  const std::vector<std::string>& path) {
+  const nlohmann::json* node = &values.at(role).at(row).at("reproduced");
+  for (const auto& key : path) node = &node->at(key);
+  return node->get<double>();
+}
+
+}  // namespace
+
+// The ablation tables share rows with the main tables by construction (the paper's own numbers
+// repeat across them: heat-steps' one-step VLAD row is the fair-VLAD DGM entry, etc.). Equal
+// configurations must give bitwise-equal scores, whichever table computes them first.
+TEST_CASE("ablation tables agree with the main tables on their shared configurations") {
+  register_paper_experiments();
+  const fs::path root = scratch("cross-table");
+  const RunOptions options = small_benchmark_run(root);
+  Workspace workspace(options.workspace);
+  const auto fair = run_and_read("tab:fair-vlad", options, workspace);
+  const auto native = run_and_read("tab:native", options, workspace);
+  const auto steps = run_and_read("tab:heat-steps", options, workspace, with_two_timed_shapes("tab_heat_steps"));
+  const auto linear = run_and_read("tab:dgm-linear", options, workspace);
+  const auto field_time = run_and_read("tab:field-time", options, workspace);
+  const auto moments = run_and_read("tab:moment-tensor", options, workspace);
+  const auto heat_method = run_and_read("tab:field-mode-heat-method", options, workspace,
+                                        with_two_timed_shapes("tab_field_mode_heat_method"));
+  for (const std::string role : {"faust_reg", "tosca"}) {
+    CAPTURE(role);
+    const double fair_dgm = reproduced(fair, role, "DGM", {"map"});
+    CHECK(reproduced(steps, role, "vlad / 1", {"map"}) == fair_dgm);
+    CHECK(reproduced(linear, role, "DGM-NL", {"VLAD", "map"}) == fair_dgm);
+    CHECK(reproduced(linear, role, "DGM-NL", {"pooled", "map"}) == reproduced(steps, role, "pooled / 1", {"map"}));
+    const double native_vlad = reproduced(native, role, "DGM-VLAD", {"map"});
+    CHECK(reproduced(field_time, role, "heat / fixed", {"map"}) == native_vlad);
+    CHECK(reproduced(moments, role, "+min/max", {"vlad_map"}) == native_vlad);
+    CHECK(reproduced(moments, role, "+min/max", {"pooled_map"}) == reproduced(native, role, "DGM", {"map"}));
+    CHECK(reproduced(heat_method, role, "heat_method_geodesic / vlad", {"map"}) ==
+          reproduced(field_time, role, "heat_method_geodesic / fixed", {"map"}));
+    // The variants are really different descriptors: more steps or another field change the score.
+    CHECK(reproduced(steps, role, "vlad / 8", {"map"}) != fair_dgm);
+    CHECK(reproduced(field_time, role, "graph_geodesic / fixed", {"map"}) != native_vlad);
+    CHECK(reproduced(linear, role, "DGM-Linear", {"VLAD", "map"}) != fair_dgm);
+    // Tensor delta is the difference of the two pooled runs it names.
+    const double delta = reproduced(moments, role, "mean+var", {"tensor_delta"});
+    CHECK(delta == reproduced(moments, role, "mean+var", {"pooled_map_with_tensor"}) -
+                       reproduced(moments, role, "mean+var", {"pooled_map"}));
+  }
+}
+
+TEST_CASE("tab:extended-timing reports each method's computed local dimension and a runtime") {
+  register_paper_experiments();
+  const fs::path root = scratch("extended-timing");
+  const RunOptions options = small_benchmark_run(root);
+  Workspace workspace(options.workspace);
+  std::ifstream in(default_experiments_dir() / "tab_extended_timing.yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string yaml = text.str();
+  yaml.replace(yaml.find("shapes: 10"), 10, "shapes: 1");
+  const auto values = run_and_read("tab:extended-timing", options, workspace, yaml);
+  const std::map<std::string, double> dims = {
+      {"GMSD-HKS", 6}, {"GMSD-WKS", 6}, {"HKS-Cheb", 4}, {"HKS-Pad\\'e", 4}, {"HKS-MR proxy", 24}};
+  for (const std::string role : {"faust_reg", "tosca"})
+    for (const auto& [method, dim] : dims) {
+      CAPTURE(method);
+      CHECK(reproduced(values, role, method, {"local_dim"}) == dim);
+      CHECK(reproduced(values, role, method, {"seconds_per_shape"}) > 0.0);
+    }
+}
+
+TEST_CASE("workspace: a timed extraction leaves the same descriptor in the cache as the cached path") {
+  const fs::path root = scratch("timed-extraction");
+  write_ellipsoid_dataset(root / "data");
+  WorkspaceOptions options{root / "data", root / "timed-cache", true, {}};
+  const DescriptorSpec spec = spec_from_yaml("family: dgm\nseeds: {count: 8}\n");
+  Mat timed;
+  {
+    Workspace workspace(options);
+    const Manifest& dataset = workspace.dataset("ellipsoids");
+    CHECK(workspace.time_extraction(dataset, 1, spec) > 0.0);
+    timed = workspace.raw_local_descriptor(dataset, 1, spec);
+    CHECK(workspace.cache().stats().at("descriptor-dgm").hits >= 1);
+  }
+  WorkspaceOptions fresh{root / "data", root / "fresh-cache", true, {}};
+  Workspace workspace(fresh);
+  CHECK(workspace.raw_local_descriptor(workspace.dataset("ellipsoids"), 1, spec) == timed);
 }

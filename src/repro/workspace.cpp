@@ -286,9 +286,20 @@ double Workspace::time_extraction(const Manifest& dataset, std::size_t index, co
   // Timed from the loaded mesh: operator assembly, spectrum (spectral families) and descriptor.
   const auto start = std::chrono::steady_clock::now();
   const ShapeGeometry g = make_geometry(std::move(mesh));
-  const Mat descriptor = compute_local_descriptor(g, spec, nullptr);
+  Spectrum spectrum;
+  if (spec.needs_spectrum()) spectrum = compute_shape_spectrum(g, spec.spectrum, spec.mass);
+  nlohmann::json details;
+  const Mat descriptor = compute_raw(g, spec.needs_spectrum() ? &spectrum : nullptr, spec, &details);
   const double seconds = seconds_since(start);
   if (descriptor.rows() != g.mesh.num_vertices()) throw std::logic_error("descriptor has the wrong row count");
+  // The timed computation is the same one the cache would run, so keep its result: a table that
+  // both times and evaluates a method then extracts each timed shape once.
+  const std::string key = raw_descriptor_key(g, spec);
+  const std::string stage = "descriptor-" + to_string(spec.family);
+  if (!cache_.load_matrix(stage, key)) {
+    cache_.store_matrix(stage, key, descriptor);
+    if (!details.is_null()) cache_.store_blob("dgm_details", key, details.dump());
+  }
   return seconds;
 }
 
