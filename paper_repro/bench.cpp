@@ -4,6 +4,8 @@
 //   bound: 4 factorisations + 4 × 24-column block solves of the same systems with the same
 //   factorisation; for both heat systems of METHODS.md §12.
 //   HKS / WKS / SI-HKS (48-eigenpair spectrum + signature) vs the bare 48-eigenpair eigensolve.
+//   The tab:extended-timing methods (GMSD-HKS/WKS, HKS-Cheb, HKS-Pade, HKS-MR proxy), configured as
+//   in experiments/descriptors.yaml, vs the eigen-based HKS of the same file, and DGM likewise.
 #include <fmt/core.h>
 
 #include <algorithm>
@@ -24,7 +26,10 @@
 #include "mesh/io.h"
 #include "operators/factorization.h"
 #include "operators/spectrum.h"
+#include "repro/config.h"
+#include "repro/methods.h"
 #include "repro/record.h"
+#include "repro/registry.h"
 #include "repro/workspace.h"
 
 namespace pr::cli {
@@ -129,6 +134,29 @@ int bench_command(const GlobalOptions& global, const BenchOptions& options) {
                              t_full, t_full / t_eig);
     report["spectral"][name] = {{"seconds", t_full}, {"ratio", t_full / t_eig}};
   }
+  // The extraction of every tab:extended-timing method exactly as the tables configure it, against
+  // the eigen-based HKS (spectrum + signature) of the same descriptors.yaml, from the built operators.
+  const std::filesystem::path library_path = default_experiments_dir() / "descriptors.yaml";
+  const ConfigNode library = ConfigNode::load_file(library_path);
+  const auto time_named = [&](const std::string& name) {
+    const DescriptorSpec spec = parse_descriptor_spec(library[name]);
+    return median_seconds(repeats, [&] {
+      const Mat d = compute_local_descriptor(g, spec, nullptr);
+      if (d.rows() != g.mesh.num_vertices()) throw std::logic_error("bad descriptor " + name);
+    });
+  };
+  const double t_hks = time_named("hks");
+  std::cout << fmt::format("  {:<44} {:8.4f} s\n", "HKS as configured (descriptors.yaml: hks)", t_hks);
+  report["extended"]["hks"] = {{"seconds", t_hks}, {"ratio_to_hks", 1.0}};
+  for (const auto& [label, name] : std::vector<std::pair<std::string, std::string>>{
+           {"DGM", "dgm"}, {"GMSD-HKS", "gmsd_hks"}, {"GMSD-WKS", "gmsd_wks"}, {"HKS-Cheb", "hks_cheb"},
+           {"HKS-Pade", "hks_pade"}, {"HKS-MR proxy", "hks_mr"}}) {
+    const double seconds = time_named(name);
+    std::cout << fmt::format("  {:<44} {:8.4f} s   ratio / HKS = {:.2f}\n", label + " (descriptors.yaml: " + name + ")",
+                             seconds, seconds / t_hks);
+    report["extended"][name] = {{"seconds", seconds}, {"ratio_to_hks", seconds / t_hks}};
+  }
+  report["descriptor_library"] = library_path.string();
   report["environment"] = environment_report();
   if (!options.json.empty()) write_file_atomic(options.json, report.dump(2));
   return 0;
