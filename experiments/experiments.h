@@ -17,6 +17,7 @@ ExperimentOutput run_tab_field_mode_heat_method(ExperimentContext& context);
 ExperimentOutput run_tab_heat_steps(ExperimentContext& context);
 ExperimentOutput run_tab_moment_tensor(ExperimentContext& context);
 ExperimentOutput run_tab_dgm_linear(ExperimentContext& context);
+ExperimentOutput run_fig_field_channels(ExperimentContext& context);
 
 }  // namespace pr::experiments
 

@@ -19,6 +19,7 @@ void register_paper_experiments() {
   register_experiment({"tab:heat-steps", run_tab_heat_steps});
   register_experiment({"tab:moment-tensor", run_tab_moment_tensor});
   register_experiment({"tab:dgm-linear", run_tab_dgm_linear});
+  register_experiment({"fig:field-channels", run_fig_field_channels});
 }
 
 }  // namespace pr

@@ -237,3 +237,51 @@ TEST_CASE("tab:heat-response-diagnostics separates the two signs of L (METHODS.m
     CHECK(written["mean_negative_fraction"].get<double>() < 0.01);
   }
 }
+
+TEST_CASE("fig:field-channels renders seed fields and moment channels to PDF and PNG") {
+  const fs::path dir = scratch("field-channels");
+  const Outcome out = run(kSmall + "--cache-dir " + (dir / "cache").string() + " --out " + (dir / "out").string() +
+                          " figure fig:field-channels");
+  REQUIRE_MESSAGE(out.exit_code == 0, out.output);
+  const fs::path figures = dir / "out" / "figures";
+  REQUIRE(fs::exists(figures / "fig_field_channels.json"));
+  const auto record = nlohmann::json::parse(slurp(figures / "fig_field_channels.json"));
+  const auto& values = record["values"];
+  // The config's layout: 3 seeds × 2 scales of single fields, then 6 moments × 2 scales, 6 columns.
+  REQUIRE(values["panels"].size() == 18);
+  CHECK(values["seeds_shown"].size() == 3);
+  CHECK(values["scales_shown"] == nlohmann::json::array({0.01, 0.15}));
+  CHECK(values["grid"]["columns"] == 6);
+  CHECK(values["grid"]["rows"] == 3);
+  // Seed fields and the mean/variance channels vary over the mesh (a blank render would hide a
+  // broken field); only a channel that is constant in value may render flat, and then says so.
+  for (const auto& panel : values["panels"]) {
+    CAPTURE(panel["title"].get<std::string>());
+    const bool flat = panel["display_range"][0] == panel["display_range"][1];
+    CHECK(panel["flat"].get<bool>() == flat);
+    if (panel["kind"] == "seed_field" || panel.value("moment", "") == "mean" || panel.value("moment", "") == "variance")
+      CHECK_FALSE(flat);
+    CHECK((panel["title"].get<std::string>().find("constant)") != std::string::npos) == flat);
+  }
+  // Single-seed fields differ between seeds (they are seed-conditioned, not one diagonal signature).
+  CHECK(values["panels"][0]["mean"].get<double>() != doctest::Approx(values["panels"][1]["mean"].get<double>()));
+
+  const std::string pdf = slurp(figures / "fig_field_channels.pdf");
+  CHECK(pdf.rfind("%PDF-", 0) == 0);
+  const std::string png = slurp(figures / "fig_field_channels.png");
+  REQUIRE(png.size() > 33);
+  CHECK(png.compare(0, 8, "\x89PNG\r\n\x1a\n") == 0);
+  CHECK(png.compare(12, 4, "IHDR") == 0);
+  auto be32 = [&](std::size_t at) {
+    return (static_cast<unsigned>(static_cast<unsigned char>(png[at])) << 24) |
+           (static_cast<unsigned>(static_cast<unsigned char>(png[at + 1])) << 16) |
+           (static_cast<unsigned>(static_cast<unsigned char>(png[at + 2])) << 8) |
+           static_cast<unsigned>(static_cast<unsigned char>(png[at + 3]));
+  };
+  // The PNG is the recorded panel grid: at least 6 × 220 by 3 × 330 pixels of renders.
+  CHECK(be32(16) == values["grid"]["width"].get<unsigned>());
+  CHECK(be32(20) == values["grid"]["height"].get<unsigned>());
+  CHECK(be32(16) >= 6u * 220u);
+  CHECK(be32(20) >= 3u * 330u);
+  CHECK(png.size() > 20000);  // 18 shaded renders, not an empty page
+}

@@ -384,3 +384,50 @@ TEST_CASE("PcaWhitener: identity covariance on its fitting data, deterministic, 
 }
 
 // --- spectral descriptors (HKS/WKS/SI-HKS) ---
+
+TEST_CASE("compute_dgm_fields: the per-seed fields whose moments are compute_dgm's columns") {
+  const TriMesh mesh = test::icosphere(2);
+  const SparseMatrix L = cotan_stiffness(mesh);
+  const Vec mass = lumped_mass(mesh);
+  const EdgeGraph graph = edge_graph(mesh);
+  for (const DgmField field : {DgmField::implicit_heat, DgmField::graph_geodesic}) {
+    for (const HeatSystem system : {HeatSystem::as_written, HeatSystem::paper}) {
+      CAPTURE(to_string(field));
+      CAPTURE(to_string(system));
+      DgmOptions options;
+      options.seed_count = 12;
+      options.field = field;
+      options.heat.system = system;
+      options.tensor_branch = true;  // the moment columns still come first
+      const DgmResult dgm = compute_dgm(mesh, L, mass, graph, options);
+      const DgmFields fields = compute_dgm_fields(mesh, L, mass, graph, options);
+      CHECK(fields.seeds == dgm.seeds);
+      CHECK(fields.scales == dgm.scales);
+      REQUIRE(fields.fields.size() == options.heat.scales.size());
+      REQUIRE(fields.raw_stats.size() == options.heat.scales.size());
+      const Eigen::Index channels = static_cast<Eigen::Index>(options.moments.size());
+      for (std::size_t j = 0; j < fields.fields.size(); ++j) {
+        CAPTURE(j);
+        const Mat& phi = fields.fields[j];
+        REQUIRE(phi.rows() == mesh.num_vertices());
+        REQUIRE(phi.cols() == 12);
+        // Bit for bit: the moments of the returned fields are the descriptor's columns.
+        CHECK((seed_moments(phi, options.moments) - dgm.moments.middleCols(static_cast<Eigen::Index>(j) * channels, channels))
+                  .cwiseAbs()
+                  .maxCoeff() == 0.0);
+        CHECK(fields.raw_stats[j].min == dgm.raw_stats[j].min);
+        CHECK(fields.raw_stats[j].negative_fraction == dgm.raw_stats[j].negative_fraction);
+        // Eq. 2 / log-distance normalisation: every seed's field starts at 0.
+        for (Eigen::Index s = 0; s < phi.cols(); ++s) CHECK(phi.col(s).minCoeff() == 0.0);
+      }
+      // The fields depend on the seed: two seeds' fields differ (not one diagonal signature).
+      CHECK((fields.fields[0].col(0) - fields.fields[0].col(1)).norm() > 1e-3);
+    }
+  }
+  DgmOptions bad;
+  bad.heat.scales.clear();
+  CHECK_THROWS_AS(compute_dgm_fields(mesh, L, mass, graph, bad), InvalidInputError);
+  bad = DgmOptions{};
+  bad.scales_from_spectrum = true;
+  CHECK_THROWS_AS(compute_dgm_fields(mesh, L, mass, graph, bad), InvalidInputError);
+}

@@ -60,34 +60,77 @@ int dgm_channel_count(const DgmOptions& options) {
 
 namespace {
 
+// Algorithm 1 up to the fields: the scales, the seeds (step 2) and, for the distance modes, the one
+// distance matrix per shape; field(j) then gives φ_{s,t_j} for all seeds (steps 3–4). Shared by
+// compute_dgm and compute_dgm_fields so both see the same fields bit for bit.
+class SeedFieldSource {
+ public:
+  SeedFieldSource(const TriMesh& mesh, const SparseMatrix& L, const Vec& mass, const EdgeGraph& graph,
+                  const DgmOptions& options, const Vec* eigenvalues, const char* caller)
+      : L_(L), mass_(mass), options_(options) {
+    const std::string name = caller;
+    if (options.moments.empty()) throw InvalidInputError(name + ": no moment channels requested");
+    if (options.heat.scales.empty()) throw InvalidInputError(name + ": no diffusion scales given");
+    if (L.rows() != mesh.num_vertices()) {
+      throw InvalidInputError(name + ": L has " + std::to_string(L.rows()) + " rows but the mesh has " +
+                              std::to_string(mesh.num_vertices()) + " vertices");
+    }
+    scales_ = options.heat.scales;
+    if (options.scales_from_spectrum) {
+      if (eigenvalues == nullptr) {
+        throw InvalidInputError(name + ": scales_from_spectrum needs the eigenvalues (use the overload taking them)");
+      }
+      scales_ = adaptive_scales(*eigenvalues, static_cast<int>(options.heat.scales.size()));
+    }
+    // Algorithm 1, step 2.
+    seeds_ = farthest_point_seeds(mesh, graph, options.seed_count, options.seed_mode, options.random_seed);
+    // Distance modes: one distance matrix per shape, transformed per scale in field().
+    if (options.field == DgmField::graph_geodesic) {
+      distances_ = graph_geodesic_distances(graph, seeds_);
+    } else if (options.field == DgmField::heat_method_geodesic) {
+      HeatMethodSolver solver(mesh, options.heat_method_mode);
+      distances_ = solver.distances(seeds_);
+    }
+    if (options.field != DgmField::implicit_heat) distance_stats_ = raw_response_stats(distances_);
+  }
+
+  const std::vector<int>& seeds() const { return seeds_; }
+  const std::vector<double>& scales() const { return scales_; }
+
+  // φ at scale j, #V×|seeds|; `stats` gets the raw statistics. Thread-safe across different j: each
+  // scale factorises its own solver (freed on return).
+  Mat field(std::size_t j, RawResponseStats& stats) const {
+    Mat fields;
+    if (options_.field == DgmField::implicit_heat) {
+      HeatResponseOptions single_scale = options_.heat;
+      single_scale.scales = {scales_[j]};
+      const HeatResponseSolver solver(L_, mass_, single_scale);
+      fields = solver.raw_responses(0, seeds_);
+      stats = raw_response_stats(fields);
+      varadhan_transform(fields);  // Eq. 2
+    } else {
+      fields = log_distance_field(distances_, scales_[j]);  // φ = normalised log(1 + d/t)
+      stats = distance_stats_;
+    }
+    return fields;
+  }
+
+ private:
+  const SparseMatrix& L_;
+  const Vec& mass_;
+  const DgmOptions& options_;
+  std::vector<double> scales_;
+  std::vector<int> seeds_;
+  Mat distances_;
+  RawResponseStats distance_stats_{};
+};
+
 DgmResult compute_dgm_impl(const TriMesh& mesh, const SparseMatrix& L, const Vec& mass, const EdgeGraph& graph,
                            const DgmOptions& options, const Vec* eigenvalues) {
-  if (options.moments.empty()) throw InvalidInputError("compute_dgm: no moment channels requested");
-  if (options.heat.scales.empty()) throw InvalidInputError("compute_dgm: no diffusion scales given");
-  if (L.rows() != mesh.num_vertices()) {
-    throw InvalidInputError("compute_dgm: L has " + std::to_string(L.rows()) + " rows but the mesh has " +
-                            std::to_string(mesh.num_vertices()) + " vertices");
-  }
+  const SeedFieldSource source(mesh, L, mass, graph, options, eigenvalues, "compute_dgm");
   DgmResult result;
-  result.scales = options.heat.scales;
-  if (options.scales_from_spectrum) {
-    if (eigenvalues == nullptr) {
-      throw InvalidInputError("compute_dgm: scales_from_spectrum needs the eigenvalues (use the overload taking them)");
-    }
-    result.scales = adaptive_scales(*eigenvalues, static_cast<int>(options.heat.scales.size()));
-  }
-  // Algorithm 1, step 2.
-  result.seeds = farthest_point_seeds(mesh, graph, options.seed_count, options.seed_mode, options.random_seed);
-  // Distance modes: one distance matrix per shape, transformed per scale below.
-  Mat distances;
-  if (options.field == DgmField::graph_geodesic) {
-    distances = graph_geodesic_distances(graph, result.seeds);
-  } else if (options.field == DgmField::heat_method_geodesic) {
-    HeatMethodSolver solver(mesh, options.heat_method_mode);
-    distances = solver.distances(result.seeds);
-  }
-  const RawResponseStats distance_stats =
-      options.field == DgmField::implicit_heat ? RawResponseStats{} : raw_response_stats(distances);
+  result.scales = source.scales();
+  result.seeds = source.seeds();
   Eigen::MatrixX3d seed_positions(static_cast<Eigen::Index>(result.seeds.size()), 3);
   for (std::size_t s = 0; s < result.seeds.size(); ++s)
     seed_positions.row(static_cast<Eigen::Index>(s)) = mesh.V.row(result.seeds[s]);
@@ -101,18 +144,7 @@ DgmResult compute_dgm_impl(const TriMesh& mesh, const SparseMatrix& L, const Vec
   // has its own solver (freed when done: one factor in memory per worker, still in cache for the
   // solve) and writes only its own column block and stats slot.
   parallel_for(static_cast<std::size_t>(num_scales), [&](std::size_t j) {
-    Mat fields;
-    if (options.field == DgmField::implicit_heat) {
-      HeatResponseOptions single_scale = options.heat;
-      single_scale.scales = {result.scales[j]};
-      const HeatResponseSolver solver(L, mass, single_scale);
-      fields = solver.raw_responses(0, result.seeds);
-      result.raw_stats[j] = raw_response_stats(fields);
-      varadhan_transform(fields);  // Eq. 2
-    } else {
-      fields = log_distance_field(distances, result.scales[j]);  // φ = normalised log(1 + d/t)
-      result.raw_stats[j] = distance_stats;
-    }
+    const Mat fields = source.field(j, result.raw_stats[j]);
     // Step 6 (concatenation), scale-major: [m_{t0}(mean..max), m_{t1}(...), ...].
     result.moments.middleCols(static_cast<Eigen::Index>(j) * channels, channels) =
         seed_moments(fields, options.moments);
@@ -121,6 +153,18 @@ DgmResult compute_dgm_impl(const TriMesh& mesh, const SparseMatrix& L, const Vec
           seed_covariance_invariants(fields, seed_positions, options.tensor_temperature);
     }
   });
+  return result;
+}
+
+DgmFields compute_dgm_fields_impl(const TriMesh& mesh, const SparseMatrix& L, const Vec& mass, const EdgeGraph& graph,
+                                  const DgmOptions& options, const Vec* eigenvalues) {
+  const SeedFieldSource source(mesh, L, mass, graph, options, eigenvalues, "compute_dgm_fields");
+  DgmFields result;
+  result.seeds = source.seeds();
+  result.scales = source.scales();
+  result.fields.resize(result.scales.size());
+  result.raw_stats.resize(result.scales.size());
+  parallel_for(result.scales.size(), [&](std::size_t j) { result.fields[j] = source.field(j, result.raw_stats[j]); });
   return result;
 }
 
@@ -134,6 +178,16 @@ DgmResult compute_dgm(const TriMesh& mesh, const SparseMatrix& L, const Vec& mas
 DgmResult compute_dgm(const TriMesh& mesh, const SparseMatrix& L, const Vec& mass, const EdgeGraph& graph,
                       const DgmOptions& options, const Vec& eigenvalues) {
   return compute_dgm_impl(mesh, L, mass, graph, options, &eigenvalues);
+}
+
+DgmFields compute_dgm_fields(const TriMesh& mesh, const SparseMatrix& L, const Vec& mass, const EdgeGraph& graph,
+                             const DgmOptions& options) {
+  return compute_dgm_fields_impl(mesh, L, mass, graph, options, nullptr);
+}
+
+DgmFields compute_dgm_fields(const TriMesh& mesh, const SparseMatrix& L, const Vec& mass, const EdgeGraph& graph,
+                             const DgmOptions& options, const Vec& eigenvalues) {
+  return compute_dgm_fields_impl(mesh, L, mass, graph, options, &eigenvalues);
 }
 
 }  // namespace pr

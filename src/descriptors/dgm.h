@@ -71,3 +71,25 @@ DgmResult compute_dgm(const TriMesh& mesh, const SparseMatrix& L, const Vec& mas
                       const EdgeGraph& graph, const DgmOptions& options, const Vec& eigenvalues);
 
 }  // namespace pr
+
+namespace pr {
+
+// The seed-conditioned fields φ_{s,t} that DGM takes moments over (paper, "Seed-Conditioned
+// Fields"): implicit_heat gives Eq. 1 responses after the Eq. 2 transform, the distance modes give
+// log_distance_field(d, t). compute_dgm's moment columns at scale j are exactly
+// seed_moments(fields[j], options.moments) (same arithmetic, bit for bit). For figures and for
+// analyses that need the per-seed fields (soft Voronoi, moment compression).
+struct DgmFields {
+  std::vector<int> seeds;                   // as DgmResult::seeds
+  std::vector<double> scales;               // as DgmResult::scales (fixed or adaptive)
+  std::vector<Mat> fields;                  // one #V×|seeds| matrix per scale: fields[j](x, s) = φ_{seeds[s], scales[j]}(x)
+  std::vector<RawResponseStats> raw_stats;  // as DgmResult::raw_stats
+};
+
+DgmFields compute_dgm_fields(const TriMesh& mesh, const SparseMatrix& L, const Vec& mass, const EdgeGraph& graph,
+                             const DgmOptions& options);
+// With the spectrum, for scales_from_spectrum (ignored otherwise), as the matching compute_dgm.
+DgmFields compute_dgm_fields(const TriMesh& mesh, const SparseMatrix& L, const Vec& mass, const EdgeGraph& graph,
+                             const DgmOptions& options, const Vec& eigenvalues);
+
+}  // namespace pr
