@@ -1,5 +1,6 @@
 #include "common.h"
 
+#include "core/errors.h"
 #include "core/progress.h"
 
 namespace pr::experiments {
@@ -140,6 +141,60 @@ double mean_extraction_seconds(ExperimentContext& context, const Manifest& datas
     progress.tick();
   }
   return indices.empty() ? 0.0 : total / static_cast<double>(indices.size());
+}
+
+RobustnessRetrieval robustness_retrieval_from_config(const ConfigNode& config) {
+  return config.get_choice("retrieval", {"perturbed_set", "perturbed_queries_clean_gallery"}, "perturbed_set") ==
+                 "perturbed_set"
+             ? RobustnessRetrieval::perturbed_set
+             : RobustnessRetrieval::perturbed_queries_clean_gallery;
+}
+
+RobustnessResult frozen_codebook_drop(ExperimentContext& context, const Manifest& dataset, const DescriptorSpec& spec,
+                                      const AggregationProtocol& protocol, const Perturbation& perturbation,
+                                      RobustnessRetrieval retrieval) {
+  const RetrievalRun clean = run_retrieval(context.workspace, dataset, spec, protocol);
+  const std::vector<Mat> perturbed = context.workspace.perturbed_local_descriptors(dataset, spec, perturbation);
+  const Mat codes = clean.encoder.encode(perturbed);  // frozen: nothing is refitted
+  const Mat distances = retrieval == RobustnessRetrieval::perturbed_set ? cosine_distance_matrix(codes)
+                                                                        : cosine_distance_matrix(codes, clean.codes);
+  const RetrievalScores scores = evaluate_retrieval(distances, dataset.label_indices());
+  RobustnessResult result;
+  result.clean_map = clean.scores.map;
+  result.perturbed_map = scores.map;
+  result.perturbed_top1 = scores.top1;
+  result.drop = clean.scores.map - scores.map;
+  for (std::size_t i = 0; i < perturbed.size(); ++i)
+    result.mean_vertex_ratio += static_cast<double>(perturbed[i].rows()) / dataset.shapes[i].vertices;
+  result.mean_vertex_ratio /= static_cast<double>(perturbed.size());
+  return result;
+}
+
+std::vector<Perturbation> read_perturbations(const ConfigNode& list, std::uint64_t seed) {
+  std::vector<Perturbation> perturbations;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const ConfigNode item = list.at(i);
+    PerturbationKind kind;
+    try {
+      kind = perturbation_kind_from_string(item["kind"].as_string());
+    } catch (const InvalidInputError& error) {
+      item["kind"].fail(error.what());
+    }
+    std::vector<double> severities;
+    if (item.has("severities")) severities = item["severities"].as_doubles();
+    else severities = {item["severity"].as_double()};
+    item.reject_unknown();
+    for (double severity : severities) {
+      Perturbation p{kind, severity, seed};
+      // Validates the severity now, so a config error surfaces before any mesh is touched.
+      if (!(severity >= 0) || ((kind == PerturbationKind::partial || kind == PerturbationKind::decimation) &&
+                               !(severity > 0 && severity <= 1)))
+        item.fail("severity " + std::to_string(severity) + " is outside the valid range: " + severity_meaning(kind));
+      perturbations.push_back(p);
+    }
+  }
+  if (perturbations.empty()) list.fail("needs at least one perturbation");
+  return perturbations;
 }
 
 Cell number_or_na(const std::optional<double>& value, int decimals) {

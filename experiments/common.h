@@ -71,6 +71,23 @@ std::vector<std::size_t> spread_indices(std::size_t n, int count);
 double mean_extraction_seconds(ExperimentContext& context, const Manifest& dataset, const DescriptorSpec& spec,
                                const TimingOptions& timing, const std::string& label);
 
+// Frozen-codebook robustness (paper, "Robustness protocol"): the encoder (codebook + PCA) fitted on
+// the clean shapes is applied unchanged to the perturbed shapes; drop = clean mAP − perturbed mAP.
+enum class RobustnessRetrieval {
+  perturbed_set,                    // every shape perturbed, ranked among the perturbed shapes
+  perturbed_queries_clean_gallery,  // perturbed queries ranked against the clean shapes
+};
+RobustnessRetrieval robustness_retrieval_from_config(const ConfigNode& config);  // key `retrieval`
+struct RobustnessResult {
+  double clean_map = 0, perturbed_map = 0, perturbed_top1 = 0, drop = 0;
+  double mean_vertex_ratio = 0;  // perturbed / clean vertex count, mean over shapes
+};
+RobustnessResult frozen_codebook_drop(ExperimentContext& context, const Manifest& dataset, const DescriptorSpec& spec,
+                                      const AggregationProtocol& protocol, const Perturbation& perturbation,
+                                      RobustnessRetrieval retrieval);
+// `perturbations:` list of {kind, severity} or {kind, severities: [...]} → in file order.
+std::vector<Perturbation> read_perturbations(const ConfigNode& list, std::uint64_t seed);
+
 // A cell with one number, or "n/a" when absent.
 Cell number_or_na(const std::optional<double>& value, int decimals = 3);
 

@@ -5,6 +5,7 @@
 namespace pr::experiments {
 
 ExperimentOutput run_method_grid(ExperimentContext& context);  // methods × datasets, mAP / top-1
+ExperimentOutput run_robustness_table(ExperimentContext& context, bool severity_column);  // frozen-codebook drops
 ExperimentOutput run_tab_fair_vlad(ExperimentContext& context);
 ExperimentOutput run_tab_extended_baselines(ExperimentContext& context);
 ExperimentOutput run_tab_native(ExperimentContext& context);
@@ -18,6 +19,14 @@ ExperimentOutput run_tab_heat_steps(ExperimentContext& context);
 ExperimentOutput run_tab_moment_tensor(ExperimentContext& context);
 ExperimentOutput run_tab_dgm_linear(ExperimentContext& context);
 ExperimentOutput run_fig_field_channels(ExperimentContext& context);
+ExperimentOutput run_tab_robustness_fixed(ExperimentContext& context);
+ExperimentOutput run_tab_robustness_full_grid(ExperimentContext& context);
+ExperimentOutput run_tab_vlad_repeat(ExperimentContext& context);
+ExperimentOutput run_tab_codebook_transfer(ExperimentContext& context);
+ExperimentOutput run_tab_split_codebook_protocol(ExperimentContext& context);
+ExperimentOutput run_tab_protocol_cascade(ExperimentContext& context);
+ExperimentOutput run_fig_robustness_curves(ExperimentContext& context);
+ExperimentOutput run_fig_protocol_audit(ExperimentContext& context);
 
 }  // namespace pr::experiments
 

@@ -20,6 +20,14 @@ void register_paper_experiments() {
   register_experiment({"tab:moment-tensor", run_tab_moment_tensor});
   register_experiment({"tab:dgm-linear", run_tab_dgm_linear});
   register_experiment({"fig:field-channels", run_fig_field_channels});
+  register_experiment({"tab:robustness-fixed", run_tab_robustness_fixed});
+  register_experiment({"tab:robustness-full-grid", run_tab_robustness_full_grid});
+  register_experiment({"tab:vlad-repeat", run_tab_vlad_repeat});
+  register_experiment({"tab:codebook-transfer", run_tab_codebook_transfer});
+  register_experiment({"tab:split-codebook-protocol", run_tab_split_codebook_protocol});
+  register_experiment({"tab:protocol-cascade", run_tab_protocol_cascade});
+  register_experiment({"fig:robustness-curves", run_fig_robustness_curves});
+  register_experiment({"fig:protocol-audit", run_fig_protocol_audit});
 }
 
 }  // namespace pr

@@ -75,13 +75,19 @@ int run_labels(const std::vector<std::string>& labels, const GlobalOptions& glob
   return 0;
 }
 
-int run_all(const GlobalOptions& global) {
-  const RunOptions options = run_options(global);
+int run_all(const GlobalOptions& global, const std::vector<std::string>& datasets) {
+  RunOptions options = run_options(global);
+  options.datasets = datasets;
   Workspace workspace(options.workspace);
   int failures = 0, ran = 0;
   for (const auto& entry : paper_catalogue()) {
     if (!is_implemented(entry.label)) {
       log_info("[all] skipping " + entry.label + " (no experiment module yet)");
+      continue;
+    }
+    if (ran_in_this_process(entry.label, options, workspace)) {
+      log_info("[all] " + entry.label + " already ran as a dependency of another table");
+      ++ran;
       continue;
     }
     try {

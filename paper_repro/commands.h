@@ -31,7 +31,7 @@ struct BenchOptions {
 int list_command();
 int run_labels(const std::vector<std::string>& labels, const GlobalOptions& global,
                const std::vector<std::string>& datasets, const std::string& config);
-int run_all(const GlobalOptions& global);
+int run_all(const GlobalOptions& global, const std::vector<std::string>& datasets = {});
 int data_prepare(const GlobalOptions& global, const std::string& name, const std::string& raw, bool overwrite);
 int data_import(const GlobalOptions& global, const std::string& name, const std::string& dir,
                 const std::string& regex, bool overwrite);

@@ -70,13 +70,14 @@ int main(int argc, char** argv) {
   std::string label, datasets, config;
   auto* table = app.add_subcommand("table", "regenerate one table, e.g. `paper_repro table tab:fair-vlad`");
   table->add_option("label", label, "table label from the paper")->required();
-  table->add_option("--datasets", datasets, "comma-separated dataset names replacing the config's (e.g. faust_reg,tosca)");
+  table->add_option("--datasets", datasets, "comma-separated dataset names replacing the config's columns (e.g. faust_reg,tosca); a name equal to a column role fills that column, role=name fills a column explicitly");
   table->add_option("--config", config, "use this YAML instead of experiments/<module>.yaml");
   auto* figure = app.add_subcommand("figure", "regenerate one figure");
   figure->add_option("label", label, "figure label from the paper")->required();
-  figure->add_option("--datasets", datasets, "comma-separated dataset names");
+  figure->add_option("--datasets", datasets, "comma-separated dataset names (as for table)");
   figure->add_option("--config", config, "use this YAML instead of experiments/<module>.yaml");
   auto* all = app.add_subcommand("all", "regenerate every implemented table and figure");
+  all->add_option("--datasets", datasets, "comma-separated dataset names for every table (as for table)");
 
   auto* data = app.add_subcommand("data", "prepare datasets from your own downloads");
   data->require_subcommand(1);
@@ -118,7 +119,7 @@ int main(int argc, char** argv) {
       pr::catalogue_entry(label, *table ? "table" : "figure");
       return pr::cli::run_labels({label}, global, split_list(datasets), config);
     }
-    if (*all) return pr::cli::run_all(global);
+    if (*all) return pr::cli::run_all(global, split_list(datasets));
     if (*data) {
       if (*prepare) return pr::cli::data_prepare(global, data_name, raw_dir, overwrite);
       if (*import) return pr::cli::data_import(global, data_name, raw_dir, label_regex, overwrite);

@@ -21,6 +21,7 @@
 #include "mesh/io.h"
 #include "repro/config.h"
 #include "repro/methods.h"
+#include "repro/protocols.h"
 #include "repro/registry.h"
 #include "repro/workspace.h"
 #include "test_meshes.h"
@@ -295,4 +296,179 @@ TEST_CASE("workspace: a timed extraction leaves the same descriptor in the cache
   WorkspaceOptions fresh{root / "data", root / "fresh-cache", true, {}};
   Workspace workspace(fresh);
   CHECK(workspace.raw_local_descriptor(workspace.dataset("ellipsoids"), 1, spec) == timed);
+}
+
+namespace {
+
+// A copy of experiments/ under root with text replacements applied to some YAMLs, so tables that
+// run their dependencies with "their own" configs can be made quick in a test.
+fs::path experiments_copy(const fs::path& root, const std::map<std::string, std::pair<std::string, std::string>>& edits) {
+  const fs::path dir = root / "experiments";
+  fs::create_directories(dir);
+  for (const auto& entry : fs::directory_iterator(default_experiments_dir())) {
+    if (entry.path().extension() != ".yaml") continue;
+    std::ifstream in(entry.path());
+    std::stringstream text;
+    text << in.rdbuf();
+    std::string yaml = text.str();
+    const auto edit = edits.find(entry.path().stem().string());
+    if (edit != edits.end()) {
+      const auto at = yaml.find(edit->second.first);
+      REQUIRE(at != std::string::npos);
+      yaml.replace(at, edit->second.first.size(), edit->second.second);
+    }
+    std::ofstream(dir / entry.path().filename()) << yaml;
+  }
+  return dir;
+}
+
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// The experiment's YAML with its `perturbations:` block replaced (the grid is too slow for a test).
+std::string with_perturbations(const std::string& module, const std::string& block) {
+  std::string yaml = read_text(default_experiments_dir() / (module + ".yaml"));
+  const auto start = yaml.find("perturbations:\n");
+  const auto end = yaml.find("seed: 13", start);
+  REQUIRE(start != std::string::npos);
+  REQUIRE(end != std::string::npos);
+  yaml.replace(start, end - start, block);
+  return yaml;
+}
+
+}  // namespace
+
+TEST_CASE("codebook protocols: repeat, transfer and split-fit agree with tab:fair-vlad where they coincide") {
+  register_paper_experiments();
+  const fs::path root = scratch("codebook-protocols");
+  const RunOptions options = small_benchmark_run(root);
+  Workspace workspace(options.workspace);
+  const auto fair = run_and_read("tab:fair-vlad", options, workspace);
+  const auto repeat = run_and_read("tab:vlad-repeat", options, workspace);
+  const auto transfer = run_and_read("tab:codebook-transfer", options, workspace);
+  const auto split = run_and_read("tab:split-codebook-protocol", options, workspace);
+  for (const std::string role : {"faust_reg", "tosca"}) {
+    CAPTURE(role);
+    // Codebook seed 13 is the first repeat: exactly the fair-VLAD codebook.
+    for (const std::string method : {"DGM", "WKS", "HKS"})
+      CHECK(repeat[role][method]["reproduced"]["map_per_seed"][0].get<double>() == reproduced(fair, role, method, {"map"}));
+    const auto& seeds = repeat[role]["DGM"]["reproduced"]["map_per_seed"];
+    CHECK(seeds.size() == 5);
+    CHECK(reproduced(repeat, role, "DGM", {"map_std"}) > 0.0);  // different seeds, different codebooks
+    for (const std::string method : {"DGM", "HKS", "SI-HKS", "WKS"})
+      CHECK(reproduced(split, role, "VLAD / " + method, {"all_fit_map"}) == reproduced(fair, role, method, {"map"}));
+    CHECK(reproduced(split, role, "VLAD / DGM", {"split_fit_map"}) != reproduced(split, role, "VLAD / DGM", {"all_fit_map"}));
+  }
+  // Transfer: the in-domain column is tab:fair-vlad's DGM; the FAUST codebook scores differently.
+  CHECK(reproduced(transfer, "tosca", "DGM", {"in_domain_map"}) == reproduced(fair, "tosca", "DGM", {"map"}));
+  CHECK(reproduced(transfer, "tosca", "DGM", {"transfer_map"}) != reproduced(transfer, "tosca", "DGM", {"in_domain_map"}));
+  CHECK(reproduced(transfer, "tosca", "DGM", {"transfer_gap"}) ==
+        reproduced(transfer, "tosca", "DGM", {"in_domain_map"}) - reproduced(transfer, "tosca", "DGM", {"transfer_map"}));
+  CHECK_FALSE(transfer.contains("kids"));  // not prepared here: the row says n/a, nothing is recorded
+  // The stratified split gives every class at least one fitting and one evaluated shape.
+  std::ifstream record_file(options.output_dir / "tables" / "tab_split_codebook_protocol.json");
+  const auto record = nlohmann::json::parse(record_file);
+  for (const std::string name : {"synth_faust_reg", "synth_tosca"}) {
+    const Manifest& dataset = workspace.dataset(name);
+    const std::vector<int> labels = dataset.label_indices();
+    std::map<int, std::pair<int, int>> per_class;  // fit, evaluation
+    for (int i : record["splits"][name]["fit"]) ++per_class[labels[static_cast<std::size_t>(i)]].first;
+    for (int i : record["splits"][name]["evaluation"]) ++per_class[labels[static_cast<std::size_t>(i)]].second;
+    for (const auto& [label, counts] : per_class) {
+      CHECK(counts.first >= 1);
+      if (counts.first + counts.second >= 2) CHECK(counts.second >= 1);  // a singleton class is fit-only
+    }
+  }
+}
+
+TEST_CASE("tab:protocol-cascade is computed from the other tables' records; fig:protocol-audit draws it") {
+  register_paper_experiments();
+  const fs::path root = scratch("cascade");
+  RunOptions options = small_benchmark_run(root);
+  options.experiments_dir = experiments_copy(root, {{"tab_heat_steps", {"shapes: 10", "shapes: 1"}}});
+  Workspace workspace(options.workspace);
+  // The dependencies run with their own configs (here: copies with heat-steps timing one shape).
+  const auto cascade = run_and_read("tab:protocol-cascade", options, workspace);
+  const auto read_record = [&](const std::string& module) {
+    std::ifstream in(options.output_dir / "tables" / (module + ".json"));
+    return nlohmann::json::parse(in)["values"];
+  };
+  const auto steps = read_record("tab_heat_steps");
+  const auto extended = read_record("tab_extended_baselines");
+  const auto repeat = read_record("tab_vlad_repeat");
+  const auto transfer = read_record("tab_codebook_transfer");
+  for (const std::string role : {"faust_reg", "tosca"}) {
+    CAPTURE(role);
+    CHECK(reproduced(cascade, role, "aggregation: VLAD - pooling", {"effect"}) ==
+          reproduced(steps, role, "vlad / 1", {"map"}) - reproduced(steps, role, "pooled / 1", {"map"}));
+    CHECK(reproduced(cascade, role, "input signal: GMSD-HKS - DGM", {"effect"}) ==
+          reproduced(extended, role, "GMSD-HKS", {"map"}) - reproduced(extended, role, "DGM", {"map"}));
+    CHECK(reproduced(cascade, role, "heat steps: best - one-step", {"effect"}) >= 0.0);
+    CHECK(reproduced(cascade, role, "codebook repeat std.", {"effect"}) == reproduced(repeat, role, "DGM", {"map_std"}));
+  }
+  CHECK(reproduced(cascade, "tosca", "codebook transfer drop", {"effect"}) ==
+        -reproduced(transfer, "tosca", "DGM", {"transfer_gap"}));
+  CHECK_FALSE(cascade["faust_reg"].contains("codebook transfer drop"));
+  // The figure reuses the cascade run of this process and draws one box per cascade stage.
+  const RunResult figure = run_experiment("fig:protocol-audit", options, workspace);
+  CHECK(fs::file_size(options.output_dir / "figures" / "fig_protocol_audit.pdf") > 1000);
+  CHECK(fs::file_size(options.output_dir / "figures" / "fig_protocol_audit.png") > 1000);
+  std::ifstream in(figure.json);
+  const auto values = nlohmann::json::parse(in)["values"];
+  CHECK(values["stages"].size() == protocol_cascade().size());
+  CHECK(values["effects"].size() == 9);  // 4 factors x 2 datasets + the TOSCA transfer drop
+}
+
+TEST_CASE("protocol_cascade names keys that the paper configs really have") {
+  const ConfigNode library = ConfigNode::load_file(default_experiments_dir() / "descriptors.yaml");
+  const ConfigNode fair = ConfigNode::load_file(default_experiments_dir() / "tab_fair_vlad.yaml");
+  const DescriptorSpec dgm = parse_descriptor_spec(library["dgm"]);
+  const nlohmann::json dgm_json = dgm.to_json();
+  const nlohmann::json aggregation = fair["aggregation"].to_json();
+  for (const CascadeStage& stage : protocol_cascade()) {
+    CAPTURE(stage.name);
+    CHECK(fs::exists(fs::path(PR_SOURCE_DIR) / stage.code));
+    for (const auto& key : stage.descriptor_keys) CHECK((dgm_json.contains(key) || key == "family"));
+    for (const auto& key : stage.aggregation_keys) CHECK(aggregation.contains(key));
+  }
+}
+
+TEST_CASE("robustness: a frozen encoder on identity perturbations reproduces the clean mAP; drops are deterministic") {
+  register_paper_experiments();
+  const fs::path root = scratch("robustness");
+  const RunOptions options = small_benchmark_run(root);
+  Workspace workspace(options.workspace);
+  const std::string block =
+      "perturbations:\n  - {kind: partial, severities: [1.0]}\n  - {kind: noise, severities: [0.0, 0.01]}\n"
+      "  - {kind: decimation, severities: [0.8]}\n";
+  const std::string yaml = with_perturbations("tab_robustness_full_grid", block);
+  const auto first = run_and_read("tab:robustness-full-grid", options, workspace, yaml);
+  for (const std::string role : {"faust_reg", "tosca"})
+    for (const std::string method : {"DGM-VLAD", "HKS-VLAD", "WKS-VLAD"}) {
+      CAPTURE(role);
+      CAPTURE(method);
+      CHECK(reproduced(first, role, "partial / 1.000", {method, "drop"}) == 0.0);
+      CHECK(reproduced(first, role, "noise / 0.000", {method, "drop"}) == 0.0);
+      CHECK(reproduced(first, role, "noise / 0.010", {method, "drop"}) != 0.0);
+      const double ratio = reproduced(first, role, "decimation / 0.800", {method, "mean_vertex_ratio"});
+      CHECK(ratio == doctest::Approx(0.8).epsilon(0.02));
+    }
+  // Perturbing again without any cache gives the same meshes (per-shape seed streams).
+  WorkspaceOptions uncached = options.workspace;
+  uncached.use_cache = false;
+  Workspace other(uncached);
+  for (const std::string name : {"synth_faust_reg", "synth_tosca"}) {
+    const Manifest& a = workspace.dataset(name);
+    const Manifest& b = other.dataset(name);
+    for (const std::size_t index : {std::size_t{0}, a.shapes.size() - 1}) {
+      const Perturbation noise{PerturbationKind::noise, 0.01, 13};
+      CHECK(mesh_hash(workspace.perturbed_mesh(a, index, noise)) == mesh_hash(other.perturbed_mesh(b, index, noise)));
+      const Perturbation cut{PerturbationKind::partial, 0.8, 13};
+      CHECK(mesh_hash(workspace.perturbed_mesh(a, index, cut)) == mesh_hash(other.perturbed_mesh(b, index, cut)));
+    }
+  }
 }

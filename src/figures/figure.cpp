@@ -8,8 +8,10 @@
 #include <algorithm>
 #include <atomic>
 #include <cerrno>
+#include <cmath>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <stdexcept>
 
@@ -346,6 +348,41 @@ std::pair<int, int> panel_grid_size(const std::vector<Panel>& panels, int column
   return {static_cast<int>(layout.page_width), static_cast<int>(layout.page_height)};
 }
 
+namespace {
+
+// Draws one page twice, as PDF (points) and PNG (pixels), and writes both atomically.
+void write_pdf_and_png(const fs::path& base, double width, double height, const std::function<void(cairo_t*)>& draw) {
+  std::string pdf_bytes;
+  {
+    SurfacePtr pdf(cairo_pdf_surface_create_for_stream(append_to_string, &pdf_bytes, width, height));
+    check_status(cairo_surface_status(pdf.get()), base.string() + ".pdf");
+    // A fixed creation date keeps the PDF bytes a function of the figure's content.
+    cairo_pdf_surface_set_metadata(pdf.get(), CAIRO_PDF_METADATA_CREATE_DATE, "2000-01-01T00:00:00");
+    cairo_pdf_surface_set_metadata(pdf.get(), CAIRO_PDF_METADATA_CREATOR, "paper_repro");
+    ContextPtr cr(cairo_create(pdf.get()));
+    draw(cr.get());
+    check_status(cairo_status(cr.get()), base.string() + ".pdf");
+    cr.reset();
+    cairo_surface_finish(pdf.get());
+    check_status(cairo_surface_status(pdf.get()), base.string() + ".pdf");
+  }
+  std::string png_bytes;
+  {
+    SurfacePtr png(cairo_image_surface_create(CAIRO_FORMAT_RGB24, static_cast<int>(width), static_cast<int>(height)));
+    check_status(cairo_surface_status(png.get()), base.string() + ".png");
+    ContextPtr cr(cairo_create(png.get()));
+    draw(cr.get());
+    check_status(cairo_status(cr.get()), base.string() + ".png");
+    cr.reset();
+    cairo_surface_flush(png.get());
+    check_status(cairo_surface_write_to_png_stream(png.get(), append_to_string, &png_bytes), base.string() + ".png");
+  }
+  write_file_atomic(with_suffix(base, ".pdf"), pdf_bytes);
+  write_file_atomic(with_suffix(base, ".png"), png_bytes);
+}
+
+}  // namespace
+
 void write_panel_grid(const fs::path& base, const std::vector<Panel>& panels, int columns,
                       const std::string& caption_line, const ColorbarSpec* colorbar) {
   if (panels.empty()) throw InvalidInputError(base.string() + ": figure has no panels");
@@ -360,41 +397,76 @@ void write_panel_grid(const fs::path& base, const std::vector<Panel>& panels, in
   std::vector<SurfacePtr> images;
   for (const auto& panel : panels) images.push_back(image_surface(panel.image));
 
-  std::string pdf_bytes;
-  {
-    SurfacePtr pdf(cairo_pdf_surface_create_for_stream(append_to_string, &pdf_bytes, layout.page_width,
-                                                       layout.page_height));
-    check_status(cairo_surface_status(pdf.get()), base.string() + ".pdf");
-    // A fixed creation date keeps the PDF bytes a function of the figure's content.
-    cairo_pdf_surface_set_metadata(pdf.get(), CAIRO_PDF_METADATA_CREATE_DATE, "2000-01-01T00:00:00");
-    cairo_pdf_surface_set_metadata(pdf.get(), CAIRO_PDF_METADATA_CREATOR, "paper_repro");
-    ContextPtr cr(cairo_create(pdf.get()));
-    draw_grid(cr.get(), layout, panels, images, caption_line, colorbar);
-    check_status(cairo_status(cr.get()), base.string() + ".pdf");
-    cr.reset();
-    cairo_surface_finish(pdf.get());
-    check_status(cairo_surface_status(pdf.get()), base.string() + ".pdf");
-  }
-  std::string png_bytes;
-  {
-    SurfacePtr png(cairo_image_surface_create(CAIRO_FORMAT_RGB24, static_cast<int>(layout.page_width),
-                                              static_cast<int>(layout.page_height)));
-    check_status(cairo_surface_status(png.get()), base.string() + ".png");
-    ContextPtr cr(cairo_create(png.get()));
-    draw_grid(cr.get(), layout, panels, images, caption_line, colorbar);
-    check_status(cairo_status(cr.get()), base.string() + ".png");
-    cr.reset();
-    cairo_surface_flush(png.get());
-    check_status(cairo_surface_write_to_png_stream(png.get(), append_to_string, &png_bytes), base.string() + ".png");
-  }
-  write_file_atomic(with_suffix(base, ".pdf"), pdf_bytes);
-  write_file_atomic(with_suffix(base, ".png"), png_bytes);
+  write_pdf_and_png(base, layout.page_width, layout.page_height,
+                    [&](cairo_t* cr) { draw_grid(cr, layout, panels, images, caption_line, colorbar); });
 }
 
-void write_line_plot(const fs::path& base, const PlotSpec& spec) {
-  if (spec.series.empty()) throw InvalidInputError(base.string() + ": plot has no series");
-  if (spec.width < 64 || spec.height < 64) throw InvalidInputError(base.string() + ": plot size too small");
-  std::string csv = "series,x,y\n", data, plot;
+void write_flow_diagram(const fs::path& base, const std::vector<FlowStage>& stages, const std::string& caption_line) {
+  if (stages.empty()) throw InvalidInputError(base.string() + ": diagram has no stages");
+  constexpr double kMargin = 24, kBoxWidth = 168, kGap = 34, kTitleFont = 15, kLineFont = 10.5, kNoteFont = 11;
+  constexpr double kLine = 15, kTop = 20;
+  std::size_t max_lines = 0, max_notes = 0;
+  for (const auto& stage : stages) {
+    max_lines = std::max(max_lines, stage.lines.size());
+    max_notes = std::max(max_notes, stage.notes.size());
+  }
+  const double box_height = 34 + kLine * static_cast<double>(max_lines) + 10;
+  const double notes_height = max_notes ? 14 + kLine * static_cast<double>(max_notes) : 0;
+  const double width = 2 * kMargin + static_cast<double>(stages.size()) * kBoxWidth +
+                       static_cast<double>(stages.size() - 1) * kGap;
+  const double height = kTop + box_height + notes_height + (caption_line.empty() ? 0 : 30) + kMargin;
+  write_pdf_and_png(base, std::ceil(width), std::ceil(height), [&](cairo_t* cr) {
+    cairo_set_source_rgb(cr, 1, 1, 1);
+    cairo_paint(cr);
+    cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+    cairo_set_line_width(cr, 1.2);
+    for (std::size_t i = 0; i < stages.size(); ++i) {
+      const double x = kMargin + static_cast<double>(i) * (kBoxWidth + kGap);
+      cairo_set_source_rgb(cr, 0.93, 0.95, 0.98);
+      cairo_rectangle(cr, x, kTop, kBoxWidth, box_height);
+      cairo_fill_preserve(cr);
+      cairo_set_source_rgb(cr, 0.15, 0.2, 0.35);
+      cairo_stroke(cr);
+      cairo_set_source_rgb(cr, 0, 0, 0);
+      cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_BOLD);
+      centred_text(cr, stages[i].title, x + kBoxWidth / 2, kTop + 22, kTitleFont, kBoxWidth - 10);
+      cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+      for (std::size_t l = 0; l < stages[i].lines.size(); ++l)
+        centred_text(cr, stages[i].lines[l], x + kBoxWidth / 2, kTop + 40 + kLine * static_cast<double>(l), kLineFont,
+                     kBoxWidth - 10);
+      cairo_set_source_rgb(cr, 0.55, 0.1, 0.1);
+      for (std::size_t n = 0; n < stages[i].notes.size(); ++n)
+        centred_text(cr, stages[i].notes[n], x + kBoxWidth / 2, kTop + box_height + 18 + kLine * static_cast<double>(n),
+                     kNoteFont, kBoxWidth + kGap - 6);
+      if (i + 1 < stages.size()) {  // arrow to the next stage
+        const double y = kTop + box_height / 2, x0 = x + kBoxWidth + 3, x1 = x + kBoxWidth + kGap - 3;
+        cairo_set_source_rgb(cr, 0.15, 0.2, 0.35);
+        cairo_move_to(cr, x0, y);
+        cairo_line_to(cr, x1 - 7, y);
+        cairo_stroke(cr);
+        cairo_move_to(cr, x1, y);
+        cairo_line_to(cr, x1 - 9, y - 5);
+        cairo_line_to(cr, x1 - 9, y + 5);
+        cairo_close_path(cr);
+        cairo_fill(cr);
+      }
+    }
+    if (!caption_line.empty()) {
+      cairo_set_source_rgb(cr, 0, 0, 0);
+      centred_text(cr, caption_line, width / 2, height - kMargin, 12, width - 2 * kMargin);
+    }
+  });
+}
+
+namespace {
+
+// gnuplot data blocks and commands of one line plot; data block names carry `prefix` so several
+// plots can share one script (multiplot). Appends the plotted numbers to `csv` (with `panel` first
+// when not empty).
+void line_plot_script(const fs::path& base, const PlotSpec& spec, const std::string& prefix, const std::string& panel,
+                      std::string& data, std::string& body, std::string& csv) {
+  if (spec.series.empty()) throw InvalidInputError(base.string() + ": plot '" + spec.title + "' has no series");
+  std::string plot;
   int index = 0;
   for (const auto& series : spec.series) {
     if (series.x.size() != series.y.size())
@@ -402,7 +474,8 @@ void write_line_plot(const fs::path& base, const PlotSpec& spec) {
                               " x and " + std::to_string(series.y.size()) + " y values");
     std::string block;
     for (std::size_t i = 0; i < series.x.size(); ++i) {
-      csv += csv_field(series.name) + "," + number(series.x[i]) + "," + number(series.y[i]) + "\n";
+      csv += (panel.empty() ? "" : csv_field(panel) + ",") + csv_field(series.name) + "," + number(series.x[i]) + "," +
+             number(series.y[i]) + "\n";
       const bool plottable = std::isfinite(series.x[i]) && std::isfinite(series.y[i]) &&
                              (!spec.log_x || series.x[i] > 0) && (!spec.log_y || series.y[i] > 0);
       if (plottable) block += number(series.x[i]) + " " + number(series.y[i]) + "\n";
@@ -411,21 +484,43 @@ void write_line_plot(const fs::path& base, const PlotSpec& spec) {
       log_warning(base.string() + ": series '" + series.name + "' has no plottable points");
       continue;
     }
-    const std::string name = "$s" + std::to_string(index);
+    const std::string name = "$" + prefix + "s" + std::to_string(index);
     data += name + " << EOD\n" + block + "EOD\n";
     plot += std::string(plot.empty() ? "plot " : ", ") + name + " using 1:2 with linespoints lt " +
             std::to_string(index + 1) + " title " + gnuplot_quote(series.name);
     ++index;
   }
-  if (plot.empty()) throw InvalidInputError(base.string() + ": no series has plottable points");
-  std::string body = "set title " + gnuplot_quote(spec.title) + "\nset xlabel " + gnuplot_quote(spec.x_label) +
-                     "\nset ylabel " + gnuplot_quote(spec.y_label) + "\nset key below\n";
+  if (plot.empty()) throw InvalidInputError(base.string() + ": no series of '" + spec.title + "' has plottable points");
+  body += "set title " + gnuplot_quote(spec.title) + "\nset xlabel " + gnuplot_quote(spec.x_label) + "\nset ylabel " +
+          gnuplot_quote(spec.y_label) + "\nset key below\n";
   body += spec.log_x ? "set logscale x\n" : "unset logscale x\n";
   body += spec.log_y ? "set logscale y\n" : "unset logscale y\n";
   body += "set yrange [" + (std::isnan(spec.y_min) ? std::string("*") : number(spec.y_min)) + ":" +
           (std::isnan(spec.y_max) ? std::string("*") : number(spec.y_max)) + "]\n";
   body += plot + "\n";
+}
+
+}  // namespace
+
+void write_line_plot(const fs::path& base, const PlotSpec& spec) {
+  if (spec.width < 64 || spec.height < 64) throw InvalidInputError(base.string() + ": plot size too small");
+  std::string csv = "series,x,y\n", data, body;
+  line_plot_script(base, spec, "", "", data, body, csv);
   run_gnuplot(base, data + body, spec.width, spec.height);
+  write_file_atomic(with_suffix(base, ".csv"), csv);
+}
+
+void write_line_plot_grid(const fs::path& base, const std::vector<PlotSpec>& panels, int columns, int width, int height) {
+  if (panels.empty()) throw InvalidInputError(base.string() + ": plot grid has no panels");
+  if (columns < 1) throw InvalidInputError(base.string() + ": columns must be at least 1");
+  if (width < 64 || height < 64) throw InvalidInputError(base.string() + ": plot size too small");
+  const int rows = (static_cast<int>(panels.size()) + columns - 1) / columns;
+  std::string csv = "panel,series,x,y\n", data, body;
+  body += "set multiplot layout " + std::to_string(rows) + "," + std::to_string(columns) + "\n";
+  for (std::size_t p = 0; p < panels.size(); ++p)
+    line_plot_script(base, panels[p], "p" + std::to_string(p), panels[p].title, data, body, csv);
+  body += "unset multiplot\n";
+  run_gnuplot(base, data + body, width, height);
   write_file_atomic(with_suffix(base, ".csv"), csv);
 }
 

@@ -38,6 +38,17 @@ std::pair<int, int> panel_grid_size(const std::vector<Panel>& panels, int column
 std::string encode_png(const Image& image);
 Image decode_png(const std::string& bytes);
 
+// A left-to-right flow of boxes joined by arrows (fig:protocol-audit): each stage a titled box
+// with detail lines, and notes (e.g. measured effects) printed under it. Writes base.pdf and
+// base.png. Throws InvalidInputError when there are no stages.
+struct FlowStage {
+  std::string title;
+  std::vector<std::string> lines;
+  std::vector<std::string> notes;
+};
+void write_flow_diagram(const std::filesystem::path& base, const std::vector<FlowStage>& stages,
+                        const std::string& caption_line);
+
 struct PlotSeries {
   std::string name;  // legend entry
   std::vector<double> x, y;
@@ -55,6 +66,11 @@ struct PlotSpec {
 // (columns series,x,y). Throws InvalidInputError on mismatched x/y, std::runtime_error (with
 // gnuplot's stderr) when gnuplot fails or is missing.
 void write_line_plot(const std::filesystem::path& base, const PlotSpec& spec);
+// Several line plots on one page (gnuplot multiplot), row by row in `columns` columns; each
+// panel's width/height fields are ignored, the page is width×height PNG pixels. base.csv has the
+// columns panel,series,x,y (panel = the panel's title).
+void write_line_plot_grid(const std::filesystem::path& base, const std::vector<PlotSpec>& panels, int columns,
+                          int width, int height);
 
 // One facet of a grouped bar chart: for each category (e.g. a method) one bar per series
 // (e.g. "native", "fair"). values[s][c] is series s at category c; NAN leaves the bar out.

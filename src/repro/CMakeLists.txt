@@ -3,7 +3,7 @@
 # protocols and the experiment registry/runner.
 pr_add_module(repro
   SOURCES table.cpp cache.cpp config.cpp record.cpp methods.cpp workspace.cpp protocols.cpp registry.cpp
-  PUBLIC_DEPS pr_core pr_data pr_descriptors pr_aggregate pr_retrieval nlohmann_json::nlohmann_json
+  PUBLIC_DEPS pr_core pr_data pr_descriptors pr_aggregate pr_retrieval pr_perturb nlohmann_json::nlohmann_json
   PRIVATE_DEPS yaml-cpp fmt::fmt)
 
 # Build facts (version, configure-time commit, compiler, flags) for .tex headers and run records.

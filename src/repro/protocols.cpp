@@ -1,9 +1,8 @@
 #include "repro/protocols.h"
 
-#include <map>
-
 #include <algorithm>
 #include <cstring>
+#include <map>
 #include <optional>
 
 #include "core/errors.h"
@@ -116,13 +115,26 @@ std::vector<DatasetColumn> read_dataset_columns(ExperimentContext& context, cons
     columns.push_back(column);
   }
   if (!context.dataset_override.empty()) {
-    // --datasets replaces the column list; column i keeps the role (the paper's column) of the
-    // config's column i, extra names are their own role.
+    // --datasets replaces the column list. Each entry takes a role (the paper's column): `role=name`
+    // names it; a name equal to a configured role takes that role (`--datasets faust_reg,tosca` on a
+    // table with faust_reg/kids/tosca columns fills faust_reg and tosca); any other name takes the
+    // role of the configured column at its position (extra names are their own role).
     std::vector<DatasetColumn> replaced;
     for (std::size_t i = 0; i < context.dataset_override.size(); ++i) {
+      const std::string& entry = context.dataset_override[i];
       DatasetColumn column;
-      column.name = context.dataset_override[i];
-      column.role = i < columns.size() ? columns[i].role : column.name;
+      const auto equals = entry.find('=');
+      const bool names_a_role =
+          std::any_of(columns.begin(), columns.end(), [&](const DatasetColumn& c) { return c.role == entry; });
+      if (equals != std::string::npos) {
+        column.role = entry.substr(0, equals);
+        column.name = entry.substr(equals + 1);
+        if (column.role.empty() || column.name.empty())
+          throw ConfigError("--datasets", "entry '" + entry + "': expected role=name");
+      } else {
+        column.name = entry;
+        column.role = names_a_role ? entry : i < columns.size() ? columns[i].role : entry;
+      }
       replaced.push_back(column);
     }
     columns = std::move(replaced);
@@ -293,6 +305,19 @@ void describe_datasets(ExperimentContext& context, const std::vector<DatasetColu
 nlohmann::json published_values(ExperimentContext& context) {
   if (!context.config.has("published")) return nlohmann::json::object();
   return context.config["published"].to_json();
+}
+
+const std::vector<CascadeStage>& protocol_cascade() {
+  static const std::vector<CascadeStage> stages = {
+      {"field", {"field", "heat", "seeds"}, {}, "src/fields", {"descriptor-dgm", "dgm_details"}},
+      {"local descriptor", {"family", "moments"}, {}, "src/descriptors", {"spectrum", "eigenvalues", "descriptor-<family>"}},
+      {"normalisation", {"normalization"}, {}, "src/descriptors/normalization.h", {}},
+      {"aggregation", {}, {"kind", "normalization", "pca_dimensions"}, "src/aggregate", {"encoder"}},
+      {"codebook", {}, {"clusters", "seed", "restarts", "samples_per_shape", "sample_seed"}, "src/aggregate/kmeans.h", {"encoder"}},
+      {"metric", {}, {}, "src/retrieval", {}},
+      {"solver interface", {}, {}, "src/matching", {}},
+  };
+  return stages;
 }
 
 }  // namespace pr

@@ -52,6 +52,18 @@ RetrievalRun run_retrieval(Workspace& workspace, const Manifest& dataset, const 
 // `paper` system is singular where the distance is 0. Uses the cached 48-eigenpair spectra.
 nlohmann::json heat_resonance_report(Workspace& workspace, const Manifest& dataset, const DescriptorSpec& spec);
 
+// The protocol cascade the paper audits (fig:protocol-audit), in pipeline order. Each stage names
+// the config keys that choose it (paths in experiments/descriptors.yaml for descriptor stages, in a
+// table config for the others), the code that computes it and its cache stages.
+struct CascadeStage {
+  std::string name;
+  std::vector<std::string> descriptor_keys;   // keys of a descriptors.yaml entry (dgm)
+  std::vector<std::string> aggregation_keys;  // keys of a table's `aggregation:` block
+  std::string code;                           // source folder
+  std::vector<std::string> cache_stages;      // Cache stage names it fills
+};
+const std::vector<CascadeStage>& protocol_cascade();
+
 // Header comments, record entries and published-value comparison common to every table.
 void describe_datasets(ExperimentContext& context, const std::vector<DatasetColumn>& columns,
                        ExperimentOutput& output);

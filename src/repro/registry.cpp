@@ -111,6 +111,30 @@ std::filesystem::path default_experiments_dir() {
   return std::filesystem::path(build_info::kSourceDir) / "experiments";
 }
 
+namespace {
+
+// Values of experiments already run in this process, by label and options (paper_repro all runs a
+// dependency once, not once per dependent table).
+std::map<std::string, nlohmann::json>& dependency_memo() {
+  static std::map<std::string, nlohmann::json> memo;
+  return memo;
+}
+
+std::string memo_key(const std::string& label, const RunOptions& options, const Workspace& workspace) {
+  std::string key = label + "|" + options.output_dir.string() + "|" + workspace.options().cache_root.string() + "|" +
+                    options.experiments_dir.string();
+  for (const auto& d : options.datasets) key += "|" + d;
+  return key;
+}
+
+}  // namespace
+
+bool ran_in_this_process(const std::string& label, const RunOptions& options, const Workspace& workspace) {
+  RunOptions own = options;
+  own.config.reset();
+  return dependency_memo().count(memo_key(label, own, workspace)) > 0;
+}
+
 RunResult run_experiment(const std::string& label, const RunOptions& options, Workspace& workspace) {
   const CatalogueEntry& entry = catalogue_entry(label);
   const Experiment* experiment = find_experiment(label);
@@ -127,7 +151,23 @@ RunResult run_experiment(const std::string& label, const RunOptions& options, Wo
   RunRecord record(label, entry.kind);
   ExperimentContext context{label, workspace, record, ConfigNode::parse(config_text, config_path.string()),
                             config_path, options.experiments_dir, options.datasets,
-                            options.output_dir / "figures"};
+                            options.output_dir / "figures", {}};
+  context.dependency_values = [&](const std::string& dependency) -> nlohmann::json {
+    if (dependency == label) throw std::logic_error(label + " depends on itself");
+    RunOptions dependency_options = options;
+    dependency_options.config.reset();  // the dependency's own YAML
+    const std::string key = memo_key(dependency, dependency_options, workspace);
+    auto found = dependency_memo().find(key);
+    if (found == dependency_memo().end()) {
+      const RunResult run = run_experiment(dependency, dependency_options, workspace);
+      const nlohmann::json dependency_record = nlohmann::json::parse(read_file(run.json));
+      found = dependency_memo().emplace(key, dependency_record).first;
+    }
+    workspace.set_record(&record);  // the dependency's run pointed the workspace at its own record
+    record.at("dependencies")[dependency] = {{"record", found->second.value("outputs", nlohmann::json::object())},
+                                             {"config_sha256", found->second.value("config_sha256", "")}};
+    return found->second.at("values");
+  };
   record.set("config_path", config_path.string());
   record.set("config_sha256", sha256_hex(config_text));
   record.set("dataset_override", options.datasets);
@@ -176,6 +216,7 @@ RunResult run_experiment(const std::string& label, const RunOptions& options, Wo
   }
   record.set("cache", cache_stats);
   write_file_atomic(result.json, record.dump());
+  if (!options.config) dependency_memo()[memo_key(label, options, workspace)] = nlohmann::json::parse(record.dump());
   return result;
 }
 

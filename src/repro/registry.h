@@ -36,6 +36,10 @@ struct ExperimentContext {
   std::filesystem::path experiments_dir;   // for shared configs (descriptors.yaml)
   std::vector<std::string> dataset_override;  // --datasets
   std::filesystem::path output_dir;        // figures write here
+  // The run-record `values` of another experiment (e.g. tab:protocol-cascade reads tab:heat-steps):
+  // runs it with its own config, the same datasets and output folder, unless it already ran in this
+  // process with the same options; its outputs are written as if the user had run it.
+  std::function<nlohmann::json(const std::string& label)> dependency_values;
 };
 
 struct ExperimentOutput {
@@ -77,6 +81,10 @@ struct RunResult {
 // Runs one experiment end to end; outputs are written atomically under output_dir/tables or
 // output_dir/figures. `workspace` may be shared across runs (paper_repro all).
 RunResult run_experiment(const std::string& label, const RunOptions& options, Workspace& workspace);
+
+// Whether `label` already ran in this process with these options (e.g. as another table's
+// dependency), so `paper_repro all` need not run it again.
+bool ran_in_this_process(const std::string& label, const RunOptions& options, const Workspace& workspace);
 
 // Default location of the experiment configs: $PAPER_REPRO_EXPERIMENTS, else the source tree's
 // experiments/ folder recorded at build time.

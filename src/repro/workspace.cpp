@@ -7,6 +7,7 @@
 #include "core/log.h"
 #include "core/parallel.h"
 #include "core/progress.h"
+#include "core/rng.h"
 #include "descriptors/normalization.h"
 #include "mesh/geometry.h"
 #include "repro/record.h"
@@ -15,6 +16,27 @@ namespace pr {
 namespace {
 
 constexpr int kSpectrumStageVersion = 1;
+constexpr int kPerturbedMeshStageVersion = 1;  // bump when src/perturb changes its output
+
+// A mesh as one matrix for the cache: row 0 = (#V, #F, 0), then the vertices, then the faces
+// (indices are exact in a double).
+Mat pack_mesh(const TriMesh& mesh) {
+  Mat packed(1 + mesh.num_vertices() + mesh.num_faces(), 3);
+  packed.row(0) << mesh.num_vertices(), mesh.num_faces(), 0;
+  packed.middleRows(1, mesh.num_vertices()) = mesh.V;
+  packed.bottomRows(mesh.num_faces()) = mesh.F.cast<double>();
+  return packed;
+}
+
+TriMesh unpack_mesh(const Mat& packed) {
+  TriMesh mesh;
+  const auto vertices = static_cast<Eigen::Index>(packed(0, 0));
+  const auto faces = static_cast<Eigen::Index>(packed(0, 1));
+  if (packed.rows() != 1 + vertices + faces) throw std::runtime_error("packed mesh has the wrong size");
+  mesh.V = packed.middleRows(1, vertices);
+  mesh.F = packed.bottomRows(faces).cast<int>();
+  return mesh;
+}
 
 std::string spectrum_key(const ShapeGeometry& g, const SpectrumOptions& o, MassType mass) {
   const nlohmann::json config = {{"count", o.count}, {"shift", o.shift}, {"tolerance", o.tolerance},
@@ -278,6 +300,54 @@ std::vector<Mat> Workspace::local_descriptors(const Manifest& dataset, const Des
       break;
     }
   }
+  return locals;
+}
+
+TriMesh Workspace::perturbed_mesh(const Manifest& dataset, std::size_t index, const Perturbation& perturbation) {
+  const ShapeGeometry& clean = geometry(dataset, index);
+  // The identity severity is the clean shape itself, bit for bit (no re-normalisation round-off),
+  // so a frozen encoder reproduces the clean scores exactly.
+  if (perturbation.severity == identity_severity(perturbation.kind)) return clean.mesh;
+  const nlohmann::json config = {{"kind", to_string(perturbation.kind)},
+                                 {"severity", perturbation.severity},
+                                 {"seed", perturbation.seed}};
+  const std::string key = cache_key("perturbed-mesh", kPerturbedMeshStageVersion, config, {clean.hash});
+  const Mat packed = cache_.matrix("perturbed-mesh", key, [&] {
+    // Each shape gets its own seed stream, so a shape's perturbation does not depend on the others.
+    Perturbation own = perturbation;
+    own.seed = Rng(perturbation.seed).split(index).next_u64();
+    TriMesh mesh = apply_perturbation(clean.mesh, own);
+    center_and_normalize_area(mesh);
+    return pack_mesh(mesh);
+  });
+  return unpack_mesh(packed);
+}
+
+std::vector<Mat> Workspace::perturbed_local_descriptors(const Manifest& dataset, const DescriptorSpec& spec,
+                                                        const Perturbation& perturbation) {
+  if (spec.normalization != NormalizationScope::none && spec.normalization != NormalizationScope::per_shape)
+    throw InvalidInputError("perturbed descriptors of " + dataset.name + ": normalisation '" +
+                            to_string(spec.normalization) + "' is fitted on a dataset; use none or per_shape");
+  const std::size_t n = dataset.shapes.size();
+  std::vector<Mat> locals(n);
+  std::optional<StageTimer> timer;
+  if (record_) timer.emplace(*record_, "perturbed:" + to_string(perturbation.kind) + ":" + dataset.name);
+  Progress progress("perturbed " + to_string(perturbation.kind) + " " + std::to_string(perturbation.severity).substr(0, 4) +
+                        " " + to_string(spec.family) + " " + dataset.name,
+                    n, "shapes");
+  parallel_for(n, [&](std::size_t i) {
+    TriMesh mesh = perturbed_mesh(dataset, i, perturbation);
+    const std::string key = cache_key("descriptor-" + to_string(spec.family), descriptor_stage_version(spec.family),
+                                      spec.raw_key_json(), {mesh_hash(mesh)});
+    locals[i] = cache_.matrix("descriptor-" + to_string(spec.family), key, [&] {
+      const ShapeGeometry g = make_geometry(std::move(mesh));
+      Spectrum spectrum;
+      if (spec.needs_spectrum()) spectrum = compute_shape_spectrum(g, spec.spectrum, spec.mass);
+      return compute_raw(g, spec.needs_spectrum() ? &spectrum : nullptr, spec, nullptr);
+    });
+    if (spec.normalization == NormalizationScope::per_shape) locals[i] = zscore_signed_log(locals[i]);
+    progress.tick();
+  });
   return locals;
 }
 

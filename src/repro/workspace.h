@@ -18,6 +18,7 @@
 #include "mesh/trimesh.h"
 #include "operators/laplacian.h"
 #include "operators/spectrum.h"
+#include "perturb/perturb.h"
 #include "repro/cache.h"
 #include "repro/methods.h"
 
@@ -78,6 +79,16 @@ class Workspace {
   // with a progress line.
   std::vector<Mat> local_descriptors(const Manifest& dataset, const DescriptorSpec& spec,
                                      const std::vector<int>& fit_indices = {});
+
+  // --- Perturbed shapes (robustness tables) ---
+  // The mesh of shape `index` after apply_perturbation, centred and scaled to unit area like any
+  // input. Cached (stage "perturbed-mesh", keyed by the clean mesh hash and the perturbation).
+  TriMesh perturbed_mesh(const Manifest& dataset, std::size_t index, const Perturbation& perturbation);
+  // Raw local descriptors of every shape after the perturbation, normalised per shape as the spec
+  // says. Only `none` and `per_shape` are accepted (a dataset-fitted normalisation would need the
+  // clean fit: InvalidInputError). Parallel over shapes; operators are built only on a cache miss.
+  std::vector<Mat> perturbed_local_descriptors(const Manifest& dataset, const DescriptorSpec& spec,
+                                               const Perturbation& perturbation);
 
   // Computes one shape's descriptor from scratch (no cache), including the spectrum for spectral
   // families; returns seconds. Used by tab:efficiency and `paper_repro bench`.

@@ -11,6 +11,26 @@
 
 namespace pr {
 
+namespace {
+Mat unit_rows(const Mat& codes) {
+  Mat unit = codes;
+  for (Eigen::Index i = 0; i < unit.rows(); ++i) {
+    const double norm = unit.row(i).norm();
+    if (norm > 0) unit.row(i) /= norm;
+  }
+  return unit;
+}
+}  // namespace
+
+Mat cosine_distance_matrix(const Mat& queries, const Mat& gallery) {
+  if (!queries.allFinite() || !gallery.allFinite())
+    throw InvalidInputError("cosine_distance_matrix: codes contain NaN or Inf");
+  if (queries.cols() != gallery.cols())
+    throw InvalidInputError("cosine_distance_matrix: query and gallery codes differ in dimension");
+  Mat distances = Mat::Ones(queries.rows(), gallery.rows()) - unit_rows(queries) * unit_rows(gallery).transpose();
+  return distances.cwiseMax(0.0).cwiseMin(2.0);
+}
+
 Mat cosine_distance_matrix(const Mat& codes) {
   if (!codes.allFinite()) throw InvalidInputError("cosine_distance_matrix: codes contain NaN or Inf");
   const Eigen::Index n = codes.rows();

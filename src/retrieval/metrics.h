@@ -8,6 +8,10 @@ namespace pr {
 
 // Rows are global codes; returns the symmetric n×n matrix 1 − cos(x_i, x_j) (zero rows → 1).
 Mat cosine_distance_matrix(const Mat& codes);
+// Cross distances 1 − cos(q_i, g_j), #queries×#gallery, clamped to [0, 2]; a zero code is at
+// distance 1 from everything. With query i and gallery item i the same shape (e.g. perturbed vs
+// clean), evaluate_retrieval's leave-one-out excludes exactly that pair.
+Mat cosine_distance_matrix(const Mat& queries, const Mat& gallery);
 
 struct RetrievalScores {
   double map = 0;           // mean average precision over all queries
