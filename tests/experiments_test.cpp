@@ -472,3 +472,20 @@ TEST_CASE("robustness: a frozen encoder on identity perturbations reproduces the
     }
   }
 }
+
+TEST_CASE("workspace: a DGM moment subset is the matching columns of the all-moments descriptor, bit for bit") {
+  const fs::path root = scratch("moment-subset");
+  write_ellipsoid_dataset(root / "data");
+  WorkspaceOptions options{root / "data", root / "cache", true, {}};
+  Workspace workspace(options);
+  const Manifest& dataset = workspace.dataset("ellipsoids");
+  for (const std::string tensor : {"false", "true"}) {
+    CAPTURE(tensor);
+    const DescriptorSpec subset = spec_from_yaml("family: dgm\nseeds: {count: 8}\nmoments: [kurtosis, mean]\n"
+                                                 "tensor_branch: " + tensor + "\n");
+    const Mat derived = workspace.raw_local_descriptor(dataset, 2, subset);
+    const Mat direct = compute_local_descriptor(workspace.geometry(dataset, 2), subset);
+    CHECK(derived.cols() == (tensor == "true" ? 8 + 12 : 8));
+    CHECK(derived == direct);
+  }
+}

@@ -1,5 +1,6 @@
 #include "repro/workspace.h"
 
+#include <algorithm>
 #include <chrono>
 #include <optional>
 
@@ -230,7 +231,40 @@ std::string Workspace::descriptor_key(const Manifest& dataset, std::size_t index
   return raw_descriptor_key(geometry(dataset, index), spec);
 }
 
+namespace {
+
+// A DGM moment subset is a column selection of the all-moments descriptor (seed_moments computes
+// each moment independently, so the selection is bit-identical): one field computation serves
+// every subset of tab:moment-tensor.
+bool is_moment_subset(const DescriptorSpec& spec) {
+  return spec.family == DescriptorFamily::dgm && spec.dgm.moments != kAllMoments;
+}
+
+DescriptorSpec with_all_moments(const DescriptorSpec& spec) {
+  DescriptorSpec full = spec;
+  full.dgm.moments = kAllMoments;
+  return full;
+}
+
+Mat select_moments(const Mat& full, const DescriptorSpec& spec) {
+  const auto all = static_cast<Eigen::Index>(kAllMoments.size());
+  const auto scales = static_cast<Eigen::Index>(spec.dgm.heat.scales.size());  // adaptive scales keep the count
+  const Eigen::Index tensor_columns = full.cols() - all * scales;
+  Mat out(full.rows(), static_cast<Eigen::Index>(spec.dgm.moments.size()) * scales + tensor_columns);
+  Eigen::Index at = 0;
+  for (Eigen::Index s = 0; s < scales; ++s)
+    for (const Moment m : spec.dgm.moments) {
+      const auto position = std::find(kAllMoments.begin(), kAllMoments.end(), m) - kAllMoments.begin();
+      out.col(at++) = full.col(s * all + position);
+    }
+  out.rightCols(tensor_columns) = full.rightCols(tensor_columns);
+  return out;
+}
+
+}  // namespace
+
 Mat Workspace::raw_local_descriptor(const Manifest& dataset, std::size_t index, const DescriptorSpec& spec) {
+  if (is_moment_subset(spec)) return select_moments(raw_local_descriptor(dataset, index, with_all_moments(spec)), spec);
   const ShapeGeometry& g = geometry(dataset, index);
   const std::string key = raw_descriptor_key(g, spec);
   nlohmann::json details;
@@ -244,6 +278,7 @@ Mat Workspace::raw_local_descriptor(const Manifest& dataset, std::size_t index, 
 }
 
 nlohmann::json Workspace::dgm_details(const Manifest& dataset, std::size_t index, const DescriptorSpec& spec) {
+  if (is_moment_subset(spec)) return dgm_details(dataset, index, with_all_moments(spec));  // same fields
   const ShapeGeometry& g = geometry(dataset, index);
   const std::string key = raw_descriptor_key(g, spec);
   if (auto blob = cache_.load_blob("dgm_details", key)) return nlohmann::json::parse(*blob);
