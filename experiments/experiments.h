@@ -24,9 +24,15 @@ ExperimentOutput run_tab_robustness_full_grid(ExperimentContext& context);
 ExperimentOutput run_tab_vlad_repeat(ExperimentContext& context);
 ExperimentOutput run_tab_codebook_transfer(ExperimentContext& context);
 ExperimentOutput run_tab_split_codebook_protocol(ExperimentContext& context);
+ExperimentOutput run_tab_seed_stability(ExperimentContext& context);
+ExperimentOutput run_tab_seed_permutation(ExperimentContext& context);
 ExperimentOutput run_tab_protocol_cascade(ExperimentContext& context);
 ExperimentOutput run_fig_robustness_curves(ExperimentContext& context);
+ExperimentOutput run_fig_native_fair(ExperimentContext& context);
+ExperimentOutput run_fig_dimensionality(ExperimentContext& context);
 ExperimentOutput run_fig_protocol_audit(ExperimentContext& context);
+ExperimentOutput run_tab_information_compression(ExperimentContext& context);
+ExperimentOutput run_tab_ph_diagnostic(ExperimentContext& context);
 
 }  // namespace pr::experiments
 

@@ -25,9 +25,15 @@ void register_paper_experiments() {
   register_experiment({"tab:vlad-repeat", run_tab_vlad_repeat});
   register_experiment({"tab:codebook-transfer", run_tab_codebook_transfer});
   register_experiment({"tab:split-codebook-protocol", run_tab_split_codebook_protocol});
+  register_experiment({"tab:seed-stability", run_tab_seed_stability});
+  register_experiment({"tab:seed-permutation", run_tab_seed_permutation});
   register_experiment({"tab:protocol-cascade", run_tab_protocol_cascade});
   register_experiment({"fig:robustness-curves", run_fig_robustness_curves});
+  register_experiment({"fig:native-fair", run_fig_native_fair});
+  register_experiment({"fig:dimensionality", run_fig_dimensionality});
   register_experiment({"fig:protocol-audit", run_fig_protocol_audit});
+  register_experiment({"tab:information-compression", run_tab_information_compression});
+  register_experiment({"tab:ph-diagnostic", run_tab_ph_diagnostic});
 }
 
 }  // namespace pr

@@ -68,7 +68,7 @@ TEST_CASE("an unknown table label fails with close matches and a non-zero exit")
   CHECK(out.exit_code != 0);
   CHECK(out.output.find("unknown table label 'tab:fair-vald'") != std::string::npos);
   CHECK(out.output.find("tab:fair-vlad") != std::string::npos);
-  const Outcome pending = run("table tab:robustness-fixed");
+  const Outcome pending = run("table tab:pyfm-correspondence");
   CHECK(pending.exit_code != 0);
   CHECK(pending.output.find("has no experiment module yet") != std::string::npos);
   const Outcome figure = run("figure tab:fair-vlad");

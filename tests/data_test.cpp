@@ -207,7 +207,7 @@ TEST_CASE("prepare_faust_reg: subject labels, checksums, centred unit-area meshe
   CHECK(pr::load_shape(manifest, 3).num_vertices() == 42);
 }
 
-TEST_CASE("prepare_faust_reg: the registrations folder itself is accepted; output is deterministic") {
+TEST_CASE("prepare_faust_reg: the registrations folder itself is accepted and the output is deterministic") {
   ScratchDir scratch("faust_det");
   const fs::path raw = make_faust_tree(scratch.path / "raw", 12);
   const pr::PrepareOptions first{scratch.path / "a", false};

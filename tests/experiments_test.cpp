@@ -1,6 +1,7 @@
 // Tests of the pipeline glue (src/repro workspace, methods, protocols) and src/aggregate/encoding.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -385,7 +386,7 @@ TEST_CASE("codebook protocols: repeat, transfer and split-fit agree with tab:fai
   }
 }
 
-TEST_CASE("tab:protocol-cascade is computed from the other tables' records; fig:protocol-audit draws it") {
+TEST_CASE("tab:protocol-cascade is computed from the other tables' records and fig:protocol-audit draws it") {
   register_paper_experiments();
   const fs::path root = scratch("cascade");
   RunOptions options = small_benchmark_run(root);
@@ -437,7 +438,7 @@ TEST_CASE("protocol_cascade names keys that the paper configs really have") {
   }
 }
 
-TEST_CASE("robustness: a frozen encoder on identity perturbations reproduces the clean mAP; drops are deterministic") {
+TEST_CASE("robustness: a frozen encoder on identity perturbations reproduces the clean mAP and drops are deterministic") {
   register_paper_experiments();
   const fs::path root = scratch("robustness");
   const RunOptions options = small_benchmark_run(root);
@@ -488,4 +489,73 @@ TEST_CASE("workspace: a DGM moment subset is the matching columns of the all-mom
     CHECK(derived.cols() == (tensor == "true" ? 8 + 12 : 8));
     CHECK(derived == direct);
   }
+}
+
+TEST_CASE("tab:seed-permutation: deterministic seed modes are invariant to vertex reordering, random FPS is not") {
+  register_paper_experiments();
+  const fs::path root = scratch("seed-permutation");
+  const RunOptions options = small_benchmark_run(root);
+  Workspace workspace(options.workspace);
+  std::string yaml = read_text(default_experiments_dir() / "tab_seed_permutation.yaml");
+  yaml.replace(yaml.find("shapes: 10"), 10, "shapes: 2");
+  const auto values = run_and_read("tab:seed-permutation", options, workspace, yaml);
+  for (const std::string role : {"faust_reg", "tosca"}) {
+    CAPTURE(role);
+    for (const std::string mode : {"euclidean_deterministic", "geodesic_deterministic"}) {
+      CAPTURE(mode);
+      CHECK(reproduced(values, role, mode, {"max_local_rel_l2"}) < 1e-9);
+      CHECK(reproduced(values, role, mode, {"min_global_cosine"}) > 1.0 - 1e-9);
+    }
+    CHECK(reproduced(values, role, "euclidean_random", {"local_rel_l2"}) > 1e-3);
+  }
+}
+
+TEST_CASE("tab:seed-stability: the deterministic k = 24 row is tab:fair-vlad's DGM, random rows spread over their starts") {
+  register_paper_experiments();
+  const fs::path root = scratch("seed-stability");
+  const RunOptions options = small_benchmark_run(root);
+  Workspace workspace(options.workspace);
+  std::string yaml = read_text(default_experiments_dir() / "tab_seed_stability.yaml");
+  yaml.replace(yaml.find("counts: [8, 16, 24, 32]"), 23, "counts: [24]");
+  yaml.replace(yaml.find("counts: [16, 24]"), 16, "counts: [24]");
+  const auto fair = run_and_read("tab:fair-vlad", options, workspace);
+  const auto values = run_and_read("tab:seed-stability", options, workspace, yaml);
+  for (const std::string role : {"faust_reg", "tosca"}) {
+    CAPTURE(role);
+    CHECK(reproduced(values, role, "euclidean_deterministic / 24", {"map"}) == reproduced(fair, role, "DGM", {"map"}));
+    CHECK(reproduced(values, role, "euclidean_random / 24", {"runs"}) == (role == "faust_reg" ? 5 : 3));
+    CHECK(reproduced(values, role, "euclidean_random / 24", {"std"}) > 0.0);
+    CHECK(reproduced(values, role, "geodesic_deterministic / 24", {"runs"}) == 1);
+  }
+}
+
+TEST_CASE("fig:native-fair shows the tab:native and tab:fair-vlad values, fig:dimensionality meets tab:fair-vlad at 96") {
+  register_paper_experiments();
+  const fs::path root = scratch("native-fair");
+  const RunOptions options = small_benchmark_run(root);
+  Workspace workspace(options.workspace);
+  const auto native = run_and_read("tab:native", options, workspace);
+  const auto fair = run_and_read("tab:fair-vlad", options, workspace);
+  const auto figure = run_and_read("fig:native-fair", options, workspace);
+  const std::vector<std::pair<std::string, std::string>> categories = {
+      {"DGM", "DGM-VLAD"}, {"HKS", "HKS"}, {"WKS", "WKS"}, {"SI-HKS", "SI-HKS"}};
+  for (const std::string role : {"faust_reg", "tosca"})
+    for (const auto& [name, native_row] : categories) {
+      CAPTURE(name);
+      CHECK(reproduced(figure, role, name, {"native"}) == reproduced(native, role, native_row, {"map"}));
+      CHECK(reproduced(figure, role, name, {"fair"}) == reproduced(fair, role, name, {"map"}));
+    }
+  const std::string csv = read_text(options.output_dir / "figures" / "fig_native_fair.csv");
+  CHECK(std::count(csv.begin(), csv.end(), '\n') == 1 + 2 * 4 * 2);  // header + panels x methods x series
+  std::string yaml = read_text(default_experiments_dir() / "fig_dimensionality.yaml");
+  yaml.replace(yaml.find("dimensions: [8, 16, 32, 48, 64, 96, 128]"), 40, "dimensions: [4, 96]");
+  const auto dimensionality = run_and_read("fig:dimensionality", options, workspace, yaml);
+  for (const std::string role : {"faust_reg", "tosca"}) {
+    const auto& points = dimensionality[role]["DGM"]["reproduced"];
+    REQUIRE(points.size() == 2);
+    CHECK(points[0]["effective_dimension"].get<int>() == 4);
+    CHECK(points[1]["map"].get<double>() == reproduced(fair, role, "DGM", {"map"}));
+  }
+  CHECK(fs::exists(options.output_dir / "figures" / "fig_dimensionality.pdf"));
+  CHECK(fs::exists(options.output_dir / "figures" / "fig_dimensionality.png"));
 }

@@ -186,7 +186,7 @@ TEST_CASE("render_latex: rank_across_rows marks the best column of each row (tab
   CHECK(tex.find("b & 7.600 & \\second{7.400} & \\best{3.400} \\\\") != std::string::npos);
 }
 
-TEST_CASE("render_latex: unranked columns and single-entry groups carry no marks; bad shapes throw") {
+TEST_CASE("render_latex: unranked columns and single-entry groups carry no marks, bad shapes throw") {
   Table table;
   Column column;
   column.metrics = {{"mAP", Direction::higher}};
@@ -223,7 +223,7 @@ TEST_CASE("render_text: aligned plain rendering without LaTeX marks") {
   CHECK(checked == 7);
 }
 
-TEST_CASE("cache_key: sensitive to stage, version, config and upstream; not to json key order") {
+TEST_CASE("cache_key: sensitive to stage, version, config and upstream, not to json key order") {
   const auto config = nlohmann::json::parse(R"({"scales": [0.01, 0.03], "k": 16, "mode": "fps"})");
   const std::string base = cache_key("fields", 1, config, {"mesh-key"});
   CHECK(base.size() == 64);

@@ -240,6 +240,7 @@ std::string terminal_line(bool pdf, int width, int height) {
 // Runs gnuplot on `script` (which writes to pdf_temp and png_temp), then moves both outputs to
 // base.pdf / base.png. gnuplot's stderr goes into the error message on failure.
 void run_gnuplot(const fs::path& base, const std::string& body, int width, int height) {
+  if (base.has_parent_path()) fs::create_directories(base.parent_path());  // the script is written beside the outputs
   const fs::path pdf = with_suffix(base, ".pdf"), png = with_suffix(base, ".png");
   const fs::path pdf_temp = temp_beside(pdf), png_temp = temp_beside(png);
   const fs::path script_path = temp_beside(with_suffix(base, ".gp")), stderr_path = temp_beside(with_suffix(base, ".err"));
