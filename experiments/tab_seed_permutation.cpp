@@ -10,7 +10,6 @@
 #include "core/parallel.h"
 #include "core/progress.h"
 #include "core/rng.h"
-#include "descriptors/normalization.h"
 #include "experiments.h"
 
 namespace pr::experiments {
@@ -30,12 +29,6 @@ TriMesh renumber_vertices(const TriMesh& mesh, const std::vector<int>& perm) {
   for (Eigen::Index f = 0; f < mesh.F.rows(); ++f)
     for (int c = 0; c < 3; ++c) out.F(f, c) = old_to_new[static_cast<std::size_t>(mesh.F(f, c))];
   return out;
-}
-
-// The per-shape normalisation of Workspace::local_descriptors, applied to the same raw matrix (the
-// scope is checked to be per_shape or none: dataset-scope statistics are not a one-shape check).
-Mat normalize_like_workspace(const Mat& raw, NormalizationScope scope) {
-  return scope == NormalizationScope::per_shape ? zscore_signed_log(raw) : raw;
 }
 
 double cosine(const Vec& a, const Vec& b) {
@@ -126,8 +119,8 @@ ExperimentOutput run_tab_seed_permutation(ExperimentContext& context) {
         encoder = run_retrieval(context.workspace, dataset, spec, protocol).encoder;
       } else {
         parallel_for(indices.size(), [&](std::size_t j) {
-          locals[indices[j]] = normalize_like_workspace(context.workspace.raw_local_descriptor(dataset, indices[j], spec),
-                                                        spec.normalization);
+          locals[indices[j]] = normalize_shape_descriptor(context.workspace.raw_local_descriptor(dataset, indices[j], spec),
+                                                        spec.normalization, dataset.name);
         });
       }
       std::vector<ShapeCheck> checks(indices.size());
@@ -141,7 +134,7 @@ ExperimentOutput run_tab_seed_permutation(ExperimentContext& context) {
           const std::vector<int> perm = random_permutation(original.mesh.num_vertices(), rng);
           const ShapeGeometry permuted = make_geometry(renumber_vertices(original.mesh, perm));
           const Mat permuted_local =
-              normalize_like_workspace(compute_local_descriptor(permuted, spec, nullptr), spec.normalization);
+              normalize_shape_descriptor(compute_local_descriptor(permuted, spec, nullptr), spec.normalization, dataset.name);
           Mat aligned(permuted_local.rows(), permuted_local.cols());
           for (std::size_t i = 0; i < perm.size(); ++i)
             aligned.row(perm[i]) = permuted_local.row(static_cast<Eigen::Index>(i));

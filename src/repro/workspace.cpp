@@ -66,6 +66,16 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 
 }  // namespace
 
+Mat normalize_shape_descriptor(const Mat& raw, NormalizationScope scope, const std::string& what) {
+  switch (scope) {
+    case NormalizationScope::none: return raw;
+    case NormalizationScope::per_shape: return zscore_signed_log(raw);
+    default:
+      throw InvalidInputError(what + ": normalisation '" + to_string(scope) +
+                              "' is fitted on a dataset; use none or per_shape");
+  }
+}
+
 ShapeGeometry make_geometry(TriMesh mesh) {
   ShapeGeometry g;
   g.hash = mesh_hash(mesh);
@@ -306,7 +316,7 @@ std::vector<Mat> Workspace::local_descriptors(const Manifest& dataset, const Des
   switch (spec.normalization) {
     case NormalizationScope::none: break;
     case NormalizationScope::per_shape:
-      for (Mat& X : locals) X = zscore_signed_log(X);
+      for (Mat& X : locals) X = normalize_shape_descriptor(X, spec.normalization, dataset.name);
       break;
     case NormalizationScope::dataset: {
       std::vector<int> fit = fit_indices;
@@ -360,9 +370,9 @@ TriMesh Workspace::perturbed_mesh(const Manifest& dataset, std::size_t index, co
 
 std::vector<Mat> Workspace::perturbed_local_descriptors(const Manifest& dataset, const DescriptorSpec& spec,
                                                         const Perturbation& perturbation) {
+  const std::string what = "perturbed descriptors of " + dataset.name;
   if (spec.normalization != NormalizationScope::none && spec.normalization != NormalizationScope::per_shape)
-    throw InvalidInputError("perturbed descriptors of " + dataset.name + ": normalisation '" +
-                            to_string(spec.normalization) + "' is fitted on a dataset; use none or per_shape");
+    normalize_shape_descriptor(Mat(), spec.normalization, what);  // throws: fitted scopes, before any work
   const std::size_t n = dataset.shapes.size();
   std::vector<Mat> locals(n);
   std::optional<StageTimer> timer;
@@ -380,7 +390,7 @@ std::vector<Mat> Workspace::perturbed_local_descriptors(const Manifest& dataset,
       if (spec.needs_spectrum()) spectrum = compute_shape_spectrum(g, spec.spectrum, spec.mass);
       return compute_raw(g, spec.needs_spectrum() ? &spectrum : nullptr, spec, nullptr);
     });
-    if (spec.normalization == NormalizationScope::per_shape) locals[i] = zscore_signed_log(locals[i]);
+    locals[i] = normalize_shape_descriptor(locals[i], spec.normalization, what);
     progress.tick();
   });
   return locals;

@@ -109,6 +109,11 @@ class Workspace {
   std::map<std::string, std::mutex> geometry_locks_;
 };
 
+// The per-shape local normalisations (none, per_shape: z-score + signed log) applied to one shape's
+// raw descriptor, as local_descriptors applies them. Fitted scopes (dataset, pca_whiten) need other
+// shapes: InvalidInputError naming `what`.
+Mat normalize_shape_descriptor(const Mat& raw, NormalizationScope scope, const std::string& what);
+
 // Shape geometry from a mesh (operators assembled here, so every consumer uses the same ones).
 ShapeGeometry make_geometry(TriMesh mesh);
 // The full pipeline for one mesh outside any dataset (bench, tests).
