@@ -197,6 +197,22 @@ std::vector<Perturbation> read_perturbations(const ConfigNode& list, std::uint64
   return perturbations;
 }
 
+ExperimentOutput open_table_run(ExperimentContext& context, std::vector<DatasetColumn>& columns) {
+  context.config.allow({"caption", "published", "tolerance"});
+  context.config.reject_unknown();
+  open_datasets(context, columns);
+  ExperimentOutput output;
+  describe_datasets(context, columns, output);
+  return output;
+}
+
+Table paper_table(ExperimentContext& context) {
+  Table table;
+  table.label = context.label;
+  table.caption = context.config["caption"].as_string();
+  return table;
+}
+
 Cell number_or_na(const std::optional<double>& value, int decimals) {
   return value ? Cell::number(*value, decimals) : Cell::text("n/a");
 }

@@ -88,6 +88,13 @@ RobustnessResult frozen_codebook_drop(ExperimentContext& context, const Manifest
 // `perturbations:` list of {kind, severity} or {kind, severities: [...]} → in file order.
 std::vector<Perturbation> read_perturbations(const ConfigNode& list, std::uint64_t seed);
 
+// The common end of a table's config reading: accepts the keys every paper config may carry
+// (caption, published, tolerance), rejects any other unread key, opens the datasets and starts the
+// output with their provenance lines.
+ExperimentOutput open_table_run(ExperimentContext& context, std::vector<DatasetColumn>& columns);
+// An empty table with the experiment's label and its config's caption.
+Table paper_table(ExperimentContext& context);
+
 // A cell with one number, or "n/a" when absent.
 Cell number_or_na(const std::optional<double>& value, int decimals = 3);
 

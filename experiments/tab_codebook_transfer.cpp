@@ -17,21 +17,14 @@ ExperimentOutput run_tab_codebook_transfer(ExperimentContext& context) {
   if (spec.normalization == NormalizationScope::dataset || spec.normalization == NormalizationScope::pca_whiten)
     config["method"].fail("transfer needs a per-shape (or no) local normalisation, not a fitted one");
   const AggregationProtocol protocol = parse_aggregation(config["aggregation"]);
-  config.allow({"caption", "published", "tolerance"});
-  config.reject_unknown();
-  open_datasets(context, columns);
-
-  ExperimentOutput output;
-  describe_datasets(context, columns, output);
+  ExperimentOutput output = open_table_run(context, columns);
   context.record.set("aggregation", to_json(protocol));
   context.record.set("method", {{"name", method_name}, {"descriptor", spec.to_json()}});
   const nlohmann::json published = published_values(context);
   const DatasetColumn& source = columns.front();
   context.record.set("source", source.name);
 
-  Table table;
-  table.label = context.label;
-  table.caption = config["caption"].as_string();
+  Table table = paper_table(context);
   table.rank_across_rows = true;  // the paper marks the better of the two mAPs of each target
   table.columns = {Column{"target", {}, "l", false},
                    Column{"", {{source.display + "-codebook mAP", Direction::higher}}, "c", true},

@@ -12,12 +12,7 @@ ExperimentOutput run_tab_dgm_linear(ExperimentContext& context) {
   for (std::size_t i = 0; i < variants.size(); ++i)
     if (variants[i].spec.family != DescriptorFamily::dgm) config["variants"].at(i).fail("every variant must be a DGM descriptor");
   const auto aggregations = read_aggregations(config["aggregations"]);
-  config.allow({"caption", "published", "tolerance"});
-  config.reject_unknown();
-  open_datasets(context, columns);
-
-  ExperimentOutput output;
-  describe_datasets(context, columns, output);
+  ExperimentOutput output = open_table_run(context, columns);
   context.record.set("aggregations", to_json(aggregations));
   context.record.set("variants", [&] {
     nlohmann::json j = nlohmann::json::object();
@@ -26,9 +21,7 @@ ExperimentOutput run_tab_dgm_linear(ExperimentContext& context) {
   }());
   const nlohmann::json published = published_values(context);
 
-  Table table;
-  table.label = context.label;
-  table.caption = config["caption"].as_string();
+  Table table = paper_table(context);
   table.columns = {Column{"dataset", {}, "l", false}, Column{"variant", {}, "l", false}};
   for (const auto& aggregation : aggregations) {
     table.columns.push_back(Column{"", {{aggregation.name + " mAP", Direction::higher}}, "c", true});

@@ -10,18 +10,11 @@ ExperimentOutput run_tab_extended_timing(ExperimentContext& context) {
   auto columns = read_dataset_columns(context, config["datasets"]);
   const auto methods = read_methods(context, config["methods"]);
   const TimingOptions timing = read_timing(config["timing"]);
-  config.allow({"caption", "published", "tolerance"});
-  config.reject_unknown();
-  open_datasets(context, columns);
-
-  ExperimentOutput output;
-  describe_datasets(context, columns, output);
+  ExperimentOutput output = open_table_run(context, columns);
   output.header_lines.push_back("runtimes measured on this machine; they vary between runs and machines");
   const nlohmann::json published = published_values(context);
 
-  Table table;
-  table.label = context.label;
-  table.caption = config["caption"].as_string();
+  Table table = paper_table(context);
   table.columns.push_back(Column{"method", {}, "l", false});
   table.columns.push_back(Column{"local dim", {}, "c", false});
   for (const auto& column : columns)

@@ -11,12 +11,7 @@ ExperimentOutput run_method_grid(ExperimentContext& context) {
   const auto methods = read_methods(context, config["methods"]);
   const AggregationProtocol protocol = parse_aggregation(config["aggregation"]);
   config.get_choice("fit", {"all"}, "all");
-  config.allow({"caption", "published", "tolerance"});
-  config.reject_unknown();
-  open_datasets(context, columns);
-
-  ExperimentOutput output;
-  describe_datasets(context, columns, output);
+  ExperimentOutput output = open_table_run(context, columns);
   context.record.set("methods", [&] {
     nlohmann::json j = nlohmann::json::array();
     for (const auto& m : methods) j.push_back({{"name", m.name}, {"descriptor", m.spec.to_json()}});
@@ -24,9 +19,7 @@ ExperimentOutput run_method_grid(ExperimentContext& context) {
   }());
   context.record.set("aggregation", to_json(protocol));
 
-  Table table;
-  table.label = context.label;
-  table.caption = config["caption"].as_string();
+  Table table = paper_table(context);
   table.columns.push_back(Column{"method", {}, "l", false});
   for (const auto& column : columns)
     table.columns.push_back(dataset_metric_column(column, {{"mAP", Direction::higher}, {"top-1", Direction::higher}}));

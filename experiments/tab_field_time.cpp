@@ -12,18 +12,11 @@ ExperimentOutput run_tab_field_time(ExperimentContext& context) {
   for (const auto& variant : variants)
     if (variant.spec.family != DescriptorFamily::dgm) config["variants"].fail("every variant must be a DGM descriptor");
   const AggregationProtocol protocol = parse_aggregation(config["aggregation"]);
-  config.allow({"caption", "published", "tolerance"});
-  config.reject_unknown();
-  open_datasets(context, columns);
-
-  ExperimentOutput output;
-  describe_datasets(context, columns, output);
+  ExperimentOutput output = open_table_run(context, columns);
   context.record.set("aggregation", to_json(protocol));
   const nlohmann::json published = published_values(context);
 
-  Table table;
-  table.label = context.label;
-  table.caption = config["caption"].as_string();
+  Table table = paper_table(context);
   table.columns = {Column{"dataset", {}, "l", false}, Column{"field", {}, "l", false},
                    Column{"time scales", {}, "l", false}, Column{"", {{"mAP", Direction::higher}}, "c", true}};
   for (const auto& column : columns) {

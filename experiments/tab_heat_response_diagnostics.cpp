@@ -21,9 +21,7 @@ ExperimentOutput run_tab_heat_response_diagnostics(ExperimentContext& context) {
   describe_datasets(context, columns, output);
   const nlohmann::json published = published_values(context);
 
-  Table table;
-  table.label = context.label;
-  table.caption = config["caption"].as_string();
+  Table table = paper_table(context);
   table.columns = {Column{"dataset", {}, "l", false},         Column{"system", {}, "l", false},
                    Column{"steps", {}, "c", false},           Column{"mean neg. frac.", {}, "c", false},
                    Column{"max neg. frac.", {}, "c", false},  Column{"min response", {}, "c", false},

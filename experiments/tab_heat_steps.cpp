@@ -20,19 +20,12 @@ ExperimentOutput run_tab_heat_steps(ExperimentContext& context) {
   }
   const auto aggregations = read_aggregations(config["aggregations"]);
   const TimingOptions timing = read_timing(config["timing"]);
-  config.allow({"caption", "published", "tolerance"});
-  config.reject_unknown();
-  open_datasets(context, columns);
-
-  ExperimentOutput output;
-  describe_datasets(context, columns, output);
+  ExperimentOutput output = open_table_run(context, columns);
   output.header_lines.push_back("runtimes measured on this machine; they vary between runs and machines");
   context.record.set("aggregations", to_json(aggregations));
   const nlohmann::json published = published_values(context);
 
-  Table table;
-  table.label = context.label;
-  table.caption = config["caption"].as_string();
+  Table table = paper_table(context);
   table.columns = {Column{"dataset", {}, "l", false},
                    Column{"aggregation", {}, "l", false},
                    Column{"steps", {}, "c", false},

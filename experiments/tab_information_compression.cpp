@@ -50,18 +50,11 @@ ExperimentOutput run_tab_information_compression(ExperimentContext& context) {
   const bool normalized = config.get_choice("entropy", {"normalized", "nats"}, "normalized") == "normalized";
   if (vertices < 2 || shapes < 1 || !(train_fraction > 0 && train_fraction < 1) || !(lambda > 0) || !(temperature > 0))
     config.fail("sampling/ridge/temperature values out of range");
-  config.allow({"caption", "published", "tolerance"});
-  config.reject_unknown();
-  open_datasets(context, columns);
-
-  ExperimentOutput output;
-  describe_datasets(context, columns, output);
+  ExperimentOutput output = open_table_run(context, columns);
   const nlohmann::json published = published_values(context);
   const std::size_t scales = spec.dgm.heat.scales.size();
 
-  Table table;
-  table.label = context.label;
-  table.caption = config["caption"].as_string();
+  Table table = paper_table(context);
   table.columns = {Column{"dataset", {}, "l", false}, Column{"scale", {}, "c", false},
                    Column{"", {{"PCA-6 var.", Direction::higher}}, "c", false},
                    Column{"", {{"moment $R^2$", Direction::higher}}, "c", false},

@@ -18,19 +18,12 @@ ExperimentOutput run_tab_moment_tensor(ExperimentContext& context) {
   const double temperature = tensor.get_double("temperature", kDefaultTensorTemperature);
   if (!(temperature > 0)) tensor.fail("temperature must be positive");
   tensor.reject_unknown();
-  config.allow({"caption", "published", "tolerance"});
-  config.reject_unknown();
-  open_datasets(context, columns);
-
-  ExperimentOutput output;
-  describe_datasets(context, columns, output);
+  ExperimentOutput output = open_table_run(context, columns);
   context.record.set("aggregations", {{"vlad", to_json(vlad)}, {"pooled", to_json(pooled)}});
   context.record.set("tensor_temperature", temperature);
   const nlohmann::json published = published_values(context);
 
-  Table table;
-  table.label = context.label;
-  table.caption = config["caption"].as_string();
+  Table table = paper_table(context);
   table.columns = {Column{"dataset", {}, "l", false}, Column{"moments", {}, "l", false},
                    Column{"", {{"VLAD mAP", Direction::higher}}, "c", true},
                    Column{"", {{"pooled mAP", Direction::higher}}, "c", true},

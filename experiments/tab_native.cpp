@@ -20,12 +20,7 @@ ExperimentOutput run_tab_native(ExperimentContext& context) {
     if (!aggregations.count(name)) item.fail("aggregation '" + name + "' is not defined under 'aggregations'");
     method_aggregation.push_back(name);
   }
-  config.allow({"caption", "published", "tolerance"});
-  config.reject_unknown();
-  open_datasets(context, columns);
-
-  ExperimentOutput output;
-  describe_datasets(context, columns, output);
+  ExperimentOutput output = open_table_run(context, columns);
   nlohmann::json aggregation_json;
   for (const auto& [name, protocol] : aggregations) aggregation_json[name] = to_json(protocol);
   context.record.set("aggregations", aggregation_json);

@@ -28,19 +28,12 @@ ExperimentOutput run_tab_ph_diagnostic(ExperimentContext& context) {
   std::map<std::string, std::vector<std::string>> class_filter;
   if (config.has("class_filter"))
     for (const std::string& role : config["class_filter"].keys()) class_filter[role] = config["class_filter"][role].as_strings();
-  config.allow({"caption", "published", "tolerance"});
-  config.reject_unknown();
-  open_datasets(context, columns);
-
-  ExperimentOutput output;
-  describe_datasets(context, columns, output);
+  ExperimentOutput output = open_table_run(context, columns);
   const nlohmann::json published = published_values(context);
   const auto all = static_cast<Eigen::Index>(kAllMoments.size());
   const std::vector<std::pair<std::string, Moment>> channels = {{"mean", Moment::mean}, {"var", Moment::variance}};
 
-  Table table;
-  table.label = context.label;
-  table.caption = config["caption"].as_string();
+  Table table = paper_table(context);
   table.columns = {Column{"dataset", {}, "l", false}};
   for (const auto& [name, moment] : channels)
     for (double t : scales) table.columns.push_back(Column{fmt::format("{} $t={}$", name, fmt::format("{:g}", t).substr(1)), {}, "c", false});

@@ -65,12 +65,7 @@ ExperimentOutput run_tab_protocol_cascade(ExperimentContext& context) {
   const ConfigNode colors = config["colors"];
   const std::string positive = colors["positive"].as_string(), negative = colors["negative"].as_string();
   colors.reject_unknown();
-  config.allow({"caption", "published", "tolerance"});
-  config.reject_unknown();
-  open_datasets(context, columns);
-
-  ExperimentOutput output;
-  describe_datasets(context, columns, output);
+  ExperimentOutput output = open_table_run(context, columns);
   const nlohmann::json published = published_values(context);
   std::map<std::string, nlohmann::json> records;  // table label -> values
   const auto lookup = [&](const ValueRef& ref, const std::string& role) -> std::optional<double> {
@@ -84,9 +79,7 @@ ExperimentOutput run_tab_protocol_cascade(ExperimentContext& context) {
     return reproduced[ref.key].get<double>();
   };
 
-  Table table;
-  table.label = context.label;
-  table.caption = config["caption"].as_string();
+  Table table = paper_table(context);
   table.columns = {Column{"dataset", {}, "l", false}, Column{"cascade factor", {}, "l", false},
                    Column{"mAP effect", {}, "c", false}};
   for (const auto& column : columns) {

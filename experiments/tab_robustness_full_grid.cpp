@@ -32,9 +32,7 @@ ExperimentOutput run_robustness_table(ExperimentContext& context, bool severity_
   }());
   const nlohmann::json published = published_values(context);
 
-  Table table;
-  table.label = context.label;
-  table.caption = config["caption"].as_string();
+  Table table = paper_table(context);
   table.rank_across_rows = true;  // the paper marks the most robust method of each row
   table.columns = {Column{"dataset", {}, "l", false}, Column{"perturb.", {}, "l", false}};
   if (severity_column) table.columns.push_back(Column{"severity", {}, "c", false});

@@ -71,12 +71,7 @@ ExperimentOutput run_tab_seed_permutation(ExperimentContext& context) {
   if (permutation_seed < 0) config["permutation_seed"].fail("must be >= 0");
   const AggregationProtocol protocol = parse_aggregation(config["aggregation"]);
   const int cosine_decimals = static_cast<int>(config.get_int("cosine_decimals", 6));
-  config.allow({"caption", "published", "tolerance"});
-  config.reject_unknown();
-  open_datasets(context, columns);
-
-  ExperimentOutput output;
-  describe_datasets(context, columns, output);
+  ExperimentOutput output = open_table_run(context, columns);
   context.record.set("aggregation", to_json(protocol));
   context.record.set("descriptors", [&] {
     nlohmann::json j = nlohmann::json::object();
@@ -85,9 +80,7 @@ ExperimentOutput run_tab_seed_permutation(ExperimentContext& context) {
   }());
   const nlohmann::json published = published_values(context);
 
-  Table table;
-  table.label = context.label;
-  table.caption = config["caption"].as_string();
+  Table table = paper_table(context);
   table.columns = {Column{"dataset", {}, "l", false}, Column{"seed mode", {}, "l", false},
                    Column{"", {{"global cosine", Direction::higher}}, "c", true},
                    Column{"", {{"local rel. $L_2$", Direction::lower}}, "c", true}};

@@ -95,20 +95,13 @@ ExperimentOutput run_tab_seed_stability(ExperimentContext& context) {
   const std::string spread = config.get_choice("spread", {"population", "sample"}, "population");
   const int ddof = spread == "sample" ? 1 : 0;
   const AggregationProtocol protocol = parse_aggregation(config["aggregation"]);
-  config.allow({"caption", "published", "tolerance"});
-  config.reject_unknown();
-  open_datasets(context, columns);
-
-  ExperimentOutput output;
-  describe_datasets(context, columns, output);
+  ExperimentOutput output = open_table_run(context, columns);
   context.record.set("aggregation", to_json(protocol));
   context.record.set("base_descriptor", base_spec.to_json());
   context.record.set("spread", spread + " standard deviation over the euclidean_random runs");
   const nlohmann::json published = published_values(context);
 
-  Table table;
-  table.label = context.label;
-  table.caption = config["caption"].as_string();
+  Table table = paper_table(context);
   table.columns = {Column{"dataset", {}, "l", false}, Column{"seed mode", {}, "l", false}, Column{"k", {}, "l", false},
                    Column{"runs", {}, "c", false}, Column{"", {{"mAP", Direction::higher}}, "c", true}};
   for (const auto& column : columns) {

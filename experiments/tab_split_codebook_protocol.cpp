@@ -65,19 +65,12 @@ ExperimentOutput run_tab_split_codebook_protocol(ExperimentContext& context) {
   if (!(fraction > 0 && fraction < 1)) split.fail("fit_fraction must be in (0, 1)");
   split.reject_unknown();
   const std::string evaluate_on = config.get_choice("evaluate_on", {"all", "held_out"}, "all");
-  config.allow({"caption", "published", "tolerance"});
-  config.reject_unknown();
-  open_datasets(context, columns);
-
-  ExperimentOutput output;
-  describe_datasets(context, columns, output);
+  ExperimentOutput output = open_table_run(context, columns);
   context.record.set("aggregations", to_json(aggregations));
   context.record.set("evaluate_on", evaluate_on);
   const nlohmann::json published = published_values(context);
 
-  Table table;
-  table.label = context.label;
-  table.caption = config["caption"].as_string();
+  Table table = paper_table(context);
   table.columns = {Column{"dataset", {}, "l", false},
                    Column{"aggregation", {}, "l", false},
                    Column{"method", {}, "l", false},

@@ -43,19 +43,12 @@ ExperimentOutput run_tab_vlad_repeat(ExperimentContext& context) {
   for (double s : config["codebook_seeds"].as_doubles()) seeds.push_back(static_cast<std::int64_t>(s));
   if (seeds.size() < 2) config["codebook_seeds"].fail("needs at least two seeds");
   const std::string order = config.get_choice("row_order", {"config", "map_descending"}, "config");
-  config.allow({"caption", "published", "tolerance"});
-  config.reject_unknown();
-  open_datasets(context, columns);
-
-  ExperimentOutput output;
-  describe_datasets(context, columns, output);
+  ExperimentOutput output = open_table_run(context, columns);
   context.record.set("aggregation", to_json(base));
   context.record.set("codebook_seeds", seeds);
   const nlohmann::json published = published_values(context);
 
-  Table table;
-  table.label = context.label;
-  table.caption = config["caption"].as_string();
+  Table table = paper_table(context);
   table.columns = {Column{"dataset", {}, "l", false}, Column{"method", {}, "l", false},
                    Column{"repeats", {}, "c", false}, Column{"", {{"mAP", Direction::higher}}, "c", true},
                    Column{"", {{"top-1", Direction::higher}}, "c", true}};
