@@ -431,3 +431,53 @@ TEST_CASE("compute_dgm_fields: the per-seed fields whose moments are compute_dgm
   bad.scales_from_spectrum = true;
   CHECK_THROWS_AS(compute_dgm_fields(mesh, L, mass, graph, bad), InvalidInputError);
 }
+
+TEST_CASE("DGM explicit seeds replace sampling; probe noise is seeded, per-shape and thread-independent") {
+  const TriMesh mesh = test::icosphere(2);
+  const SparseMatrix L = cotan_stiffness(mesh);
+  const Vec mass = lumped_mass(mesh);
+  const EdgeGraph graph = edge_graph(mesh);
+  DgmOptions options;
+  options.seed_count = 6;
+  const DgmResult sampled = compute_dgm(mesh, L, mass, graph, options);
+  // The sampled seeds given explicitly reproduce the descriptor bit for bit; other seeds do not.
+  DgmOptions given = options;
+  given.explicit_seeds = sampled.seeds;
+  const DgmResult same = compute_dgm(mesh, L, mass, graph, given);
+  CHECK(same.seeds == sampled.seeds);
+  CHECK((same.moments - sampled.moments).cwiseAbs().maxCoeff() == 0.0);
+  given.explicit_seeds = {0, 5, 9};
+  const DgmResult other = compute_dgm(mesh, L, mass, graph, given);
+  CHECK(other.seeds == std::vector<int>{0, 5, 9});
+  CHECK((other.moments - sampled.moments).norm() > 1e-3);
+  given.explicit_seeds = {mesh.num_vertices()};
+  CHECK_THROWS_AS(compute_dgm(mesh, L, mass, graph, given), InvalidInputError);
+
+  for (const DgmField field : {DgmField::implicit_heat, DgmField::graph_geodesic}) {
+    CAPTURE(to_string(field));
+    DgmOptions noisy = options;
+    noisy.field = field;
+    const DgmResult clean = compute_dgm(mesh, L, mass, graph, noisy);
+    noisy.noise_sigma = 0.05;
+    const int previous_threads = thread_count();
+    set_thread_count(1);
+    const DgmResult a = compute_dgm(mesh, L, mass, graph, noisy);
+    set_thread_count(4);
+    const DgmResult b = compute_dgm(mesh, L, mass, graph, noisy);
+    set_thread_count(previous_threads);
+    CHECK((a.moments - b.moments).cwiseAbs().maxCoeff() == 0.0);
+    const double change = (a.moments - clean.moments).norm() / clean.moments.norm();
+    CHECK(change > 1e-4);  // the noise reaches the descriptor
+    // Distances take the noise additively; the log of a noisy tiny heat response amplifies it.
+    if (field == DgmField::graph_geodesic) CHECK(change < 0.5);
+    noisy.noise_seed = 14;
+    CHECK((compute_dgm(mesh, L, mass, graph, noisy).moments - a.moments).norm() > 0.0);
+    // A translated copy (different coordinates) draws different noise, not the same pattern.
+    TriMesh moved = mesh;
+    moved.V.col(0).array() += 0.5;
+    noisy.noise_seed = 13;
+    const DgmResult moved_noisy = compute_dgm(moved, L, mass, graph, noisy);
+    const DgmResult moved_clean = compute_dgm(moved, L, mass, graph, [&] { DgmOptions c = noisy; c.noise_sigma = 0; return c; }());
+    CHECK(((moved_noisy.moments - moved_clean.moments) - (a.moments - clean.moments)).norm() > 1e-6);
+  }
+}

@@ -1,10 +1,12 @@
 #include "descriptors/dgm.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
 #include "core/errors.h"
 #include "core/parallel.h"
+#include "core/rng.h"
 #include "fields/geodesic_fields.h"
 
 namespace pr {
@@ -60,6 +62,18 @@ int dgm_channel_count(const DgmOptions& options) {
 
 namespace {
 
+// FNV-1a over the coordinates' bytes: mixed into the noise seed so that shapes sharing a topology
+// (FAUST-Reg) do not all receive the same noise pattern.
+std::uint64_t coordinate_fingerprint(const TriMesh& mesh) {
+  std::uint64_t h = 1469598103934665603ULL;
+  const auto* bytes = reinterpret_cast<const unsigned char*>(mesh.V.data());
+  for (std::size_t i = 0; i < static_cast<std::size_t>(mesh.V.size()) * sizeof(double); ++i) {
+    h ^= bytes[i];
+    h *= 1099511628211ULL;
+  }
+  return h;
+}
+
 // Algorithm 1 up to the fields: the scales, the seeds (step 2) and, for the distance modes, the one
 // distance matrix per shape; field(j) then gives φ_{s,t_j} for all seeds (steps 3–4). Shared by
 // compute_dgm and compute_dgm_fields so both see the same fields bit for bit.
@@ -83,13 +97,27 @@ class SeedFieldSource {
       scales_ = adaptive_scales(*eigenvalues, static_cast<int>(options.heat.scales.size()));
     }
     // Algorithm 1, step 2.
-    seeds_ = farthest_point_seeds(mesh, graph, options.seed_count, options.seed_mode, options.random_seed);
+    if (options.explicit_seeds.empty()) {
+      seeds_ = farthest_point_seeds(mesh, graph, options.seed_count, options.seed_mode, options.random_seed);
+    } else {
+      seeds_ = options.explicit_seeds;
+      for (int s : seeds_)
+        if (s < 0 || s >= mesh.num_vertices())
+          throw InvalidInputError(name + ": explicit seed " + std::to_string(s) + " is not a vertex of a mesh with " +
+                                  std::to_string(mesh.num_vertices()) + " vertices");
+    }
+    if (!(options.noise_sigma >= 0)) throw InvalidInputError(name + ": noise_sigma must be >= 0");
+    noise_stream_ = options.noise_seed ^ coordinate_fingerprint(mesh);
     // Distance modes: one distance matrix per shape, transformed per scale in field().
     if (options.field == DgmField::graph_geodesic) {
       distances_ = graph_geodesic_distances(graph, seeds_);
     } else if (options.field == DgmField::heat_method_geodesic) {
       HeatMethodSolver solver(mesh, options.heat_method_mode);
       distances_ = solver.distances(seeds_);
+    }
+    if (options.field != DgmField::implicit_heat && options.noise_sigma > 0) {
+      add_column_noise(distances_, noise_stream_);
+      distances_ = distances_.cwiseMax(0.0);  // log(1 + d/t) needs d ≥ 0
     }
     if (options.field != DgmField::implicit_heat) distance_stats_ = raw_response_stats(distances_);
   }
@@ -106,6 +134,7 @@ class SeedFieldSource {
       single_scale.scales = {scales_[j]};
       const HeatResponseSolver solver(L_, mass_, single_scale);
       fields = solver.raw_responses(0, seeds_);
+      if (options_.noise_sigma > 0) add_column_noise(fields, noise_stream_ + 1000003ULL * (j + 1));
       stats = raw_response_stats(fields);
       varadhan_transform(fields);  // Eq. 2
     } else {
@@ -116,11 +145,23 @@ class SeedFieldSource {
   }
 
  private:
+  // N(0, (σ·rms of the column)²) per entry; one stream per column so the draw does not depend on threads.
+  void add_column_noise(Mat& values, std::uint64_t stream_seed) const {
+    const Rng base(stream_seed);
+    for (Eigen::Index c = 0; c < values.cols(); ++c) {
+      Rng rng = base.split(static_cast<std::uint64_t>(c));
+      const double rms = std::sqrt(values.col(c).squaredNorm() / std::max<double>(1.0, static_cast<double>(values.rows())));
+      const double sd = options_.noise_sigma * rms;
+      for (Eigen::Index r = 0; r < values.rows(); ++r) values(r, c) += sd * rng.normal();
+    }
+  }
+
   const SparseMatrix& L_;
   const Vec& mass_;
   const DgmOptions& options_;
   std::vector<double> scales_;
   std::vector<int> seeds_;
+  std::uint64_t noise_stream_ = 0;
   Mat distances_;
   RawResponseStats distance_stats_{};
 };

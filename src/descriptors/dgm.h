@@ -46,6 +46,14 @@ struct DgmOptions {
   // Append kTensorChannels (λ1 ≥ λ2 ≥ λ3 of the seed covariance, descriptors/tensor.h) per scale.
   bool tensor_branch = false;
   double tensor_temperature = kDefaultTensorTemperature;
+  // Use these seed vertices instead of farthest-point sampling (tab:synchronized-seed-dgm copies a
+  // source shape's seeds to its target through the ground-truth map). Empty: sample seed_count seeds.
+  std::vector<int> explicit_seeds;
+  // Follow-up / mechanism probes: zero-mean Gaussian noise of standard deviation noise_sigma · rms(column)
+  // added to each seed column of the quantity that precedes the Eq. 2 / log transform — the raw
+  // implicit response (before clipping) or the geodesic distance (then clipped at 0). 0 = off.
+  double noise_sigma = 0.0;
+  std::uint64_t noise_seed = 13;
 };
 
 struct DgmResult {

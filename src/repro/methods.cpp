@@ -122,6 +122,13 @@ DescriptorSpec parse_descriptor_spec(const ConfigNode& node) {
     o.scales_from_spectrum = node.get_bool("scales_from_spectrum", o.scales_from_spectrum);
     o.tensor_branch = node.get_bool("tensor_branch", o.tensor_branch);
     o.tensor_temperature = node.get_double("tensor_temperature", o.tensor_temperature);
+    if (node.has("noise")) {  // probes: Gaussian noise before the Eq. 2 / log transform (DgmOptions::noise_sigma)
+      const ConfigNode n = node["noise"];
+      o.noise_sigma = n.get_double("sigma", o.noise_sigma);
+      o.noise_seed = static_cast<std::uint64_t>(n.get_int("seed", static_cast<std::int64_t>(o.noise_seed)));
+      if (!(o.noise_sigma >= 0)) n.fail("sigma must be >= 0");
+      n.reject_unknown();
+    }
     if (o.scales_from_spectrum) parse_spectrum(node, spec.spectrum);
     if (node.has("moments")) {
       o.moments.clear();
@@ -225,6 +232,7 @@ nlohmann::json DescriptorSpec::raw_key_json() const {
         j["spectrum"] = spectrum_json(spectrum);
       }
       if (o.tensor_branch) j["tensor"] = {{"temperature", o.tensor_temperature}};
+      if (o.noise_sigma > 0) j["noise"] = {{"sigma", o.noise_sigma}, {"seed", o.noise_seed}};
       break;
     }
     case DescriptorFamily::hks:
