@@ -153,3 +153,35 @@ hks_mr:
           0.1424, 0.1717, 0.2072, 0.2500, 0.3016, 0.3639, 0.4390, 0.5297, 0.6390, 0.7710, 0.9302, 1.1223]
   landmarks: 384
   normalization: none
+
+# --- Lifted view features (paper, "Foundation-Feature Probe"; tab:foundation-probe, tab:csas-extended) ---
+# Paper: "render each FAUST-Reg mesh from eight views, extract DINOv2-small patch tokens, lift them
+# back to vertices, and pool them into global descriptors". The paper gives no camera layout,
+# renderer or lifting rule; the choices below are documented in src/lift/lift.h.
+
+normal_lift:
+  family: lift
+  # Per-pixel feature = rendered surface normal in camera coordinates (3 channels, interpolated
+  # vertex normals), splatted to the hit triangle's vertices with barycentric weights and averaged
+  # over the views; vertices no pixel lands on take the mean of filled edge neighbours.
+  features: normals
+  views: 8                 # paper: eight views (zig-zag ring: azimuth 22.5 + 45k deg, elevation +-30 deg)
+  resolution: 224          # orthographic 224x224 images, DINOv2-small's input size
+  elevation_degrees: 30.0
+  margin: 1.05             # half image width = 1.05 x bounding radius about the area centroid
+  normalization: none      # the paper pools the lifted features directly
+
+dinov2_lift:
+  family: lift
+  # DINOv2-small weights cannot be downloaded on the build machines: the per-vertex lifted patch
+  # tokens (384 channels) are produced elsewhere and read from
+  #   <dataset dir>/features/dinov2_small/<shape id>.npy
+  # (NumPy .npy, dtype '<f4' or '<f8', C order, shape (#V, 384), rows in the vertex order of
+  # meshes/<shape id>.off), e.g. in Python:
+  #   np.save(f"{dataset_dir}/features/dinov2_small/{shape_id}.npy", np.ascontiguousarray(feats, dtype="<f4"))
+  # Missing files make the row "not available: needs DINOv2 features". The renderer used to make
+  # them should follow the views above so both lift rows see the same pixels.
+  features: file
+  feature_name: dinov2_small
+  provider: DINOv2
+  normalization: none

@@ -33,6 +33,18 @@ ExperimentOutput run_fig_dimensionality(ExperimentContext& context);
 ExperimentOutput run_fig_protocol_audit(ExperimentContext& context);
 ExperimentOutput run_tab_information_compression(ExperimentContext& context);
 ExperimentOutput run_tab_ph_diagnostic(ExperimentContext& context);
+ExperimentOutput run_tab_pyfm_correspondence(ExperimentContext& context);
+ExperimentOutput run_tab_pyfm_bandwidth(ExperimentContext& context);
+ExperimentOutput run_tab_synchronized_seed_dgm(ExperimentContext& context);
+ExperimentOutput run_tab_spectral_compressibility(ExperimentContext& context);
+ExperimentOutput run_tab_csas_extended(ExperimentContext& context);
+ExperimentOutput run_tab_symmetry_side(ExperimentContext& context);
+ExperimentOutput run_tab_foundation_probe(ExperimentContext& context);
+ExperimentOutput run_tab_followup_design_probes(ExperimentContext& context);
+ExperimentOutput run_tab_mechanism_probes(ExperimentContext& context);
+ExperimentOutput run_tab_negative_insights(ExperimentContext& context);
+ExperimentOutput run_tab_positioning(ExperimentContext& context);
+ExperimentOutput run_tab_conventions(ExperimentContext& context);  // not in the paper
 
 }  // namespace pr::experiments
 

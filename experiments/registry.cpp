@@ -34,6 +34,18 @@ void register_paper_experiments() {
   register_experiment({"fig:protocol-audit", run_fig_protocol_audit});
   register_experiment({"tab:information-compression", run_tab_information_compression});
   register_experiment({"tab:ph-diagnostic", run_tab_ph_diagnostic});
+  register_experiment({"tab:pyfm-correspondence", run_tab_pyfm_correspondence});
+  register_experiment({"tab:pyfm-bandwidth", run_tab_pyfm_bandwidth});
+  register_experiment({"tab:synchronized-seed-dgm", run_tab_synchronized_seed_dgm});
+  register_experiment({"tab:spectral-compressibility", run_tab_spectral_compressibility});
+  register_experiment({"tab:csas-extended", run_tab_csas_extended});
+  register_experiment({"tab:symmetry-side", run_tab_symmetry_side});
+  register_experiment({"tab:foundation-probe", run_tab_foundation_probe});
+  register_experiment({"tab:followup-design-probes", run_tab_followup_design_probes});
+  register_experiment({"tab:mechanism-probes", run_tab_mechanism_probes});
+  register_experiment({"tab:negative-insights", run_tab_negative_insights});
+  register_experiment({"tab:positioning", run_tab_positioning});
+  register_experiment({"tab:conventions", run_tab_conventions});
 }
 
 }  // namespace pr

@@ -6,6 +6,8 @@
 //   HKS / WKS / SI-HKS (48-eigenpair spectrum + signature) vs the bare 48-eigenpair eigensolve.
 //   The tab:extended-timing methods (GMSD-HKS/WKS, HKS-Cheb, HKS-Pade, HKS-MR proxy), configured as
 //   in experiments/descriptors.yaml, vs the eigen-based HKS of the same file, and DGM likewise.
+//   Matching: functional-map fit + ZoomOut between the mesh and a stretched, shuffled copy, vs the
+//   bare eigensolve.
 #include <fmt/core.h>
 
 #include <algorithm>
@@ -19,9 +21,12 @@
 #include "core/errors.h"
 #include "core/fs.h"
 #include "core/parallel.h"
+#include "core/rng.h"
 #include "data/synthetic.h"
 #include "descriptors/dgm.h"
 #include "descriptors/spectral.h"
+#include "matching/functional_map.h"
+#include "matching/zoomout.h"
 #include "mesh/geometry.h"
 #include "mesh/io.h"
 #include "operators/factorization.h"
@@ -67,6 +72,54 @@ void bare_field_stage(const ShapeGeometry& g, const DgmOptions& options, const s
     const Mat u = factor.solve(rhs);
     if (!u.allFinite()) throw NumericalError("bench: non-finite solve");
   });
+}
+
+// Matching stage (tab:pyfm-correspondence and friends): fit_functional_map at k = 35 (pyFM notebook
+// weights, 24 WKS columns) + ZoomOut 35 → 80 between the bench mesh and a stretched copy with
+// shuffled vertex order, against the bare 48-eigenpair eigensolve of the same mesh. The 80-eigenpair
+// spectra and descriptors are built outside the timed region.
+nlohmann::json bench_matching(const ShapeGeometry& g, double t_eig, int repeats) {
+  TriMesh stretched = g.mesh;
+  stretched.V.col(0) *= 1.1;
+  center_and_normalize_area(stretched);
+  Rng rng(kDefaultSeed);
+  const std::vector<int> order = random_permutation(stretched.num_vertices(), rng);
+  std::vector<int> new_index(order.size());
+  for (std::size_t i = 0; i < order.size(); ++i) new_index[static_cast<std::size_t>(order[i])] = static_cast<int>(i);
+  TriMesh shuffled;
+  shuffled.V.resize(stretched.V.rows(), 3);
+  for (std::size_t i = 0; i < order.size(); ++i) shuffled.V.row(static_cast<Eigen::Index>(i)) = stretched.V.row(order[i]);
+  shuffled.F = stretched.F;
+  for (Eigen::Index f = 0; f < shuffled.F.rows(); ++f)
+    for (int c = 0; c < 3; ++c) shuffled.F(f, c) = new_index[static_cast<std::size_t>(stretched.F(f, c))];
+  const ShapeGeometry target = make_geometry(shuffled);
+
+  SpectrumOptions basis;
+  basis.count = 80;
+  const Spectrum source_spectrum = compute_spectrum(g.L, g.mass(MassType::barycentric), basis);
+  const Spectrum target_spectrum = compute_spectrum(target.L, target.mass(MassType::barycentric), basis);
+  const Mat source_wks = wks(source_spectrum), target_wks = wks(target_spectrum);
+  FunctionalMapOptions fit;
+  fit.k_source = fit.k_target = 35;
+  fit.w_descriptor = 1.0;
+  fit.w_laplacian = 1e-2;
+  fit.w_dcomm = 1e-1;
+  ZoomOutOptions refine;
+  refine.k_final = 80;
+  std::vector<int> point_map;
+  const double t_match = median_seconds(repeats, [&] {
+    const Mat C = fit_functional_map(source_spectrum, g.mass(MassType::barycentric), source_wks, target_spectrum,
+                                     target.mass(MassType::barycentric), target_wks, fit);
+    point_map = zoomout(C, source_spectrum, target_spectrum, target.mass(MassType::barycentric), refine).point_map;
+  });
+  // Ground truth: target vertex i is source vertex order[i].
+  std::size_t exact = 0;
+  for (std::size_t i = 0; i < order.size(); ++i) exact += point_map[i] == order[i] ? 1 : 0;
+  const double exact_fraction = static_cast<double>(exact) / static_cast<double>(order.size());
+  std::cout << fmt::format("  {:<44} {:8.4f} s   ratio / eigensolve = {:.2f}   (exact vertex hits {:.3f})\n",
+                           "fmap fit k=35 + ZoomOut 35->80 (WKS)", t_match, t_match / t_eig, exact_fraction);
+  return {{"seconds", t_match}, {"ratio_to_eigensolve", t_match / t_eig}, {"exact_vertex_fraction", exact_fraction},
+          {"fit_k", 35}, {"zoomout_k_final", 80}, {"target", "stretched x1.1, vertex order shuffled"}};
 }
 
 }  // namespace
@@ -120,6 +173,7 @@ int bench_command(const GlobalOptions& global, const BenchOptions& options) {
   });
   std::cout << fmt::format("  {:<44} {:8.4f} s\n", "bare eigensolve (48 eigenpairs)", t_eig);
   report["eigensolve_seconds"] = t_eig;
+  report["matching"] = bench_matching(g, t_eig, repeats);
   const std::vector<std::pair<std::string, std::function<Mat(const Spectrum&)>>> signatures = {
       {"HKS", [](const Spectrum& s) { return hks(s); }},
       {"WKS", [](const Spectrum& s) { return wks(s); }},

@@ -4,6 +4,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <iostream>
+#include <optional>
 
 #include "repro/build_info.h"
 #include "core/errors.h"
@@ -13,6 +14,8 @@
 #include "repro/cache.h"
 #include "repro/record.h"
 #include "repro/registry.h"
+#include "repro/verify.h"
+#include "core/fs.h"
 
 namespace pr::cli {
 namespace {
@@ -52,16 +55,20 @@ void print_result(const RunResult& result) {
 }  // namespace
 
 int list_command() {
-  int tables = 0, figures = 0, done = 0;
+  int tables = 0, figures = 0, done = 0, extra = 0;
   for (const auto& entry : paper_catalogue()) {
     const bool implemented = is_implemented(entry.label);
-    (entry.kind == "table" ? tables : figures)++;
-    done += implemented;
+    if (!entry.in_paper) {
+      ++extra;
+    } else {
+      (entry.kind == "table" ? tables : figures)++;
+      done += implemented;
+    }
     std::cout << fmt::format("{:<32} {:<7} {:<16} {}\n", entry.label, entry.kind,
                              implemented ? "implemented" : "not yet", entry.title);
   }
-  std::cout << fmt::format("{} tables, {} figures; {} implemented, {} not yet\n", tables, figures, done,
-                           tables + figures - done);
+  std::cout << fmt::format("{} tables, {} figures; {} implemented, {} not yet; plus {} project table(s) not in the paper\n",
+                           tables, figures, done, tables + figures - done, extra);
   return 0;
 }
 
@@ -102,16 +109,65 @@ int run_all(const GlobalOptions& global, const std::vector<std::string>& dataset
   return failures == 0 ? 0 : 1;
 }
 
+int verify_command(const GlobalOptions& global, const VerifyOptions& verify) {
+  RunOptions options = run_options(global);
+  options.datasets = verify.datasets;
+  std::vector<std::string> labels = verify.labels;
+  if (labels.empty())
+    for (const auto& entry : paper_catalogue())
+      if (is_implemented(entry.label)) labels.push_back(entry.label);
+  std::optional<Workspace> workspace;  // opened only if something has to run
+  VerifyReport report;
+  for (const auto& label : labels) {
+    const CatalogueEntry& entry = catalogue_entry(label);
+    const std::filesystem::path json =
+        options.output_dir / (entry.kind == "table" ? "tables" : "figures") / (module_name(label) + ".json");
+    const bool have = std::filesystem::exists(json);
+    if (!verify.no_run && is_implemented(label) && (verify.rerun || !have)) {
+      if (!workspace) workspace.emplace(options.workspace);
+      if (!ran_in_this_process(label, options, *workspace)) run_experiment(label, options, *workspace);
+    }
+    if (!std::filesystem::exists(json)) {
+      report.missing_records.push_back(label);
+      continue;
+    }
+    nlohmann::json record;
+    try {
+      record = nlohmann::json::parse(read_file(json));
+    } catch (const nlohmann::json::exception& e) {
+      throw InvalidInputError(json.string() + ": not a valid run record (" + e.what() + ")");
+    }
+    verify_record(record, report);
+  }
+  // Name the convention that comes nearest a failed fair-protocol cell, if tab:conventions ran.
+  const std::filesystem::path conventions = options.output_dir / "tables" / (module_name("tab:conventions") + ".json");
+  if (std::filesystem::exists(conventions)) annotate_nearest_conventions(report, nlohmann::json::parse(read_file(conventions)));
+  std::cout << render_verify_text(report);
+  if (!verify.markdown.empty()) {
+    write_file_atomic(verify.markdown, render_verify_markdown(report));
+    std::cout << "verify: markdown " << verify.markdown << "\n";
+  }
+  return verify.strict && !report.passed() ? 1 : 0;
+}
+
 int data_prepare(const GlobalOptions& global, const std::string& name, const std::string& raw, bool overwrite) {
   PrepareOptions options;
   options.data_root = global.data_root;
   options.overwrite = overwrite;
+  std::string key = name;  // faust-reg and faust_reg, tosca-r and tosca_r, … name the same dataset
+  for (char& c : key)
+    if (c == '-') c = '_';
   std::filesystem::path manifest;
-  if (name == "faust-reg" || name == "faust_reg") manifest = prepare_faust_reg(raw, options);
-  else if (name == "tosca") manifest = prepare_tosca(raw, options);
+  if (key == "faust_reg") manifest = prepare_faust_reg(raw, options);
+  else if (key == "tosca") manifest = prepare_tosca(raw, options);
+  else if (key == "kids") manifest = prepare_kids(raw, options);
+  else if (key == "shrec20b") manifest = prepare_shrec20b(raw, options);
+  else if (key == "scape") manifest = prepare_scape(raw, options);
+  else if (key == "faust_r" || key == "scape_r" || key == "tosca_r") manifest = prepare_remeshed(key, raw, options);
   else
     throw UnknownNameError("unknown dataset '" + name +
-                           "' for `data prepare` (supported: faust-reg, tosca; any folder of meshes: `data import`)");
+                           "' for `data prepare` (supported: faust-reg, tosca, kids, shrec20b, scape, faust_r, "
+                           "scape_r, tosca_r; any folder of meshes: `data import`)");
   std::cout << "prepared " << name << ": " << manifest.string() << "\n";
   return 0;
 }

@@ -38,6 +38,15 @@ int data_import(const GlobalOptions& global, const std::string& name, const std:
 int data_status(const GlobalOptions& global);
 int cache_command(const GlobalOptions& global, const std::string& action);
 int cite_command();
+struct VerifyOptions {
+  std::vector<std::string> labels;     // empty: every implemented table and figure
+  std::vector<std::string> datasets;   // --datasets, for the runs verify starts
+  bool strict = false;                 // exit 1 on a failed cell or a missing record
+  bool rerun = false;                  // run every label first, not only those without a record
+  bool no_run = false;                 // never run: a missing record is reported as missing
+  std::string markdown;                // also write the report as Markdown here
+};
+int verify_command(const GlobalOptions& global, const VerifyOptions& options);
 int bench_command(const GlobalOptions& global, const BenchOptions& options);
 
 }  // namespace pr::cli

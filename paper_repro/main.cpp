@@ -83,8 +83,10 @@ int main(int argc, char** argv) {
   data->require_subcommand(1);
   std::string data_name, raw_dir, label_regex;
   bool overwrite = false;
-  auto* prepare = data->add_subcommand("prepare", "prepare a dataset the paper uses (faust-reg, tosca)");
-  prepare->add_option("name", data_name, "faust-reg or tosca")->required();
+  auto* prepare = data->add_subcommand(
+      "prepare", "prepare a dataset the paper uses (faust-reg, tosca, kids, shrec20b, scape) or a remeshed variant "
+                 "(faust_r, scape_r, tosca_r) from its original download");
+  prepare->add_option("name", data_name, "faust-reg, tosca, kids, shrec20b, scape, faust_r, scape_r or tosca_r")->required();
   prepare->add_option("--raw", raw_dir, "folder of the original download")->required();
   prepare->add_flag("--overwrite", overwrite, "replace an existing prepared copy");
   auto* import = data->add_subcommand("import", "import any folder of OFF/PLY/OBJ meshes as a dataset");
@@ -99,6 +101,16 @@ int main(int argc, char** argv) {
   cache->add_option("action", cache_action, "info | verify | clear")->check(CLI::IsMember({"info", "verify", "clear"}));
   auto* env = app.add_subcommand("env", "print the environment report recorded in every run");
   auto* cite = app.add_subcommand("cite", "print BibTeX for the software and the paper (from CITATION.cff)");
+
+  pr::cli::VerifyOptions verify_options;
+  std::string verify_datasets;
+  auto* verify = app.add_subcommand("verify", "compare reproduced cells with the published values, within each config's tolerance");
+  verify->add_option("labels", verify_options.labels, "tables/figures to check (default: every implemented one)");
+  verify->add_flag("--strict", verify_options.strict, "exit 1 if a cell fails or a record is missing");
+  verify->add_option("--md", verify_options.markdown, "also write the report as Markdown to this file");
+  verify->add_flag("--rerun", verify_options.rerun, "run every label first (default: only those without a record)");
+  verify->add_flag("--no-run", verify_options.no_run, "never run an experiment; a missing record is reported");
+  verify->add_option("--datasets", verify_datasets, "dataset names for the runs verify starts (as for table)");
 
   pr::cli::BenchOptions bench_options;
   auto* bench = app.add_subcommand("bench", "time the hot stages against their bare lower bounds");
@@ -131,6 +143,11 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*cite) return pr::cli::cite_command();
+    if (*verify) {
+      for (const auto& l : verify_options.labels) pr::catalogue_entry(l);
+      verify_options.datasets = split_list(verify_datasets);
+      return pr::cli::verify_command(global, verify_options);
+    }
     if (*bench) return pr::cli::bench_command(global, bench_options);
   } catch (const pr::InvalidInputError& e) {
     std::fprintf(stderr, "paper_repro: error: %s\n", e.what());

@@ -57,7 +57,8 @@ const std::string kSmall = "--synthetic-size small --quiet ";
 TEST_CASE("list shows all 33 tables and 5 figures with their status") {
   const Outcome out = run("list");
   CHECK(out.exit_code == 0);
-  CHECK(out.output.find("33 tables, 5 figures") != std::string::npos);
+  CHECK(out.output.find("33 tables, 5 figures; 38 implemented, 0 not yet; plus 1 project table") != std::string::npos);
+  CHECK(out.output.find("tab:conventions") != std::string::npos);
   CHECK(out.output.find("tab:fair-vlad") != std::string::npos);
   CHECK(out.output.find("fig:protocol-audit") != std::string::npos);
   CHECK(out.output.find("implemented") != std::string::npos);
@@ -68,9 +69,6 @@ TEST_CASE("an unknown table label fails with close matches and a non-zero exit")
   CHECK(out.exit_code != 0);
   CHECK(out.output.find("unknown table label 'tab:fair-vald'") != std::string::npos);
   CHECK(out.output.find("tab:fair-vlad") != std::string::npos);
-  const Outcome pending = run("table tab:pyfm-correspondence");
-  CHECK(pending.exit_code != 0);
-  CHECK(pending.output.find("has no experiment module yet") != std::string::npos);
   const Outcome figure = run("figure tab:fair-vlad");
   CHECK(figure.exit_code != 0);
   CHECK(figure.output.find("unknown figure label") != std::string::npos);
@@ -284,4 +282,32 @@ TEST_CASE("fig:field-channels renders seed fields and moment channels to PDF and
   CHECK(be32(16) >= 6u * 220u);
   CHECK(be32(20) >= 3u * 330u);
   CHECK(png.size() > 20000);  // 18 shaded renders, not an empty page
+}
+
+TEST_CASE("verify reports synthetic cells without passing them; --strict fails on a cell beyond its tolerance") {
+  const fs::path out = scratch("cli-verify");
+  const std::string common = kSmall + "--cache-dir " + (out / "cache").string() + " --out " + (out / "results").string();
+  // A table without a record is run first; its synthetic cells are listed, none passes.
+  Outcome first = run(common + " verify tab:ph-diagnostic --strict --md " + (out / "verify.md").string());
+  CHECK(first.exit_code == 0);
+  CHECK(first.output.find("0 pass, 0 fail") != std::string::npos);
+  CHECK(first.output.find("synthetic: no published value") != std::string::npos);
+  CHECK(fs::exists(out / "results" / "tables" / "tab_ph_diagnostic.json"));
+  CHECK(slurp(out / "verify.md").find("| `tab:ph-diagnostic` | 0 | 0 | 0 | 0 | 0 |") != std::string::npos);
+  // A record whose published value is off by more than the tolerance fails under --strict only.
+  const fs::path record = out / "results" / "tables" / "tab_ph_diagnostic.json";
+  nlohmann::json json = nlohmann::json::parse(slurp(record));
+  json["tolerance"] = 0.05;
+  auto& entry = json["values"]["faust_reg"]["total_persistence"];
+  entry["published"] = {{"mean_t0.01", entry["reproduced"]["mean_t0.01"].get<double>() + 0.5},
+                        {"mean_t0.15", entry["reproduced"]["mean_t0.15"].get<double>() + 0.01}};
+  std::ofstream(record) << json.dump();
+  const Outcome lenient = run(common + " verify tab:ph-diagnostic --no-run");
+  CHECK(lenient.exit_code == 0);
+  CHECK(lenient.output.find("1 pass, 1 fail") != std::string::npos);
+  CHECK(run(common + " verify tab:ph-diagnostic --no-run --strict").exit_code == 1);
+  // A label without a record under --no-run is missing, and --strict fails on it.
+  const Outcome missing = run(common + " verify tab:native --no-run --strict");
+  CHECK(missing.exit_code == 1);
+  CHECK(missing.output.find("tab:native: no run record") != std::string::npos);
 }

@@ -460,7 +460,7 @@ TEST_CASE("dataset_status: missing, raw_present and prepared") {
   fs::create_directories(root / "raw" / "tosca");
   pr::prepare_faust_reg(make_faust_tree(scratch.path / "raw", 3), pr::PrepareOptions{root, false});
   const auto status = pr::dataset_status(root);
-  REQUIRE(status.size() == 5);
+  REQUIRE(status.size() == 8);  // the paper's five, then faust_r, scape_r, tosca_r
   CHECK(status[0].name == "faust_reg");
   CHECK(status[0].state == pr::DatasetState::prepared);
   CHECK(status[0].shapes == 3);
@@ -511,4 +511,366 @@ TEST_CASE("import_dataset: real scanned meshes (libcgal-demo) are cleaned, centr
     CHECK(pr::surface_area(mesh) == doctest::Approx(1.0).epsilon(1e-9));
     CHECK(pr::area_weighted_centroid(mesh).norm() < 1e-9);
   }
+}
+
+// ---- Kids, SHREC'20 B, SCAPE, remeshed variants -------------------------------------------------
+
+namespace {
+
+void write_off_file(const fs::path& path, const TriMesh& mesh) {
+  fs::create_directories(path.parent_path());
+  pr::write_off(path, mesh);
+}
+
+std::vector<std::string> ids_of(const Manifest& manifest) {
+  std::vector<std::string> ids;
+  for (const auto& shape : manifest.shapes) ids.push_back(shape.id);
+  return ids;
+}
+
+std::vector<std::string> labels_of(const Manifest& manifest) {
+  std::vector<std::string> labels;
+  for (const auto& shape : manifest.shapes) labels.push_back(shape.label);
+  return labels;
+}
+
+// Every processed mesh: checksum matches, counts match, centred, area 1.
+void check_processed(const Manifest& manifest) {
+  for (const auto& shape : manifest.shapes) {
+    CHECK(pr::sha256_file(manifest.mesh_path(shape)) == shape.sha256);
+    const TriMesh mesh = pr::read_mesh(manifest.mesh_path(shape));
+    CHECK(mesh.num_vertices() == shape.vertices);
+    CHECK(mesh.num_faces() == shape.faces);
+    CHECK(pr::surface_area(mesh) == doctest::Approx(1.0).epsilon(1e-9));
+    CHECK(pr::area_weighted_centroid(mesh).norm() < 1e-9);
+  }
+}
+
+// `mesh` with an unreferenced vertex inserted at raw index `at` (later vertices shift by one).
+TriMesh with_isolated_vertex(const TriMesh& mesh, int at, const Eigen::RowVector3d& position) {
+  TriMesh out;
+  out.V.resize(mesh.V.rows() + 1, 3);
+  out.V.topRows(at) = mesh.V.topRows(at);
+  out.V.row(at) = position;
+  out.V.bottomRows(mesh.V.rows() - at) = mesh.V.bottomRows(mesh.V.rows() - at);
+  out.F = mesh.F;
+  for (Eigen::Index f = 0; f < out.F.rows(); ++f)
+    for (int c = 0; c < 3; ++c)
+      if (out.F(f, c) >= at) ++out.F(f, c);
+  return out;
+}
+
+// Shape vertex shape_of_template[t] is template vertex t (a renumbered copy of `base`).
+TriMesh renumbered_copy(const TriMesh& base, const std::vector<int>& shape_of_template) {
+  TriMesh out;
+  out.V.resize(base.V.rows(), 3);
+  for (Eigen::Index t = 0; t < base.V.rows(); ++t) out.V.row(shape_of_template[static_cast<std::size_t>(t)]) = base.V.row(t);
+  out.F.resize(base.F.rows(), 3);
+  for (Eigen::Index f = 0; f < base.F.rows(); ++f)
+    for (int c = 0; c < 3; ++c) out.F(f, c) = shape_of_template[static_cast<std::size_t>(base.F(f, c))];
+  return out;
+}
+
+std::vector<int> affine_permutation(int n, int multiplier, int offset) {  // multiplier coprime to n
+  std::vector<int> permutation(static_cast<std::size_t>(n));
+  for (int t = 0; t < n; ++t) permutation[static_cast<std::size_t>(t)] = (t * multiplier + offset) % n;
+  return permutation;
+}
+
+void write_vts(const fs::path& path, const std::vector<int>& one_based, bool matlab_ascii = false) {
+  std::string text;
+  for (const int value : one_based) {
+    char buffer[32];
+    if (matlab_ascii) std::snprintf(buffer, sizeof buffer, "   %.7e\n", static_cast<double>(value));  // save -ascii
+    else std::snprintf(buffer, sizeof buffer, "%d\n", value);
+    text += buffer;
+  }
+  write_text(path, text);
+}
+
+// A small remeshed dataset: each shape a renumbered copy of `base`, .vts = 1-based shape vertex of
+// every template vertex.
+void write_remeshed_shape(const fs::path& raw, const std::string& stem, const TriMesh& base, int multiplier) {
+  const std::vector<int> shape_of_template = affine_permutation(base.num_vertices(), multiplier, 3);
+  write_off_file(raw / "off" / (stem + ".off"), renumbered_copy(base, shape_of_template));
+  std::vector<int> vts;
+  for (const int v : shape_of_template) vts.push_back(v + 1);
+  write_vts(raw / "corres" / (stem + ".vts"), vts);
+}
+
+}  // namespace
+
+TEST_CASE("prepare_kids: subject from the trailing pose number (0- or 1-based), OFF and PLY, no ground truth") {
+  ScratchDir scratch("kids");
+  const fs::path raw = scratch.path / "raw";
+  int variant = 0;
+  for (const char* stem : {"kid00", "kid15", "kid16", "kid31"}) write_off_file(raw / (std::string(stem) + ".off"), deformed_sphere(1, variant++));
+  for (const char* stem : {"kid01", "kid17"}) write_ascii_ply(raw / (std::string(stem) + ".ply"), deformed_sphere(1, variant++));
+  const Manifest manifest = pr::read_manifest(pr::prepare_kids(raw, pr::PrepareOptions{scratch.path / "data", false}));
+  CHECK(manifest.name == "kids");
+  CHECK(manifest.label_kind == "subject");
+  CHECK(ids_of(manifest) == std::vector<std::string>{"kid00", "kid01", "kid15", "kid16", "kid17", "kid31"});
+  CHECK(labels_of(manifest) ==
+        std::vector<std::string>{"subject_0", "subject_0", "subject_0", "subject_1", "subject_1", "subject_1"});
+  CHECK(manifest.num_classes() == 2);
+  for (const auto& shape : manifest.shapes) CHECK(shape.correspondence_file.empty());
+  check_processed(manifest);
+
+  // 1-based numbering (smallest number 1): kid16 is still the first child, kid17 the second.
+  const fs::path one_based = scratch.path / "one_based";
+  for (const char* stem : {"kid01", "kid16", "kid17", "kid32"}) write_off_file(one_based / (std::string(stem) + ".off"), deformed_sphere(1, 1));
+  CHECK(labels_of(pr::read_manifest(pr::prepare_kids(one_based, pr::PrepareOptions{scratch.path / "data1", false}))) ==
+        std::vector<std::string>{"subject_0", "subject_0", "subject_1", "subject_1"});
+
+  // One folder per child: the folder names the subject and the id keeps it (no collision).
+  const fs::path folders = scratch.path / "folders";
+  write_off_file(folders / "kid_a" / "pose00.off", deformed_sphere(1, 0));
+  write_off_file(folders / "kid_a" / "pose01.off", deformed_sphere(1, 1));
+  write_off_file(folders / "kid_b" / "pose00.off", deformed_sphere(1, 2));
+  const Manifest by_folder = pr::read_manifest(pr::prepare_kids(folders, pr::PrepareOptions{scratch.path / "data2", false}));
+  CHECK(ids_of(by_folder) == std::vector<std::string>{"kid_a_pose00", "kid_a_pose01", "kid_b_pose00"});
+  CHECK(labels_of(by_folder) == std::vector<std::string>{"kid_a", "kid_a", "kid_b"});
+
+  // Missing folder, or a name without a pose number, is named in the error.
+  const std::string missing = error_message([&] { pr::prepare_kids(scratch.path / "nowhere", pr::PrepareOptions{scratch.path / "data3", false}); });
+  CHECK_MESSAGE(contains(missing, (scratch.path / "nowhere").string()), missing);
+  CHECK_MESSAGE(contains(missing, "cvg.cit.tum.de/data/datasets/kids"), missing);
+  write_off_file(scratch.path / "nonumber" / "kid.off", deformed_sphere(1, 0));
+  const std::string no_number = error_message([&] { pr::prepare_kids(scratch.path / "nonumber", pr::PrepareOptions{scratch.path / "data3", false}); });
+  CHECK_MESSAGE(contains(no_number, "kid.off: file stem has no trailing pose number"), no_number);
+  CHECK_THROWS_AS(pr::prepare_kids(scratch.path / "nonumber", pr::PrepareOptions{scratch.path / "data3", false}), DatasetError);
+  CHECK_FALSE(fs::exists(scratch.path / "data3" / "kids" / "manifest.yaml"));
+}
+
+TEST_CASE("prepare_shrec20b: class from the stem without the _<letter> suffix, OBJ/PLY/OFF, low resolution skipped") {
+  ScratchDir scratch("shrec20b");
+  const fs::path raw = scratch.path / "raw";
+  const fs::path models = raw / "SHREC20b_hires" / "models";
+  const TriMesh camel_a = deformed_sphere(2, 1);
+  write_obj(models / "camel_a.obj", camel_a);
+  write_ascii_ply(models / "camel_b.ply", deformed_sphere(1, 2));
+  write_obj(models / "bison.obj", deformed_sphere(1, 3));
+  write_off_file(models / "cow.off", deformed_sphere(1, 4));
+  write_obj(models / "elephant_a.obj", deformed_sphere(1, 5));
+  write_obj(models / "Elephant_B.obj", deformed_sphere(1, 6));
+  write_obj(raw / "SHREC20b_lores" / "models" / "bison.obj", deformed_sphere(1, 7));  // would duplicate 'bison'
+  write_text(raw / "SHREC20b_hires_gts" / "bison.mat", "not read");
+  const Manifest manifest = pr::read_manifest(pr::prepare_shrec20b(raw, pr::PrepareOptions{scratch.path / "data", false}));
+  CHECK(manifest.name == "shrec20b");
+  CHECK(manifest.label_kind == "class");
+  CHECK(ids_of(manifest) == std::vector<std::string>{"Elephant_B", "bison", "camel_a", "camel_b", "cow", "elephant_a"});
+  CHECK(labels_of(manifest) == std::vector<std::string>{"elephant", "bison", "camel", "camel", "cow", "elephant"});
+  CHECK(manifest.num_classes() == 4);
+  CHECK(contains(manifest.shapes[1].source, "SHREC20b_hires"));
+  check_processed(manifest);
+  // The OBJ's faces and (normalised) positions are kept as read.
+  TriMesh expected = camel_a;
+  pr::center_and_normalize_area(expected);
+  const TriMesh prepared = pr::read_mesh(manifest.mesh_path(manifest.shapes[2]));
+  CHECK(prepared.F == camel_a.F);
+  CHECK((prepared.V - expected.V).cwiseAbs().maxCoeff() < 1e-12);
+
+  // The same stem twice (outside any 'lores' folder) is ambiguous: both files are named.
+  write_obj(scratch.path / "dup" / "x" / "dog.obj", deformed_sphere(1, 0));
+  write_off_file(scratch.path / "dup" / "y" / "dog.off", deformed_sphere(1, 1));
+  const std::string duplicate = error_message([&] { pr::prepare_shrec20b(scratch.path / "dup", pr::PrepareOptions{scratch.path / "data2", false}); });
+  CHECK_MESSAGE(contains(duplicate, "dog.obj"), duplicate);
+  CHECK_MESSAGE(contains(duplicate, "dog.off"), duplicate);
+  const std::string missing = error_message([&] { pr::prepare_shrec20b(scratch.path / "nowhere", pr::PrepareOptions{scratch.path / "data2", false}); });
+  CHECK_MESSAGE(contains(missing, (scratch.path / "nowhere").string() + ": does not exist"), missing);
+  CHECK_MESSAGE(contains(missing, "robertodyke.com/shrec2020"), missing);
+}
+
+TEST_CASE("prepare_scape: one label, identity ground truth that follows vertices dropped by validation") {
+  ScratchDir scratch("scape");
+  const fs::path raw = scratch.path / "raw";
+  // A 43-vertex template whose vertex 7 is the centroid of face 0: unreferenced (dropped by
+  // validation) in the "isolated" meshes, used by three faces that split face 0 in the "split" mesh.
+  // Splitting a face at its centroid keeps the area and the area-weighted centroid, so all meshes
+  // normalise to the same positions.
+  const TriMesh sphere = deformed_sphere(1, 1);
+  const Eigen::RowVector3d centroid =
+      (sphere.V.row(sphere.F(0, 0)) + sphere.V.row(sphere.F(0, 1)) + sphere.V.row(sphere.F(0, 2))) / 3.0;
+  const TriMesh isolated = with_isolated_vertex(sphere, 7, centroid);
+  TriMesh split = isolated;
+  const Eigen::RowVector3i corners = isolated.F.row(0);
+  split.F.resize(isolated.F.rows() + 2, 3);
+  split.F.topRows(isolated.F.rows() - 1) = isolated.F.bottomRows(isolated.F.rows() - 1);
+  split.F.bottomRows(3) << corners(0), corners(1), 7, corners(1), corners(2), 7, corners(2), corners(0), 7;
+  TriMesh scaled = isolated;
+  scaled.V *= 3.0;
+  write_ascii_ply(raw / "meshes" / "mesh000.ply", isolated);
+  write_off_file(raw / "meshes" / "mesh001.off", split);
+  write_ascii_ply(raw / "meshes" / "mesh002.ply", scaled);
+  write_off_file(raw / "template.off", sphere);  // not a mesh### file: ignored
+
+  const Manifest manifest = pr::read_manifest(pr::prepare_scape(raw, pr::PrepareOptions{scratch.path / "data", false}));
+  CHECK(manifest.name == "scape");
+  CHECK(ids_of(manifest) == std::vector<std::string>{"mesh000", "mesh001", "mesh002"});
+  CHECK(labels_of(manifest) == std::vector<std::string>{"scape", "scape", "scape"});
+  CHECK(manifest.num_classes() == 1);
+  CHECK(manifest.reference_id == "mesh000");
+  check_processed(manifest);
+  REQUIRE(manifest.shapes[0].vertices == 42);
+  REQUIRE(manifest.shapes[1].vertices == 43);
+  REQUIRE(manifest.shapes[2].vertices == 42);
+  const TriMesh reference = pr::read_mesh(manifest.mesh_path(manifest.shapes[0]));
+  // mesh001 keeps raw vertex 7, which the reference lost: −1 there, and raw v > 7 is reference v − 1.
+  const std::vector<int> gt_split = pr::read_vertex_ints(manifest.folder / manifest.shapes[1].correspondence_file, 43);
+  const TriMesh split_prepared = pr::read_mesh(manifest.mesh_path(manifest.shapes[1]));
+  for (int v = 0; v < 43; ++v) {
+    REQUIRE(gt_split[static_cast<std::size_t>(v)] == (v < 7 ? v : v == 7 ? -1 : v - 1));
+    if (v != 7) REQUIRE((split_prepared.V.row(v) - reference.V.row(gt_split[static_cast<std::size_t>(v)])).norm() < 1e-9);
+  }
+  const std::vector<int> gt_scaled = pr::read_vertex_ints(manifest.folder / manifest.shapes[2].correspondence_file, 42);
+  const TriMesh scaled_prepared = pr::read_mesh(manifest.mesh_path(manifest.shapes[2]));
+  for (int v = 0; v < 42; ++v) {
+    REQUIRE(gt_scaled[static_cast<std::size_t>(v)] == v);
+    REQUIRE((scaled_prepared.V.row(v) - reference.V.row(v)).norm() < 1e-9);
+  }
+
+  const std::string missing = error_message([&] { pr::prepare_scape(scratch.path / "nowhere", pr::PrepareOptions{scratch.path / "data2", false}); });
+  CHECK_MESSAGE(contains(missing, (scratch.path / "nowhere").string()), missing);
+  CHECK_MESSAGE(contains(missing, "mesh000"), missing);
+  fs::create_directories(scratch.path / "empty");
+  CHECK(contains(error_message([&] { pr::prepare_scape(scratch.path / "empty", pr::PrepareOptions{scratch.path / "data2", false}); }),
+                 "no mesh###.ply / mesh###.off files found"));
+}
+
+TEST_CASE("prepare_remeshed: .vts template correspondences in both directions, across validation") {
+  ScratchDir scratch("remeshed");
+  const fs::path raw = scratch.path / "raw";
+  const TriMesh base = deformed_sphere(1, 2);  // the common template, 42 vertices
+  const int n = base.num_vertices();
+  TriMesh normalised_template = base;
+  pr::center_and_normalize_area(normalised_template);
+
+  // tr_reg_000: a renumbered copy; its .vts in MATLAB's `save -ascii` float notation.
+  const std::vector<int> perm0 = affine_permutation(n, 5, 3);
+  write_off_file(raw / "off" / "tr_reg_000.off", renumbered_copy(base, perm0));
+  std::vector<int> vts0;
+  for (const int v : perm0) vts0.push_back(v + 1);
+  write_vts(raw / "corres" / "tr_reg_000.vts", vts0, true);
+  // tr_reg_001: isolated vertex at raw index 5 (dropped by validation); template vertex 0 points at it.
+  const std::vector<int> perm1 = affine_permutation(n, 11, 1);
+  write_off_file(raw / "off" / "tr_reg_001.off", with_isolated_vertex(renumbered_copy(base, perm1), 5, Eigen::RowVector3d(9, 9, 9)));
+  std::vector<int> vts1;
+  for (const int v : perm1) vts1.push_back((v < 5 ? v : v + 1) + 1);
+  vts1[0] = 6;
+  write_vts(raw / "corres" / "tr_reg_001.vts", vts1);
+  // tr_reg_010 (PLY): template vertices 1 and 2 both land on perm2[2] (many-to-one, as after remeshing).
+  const std::vector<int> perm2 = affine_permutation(n, 13, 0);
+  write_ascii_ply(raw / "off" / "tr_reg_010.ply", renumbered_copy(base, perm2));
+  std::vector<int> vts2;
+  for (const int v : perm2) vts2.push_back(v + 1);
+  vts2[1] = vts2[2];
+  write_vts(raw / "corres" / "tr_reg_010.vts", vts2);
+  write_vts(raw / "corres" / "tr_reg_099.vts", vts2);  // no mesh: ignored with a warning
+
+  const Manifest manifest = pr::read_manifest(pr::prepare_remeshed("faust-r", raw, pr::PrepareOptions{scratch.path / "data", false}));
+  CHECK(manifest.name == "faust_r");
+  CHECK(manifest.reference_id.empty());  // gt indexes the template, which is not a shape
+  CHECK(ids_of(manifest) == std::vector<std::string>{"tr_reg_000", "tr_reg_001", "tr_reg_010"});
+  CHECK(labels_of(manifest) == std::vector<std::string>{"subject_0", "subject_0", "subject_1"});
+  check_processed(manifest);
+  const std::vector<const std::vector<int>*> perms = {&perm0, &perm1, &perm2};
+  for (std::size_t i = 0; i < 3; ++i) {
+    const auto& shape = manifest.shapes[i];
+    REQUIRE(shape.vertices == n);
+    const TriMesh mesh = pr::read_mesh(manifest.mesh_path(shape));
+    const std::vector<int> to_shape = pr::read_template_correspondence(manifest, shape);
+    const std::vector<int> to_template = pr::read_vertex_ints(manifest.folder / shape.correspondence_file, n);
+    REQUIRE(to_shape.size() == static_cast<std::size_t>(n));
+    for (int t = 0; t < n; ++t) {
+      const int expected = i == 1 && t == 0 ? -1 : i == 2 && t == 1 ? (*perms[i])[2] : (*perms[i])[static_cast<std::size_t>(t)];
+      REQUIRE(to_shape[static_cast<std::size_t>(t)] == expected);
+      if (expected >= 0 && !(i == 2 && t == 1))  // same normalised position as the template vertex
+        REQUIRE((mesh.V.row(expected) - normalised_template.V.row(t)).norm() < 1e-9);
+    }
+    for (int t = 0; t < n; ++t) {
+      const int v = (*perms[i])[static_cast<std::size_t>(t)];
+      // Shape → template: the smallest template vertex landing on v; −1 when none does.
+      const int expected = (i == 1 && t == 0) || (i == 2 && t == 1) ? -1 : i == 2 && t == 2 ? 1 : t;
+      REQUIRE(to_template[static_cast<std::size_t>(v)] == expected);
+    }
+  }
+  CHECK_THROWS_AS(pr::read_template_correspondence(manifest, pr::ShapeEntry{}), DatasetError);
+
+  // tosca_r: class = stem without digits, natural order; scape_r: one label.
+  const fs::path tosca = scratch.path / "tosca_r";
+  for (const auto& [stem, multiplier] : std::vector<std::pair<std::string, int>>{{"cat10", 5}, {"cat2", 11}, {"dog0", 13}, {"cat0", 17}})
+    write_remeshed_shape(tosca, stem, base, multiplier);
+  const Manifest tosca_r = pr::read_manifest(pr::prepare_remeshed("tosca_r", tosca, pr::PrepareOptions{scratch.path / "data", false}));
+  CHECK(ids_of(tosca_r) == std::vector<std::string>{"cat0", "cat2", "cat10", "dog0"});
+  CHECK(labels_of(tosca_r) == std::vector<std::string>{"cat", "cat", "cat", "dog"});
+  CHECK(tosca_r.label_kind == "class");
+  const fs::path scape = scratch.path / "scape_r";
+  write_remeshed_shape(scape, "mesh000", base, 5);
+  write_remeshed_shape(scape, "mesh001", base, 11);
+  const Manifest scape_r = pr::read_manifest(pr::prepare_remeshed("scape_r", scape, pr::PrepareOptions{scratch.path / "data", false}));
+  CHECK(labels_of(scape_r) == std::vector<std::string>{"scape", "scape"});
+  CHECK(scape_r.num_classes() == 1);
+}
+
+TEST_CASE("prepare_remeshed: malformed .vts files, missing files and folders are named") {
+  ScratchDir scratch("remeshed_bad");
+  const TriMesh base = deformed_sphere(1, 0);  // 42 vertices
+  const pr::PrepareOptions options{scratch.path / "data", false};
+  auto prepare = [&](const fs::path& raw) { return error_message([&] { pr::prepare_remeshed("tosca_r", raw, options); }); };
+
+  const fs::path range = scratch.path / "range";
+  write_remeshed_shape(range, "cat0", base, 5);
+  write_remeshed_shape(range, "cat1", base, 11);
+  std::vector<int> too_big(42, 1);
+  too_big[17] = 43;
+  write_vts(range / "corres" / "cat1.vts", too_big);
+  const std::string out_of_range = prepare(range);
+  CHECK_MESSAGE(contains(out_of_range, (range / "corres" / "cat1.vts").string() + ": line 18: vertex index 43 out of range 1..42"),
+                out_of_range);
+  CHECK_THROWS_AS(pr::prepare_remeshed("tosca_r", range, options), DatasetError);
+  write_vts(range / "corres" / "cat1.vts", std::vector<int>(42, 0));  // 0-based file: 0 is out of range
+  CHECK(contains(prepare(range), "cat1.vts: line 1: vertex index 0 out of range"));
+  write_text(range / "corres" / "cat1.vts", "1\n2.5\n");
+  CHECK(contains(prepare(range), "cat1.vts: line 2: expected one integer vertex index, got '2.5'"));
+
+  const fs::path count = scratch.path / "count";
+  write_remeshed_shape(count, "cat0", base, 5);
+  write_remeshed_shape(count, "cat1", base, 11);
+  write_remeshed_shape(count, "cat2", base, 13);
+  write_vts(count / "corres" / "cat2.vts", std::vector<int>(41, 1));
+  const std::string wrong_count = prepare(count);
+  CHECK_MESSAGE(contains(wrong_count, (count / "corres" / "cat2.vts").string() + ": 41 vertex indices"), wrong_count);
+  CHECK_MESSAGE(contains(wrong_count, "have 42 (one line per template vertex)"), wrong_count);
+  CHECK_FALSE(fs::exists(options.data_root / "tosca_r" / "manifest.yaml"));
+
+  const fs::path unmatched = scratch.path / "unmatched";
+  write_remeshed_shape(unmatched, "cat0", base, 5);
+  write_off_file(unmatched / "off" / "cat1.off", base);
+  const std::string no_vts = prepare(unmatched);
+  CHECK_MESSAGE(contains(no_vts, (unmatched / "off" / "cat1.off").string() + ": no matching cat1.vts"), no_vts);
+
+  const std::string missing = prepare(scratch.path / "nowhere");
+  CHECK_MESSAGE(contains(missing, (scratch.path / "nowhere").string() + ": does not exist"), missing);
+  CHECK_MESSAGE(contains(missing, ".vts"), missing);
+  CHECK_THROWS_AS(pr::prepare_remeshed("shrec_r", range, options), pr::UnknownNameError);
+}
+
+TEST_CASE("dataset_status: the new datasets name their providers") {
+  ScratchDir scratch("status_new");
+  const fs::path root = scratch.path / "data";
+  fs::create_directories(root / "raw" / "kids");
+  const auto status = pr::dataset_status(root);
+  REQUIRE(status.size() == 8);
+  const std::vector<std::string> names = {"faust_reg", "tosca", "kids", "shrec20b", "scape", "faust_r", "scape_r", "tosca_r"};
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    CHECK(status[i].name == names[i]);
+    const std::string command = "data prepare " + (names[i] == "faust_reg" ? std::string("faust-reg") : names[i]);
+    CHECK_MESSAGE(contains(status[i].download_hint, command), status[i].download_hint);
+  }
+  CHECK(status[2].state == pr::DatasetState::raw_present);
+  CHECK(status[2].where == root / "raw" / "kids");
+  CHECK(status[3].state == pr::DatasetState::missing);
+  CHECK(contains(status[2].download_hint, "cvg.cit.tum.de/data/datasets/kids"));
+  CHECK(contains(status[3].download_hint, "robertodyke.com/shrec2020"));
+  CHECK(contains(status[4].download_hint, "mesh000"));
 }

@@ -157,6 +157,35 @@ TEST_CASE("csas: a linear transform of permuted vertices is perfectly aligned, a
   CHECK_THROWS_AS(csas(source, target, bad), InvalidInputError);
 }
 
+TEST_CASE("csas: a descriptor against itself under the identity correspondence scores 1") {
+  Rng rng(21);
+  const int n = 600;
+  Mat D = gaussian(n, 6, rng);
+  D.col(4) = 3.0 * D.col(4).array() + 10.0;  // units and offsets are removed by the per-shape z-score
+  std::vector<int> identity(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) identity[static_cast<std::size_t>(i)] = i;
+  const CsasResult self = csas(D, D, identity);
+  CHECK(self.direct_cosine == doctest::Approx(1.0).epsilon(1e-12));
+  CHECK(self.csas_r2 > 0.9999);          // only the 1e-3 ridge shrinkage separates it from 1
+  CHECK(self.csas_r2 <= 1.0);
+  CHECK(self.relative_residual < 1e-2);
+  CHECK(self.nn_accuracy == doctest::Approx(1.0));
+}
+
+TEST_CASE("fit_ridge recovers a known linear map: held-out R^2 >= 0.999 and W close to the truth") {
+  Rng rng(22);
+  const Eigen::Index n = 1000, dx = 8, dy = 4;
+  const Mat A = gaussian(dx, dy, rng);
+  const Eigen::RowVectorXd b = Eigen::RowVectorXd::LinSpaced(dy, -1.0, 2.0);
+  const auto make = [&](const Mat& X) { return Mat((X * A).rowwise() + b); };
+  const Mat X = gaussian(n, dx, rng), X_test = gaussian(n, dx, rng);
+  const Mat Y = make(X) + 0.01 * gaussian(n, dy, rng);
+  const RidgeModel model = fit_ridge(X, Y, 1e-3);
+  CHECK(r_squared(make(X_test) + 0.01 * gaussian(n, dy, rng), predict(model, X_test)) >= 0.999);
+  CHECK(max_abs(model.W - A) < 0.01 * max_abs(A));
+  CHECK(max_abs(model.bias.transpose() - b) < 0.01);
+}
+
 TEST_CASE("nearest_rows: exact argmin with lowest-index tie break") {
   Mat candidates(4, 2), queries(3, 2);
   candidates << 0, 0, 1, 0, 1, 0, 5, 5;
@@ -224,6 +253,32 @@ TEST_CASE("roc_auc and balanced_accuracy on hand-built cases") {
   CHECK(balanced_accuracy({1, 0, 1, 1, 0}, {1, 1, 0, 1, 0}) == doctest::Approx(7.0 / 12.0));
   CHECK(balanced_accuracy({1, 1, 1, 1}, {1, 0, 0, 0}) == doctest::Approx(0.5));
   CHECK(side_labels_from_coordinate(Eigen::Vector4d(-0.3, 0.05, -0.05, 0.2), 0.1) == std::vector<int>{-1, 0, 0, 1});
+}
+
+TEST_CASE("fit_logistic separates linearly separable data") {
+  Rng rng(23);
+  const Eigen::Index n = 400;
+  Mat X(n, 3);
+  std::vector<int> y;
+  Eigen::Index filled = 0;
+  while (filled < n) {  // a 0.2-wide gap around the plane x0 - 2 x2 = 0.3; x1 is noise
+    const Eigen::RowVector3d x(rng.normal(), rng.normal(), rng.normal());
+    const double margin = x(0) - 2.0 * x(2) - 0.3;
+    if (std::abs(margin) < 0.2) continue;
+    X.row(filled++) = x;
+    y.push_back(margin > 0 ? 1 : 0);
+  }
+  const LogisticModel model = fit_logistic(X, y);
+  const Vec scores = decision_scores(model, X);
+  std::vector<int> predicted;
+  for (Eigen::Index i = 0; i < n; ++i) predicted.push_back(scores(i) > 0 ? 1 : 0);
+  CHECK(predicted == y);
+  CHECK(roc_auc(scores, y) == doctest::Approx(1.0));
+  CHECK(balanced_accuracy(predicted, y) == doctest::Approx(1.0));
+  // The weights point along the separating normal (1, 0, -2), the noise channel stays small.
+  CHECK(model.weights(0) > 0);
+  CHECK(model.weights(2) < 0);
+  CHECK(std::abs(model.weights(1)) < 0.2 * std::abs(model.weights(2)));
 }
 
 TEST_CASE("fit_logistic matches a Newton (IRLS) reference solution") {
@@ -371,4 +426,67 @@ TEST_CASE("soft Voronoi: a hard assignment has entropy 0 and margin 1, equal res
   CHECK(warm.mean_entropy > sharp.mean_entropy);
   CHECK(warm.mean_margin < sharp.mean_margin);
   CHECK_THROWS_AS(pr::soft_voronoi_stats(hard, 0.0, false), pr::InvalidInputError);
+}
+
+// --- mesh-quality proxies (tab:mechanism-probes) ---
+#include "diagnostics/mesh_quality.h"
+
+namespace {
+// Unit-edge equilateral triangular lattice: the sheared grid with the short diagonals.
+pr::TriMesh equilateral_lattice(int nx, int ny) {
+  pr::TriMesh mesh;
+  mesh.V.resize((nx + 1) * (ny + 1), 3);
+  for (int j = 0; j <= ny; ++j)
+    for (int i = 0; i <= nx; ++i) mesh.V.row(j * (nx + 1) + i) << i + 0.5 * j, j * std::sqrt(3.0) / 2.0, 0;
+  mesh.F.resize(2 * nx * ny, 3);
+  int f = 0;
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const int a = j * (nx + 1) + i, b = a + 1, c = a + nx + 1, d = c + 1;
+      mesh.F.row(f++) << a, b, c;
+      mesh.F.row(f++) << b, d, c;
+    }
+  return mesh;
+}
+}  // namespace
+
+TEST_CASE("vertex_quality: equilateral lattice is ideal in the interior") {
+  const int n = 6;
+  const pr::VertexQuality q = vertex_quality(equilateral_lattice(n, n));
+  for (int v = 0; v < q.aspect_ratio.size(); ++v) CHECK(q.aspect_ratio[v] == doctest::Approx(1.0));
+  const int interior = 3 * (n + 1) + 3;
+  CHECK(q.valence_deviation[interior] == 0.0);
+  CHECK(q.edge_length_cv[interior] == doctest::Approx(0.0).epsilon(1e-12));
+  CHECK(q.vertex_area[interior] == doctest::Approx(std::sqrt(3.0) / 2.0));  // 6 faces of √3/4, a third each
+  CHECK(q.valence_deviation[0] == 4.0);  // corner (0,0): 2 neighbours
+  CHECK(q.vertex_area.sum() == doctest::Approx(2 * n * n * std::sqrt(3.0) / 4.0));
+}
+
+TEST_CASE("vertex_quality: right-isosceles grid has the closed-form proxies") {
+  const int n = 4;
+  const pr::VertexQuality q = vertex_quality(pr::test::grid(n, n));
+  const int interior = 2 * (n + 1) + 2;
+  // Every face: legs 1, hypotenuse √2, area 1/2 → √2 (2 + √2) / (4√3 · ½) = (√2 + 1)/√3.
+  CHECK(q.aspect_ratio[interior] == doctest::Approx((std::sqrt(2.0) + 1.0) / std::sqrt(3.0)));
+  CHECK(q.valence_deviation[interior] == 0.0);
+  // Four unit edges and two diagonals of √2.
+  const double mean = (4.0 + 2.0 * std::sqrt(2.0)) / 6.0;
+  const double sd = std::sqrt((4.0 + 2.0 * 2.0) / 6.0 - mean * mean);
+  CHECK(q.edge_length_cv[interior] == doctest::Approx(sd / mean));
+  CHECK(q.vertex_area[interior] == doctest::Approx(1.0));  // 6 faces of ½, a third each
+  pr::TriMesh degenerate = pr::test::grid(1, 1);
+  degenerate.V.row(3) = degenerate.V.row(0);
+  CHECK_THROWS_AS(vertex_quality(degenerate), pr::InvalidInputError);
+}
+
+TEST_CASE("pearson_correlation: signs, invariance, constant and by-hand value") {
+  pr::Vec x(5), y(5);
+  x << 1, 2, 3, 4, 5;
+  y << 2, 1, 4, 3, 5;
+  // Σdx·dy = 8, Σdx² = Σdy² = 10.
+  CHECK(pr::pearson_correlation(x, y) == doctest::Approx(0.8));
+  CHECK(pr::pearson_correlation(x, (3.0 * x.array() + 1.0).matrix()) == doctest::Approx(1.0));
+  CHECK(pr::pearson_correlation(x, (-x).eval()) == doctest::Approx(-1.0));
+  CHECK(pr::pearson_correlation(x, pr::Vec::Constant(5, 2.0)) == 0.0);
+  CHECK_THROWS_AS(pr::pearson_correlation(x, pr::Vec::Zero(4)), pr::InvalidInputError);
 }

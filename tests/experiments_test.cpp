@@ -2,6 +2,7 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -425,4 +426,87 @@ TEST_CASE("fig:native-fair shows the tab:native and tab:fair-vlad values, fig:di
   }
   CHECK(fs::exists(options.output_dir / "figures" / "fig_dimensionality.pdf"));
   CHECK(fs::exists(options.output_dir / "figures" / "fig_dimensionality.png"));
+}
+
+TEST_CASE("tab:positioning derives eig.? and seed? from the descriptor specs and rejects a wrong claim") {
+  register_paper_experiments();
+  const fs::path root = scratch("positioning");
+  RunOptions options = small_benchmark_run(root);
+  Workspace workspace(options.workspace);
+  const auto values = run_and_read("tab:positioning", options, workspace);
+  CHECK(values["families"]["DGM (this work)"]["seed"] == "yes");
+  CHECK(values["families"]["DGM (this work)"]["derived"] == true);
+  CHECK(values["families"]["HKS / SI-HKS / WKS"]["eig"] == "yes");
+  CHECK(values["families"]["Geodesic distribution / eccentricity descriptors"]["derived"] == false);
+  std::string yaml = read_text(default_experiments_dir() / "tab_positioning.yaml");
+  const auto at = yaml.find("    seed: \"no\"\n    role: canonical");
+  REQUIRE(at != std::string::npos);
+  yaml.replace(at, 14, "    seed: \"yes\"");
+  CHECK_THROWS_WITH_AS(run_and_read("tab:positioning", options, workspace, yaml),
+                       doctest::Contains("hks is not seed-conditioned"), ConfigError);
+}
+
+TEST_CASE("tab:conventions: the used setting is tab:fair-vlad's run, the delta is alternative minus used") {
+  register_paper_experiments();
+  const fs::path root = scratch("conventions");
+  RunOptions options = small_benchmark_run(root);
+  Workspace workspace(options.workspace);
+  // Two conventions only (the full list extracts every alternative descriptor).
+  std::string yaml = read_text(default_experiments_dir() / "tab_conventions.yaml");
+  const auto cut = yaml.find("  - key: zscore_scope");
+  const auto resume = yaml.find("  - key: spectral_zscore");
+  REQUIRE(cut != std::string::npos);
+  REQUIRE(resume != std::string::npos);
+  yaml.erase(cut, resume - cut);
+  const auto conventions = run_and_read("tab:conventions", options, workspace, yaml);
+  const auto fair = run_and_read("tab:fair-vlad", options, workspace);
+  for (const std::string role : {"faust_reg", "tosca"}) {
+    CAPTURE(role);
+    CHECK(reproduced(conventions, role, "sign_of_L", {"used", "map"}) == reproduced(fair, role, "DGM", {"map"}));
+    CHECK(reproduced(conventions, role, "spectral_zscore", {"used", "map"}) == reproduced(fair, role, "WKS", {"map"}));
+    for (const std::string key : {"sign_of_L", "spectral_zscore"})
+      CHECK(reproduced(conventions, role, key, {"delta_map"}) ==
+            reproduced(conventions, role, key, {"alternative", "map"}) - reproduced(conventions, role, key, {"used", "map"}));
+    // The two signs of L give different descriptors, so (almost surely) different mAP.
+    CHECK(reproduced(conventions, role, "sign_of_L", {"alternative", "map"}) != reproduced(conventions, role, "sign_of_L", {"used", "map"}));
+  }
+}
+
+namespace {
+std::string three_decimals(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3f", value);
+  return text;
+}
+}  // namespace
+
+TEST_CASE("tab:negative-insights writes its observations from the source tables' records") {
+  register_paper_experiments();
+  const fs::path root = scratch("negative-insights");
+  RunOptions options = small_benchmark_run(root);
+  Workspace workspace(options.workspace);
+  // The two rows whose sources are cheap on the small benchmark.
+  std::string yaml = read_text(default_experiments_dir() / "tab_negative_insights.yaml");
+  const auto keep_from = yaml.find("  multistep:");
+  const auto keep_to = yaml.find("  foundation:");
+  const auto rows = yaml.find("rows:\n");
+  REQUIRE(keep_from != std::string::npos);
+  REQUIRE(keep_to != std::string::npos);
+  yaml = yaml.substr(0, rows + 6) + yaml.substr(keep_from, keep_to - keep_from);
+  options.experiments_dir = experiments_copy(root, {{"tab_heat_steps", {"shapes: 10", "shapes: 1"}}});
+  const auto values = run_and_read("tab:negative-insights", options, workspace, yaml);
+  REQUIRE(values["rows"].size() == 2);
+  std::ifstream steps_in(options.output_dir / "tables" / "tab_heat_steps.json");
+  const auto steps = nlohmann::json::parse(steps_in)["values"];
+  std::ifstream linear_in(options.output_dir / "tables" / "tab_dgm_linear.json");
+  const auto linear = nlohmann::json::parse(linear_in)["values"];
+  const std::string multistep = values["rows"]["multistep"]["observation"];
+  const std::string whitening = values["rows"]["linear_whitening"]["observation"];
+  // Every number quoted is the source record's, to the printed precision.
+  for (const std::string step : {"1", "2", "4", "8"})
+    CHECK(multistep.find(three_decimals(reproduced(steps, "faust_reg", "vlad / " + step, {"map"}))) != std::string::npos);
+  const double with_linear = reproduced(linear, "tosca", "DGM-Linear", {"VLAD", "map"});
+  const double with_nonlinear = reproduced(linear, "tosca", "DGM-NL", {"VLAD", "map"});
+  CHECK(whitening.find("tosca VLAD: DGM-Linear " + three_decimals(with_linear) + " vs DGM-NL " + three_decimals(with_nonlinear) +
+                       (with_linear > with_nonlinear ? " (improves)" : " (does not improve)")) != std::string::npos);
 }

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -19,6 +20,7 @@
 #include "descriptors/spectral.h"
 #include "matching/evaluation.h"
 #include "matching/functional_map.h"
+#include "matching/nearest.h"
 #include "matching/zoomout.h"
 #include "mesh/io.h"
 #include "operators/laplacian.h"
@@ -439,7 +441,7 @@ TEST_CASE("geodesic_error: zero for the exact map, positive for a shifted one, �
   CHECK_THROWS_AS(evaluator.evaluate(short_map), InvalidInputError);
 }
 
-TEST_CASE("nn_descriptor_map and nearest_rows") {
+TEST_CASE("nn_descriptor_map and exact_nearest_rows (small inputs: brute-force path)") {
   // Random data across several query blocks: agrees with a naive loop.
   Rng rng(29);
   Mat points(700, 5), queries(600, 5);
@@ -447,9 +449,9 @@ TEST_CASE("nn_descriptor_map and nearest_rows") {
   for (Eigen::Index i = 0; i < queries.size(); ++i) queries.data()[i] = rng.normal();
   std::vector<int> naive;
   naive_nearest_check(queries, points, naive);
-  CHECK(nearest_rows(queries, points) == naive);
+  CHECK(exact_nearest_rows(queries, points) == naive);
   set_thread_count(1);
-  const std::vector<int> serial = nearest_rows(queries, points);
+  const std::vector<int> serial = exact_nearest_rows(queries, points);
   set_thread_count(0);
   CHECK(serial == naive);
 
@@ -458,7 +460,7 @@ TEST_CASE("nn_descriptor_map and nearest_rows") {
   dup << 1, 1, 0, 0, 0, 0;
   Mat q(1, 2);
   q << 0.1, 0.0;
-  CHECK(nearest_rows(q, dup) == std::vector<int>{1});
+  CHECK(exact_nearest_rows(q, dup) == std::vector<int>{1});
 
   // Descriptor NN: target rows are permuted source rows, so the map recovers the permutation,
   // indexed by target vertex, even when the target has fewer vertices than the source.
@@ -473,6 +475,39 @@ TEST_CASE("nn_descriptor_map and nearest_rows") {
   CHECK_THROWS_AS(nn_descriptor_map(points, target.leftCols(4)), InvalidInputError);
 }
 
+TEST_CASE("exact_nearest_rows: the pruned ball-tree path equals the brute-force scan") {
+  // A spectral embedding (a 2-manifold in R^k, as in ZoomOut) queried by a noisy rotated copy of
+  // itself: large enough for the clustered path, and the pruning must actually skip work.
+  const Shape shape = make_shape(asymmetric_blob(4), 30);  // 2562 vertices
+  const Mat points = shape.spectrum.vectors.rightCols(24);
+  Rng rng(43);
+  Mat queries = points.topRows(1500);
+  for (Eigen::Index i = 0; i < queries.size(); ++i) queries.data()[i] += 0.05 * rng.normal();
+  NearestRowsStats stats;
+  const std::vector<int> pruned = exact_nearest_rows(queries, points, &stats);
+  CHECK(stats.clusters > 0);
+  CHECK(stats.evaluated_pairs < stats.brute_force_pairs / 2);
+  CHECK(pruned == brute_force_nearest_rows(queries, points));
+  set_thread_count(1);
+  CHECK(exact_nearest_rows(queries, points) == pruned);
+  set_thread_count(0);
+
+  // Unstructured data (no pruning possible) and exact duplicates: ties still go to the lowest index.
+  Mat cloud(1200, 6);
+  for (Eigen::Index i = 0; i < cloud.size(); ++i) cloud.data()[i] = rng.normal();
+  cloud.row(1100) = cloud.row(7);
+  cloud.row(900) = cloud.row(7);
+  Mat probes(300, 6);
+  for (Eigen::Index i = 0; i < probes.size(); ++i) probes.data()[i] = rng.normal();
+  probes.row(5) = cloud.row(7);
+  std::vector<int> naive;
+  naive_nearest_check(probes, cloud, naive);
+  const std::vector<int> found = exact_nearest_rows(probes, cloud, &stats);
+  CHECK(stats.clusters > 0);
+  CHECK(found == naive);
+  CHECK(found[5] == 7);
+}
+
 TEST_CASE("spectral_lowpass is the M-orthogonal projection onto the first k eigenfunctions") {
   const Shape shape = make_shape(asymmetric_blob(2), 20);
   const Mat desc = hks(shape.spectrum);
@@ -485,6 +520,30 @@ TEST_CASE("spectral_lowpass is the M-orthogonal projection onto the first k eige
   CHECK((spectral_lowpass(shape.spectrum, shape.mass, low, 8) - low).cwiseAbs().maxCoeff() < 1e-10);
   CHECK((low - desc).norm() > 1e-6 * desc.norm());  // HKS is not band-limited to 8 modes
   CHECK_THROWS_AS(spectral_lowpass(shape.spectrum, shape.mass, desc, 21), InvalidInputError);
+}
+
+// Timing of the largest fit the paper's tables use (k = 128, 24 descriptor columns; --no-skip).
+TEST_CASE("timing: fit at k = 128 with 24 WKS columns" * doctest::skip()) {
+  const TriMesh mesh = load_mesh(test::cgal_mesh("homer.off"));
+  TriMesh deformed = mesh;
+  deformed.V.col(0) *= 1.1;
+  const Shape source = make_shape(mesh, 130);
+  const Shape target = make_shape(deformed, 130);
+  WksOptions wks_options;
+  wks_options.num_energies = 24;
+  const Mat desc_s = wks(source.spectrum, wks_options), desc_t = wks(target.spectrum, wks_options);
+  for (const int k : {64, 128}) {
+    FunctionalMapOptions options;
+    options.k_source = options.k_target = k;
+    options.w_laplacian = 1e-2;
+    options.w_dcomm = 1e-1;
+    FunctionalMapFitSummary summary;
+    const auto t0 = std::chrono::steady_clock::now();
+    fit_functional_map(source.spectrum, source.mass, desc_s, target.spectrum, target.mass, desc_t, options, &summary);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    MESSAGE("k=", k, ": ", seconds, " s, ", summary.iterations, " iterations, energy ", summary.initial_energy, " → ",
+            summary.final_energy, ": ", summary.message);
+  }
 }
 
 // Timing on a ~5k-vertex pair (run with --no-skip): fit at k = 35 then ZoomOut 20 → 80.
@@ -505,12 +564,42 @@ TEST_CASE("timing: homer vs stretched permuted homer" * doctest::skip()) {
   FunctionalMapOptions options;
   const Mat C = fit_functional_map(source.spectrum, source.mass, desc_s, target.spectrum, target.mass, desc_t, options);
   auto t2 = std::chrono::steady_clock::now();
+  const std::clock_t cpu_zoomout_start = std::clock();
   const std::vector<int> initial = point_map_from_fmap(C.topLeftCorner(20, 20), source.spectrum, target.spectrum);
   ZoomOutOptions zo;
   zo.k_init = 20;
   zo.k_final = 80;
   const ZoomOutResult refined = zoomout(C, source.spectrum, target.spectrum, target.mass, zo);
   auto t3 = std::chrono::steady_clock::now();
+  const std::clock_t cpu_zoomout_end = std::clock();
+  MESSAGE("ZoomOut 20→80 (pruned NN): ", static_cast<double>(cpu_zoomout_end - cpu_zoomout_start) / CLOCKS_PER_SEC,
+          " CPU s");
+  // The same ZoomOut sequence with the brute-force scan, for the speed-up of the pruned search.
+  Mat C_brute = C.topLeftCorner(20, 20);
+  while (C_brute.rows() < 80) {
+    const Mat embedded = source.spectrum.vectors.leftCols(C_brute.cols()) * C_brute.transpose();
+    const std::vector<int> p2p = brute_force_nearest_rows(target.spectrum.vectors.leftCols(C_brute.rows()), embedded);
+    const int k = static_cast<int>(C_brute.rows()) + 1;
+    C_brute = fmap_from_point_map(p2p, source.spectrum, target.spectrum, target.mass, k, k);
+  }
+  auto t3b = std::chrono::steady_clock::now();
+  MESSAGE("ZoomOut 20→80 (brute-force NN): ", static_cast<double>(std::clock() - cpu_zoomout_end) / CLOCKS_PER_SEC,
+          " CPU s");
+  CHECK((C_brute - refined.C).cwiseAbs().maxCoeff() < 1e-9);
+  MESSAGE("ZoomOut 20→80 with the brute-force scan: ", std::chrono::duration<double>(t3b - t3).count(), " s");
+  for (const int k : {20, 50, 80}) {
+    NearestRowsStats stats;
+    const Mat embedded = source.spectrum.vectors.leftCols(k) * refined.C.topLeftCorner(k, k).transpose();
+    // Process CPU seconds (std::clock sums all threads): wall time on a shared machine is noise.
+    const std::clock_t n0 = std::clock();
+    exact_nearest_rows(target.spectrum.vectors.leftCols(k), embedded, &stats);
+    const std::clock_t n1 = std::clock();
+    brute_force_nearest_rows(target.spectrum.vectors.leftCols(k), embedded);
+    const std::clock_t n2 = std::clock();
+    MESSAGE("k=", k, ": pruned ", static_cast<double>(n1 - n0) / CLOCKS_PER_SEC, " CPU s (", stats.clusters,
+            " clusters, ", static_cast<double>(stats.evaluated_pairs) / static_cast<double>(stats.brute_force_pairs),
+            " of the pairs scored), brute force ", static_cast<double>(n2 - n1) / CLOCKS_PER_SEC, " CPU s");
+  }
   const GeodesicErrorEvaluator evaluator(source.mesh, perm);
   const GeodesicErrorResult before = evaluator.evaluate(initial);
   const GeodesicErrorResult after = evaluator.evaluate(refined.point_map);

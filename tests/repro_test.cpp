@@ -17,6 +17,7 @@
 #include "repro/config.h"
 #include "repro/record.h"
 #include "repro/table.h"
+#include "repro/verify.h"
 
 namespace fs = std::filesystem;
 using namespace pr;
@@ -510,4 +511,70 @@ TEST_CASE("environment_report and RunRecord") {
   const std::string dumped = record.dump();
   CHECK(dumped.find("\n  \"environment\": {") != std::string::npos);
   CHECK(nlohmann::json::parse(dumped) == json);
+}
+
+TEST_CASE("verify: cells within the tolerance pass, others fail; synthetic and absent values never pass") {
+  const nlohmann::json record = nlohmann::json::parse(R"({
+    "label": "tab:fair-vlad", "tolerance": 0.02,
+    "values": {
+      "faust_reg": {
+        "dgm": {"dataset": "faust_reg", "published": {"map": 0.361, "top1": 0.5},
+                "reproduced": {"map": 0.370, "top1": 0.45}},
+        "wks": {"dataset": "faust_reg", "published": {"map": 0.697},
+                "reproduced": {"map": "not available: needs DINOv2 features"}},
+        "hks": {"dataset": "faust_reg", "reproduced": {"map": 0.2}}
+      },
+      "tosca": {
+        "dgm": {"dataset": "synth_tosca", "published": "synthetic: no published value",
+                "reproduced": {"map": 0.58, "top1": 0.7}}
+      }
+    }})");
+  VerifyReport report;
+  verify_record(record, report);
+  REQUIRE(report.cells.size() == 6);
+  CHECK(report.count(VerifyStatus::pass) == 1);       // |0.370 − 0.361| ≤ 0.02
+  CHECK(report.count(VerifyStatus::fail) == 1);       // |0.45 − 0.5| > 0.02
+  CHECK(report.count(VerifyStatus::missing) == 1);    // published, but only a text came out
+  CHECK(report.count(VerifyStatus::unpublished) == 1);
+  CHECK(report.count(VerifyStatus::synthetic) == 2);  // shown, never passed
+  CHECK_FALSE(report.passed());
+  for (const auto& cell : report.cells) {
+    if (cell.status == VerifyStatus::missing) CHECK(cell.note == "not available: needs DINOv2 features");
+    if (cell.status == VerifyStatus::fail) {
+      CHECK(cell.row == "dgm");
+      CHECK(cell.key == "top1");
+    }
+  }
+  const std::string md = render_verify_markdown(report);
+  CHECK(md.find("| `tab:fair-vlad` | 1 | 1 | 1 | 0 | 1 | 2 |") != std::string::npos);
+  CHECK(md.find("synthetic: no published value") != std::string::npos);
+  CHECK(render_verify_text(report).find("1 pass, 1 fail") != std::string::npos);
+
+  // Without a tolerance (runtime tables) a published cell is informational, not a pass.
+  nlohmann::json timing = record;
+  timing.erase("tolerance");
+  VerifyReport untimed;
+  verify_record(timing, untimed);
+  CHECK(untimed.count(VerifyStatus::pass) == 0);
+  CHECK(untimed.count(VerifyStatus::informational) == 2);
+  CHECK(untimed.passed());
+}
+
+TEST_CASE("verify names the convention that comes nearest a failed fair-VLAD cell") {
+  VerifyReport report;
+  verify_record(nlohmann::json::parse(R"({"label": "tab:fair-vlad", "tolerance": 0.02, "values": {"faust_reg": {
+      "DGM": {"dataset": "faust_reg", "published": {"map": 0.360}, "reproduced": {"map": 0.300}},
+      "HKS": {"dataset": "faust_reg", "published": {"map": 0.297}, "reproduced": {"map": 0.200}}}}})"),
+                report);
+  const nlohmann::json conventions = nlohmann::json::parse(R"({"label": "tab:conventions", "values": {"faust_reg": {
+      "sign_of_L": {"reproduced": {"method": "DGM", "used": {"map": 0.300}, "alternative": {"map": 0.340, "setting": "as written"}}},
+      "zscore_scope": {"reproduced": {"method": "DGM", "used": {"map": 0.300}, "alternative": {"map": 0.365, "setting": "dataset"}}},
+      "hks_grid": {"reproduced": {"method": "HKS", "used": {"map": 0.200}, "alternative": {"map": 0.100, "setting": "fixed"}}}}}})");
+  annotate_nearest_conventions(report, conventions);
+  REQUIRE(report.cells.size() == 2);
+  for (const auto& cell : report.cells) {
+    CAPTURE(cell.row);
+    if (cell.row == "DGM") CHECK(cell.note == "nearest convention: zscore_scope = dataset: 0.3650");
+    if (cell.row == "HKS") CHECK(cell.note.empty());  // the alternative is further from the paper than the used setting
+  }
 }

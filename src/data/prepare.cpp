@@ -6,6 +6,7 @@
 #include <array>
 #include <cctype>
 #include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <map>
@@ -14,6 +15,8 @@
 #include <optional>
 #include <regex>
 #include <set>
+#include <string_view>
+#include <tuple>
 
 #include "core/errors.h"
 #include "core/fs.h"
@@ -44,6 +47,7 @@ struct RawShape {
   fs::path source;     // mesh file, .mat, or .vert
   fs::path triangles;  // .tri for the ASCII TOSCA release
   std::string reference_id;  // ground-truth target ("" = no ground truth)
+  fs::path vts;        // template correspondence of a remeshed shape ("" = none)
 };
 
 struct PreparedShape {
@@ -52,6 +56,15 @@ struct PreparedShape {
   // Raw vertex index of every kept vertex (validation may drop unreferenced vertices and small
   // components, which shifts the numbering that the ground truth relies on).
   std::vector<int> raw_index;
+  // Remeshed shapes: template vertex → processed vertex (−1 = removed by validation).
+  std::vector<int> template_map;
+};
+
+// How a dataset's gt/<id>.txt files are obtained.
+enum class GroundTruth {
+  none,
+  shared_topology,  // raw vertex numbering shared with RawShape::reference_id
+  template_vts,     // per-shape .vts files onto a common template (remeshed datasets)
 };
 
 std::string generator_string(const std::string& what) {
@@ -257,6 +270,59 @@ std::vector<int> recover_raw_indices(const Eigen::MatrixX3d& raw, const Eigen::M
   return index;
 }
 
+int raw_index_of(const PreparedShape& shape, std::size_t kept_vertex) {
+  return shape.raw_index.empty() ? static_cast<int>(kept_vertex) : shape.raw_index[kept_vertex];
+}
+
+// A raw .vts file: one 1-based raw vertex index per non-blank line (integral values written as
+// floats, e.g. MATLAB's "1.2300000e+02", are accepted). Returns 0-based raw indices.
+std::vector<int> read_vts(const fs::path& path, int raw_vertex_count, const fs::path& mesh_path) {
+  std::string text;
+  try {
+    text = read_file(path);
+  } catch (const InvalidInputError&) {
+    throw DatasetError(path.string() + ": cannot open .vts file");
+  }
+  std::vector<int> indices;
+  std::size_t pos = 0;
+  int line_number = 0;
+  while (pos < text.size()) {
+    std::size_t end = text.find('\n', pos);
+    if (end == std::string::npos) end = text.size();
+    ++line_number;
+    const std::string_view line(text.data() + pos, end - pos);
+    pos = end + 1;
+    const auto first = line.find_first_not_of(" \t\r");
+    if (first == std::string_view::npos) continue;
+    const auto last = line.find_last_not_of(" \t\r");
+    const std::string_view token = line.substr(first, last + 1 - first);
+    double value = 0;
+    const auto [stop, ec] = std::from_chars(token.data(), token.data() + token.size(), value);
+    if (ec != std::errc() || stop != token.data() + token.size() || value != std::floor(value))
+      throw DatasetError(path.string() + ": line " + std::to_string(line_number) +
+                         ": expected one integer vertex index, got '" + std::string(token) + "'");
+    if (value < 1 || value > raw_vertex_count)
+      throw DatasetError(path.string() + ": line " + std::to_string(line_number) + ": vertex index " +
+                         std::string(token) + " out of range 1.." + std::to_string(raw_vertex_count) +
+                         " (1-based index into " + mesh_path.filename().string() + ")");
+    indices.push_back(static_cast<int>(value) - 1);
+  }
+  if (indices.empty()) throw DatasetError(path.string() + ": empty (expected one line per template vertex)");
+  return indices;
+}
+
+// Template vertex → processed vertex, following the vertices validation kept.
+std::vector<int> template_map_after_validation(const PreparedShape& prepared, const std::vector<int>& raw_targets) {
+  std::vector<int> kept_of_raw(static_cast<std::size_t>(prepared.raw_vertex_count), -1);
+  for (int v = 0; v < prepared.entry.vertices; ++v) {
+    const int raw_index = raw_index_of(prepared, static_cast<std::size_t>(v));
+    if (raw_index >= 0) kept_of_raw[static_cast<std::size_t>(raw_index)] = v;
+  }
+  std::vector<int> map(raw_targets.size());
+  for (std::size_t t = 0; t < raw_targets.size(); ++t) map[t] = kept_of_raw[static_cast<std::size_t>(raw_targets[t])];
+  return map;
+}
+
 PreparedShape prepare_one(const RawShape& raw, const fs::path& dataset_dir) {
   TriMesh mesh = read_raw(raw);
   PreparedShape prepared;
@@ -282,11 +348,9 @@ PreparedShape prepare_one(const RawShape& raw, const fs::path& dataset_dir) {
   entry.vertices = mesh.num_vertices();
   entry.faces = mesh.num_faces();
   entry.source = raw.source.string();
+  if (!raw.vts.empty())
+    prepared.template_map = template_map_after_validation(prepared, read_vts(raw.vts, prepared.raw_vertex_count, raw.source));
   return prepared;
-}
-
-int raw_index_of(const PreparedShape& shape, std::size_t kept_vertex) {
-  return shape.raw_index.empty() ? static_cast<int>(kept_vertex) : shape.raw_index[kept_vertex];
 }
 
 // Ground truth by shared raw numbering: vertex j of a shape corresponds to the reference vertex
@@ -333,6 +397,33 @@ void write_shared_topology_gt(std::vector<PreparedShape>& shapes, const std::vec
   }
 }
 
+// Remeshed datasets: every .vts must have the dataset's template size T (the most common line
+// count); then vts/<id>.txt (template → shape) and gt/<id>.txt (shape → template) are written.
+void write_template_gt(std::vector<PreparedShape>& shapes, const std::vector<RawShape>& raws,
+                       const fs::path& dataset_dir) {
+  std::map<std::size_t, std::size_t> frequency;  // line count → number of files
+  for (const PreparedShape& shape : shapes) ++frequency[shape.template_map.size()];
+  std::size_t template_size = 0, best = 0;
+  for (const auto& [size, count] : frequency)
+    if (count > best) template_size = size, best = count;
+  std::size_t example = 0;
+  while (shapes[example].template_map.size() != template_size) ++example;
+  for (std::size_t i = 0; i < shapes.size(); ++i)
+    if (shapes[i].template_map.size() != template_size)
+      throw DatasetError(raws[i].vts.string() + ": " + std::to_string(shapes[i].template_map.size()) +
+                         " vertex indices, but " + raws[example].vts.filename().string() + " and " +
+                         std::to_string(best - 1) + " other .vts files have " + std::to_string(template_size) +
+                         " (one line per template vertex)");
+  for (PreparedShape& shape : shapes) {
+    std::vector<int> template_of_vertex(static_cast<std::size_t>(shape.entry.vertices), -1);
+    for (std::size_t t = shape.template_map.size(); t-- > 0;)  // descending: the smallest t wins
+      if (shape.template_map[t] >= 0) template_of_vertex[static_cast<std::size_t>(shape.template_map[t])] = static_cast<int>(t);
+    write_vertex_ints(dataset_dir / ("vts/" + shape.entry.id + ".txt"), shape.template_map);
+    shape.entry.correspondence_file = "gt/" + shape.entry.id + ".txt";
+    write_vertex_ints(dataset_dir / shape.entry.correspondence_file, template_of_vertex);
+  }
+}
+
 // Returns the manifest path, or nullopt when the dataset must be (re)built.
 std::optional<fs::path> existing_manifest(const fs::path& dataset_dir, const PrepareOptions& options) {
   const fs::path manifest_path = dataset_dir / "manifest.yaml";
@@ -345,11 +436,12 @@ std::optional<fs::path> existing_manifest(const fs::path& dataset_dir, const Pre
   fs::remove(manifest_path);
   fs::remove_all(dataset_dir / "meshes");
   fs::remove_all(dataset_dir / "gt");
+  fs::remove_all(dataset_dir / "vts");
   return std::nullopt;
 }
 
 fs::path run_preparation(Manifest manifest, const std::vector<RawShape>& raws, const PrepareOptions& options,
-                         bool shared_topology_gt) {
+                         GroundTruth ground_truth) {
   const fs::path dataset_dir = options.data_root / manifest.name;
   if (auto existing = existing_manifest(dataset_dir, options)) return *existing;
   fs::create_directories(dataset_dir / "meshes");
@@ -362,7 +454,8 @@ fs::path run_preparation(Manifest manifest, const std::vector<RawShape>& raws, c
       progress.tick();
     });
   }
-  if (shared_topology_gt) write_shared_topology_gt(prepared, raws, dataset_dir);
+  if (ground_truth == GroundTruth::shared_topology) write_shared_topology_gt(prepared, raws, dataset_dir);
+  if (ground_truth == GroundTruth::template_vts) write_template_gt(prepared, raws, dataset_dir);
   for (PreparedShape& shape : prepared) manifest.shapes.push_back(std::move(shape.entry));
   const fs::path manifest_path = dataset_dir / "manifest.yaml";
   write_manifest(manifest_path, manifest);  // last, atomically
@@ -384,6 +477,64 @@ std::vector<fs::path> files_under(const fs::path& dir) {
     if (item.is_regular_file()) files.push_back(item.path());
   std::sort(files.begin(), files.end());
   return files;
+}
+
+// Meshes (.off/.ply/.obj) under `dir`, sorted, never including our own output folder when it lies
+// inside `dir`.
+std::vector<fs::path> mesh_files_under(const fs::path& dir, const fs::path& dataset_dir) {
+  const fs::path output_dir = fs::weakly_canonical(dataset_dir);
+  std::vector<fs::path> meshes;
+  for (const fs::path& path : files_under(dir)) {
+    const std::string ext = lowercase_extension(path);
+    if (ext != ".off" && ext != ".ply" && ext != ".obj") continue;
+    const fs::path canonical = fs::weakly_canonical(path);
+    const auto [mismatch, unused] = std::mismatch(output_dir.begin(), output_dir.end(), canonical.begin(), canonical.end());
+    if (mismatch != output_dir.end()) meshes.push_back(path);
+  }
+  return meshes;
+}
+
+// "tr_reg_042" → {"tr_reg_", 42}; no trailing digits → {stem, -1}.
+struct StemParts {
+  std::string prefix;
+  long long number = -1;
+};
+StemParts split_trailing_number(const std::string& stem) {
+  std::size_t digits = stem.size();
+  while (digits > 0 && std::isdigit(static_cast<unsigned char>(stem[digits - 1]))) --digits;
+  StemParts parts{stem.substr(0, digits), -1};
+  // More than 18 digits is no pose number; keep it in the prefix rather than overflow.
+  if (digits < stem.size() && stem.size() - digits <= 18) parts.number = std::stoll(stem.substr(digits));
+  else parts.prefix = stem;
+  return parts;
+}
+
+std::string trim_separators(std::string text) {
+  while (!text.empty() && (text.back() == '_' || text.back() == '-' || text.back() == ' ')) text.pop_back();
+  return text;
+}
+
+// Natural order (prefix, then trailing number, then the stem itself) so that cat2 < cat10.
+void sort_by_stem(std::vector<RawShape>& raws) {
+  std::stable_sort(raws.begin(), raws.end(), [](const RawShape& a, const RawShape& b) {
+    const StemParts pa = split_trailing_number(a.id), pb = split_trailing_number(b.id);
+    return std::tie(pa.prefix, pa.number, a.id) < std::tie(pb.prefix, pb.number, b.id);
+  });
+}
+
+void require_unique_ids(const std::vector<RawShape>& raws) {
+  std::map<std::string, const RawShape*> seen;
+  for (const RawShape& raw : raws) {
+    const auto [previous, inserted] = seen.emplace(raw.id, &raw);
+    if (!inserted)
+      throw DatasetError(raw.source.string() + ": shape id '" + raw.id + "' also used by " +
+                         previous->second->source.string());
+  }
+}
+
+std::string lowercase(std::string text) {
+  std::transform(text.begin(), text.end(), text.begin(), [](unsigned char c) { return std::tolower(c); });
+  return text;
 }
 
 }  // namespace
@@ -443,7 +594,7 @@ fs::path prepare_faust_reg(const fs::path& raw_dir, const PrepareOptions& option
   manifest.label_kind = "subject";
   manifest.reference_id = reference_id;
   manifest.generator = generator_string("prepare_faust_reg");
-  return run_preparation(std::move(manifest), raws, options, true);
+  return run_preparation(std::move(manifest), raws, options, GroundTruth::shared_topology);
 }
 
 fs::path prepare_tosca(const fs::path& raw_dir, const PrepareOptions& options) {
@@ -497,7 +648,7 @@ fs::path prepare_tosca(const fs::path& raw_dir, const PrepareOptions& options) {
       "'<class>0' (shared vertex numbering), so reference_id is per class, not global";
   manifest.label_kind = "class";
   manifest.generator = generator_string("prepare_tosca");
-  return run_preparation(std::move(manifest), raws, options, true);
+  return run_preparation(std::move(manifest), raws, options, GroundTruth::shared_topology);
 }
 
 fs::path import_dataset(const std::string& name, const fs::path& dir, const std::string& label_regex,
@@ -551,7 +702,240 @@ fs::path import_dataset(const std::string& name, const fs::path& dir, const std:
                          "' on the file stem; no ground-truth correspondence";
   manifest.label_kind = "class";
   manifest.generator = generator_string("import_dataset --label-regex '" + label_regex + "'");
-  return run_preparation(std::move(manifest), raws, options, false);
+  return run_preparation(std::move(manifest), raws, options, GroundTruth::none);
+}
+
+fs::path prepare_kids(const fs::path& raw_dir, const PrepareOptions& options) {
+  const std::string expected = "the Kids download from https://cvg.cit.tum.de/data/datasets/kids: OFF meshes";
+  require_directory(raw_dir, expected);
+  const fs::path dataset_dir = options.data_root / "kids";
+  const std::vector<fs::path> files = mesh_files_under(raw_dir, dataset_dir);
+  if (files.empty())
+    throw DatasetError(raw_dir.string() + ": no .off/.ply/.obj meshes found (expected " + expected + ")");
+  std::set<fs::path> folders;
+  std::set<std::string> prefixes;
+  long long smallest_number = -1;
+  for (const fs::path& path : files) {
+    folders.insert(path.parent_path());
+    const StemParts parts = split_trailing_number(path.stem().string());
+    prefixes.insert(trim_separators(parts.prefix));
+    if (parts.number >= 0 && (smallest_number < 0 || parts.number < smallest_number)) smallest_number = parts.number;
+  }
+  // The label rule (prepare.h): folders, else stem prefixes, else the pose number's half.
+  const bool by_folder = folders.size() > 1;
+  const bool by_prefix = !by_folder && prefixes.size() > 1;
+  const long long first_number = smallest_number == 1 ? 1 : 0;
+  std::vector<RawShape> raws;
+  for (const fs::path& path : files) {
+    RawShape raw;
+    raw.source = path;
+    const StemParts parts = split_trailing_number(path.stem().string());
+    if (by_folder) {
+      std::string folder = fs::relative(path.parent_path(), raw_dir).generic_string();
+      std::replace(folder.begin(), folder.end(), '/', '_');
+      raw.label = folder == "." ? std::string("kids") : folder;
+      std::string id = fs::relative(path, raw_dir).replace_extension().generic_string();
+      std::replace(id.begin(), id.end(), '/', '_');
+      raw.id = id;
+    } else if (by_prefix) {
+      raw.label = trim_separators(parts.prefix);
+      raw.id = path.stem().string();
+    } else {
+      if (parts.number < 0)
+        throw DatasetError(path.string() + ": file stem has no trailing pose number (expected e.g. kid00 … kid31, "
+                           "or the two subjects in separate folders)");
+      raw.label = "subject_" + std::to_string((parts.number - first_number) / 16);
+      raw.id = path.stem().string();
+    }
+    if (raw.label.empty())
+      throw DatasetError(path.string() + ": no subject name before the trailing number");
+    raws.push_back(std::move(raw));
+  }
+  sort_by_stem(raws);
+  std::stable_sort(raws.begin(), raws.end(), [](const RawShape& a, const RawShape& b) { return a.label < b.label; });
+  require_unique_ids(raws);
+
+  Manifest manifest;
+  manifest.name = "kids";
+  manifest.description =
+      std::string("Kids (Rodola et al. 2014), labels = subject (") +
+      (by_folder ? "the mesh's folder" : by_prefix ? "file stem without its trailing number"
+                                                   : "subject_<n / 16>, n = trailing number counted from " +
+                                                         std::to_string(first_number)) +
+      "); no ground-truth correspondence";
+  manifest.label_kind = "subject";
+  manifest.generator = generator_string("prepare_kids");
+  std::set<std::string> labels;
+  for (const RawShape& raw : raws) labels.insert(raw.label);
+  if (raws.size() != 32 || labels.size() != 2)
+    log_warning(raw_dir.string() + ": " + std::to_string(raws.size()) + " Kids shapes with " +
+                std::to_string(labels.size()) + " labels (the paper has 32 shapes, 2 labels)");
+  return run_preparation(std::move(manifest), raws, options, GroundTruth::none);
+}
+
+fs::path prepare_shrec20b(const fs::path& raw_dir, const PrepareOptions& options) {
+  const std::string expected =
+      "the SHREC'20 track B high-resolution models from http://robertodyke.com/shrec2020/ (<class>[_<letter>].obj)";
+  require_directory(raw_dir, expected);
+  const std::vector<fs::path> all_files = mesh_files_under(raw_dir, options.data_root / "shrec20b");
+  auto low_resolution = [&](const fs::path& path) {
+    for (const auto& part : fs::relative(path, raw_dir).parent_path())
+      if (lowercase(part.string()).find("lores") != std::string::npos) return true;
+    return false;
+  };
+  std::vector<fs::path> files;
+  for (const fs::path& path : all_files)
+    if (!low_resolution(path)) files.push_back(path);
+  if (files.empty()) files = all_files;  // only the low-resolution release: use it (warned below)
+  else if (files.size() < all_files.size())
+    log_warning(raw_dir.string() + ": skipped " + std::to_string(all_files.size() - files.size()) +
+                " meshes under 'lores' folders (the paper uses the high-resolution models)");
+  if (files.empty())
+    throw DatasetError(raw_dir.string() + ": no .obj/.ply/.off meshes found (expected " + expected + ")");
+  if (files.size() == all_files.size() && std::any_of(files.begin(), files.end(), low_resolution))
+    log_warning(raw_dir.string() + ": only low-resolution ('lores') models found; the paper uses the high-resolution ones");
+
+  static const std::regex variant(R"((.+)_[a-z])");
+  std::vector<RawShape> raws;
+  for (const fs::path& path : files) {
+    RawShape raw;
+    raw.source = path;
+    raw.id = path.stem().string();
+    const std::string stem = lowercase(raw.id);
+    std::smatch match;
+    raw.label = std::regex_match(stem, match, variant) ? match[1].str() : stem;
+    raws.push_back(std::move(raw));
+  }
+  std::sort(raws.begin(), raws.end(), [](const RawShape& a, const RawShape& b) { return a.id < b.id; });
+  require_unique_ids(raws);
+
+  Manifest manifest;
+  manifest.name = "shrec20b";
+  manifest.description =
+      "SHREC'20 track B non-isometric correspondence benchmark, high-resolution models (Dyke et al. 2020); "
+      "labels = class (lower-case stem without a trailing _<letter> variant suffix); no dense ground truth";
+  manifest.label_kind = "class";
+  manifest.generator = generator_string("prepare_shrec20b");
+  std::set<std::string> labels;
+  for (const RawShape& raw : raws) labels.insert(raw.label);
+  if (raws.size() != 14 || labels.size() != 11)
+    log_warning(raw_dir.string() + ": " + std::to_string(raws.size()) + " SHREC'20 shapes with " +
+                std::to_string(labels.size()) + " classes (the paper has 14 shapes, 11 classes)");
+  return run_preparation(std::move(manifest), raws, options, GroundTruth::none);
+}
+
+fs::path prepare_scape(const fs::path& raw_dir, const PrepareOptions& options) {
+  const std::string expected = "the SCAPE registered meshes mesh000 … mesh070 (.ply or .off)";
+  require_directory(raw_dir, expected);
+  static const std::regex pattern(R"(mesh(\d{1,9}))", std::regex::icase);
+  std::vector<RawShape> raws;
+  for (const fs::path& path : mesh_files_under(raw_dir, options.data_root / "scape")) {
+    const std::string ext = lowercase_extension(path);
+    std::smatch match;
+    const std::string stem = path.stem().string();
+    if ((ext != ".ply" && ext != ".off") || !std::regex_match(stem, match, pattern)) continue;
+    char id[32];
+    std::snprintf(id, sizeof id, "mesh%03d", std::stoi(match[1].str()));
+    RawShape raw;
+    raw.id = id;
+    raw.label = "scape";  // one subject; the paper: one-label manifest, no class retrieval
+    raw.source = path;
+    raws.push_back(std::move(raw));
+  }
+  if (raws.empty())
+    throw DatasetError(raw_dir.string() + ": no mesh###.ply / mesh###.off files found (expected " + expected + ")");
+  sort_by_stem(raws);
+  require_unique_ids(raws);
+  if (raws.size() != 71)
+    log_warning(raw_dir.string() + ": found " + std::to_string(raws.size()) + " SCAPE meshes (the paper has 71)");
+  const std::string reference_id = raws.front().id;
+  for (RawShape& raw : raws) raw.reference_id = reference_id;
+
+  Manifest manifest;
+  manifest.name = "scape";
+  manifest.description =
+      "SCAPE registered meshes (Anguelov et al. 2005), one label 'scape' (not used for class retrieval); "
+      "ground truth = identity through the shared template topology, indexing " + reference_id;
+  manifest.label_kind = "subject";
+  manifest.reference_id = reference_id;
+  manifest.generator = generator_string("prepare_scape");
+  return run_preparation(std::move(manifest), raws, options, GroundTruth::shared_topology);
+}
+
+fs::path prepare_remeshed(const std::string& requested_name, const fs::path& raw_dir, const PrepareOptions& options) {
+  std::string name = lowercase(requested_name);
+  std::replace(name.begin(), name.end(), '-', '_');
+  if (name != "faust_r" && name != "scape_r" && name != "tosca_r")
+    throw UnknownNameError("remeshed dataset '" + requested_name + "': expected faust_r, scape_r or tosca_r");
+  const std::string expected = "the " + name + " remeshed meshes (.off, e.g. under shapes/ or off/) with one .vts "
+                               "file per shape (e.g. under corres/ or vts/)";
+  require_directory(raw_dir, expected);
+  std::map<std::string, fs::path> vts_by_stem;
+  for (const fs::path& path : files_under(raw_dir)) {
+    if (lowercase_extension(path) != ".vts") continue;
+    const auto [previous, inserted] = vts_by_stem.emplace(path.stem().string(), path);
+    if (!inserted) throw DatasetError(path.string() + ": duplicates " + previous->second.string());
+  }
+  std::vector<RawShape> raws;
+  std::set<std::string> used_vts;
+  for (const fs::path& path : mesh_files_under(raw_dir, options.data_root / name)) {
+    RawShape raw;
+    raw.id = path.stem().string();
+    raw.source = path;
+    const auto vts = vts_by_stem.find(raw.id);
+    if (vts == vts_by_stem.end())
+      throw DatasetError(path.string() + ": no matching " + raw.id + ".vts under " + raw_dir.string() +
+                         " (expected one .vts correspondence file per shape)");
+    raw.vts = vts->second;
+    used_vts.insert(raw.id);
+    const StemParts parts = split_trailing_number(raw.id);
+    if (name == "faust_r") {
+      if (parts.number < 0)
+        throw DatasetError(path.string() + ": file stem has no trailing shape number (expected e.g. tr_reg_042)");
+      raw.label = "subject_" + std::to_string(parts.number / 10);  // 10 subjects × 10 poses, in order
+    } else if (name == "scape_r") {
+      raw.label = "scape";
+    } else {
+      raw.label = parts.prefix;
+      if (parts.number < 0 || raw.label.empty())
+        throw DatasetError(path.string() + ": file stem is not <class><number> (expected e.g. cat0)");
+    }
+    raws.push_back(std::move(raw));
+  }
+  if (raws.empty())
+    throw DatasetError(raw_dir.string() + ": no .off/.ply/.obj meshes found (expected " + expected + ")");
+  for (const auto& [stem, path] : vts_by_stem)
+    if (used_vts.count(stem) == 0) log_warning(path.string() + ": no mesh with this stem; ignored");
+  sort_by_stem(raws);
+  require_unique_ids(raws);
+
+  Manifest manifest;
+  manifest.name = name;
+  manifest.description =
+      name + " (remeshed; labels = " +
+      (name == "faust_r" ? "subject_<n / 10>" : name == "scape_r" ? "one label 'scape'" : "class = stem without digits") +
+      "); gt/<id>.txt: per processed vertex, the 0-based template vertex (smallest t with vts[t] = v, -1 none); "
+      "vts/<id>.txt: per template vertex t, the 0-based processed vertex (-1 = removed by validation)";
+  manifest.label_kind = name == "tosca_r" ? "class" : "subject";
+  manifest.generator = generator_string("prepare_remeshed " + name);
+  return run_preparation(std::move(manifest), raws, options, GroundTruth::template_vts);
+}
+
+fs::path template_correspondence_path(const Manifest& manifest, const ShapeEntry& shape) {
+  return manifest.folder / "vts" / (shape.id + ".txt");
+}
+
+std::vector<int> read_template_correspondence(const Manifest& manifest, const ShapeEntry& shape) {
+  const fs::path path = template_correspondence_path(manifest, shape);
+  if (!fs::exists(path))
+    throw DatasetError(path.string() + ": missing (shape '" + shape.id + "' of '" + manifest.name +
+                       "' has no template correspondence; prepared by prepare_remeshed?)");
+  std::vector<int> map = read_vertex_ints(path, -1);
+  for (std::size_t t = 0; t < map.size(); ++t)
+    if (map[t] < -1 || map[t] >= shape.vertices)
+      throw DatasetError(path.string() + ": value " + std::to_string(t + 1) + ": vertex " + std::to_string(map[t]) +
+                         " out of range -1.." + std::to_string(shape.vertices - 1));
+  return map;
 }
 
 const char* to_string(DatasetState state) {
@@ -573,14 +957,26 @@ std::vector<DatasetStatus> dataset_status(const fs::path& data_root) {
        "TOSCA high-resolution (.mat or ASCII .vert/.tri) from http://tosca.cs.technion.ac.il/book/resources_data.html; "
        "unpack into raw/tosca, then `paper_repro data prepare tosca --raw <dir>`"},
       {"kids",
-       "Kids (Rodola et al. 2014) from https://cvg.cit.tum.de/data/datasets/kids; import the meshes with a "
-       "label regex on the file name (import_dataset), 32 shapes, 2 labels in the paper"},
+       "Kids (Rodola et al. 2014) from the TUM Computer Vision Group page https://cvg.cit.tum.de/data/datasets/kids "
+       "(OFF meshes); unpack into raw/kids, then `paper_repro data prepare kids --raw <dir>`; 32 shapes, 2 labels "
+       "(subjects) in the paper"},
       {"shrec20b",
        "SHREC'20 non-isometric correspondence benchmark, subset B, high-resolution models, from "
-       "http://robertodyke.com/shrec2020/; import with a label regex (import_dataset), 14 shapes, 11 labels in the paper"},
+       "http://robertodyke.com/shrec2020/; unpack into raw/shrec20b, then `paper_repro data prepare shrec20b --raw "
+       "<dir>`; 14 shapes, 11 labels in the paper"},
       {"scape",
-       "SCAPE registered meshes (not used for class retrieval: a single label; correspondence-oriented use only); "
-       "import with import_dataset"},
+       "SCAPE registered meshes mesh000-mesh070 (Anguelov et al. 2005; the paper names no download site); unpack into "
+       "raw/scape, then `paper_repro data prepare scape --raw <dir>`; not used for class retrieval: a single label, "
+       "correspondence-oriented use only"},
+      {"faust_r",
+       "FAUST_r, remeshed FAUST with .vts template correspondences (functional-map literature, e.g. Ren et al. 2018; "
+       "not used by the paper); unpack into raw/faust_r, then `paper_repro data prepare faust_r --raw <dir>`"},
+      {"scape_r",
+       "SCAPE_r, remeshed SCAPE with .vts template correspondences (functional-map literature; not used by the "
+       "paper); unpack into raw/scape_r, then `paper_repro data prepare scape_r --raw <dir>`"},
+      {"tosca_r",
+       "TOSCA_r, remeshed TOSCA with .vts template correspondences (functional-map literature; not used by the "
+       "paper); unpack into raw/tosca_r, then `paper_repro data prepare tosca_r --raw <dir>`"},
   };
   std::vector<DatasetStatus> result;
   for (const auto& [name, hint] : known) {

@@ -12,6 +12,7 @@
 #include <map>
 #include <numeric>
 #include <sstream>
+#include <unistd.h>
 
 #include "core/errors.h"
 #include "core/fs.h"
@@ -1130,6 +1131,27 @@ void check_options(const SyntheticOptions& o) {
 
 }  // namespace
 
+namespace {
+
+// A per-process staging folder name beside the view's folder.
+std::string fmt_staging_name(const std::string& view) {
+  const auto ticks = std::chrono::steady_clock::now().time_since_epoch().count();
+  return "." + view + ".staging-" + std::to_string(::getpid()) + "-" + std::to_string(ticks);
+}
+
+bool complete_with_hash(const std::filesystem::path& folder, const std::string& hash) {
+  const std::filesystem::path stamp = folder / ".complete";
+  if (!std::filesystem::exists(stamp) || !std::filesystem::exists(folder / "manifest.yaml")) return false;
+  std::istringstream in(read_file(stamp));
+  std::string stored;
+  in >> stored;
+  return stored == hash;
+}
+
+}  // namespace
+
+std::string synthetic_options_tag(const SyntheticOptions& options) { return options_hash("options", options).substr(0, 12); }
+
 std::filesystem::path ensure_synthetic_view(const std::filesystem::path& root, const std::string& view,
                                             const SyntheticOptions& options, SyntheticSummary* summary) {
   if (std::find(kSyntheticViews.begin(), kSyntheticViews.end(), view) == kSyntheticViews.end())
@@ -1152,17 +1174,32 @@ std::filesystem::path ensure_synthetic_view(const std::filesystem::path& root, c
       return manifest_path;
     }
   }
-  // Missing, stale or partial (no stamp): regenerate from scratch.
-  std::filesystem::remove_all(folder);
-  std::filesystem::create_directories(folder / "meshes");
-  std::filesystem::create_directories(folder / "gt");
-  std::filesystem::create_directories(folder / "side");
-  if (options.write_posed_templates && view == "synth_tosca") std::filesystem::create_directories(folder / "posed");
+  // Missing, stale or partial (no stamp): generate from scratch into a private folder and rename
+  // it into place, so concurrent processes (sharded runs) never see or delete a half-written view.
+  const std::filesystem::path staging =
+      root / fmt_staging_name(view);
+  std::filesystem::remove_all(staging);
+  std::filesystem::create_directories(staging / "meshes");
+  std::filesystem::create_directories(staging / "gt");
+  std::filesystem::create_directories(staging / "side");
+  if (options.write_posed_templates && view == "synth_tosca") std::filesystem::create_directories(staging / "posed");
   const auto start = std::chrono::steady_clock::now();
-  if (view == "synth_faust_reg") generate_faust(folder, options, result);
-  else generate_tosca(folder, options, result);
+  if (view == "synth_faust_reg") generate_faust(staging, options, result);
+  else generate_tosca(staging, options, result);
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  write_file_atomic(stamp, hash + "\n" + summary_line(result) + "\n");  // last: marks the folder complete
+  write_file_atomic(staging / ".complete", hash + "\n" + summary_line(result) + "\n");  // marks the folder complete
+  std::error_code error;
+  std::filesystem::rename(staging, folder, error);
+  if (error) {
+    // Another process finished first (keep its copy) or a stale partial folder is in the way.
+    if (complete_with_hash(folder, hash)) {
+      std::filesystem::remove_all(staging);
+      if (summary) *summary = result;
+      return manifest_path;
+    }
+    std::filesystem::remove_all(folder);
+    std::filesystem::rename(staging, folder);
+  }
   log_info("synthetic " + view + ": " + std::to_string(result.shapes) + " shapes, " + std::to_string(result.classes) +
            " labels, " + std::to_string(static_cast<int>(result.mean_vertices)) + " vertices on average, mean edge distortion " +
            std::to_string(result.mean_edge_length_distortion));

@@ -54,6 +54,10 @@ struct SyntheticSummary {
 
 inline const std::vector<std::string> kSyntheticViews = {"synth_faust_reg", "synth_tosca"};
 
+// A short tag of the generator options (both views): the workspace keeps each option set in its own
+// folder, so the default and the small benchmark never overwrite each other.
+std::string synthetic_options_tag(const SyntheticOptions& options);
+
 // Writes <root>/<view>/manifest.yaml (+ meshes/, gt/, side/) unless a complete copy generated
 // with the same options already exists there. Returns the manifest path.
 std::filesystem::path ensure_synthetic_view(const std::filesystem::path& root, const std::string& view,

@@ -7,6 +7,7 @@
 
 #include "core/errors.h"
 #include "matching/functional_map.h"
+#include "matching/nearest.h"
 #include "mesh/geometry.h"
 
 namespace pr {
@@ -31,16 +32,26 @@ GeodesicErrorEvaluator::GeodesicErrorEvaluator(const TriMesh& source_mesh, const
   if (options.max_samples < 0) throw InvalidInputError("geodesic_error: max_samples must be ≥ 0");
   if (!(options.hit_fraction >= 0.0)) throw InvalidInputError("geodesic_error: hit_fraction must be ≥ 0");
   if (ground_truth.empty()) throw InvalidInputError("geodesic_error: empty ground-truth map");
-  check_map(ground_truth, ground_truth.size(), num_source_vertices_, "ground-truth");
+  // −1 marks a target vertex without ground truth (partial correspondences): never evaluated.
+  std::vector<int> valid_targets;
+  for (std::size_t t = 0; t < ground_truth.size(); ++t) {
+    const int s = ground_truth[t];
+    if (s == -1) continue;
+    if (s < 0 || s >= num_source_vertices_)
+      throw InvalidInputError("geodesic_error: ground-truth map entry " + std::to_string(t) + " = " + std::to_string(s) +
+                              " is not a source vertex (source has " + std::to_string(num_source_vertices_) + ")");
+    valid_targets.push_back(static_cast<int>(t));
+  }
+  if (valid_targets.empty()) throw InvalidInputError("geodesic_error: no target vertex has a ground-truth image");
 
-  const int num_targets = static_cast<int>(ground_truth.size());
-  if (options.max_samples == 0 || options.max_samples >= num_targets) {
-    evaluated_targets_.resize(static_cast<std::size_t>(num_targets));
-    for (int t = 0; t < num_targets; ++t) evaluated_targets_[static_cast<std::size_t>(t)] = t;
+  const int num_valid = static_cast<int>(valid_targets.size());
+  if (options.max_samples == 0 || options.max_samples >= num_valid) {
+    evaluated_targets_ = valid_targets;
   } else {
     Rng rng(options.seed);
-    std::vector<int> order = random_permutation(num_targets, rng);
-    evaluated_targets_.assign(order.begin(), order.begin() + options.max_samples);
+    const std::vector<int> order = random_permutation(num_valid, rng);
+    for (int i = 0; i < options.max_samples; ++i)
+      evaluated_targets_.push_back(valid_targets[static_cast<std::size_t>(order[static_cast<std::size_t>(i)])]);
     std::sort(evaluated_targets_.begin(), evaluated_targets_.end());
   }
 
@@ -96,7 +107,7 @@ std::vector<int> nn_descriptor_map(const Mat& source_descriptors, const Mat& tar
     throw InvalidInputError("nn_descriptor_map: source and target have different descriptor counts (" +
                             std::to_string(source_descriptors.cols()) + " vs " +
                             std::to_string(target_descriptors.cols()) + ")");
-  return nearest_rows(target_descriptors, source_descriptors);
+  return exact_nearest_rows(target_descriptors, source_descriptors);
 }
 
 Mat spectral_lowpass(const Spectrum& spectrum, const Vec& mass, const Mat& descriptors, int k) {

@@ -41,7 +41,9 @@ struct GeodesicErrorResult {
 // those sampled sources (a lower bound of the true diameter).
 class GeodesicErrorEvaluator {
  public:
-  // ground_truth: #V_target entries in [0, #V_source). Throws InvalidInputError on bad indices and
+  // ground_truth: #V_target entries in [0, #V_source), or −1 for a target vertex without ground truth
+  // (never sampled; with all targets valid the sample is the same as before). Throws
+  // InvalidInputError on bad indices, no valid entry, and
   // whatever HeatMethodSolver throws on a bad mesh.
   GeodesicErrorEvaluator(const TriMesh& source_mesh, const std::vector<int>& ground_truth,
                          const GeodesicErrorOptions& options = {});

@@ -10,6 +10,7 @@
 
 #include "core/errors.h"
 #include "core/parallel.h"
+#include "matching/nearest.h"
 
 namespace pr {
 namespace {
@@ -128,6 +129,13 @@ FunctionalMapEnergy::FunctionalMapEnergy(const Spectrum& source, const Vec& sour
       source_ops_[d] = multiplication_operator(phi_s, source_mass, desc_s.col(col));
       target_ops_[d] = multiplication_operator(phi_t, target_mass, desc_t.col(col));
     });
+    // Σ_d S_d² and Σ_d T_d² (index order): the squared terms of ‖C S_d − T_d C‖² need no per-d product.
+    source_ops_squared_ = Mat::Zero(k_source_, k_source_);
+    target_ops_squared_ = Mat::Zero(k_target_, k_target_);
+    for (std::size_t d = 0; d < p; ++d) {
+      source_ops_squared_.noalias() += source_ops_[d] * source_ops_[d];
+      target_ops_squared_.noalias() += target_ops_[d] * target_ops_[d];
+    }
   }
 
   const double area_s = source_mass.sum(), area_t = target_mass.sum();
@@ -138,6 +146,10 @@ FunctionalMapEnergy::FunctionalMapEnergy(const Spectrum& source, const Vec& sour
 
 // E = w_d·½‖CA − B‖² + w_l·½Σ C²∘W + w_c·½Σ_d ‖C S_d − T_d C‖²  (pyFM energy_func_std)
 // dE/dC = w_d (CA − B)Aᵀ + w_l C∘W + w_c Σ_d (R_d S_dᵀ − T_dᵀ R_d),  R_d = C S_d − T_d C.
+// With S_d, T_d symmetric the commutativity term expands to
+//   ½Σ_d ‖R_d‖² = ½⟨C P + Q C, C⟩ − Σ_d ⟨T_d C S_d, C⟩,  gradient C P + Q C − 2 Σ_d T_d C S_d,
+// P = Σ_d S_d², Q = Σ_d T_d²: two k³ products per descriptor instead of four (the k = 128 fits of
+// tab:synchronized-seed-dgm are dominated by this term).
 double FunctionalMapEnergy::evaluate(const Mat& C, Mat* gradient) const {
   if (C.rows() != k_target_ || C.cols() != k_source_)
     throw InvalidInputError("FunctionalMapEnergy::evaluate: C is " + std::to_string(C.rows()) + "×" +
@@ -158,21 +170,15 @@ double FunctionalMapEnergy::evaluate(const Mat& C, Mat* gradient) const {
   }
   if (options_.w_dcomm > 0.0 && !source_ops_.empty()) {
     const std::size_t p = source_ops_.size();
-    std::vector<double> energies(p, 0.0);
-    std::vector<Mat> grads(gradient != nullptr ? p : 0);
+    std::vector<Mat> cross(p);
     // One slot per descriptor, summed in index order afterwards: thread-count independent.
-    parallel_for(p, [&](std::size_t d) {
-      const Mat residual = C * source_ops_[d] - target_ops_[d] * C;
-      energies[d] = 0.5 * residual.squaredNorm();
-      if (gradient != nullptr)
-        grads[d] = residual * source_ops_[d].transpose() - target_ops_[d].transpose() * residual;
-    });
-    double sum = 0.0;
-    for (std::size_t d = 0; d < p; ++d) {
-      sum += energies[d];
-      if (gradient != nullptr) *gradient += options_.w_dcomm * grads[d];
-    }
-    energy += options_.w_dcomm * sum;
+    parallel_for(p, [&](std::size_t d) { cross[d].noalias() = (target_ops_[d] * C) * source_ops_[d]; });
+    Mat cross_sum = Mat::Zero(k_target_, k_source_);
+    for (std::size_t d = 0; d < p; ++d) cross_sum += cross[d];
+    Mat squared = C * source_ops_squared_;
+    squared.noalias() += target_ops_squared_ * C;
+    energy += options_.w_dcomm * (0.5 * squared.cwiseProduct(C).sum() - cross_sum.cwiseProduct(C).sum());
+    if (gradient != nullptr) *gradient += options_.w_dcomm * (squared - 2.0 * cross_sum);
   }
   return energy;
 }
@@ -225,39 +231,6 @@ Mat fit_functional_map(const Spectrum& source, const Vec& source_mass, const Mat
   return C;
 }
 
-std::vector<int> nearest_rows(const Mat& queries, const Mat& points) {
-  if (points.rows() == 0) throw InvalidInputError("nearest_rows: no reference points");
-  if (queries.cols() != points.cols())
-    throw InvalidInputError("nearest_rows: queries have " + std::to_string(queries.cols()) + " columns, points " +
-                            std::to_string(points.cols()));
-  const Eigen::Index nq = queries.rows(), np = points.rows();
-  std::vector<int> nearest(static_cast<std::size_t>(nq), 0);
-  if (nq == 0) return nearest;
-  const Mat points_t = points.transpose();             // k × np
-  const Vec point_sqnorms = points.rowwise().squaredNorm();
-  constexpr Eigen::Index kBlock = 256;                 // fixed blocks: results independent of thread count
-  const std::size_t num_blocks = static_cast<std::size_t>((nq + kBlock - 1) / kBlock);
-  parallel_for(num_blocks, [&](std::size_t block) {
-    const Eigen::Index begin = static_cast<Eigen::Index>(block) * kBlock;
-    const Eigen::Index rows = std::min(kBlock, nq - begin);
-    // ‖q − p‖² − ‖q‖² = ‖p‖² − 2 q·p; ‖q‖² is constant per query row.
-    const Mat dots = queries.middleRows(begin, rows) * points_t;  // rows × np
-    Vec best = Vec::Constant(rows, std::numeric_limits<double>::infinity());
-    std::vector<int> best_index(static_cast<std::size_t>(rows), 0);
-    for (Eigen::Index s = 0; s < np; ++s)
-      for (Eigen::Index r = 0; r < rows; ++r) {
-        const double score = point_sqnorms(s) - 2.0 * dots(r, s);
-        if (score < best(r)) {  // strict: the lowest index wins a tie
-          best(r) = score;
-          best_index[static_cast<std::size_t>(r)] = static_cast<int>(s);
-        }
-      }
-    for (Eigen::Index r = 0; r < rows; ++r)
-      nearest[static_cast<std::size_t>(begin + r)] = best_index[static_cast<std::size_t>(r)];
-  });
-  return nearest;
-}
-
 std::vector<int> point_map_from_fmap(const Mat& C, const Spectrum& source, const Spectrum& target) {
   const Eigen::Index kt = C.rows(), ks = C.cols();
   if (kt < 1 || ks < 1 || ks > source.vectors.cols() || kt > target.vectors.cols())
@@ -266,7 +239,7 @@ std::vector<int> point_map_from_fmap(const Mat& C, const Spectrum& source, const
                             " (target) and " + std::to_string(source.vectors.cols()) + " (source) vectors");
   // Rows of Φ_s Cᵀ are the source delta functions carried into the target basis (pyFM FM_to_p2p).
   const Mat embedded_source = source.vectors.leftCols(ks) * C.transpose();  // #V_s × k_t
-  return nearest_rows(target.vectors.leftCols(kt), embedded_source);
+  return exact_nearest_rows(target.vectors.leftCols(kt), embedded_source);
 }
 
 Mat fmap_from_point_map(const std::vector<int>& p2p, const Spectrum& source, const Spectrum& target,

@@ -70,6 +70,7 @@ class FunctionalMapEnergy {
   Mat projected_target_;  // B = Φ_tᵀ M_t D_t   (k_t × p)
   Mat eigen_sqdiff_;      // (λ_s,j − λ_t,i)² / Σ, k_t × k_s
   std::vector<Mat> source_ops_, target_ops_;  // D_s,d (k_s×k_s), D_t,d (k_t×k_t); empty if w_dcomm = 0
+  Mat source_ops_squared_, target_ops_squared_;  // Σ_d D_s,d², Σ_d D_t,d²
 };
 
 // What the solver did, for run records.
@@ -87,11 +88,6 @@ struct FunctionalMapFitSummary {
 Mat fit_functional_map(const Spectrum& source, const Vec& source_mass, const Mat& source_descriptors,
                        const Spectrum& target, const Vec& target_mass, const Mat& target_descriptors,
                        const FunctionalMapOptions& options = {}, FunctionalMapFitSummary* summary = nullptr);
-
-// For each row of `queries` the index of the nearest row of `points` (Euclidean; ties: lowest index).
-// Brute force through blocked matrix products; parallel over fixed query blocks, so the result does
-// not depend on the thread count. Throws InvalidInputError on a column mismatch or empty `points`.
-std::vector<int> nearest_rows(const Mat& queries, const Mat& points);
 
 // pyFM FM_to_p2p: p2p[t] = argmin_s ‖Φ_t[t, :k_t] − (Φ_s[:, :k_s] Cᵀ)[s]‖ with (k_t, k_s) = C's size.
 // Returns #V_target entries in [0, #V_source). Throws InvalidInputError if C is larger than a basis.

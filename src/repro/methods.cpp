@@ -1,5 +1,7 @@
 #include "repro/methods.h"
 
+#include <cmath>
+
 #include "core/errors.h"
 #include "repro/config.h"
 
@@ -49,6 +51,7 @@ std::string to_string(DescriptorFamily family) {
     case DescriptorFamily::hks_cheb: return "hks_cheb";
     case DescriptorFamily::hks_pade: return "hks_pade";
     case DescriptorFamily::hks_mr: return "hks_mr";
+    case DescriptorFamily::lift: return "lift";
   }
   return "?";
 }
@@ -73,6 +76,7 @@ int descriptor_stage_version(DescriptorFamily family) {
     case DescriptorFamily::hks_cheb: return 1;
     case DescriptorFamily::hks_pade: return 1;
     case DescriptorFamily::hks_mr: return 1;
+    case DescriptorFamily::lift: return 1;
   }
   return 0;
 }
@@ -80,9 +84,9 @@ int descriptor_stage_version(DescriptorFamily family) {
 DescriptorSpec parse_descriptor_spec(const ConfigNode& node) {
   DescriptorSpec spec;
   spec.family_name = node.get_choice(
-      "family", {"dgm", "hks", "wks", "sihks", "gmsd", "hks_cheb", "hks_pade", "hks_mr"}, "");
+      "family", {"dgm", "hks", "wks", "sihks", "gmsd", "hks_cheb", "hks_pade", "hks_mr", "lift"}, "");
   if (spec.family_name.empty())
-    node.fail("missing key 'family' (one of dgm, hks, wks, sihks, gmsd, hks_cheb, hks_pade, hks_mr)");
+    node.fail("missing key 'family' (one of dgm, hks, wks, sihks, gmsd, hks_cheb, hks_pade, hks_mr, lift)");
   spec.mass = parse_mass(node);
   spec.normalization = parse_normalization(node);
   node.allow({"name", "note"});
@@ -134,6 +138,27 @@ DescriptorSpec parse_descriptor_spec(const ConfigNode& node) {
       o.moments.clear();
       for (const std::string& m : node["moments"].as_strings()) o.moments.push_back(moment_from_string(m));
       if (o.moments.empty()) node.fail("moments must not be empty");
+    }
+  } else if (spec.family_name == "lift") {
+    // tab:foundation-probe: `features: normals` renders and lifts here; `features: file` reads
+    // <dataset dir>/features/<feature_name>/<shape id>.npy (src/lift/npy.h).
+    spec.family = DescriptorFamily::lift;
+    LiftSpec& l = spec.lift;
+    l.source = node.get_choice("features", {"normals", "file"}, "normals") == "file" ? LiftSource::file : LiftSource::normals;
+    if (l.source == LiftSource::normals) {
+      l.view.views = static_cast<int>(node.get_int("views", l.view.views));
+      l.view.resolution = static_cast<int>(node.get_int("resolution", l.view.resolution));
+      l.view.elevation_degrees = node.get_double("elevation_degrees", l.view.elevation_degrees);
+      l.view.margin = node.get_double("margin", l.view.margin);
+      if (l.view.views < 1) node.fail("views must be at least 1");
+      if (l.view.resolution < 8 || l.view.resolution > 4096) node.fail("resolution must be in 8..4096");
+      if (!(std::abs(l.view.elevation_degrees) < 90)) node.fail("elevation_degrees must be in (-90, 90)");
+      if (!(l.view.margin >= 1)) node.fail("margin must be >= 1 (the whole mesh in every view)");
+    } else {
+      l.feature_name = node.get_string("feature_name", "");
+      if (l.feature_name.empty() || l.feature_name.find('/') != std::string::npos || l.feature_name == "..")
+        node.fail("feature_name must name one folder under <dataset dir>/features/, e.g. dinov2_small");
+      l.provider = node.get_string("provider", l.feature_name);
     }
   } else if (spec.family_name == "hks_cheb" || spec.family_name == "hks_pade" || spec.family_name == "hks_mr") {
     spec.family = spec.family_name == "hks_cheb"   ? DescriptorFamily::hks_cheb
@@ -285,6 +310,19 @@ nlohmann::json DescriptorSpec::raw_key_json() const {
     case DescriptorFamily::hks_mr:
       j["times"] = approx_times;
       j["landmarks"] = mr.landmarks;
+      break;
+    case DescriptorFamily::lift:
+      if (lift.source == LiftSource::normals) {
+        j["features"] = "normals";
+        j["views"] = lift.view.views;
+        j["resolution"] = lift.view.resolution;
+        j["elevation_degrees"] = lift.view.elevation_degrees;
+        j["margin"] = lift.view.margin;
+      } else {
+        // The file's content hash joins the key in Workspace::descriptor_key (not known here).
+        j["features"] = "file";
+        j["feature_name"] = lift.feature_name;
+      }
       break;
   }
   return j;

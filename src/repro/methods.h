@@ -11,6 +11,7 @@
 #include "descriptors/gmsd.h"
 #include "descriptors/heat_approximation.h"
 #include "descriptors/spectral.h"
+#include "lift/lift.h"
 #include "operators/laplacian.h"
 #include "operators/spectrum.h"
 
@@ -24,6 +25,7 @@ enum class DescriptorFamily {
   hks_cheb,  // eigensolver-free heat-kernel diagonal approximations at `approx_times`
   hks_pade,
   hks_mr,
+  lift,      // per-vertex features lifted from rendered views, or read from .npy files (src/lift)
 };
 std::string to_string(DescriptorFamily family);
 
@@ -34,6 +36,17 @@ enum class NormalizationScope {
   pca_whiten, // DGM-Linear (tab:dgm-linear): PCA whitening fitted on the fitting shapes' raw channels
 };
 std::string to_string(NormalizationScope scope);
+
+// The `lift` family (tab:foundation-probe): rendered normals lifted to the vertices here, or
+// per-vertex features lifted elsewhere (DINOv2) and read from
+// <dataset dir>/features/<feature_name>/<shape id>.npy (format: src/lift/npy.h).
+enum class LiftSource { normals, file };
+struct LiftSpec {
+  LiftSource source = LiftSource::normals;
+  LiftOptions view;          // cameras and resolution (normals only)
+  std::string feature_name;  // file: the features/ subfolder, e.g. dinov2_small
+  std::string provider;      // file: who makes them, for "not available: needs <provider> features"
+};
 
 struct DescriptorSpec {
   std::string family_name;  // "dgm", ...
@@ -50,6 +63,7 @@ struct DescriptorSpec {
   HksChebyshevOptions cheb;
   HksPadeOptions pade;
   HksMultiresolutionOptions mr;
+  LiftSpec lift;
   NormalizationScope normalization = NormalizationScope::none;
 
   bool needs_spectrum() const {
@@ -58,6 +72,7 @@ struct DescriptorSpec {
       case DescriptorFamily::hks_cheb:
       case DescriptorFamily::hks_pade:
       case DescriptorFamily::hks_mr: return false;  // the point of these baselines
+      case DescriptorFamily::lift: return false;
       default: return true;
     }
   }

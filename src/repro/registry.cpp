@@ -68,6 +68,8 @@ const std::vector<CatalogueEntry>& paper_catalogue() {
       {"tab:negative-insights", "table", "negative results as design evidence"},
       {"tab:symmetry-side", "table", "left/right side proxy diagnostic"},
       {"tab:foundation-probe", "table", "foundation-feature probe"},
+      // Not in the paper: the open conventions of METHODS.md §12, one at a time.
+      {"tab:conventions", "table", "open conventions of the text and their mAP effect (not in the paper)", false},
   };
   return catalogue;
 }
@@ -171,6 +173,8 @@ RunResult run_experiment(const std::string& label, const RunOptions& options, Wo
   record.set("config_path", config_path.string());
   record.set("config_sha256", sha256_hex(config_text));
   record.set("dataset_override", options.datasets);
+  // verify's accepted |reproduced − published| for this table (absent for runtime tables).
+  if (context.config.has("tolerance")) record.set("tolerance", context.config["tolerance"].as_double());
   log_info("[" + label + "] running " + module + " with " + config_path.string());
 
   const auto cache_before = workspace.cache().stats();

@@ -22,8 +22,9 @@ struct CatalogueEntry {
   std::string label;  // "tab:fair-vlad"
   std::string kind;   // "table" or "figure"
   std::string title;  // short description
+  bool in_paper = true;  // false: a table this project adds (tab:conventions)
 };
-// In the order they appear in paper.tex.
+// In the order they appear in paper.tex, then the project's own tables.
 const std::vector<CatalogueEntry>& paper_catalogue();
 std::string module_name(const std::string& label);  // "tab:fair-vlad" -> "tab_fair_vlad"
 

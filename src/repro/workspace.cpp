@@ -9,7 +9,10 @@
 #include "core/parallel.h"
 #include "core/progress.h"
 #include "core/rng.h"
+#include "core/sha256.h"
 #include "descriptors/normalization.h"
+#include "lift/lift.h"
+#include "lift/npy.h"
 #include "mesh/geometry.h"
 #include "repro/record.h"
 
@@ -62,6 +65,19 @@ Spectrum unpack_spectrum(const Mat& packed) {
 
 double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+bool is_external_lift(const DescriptorSpec& spec) {
+  return spec.family == DescriptorFamily::lift && spec.lift.source == LiftSource::file;
+}
+
+// tab:foundation-probe: the per-vertex feature file of a dataset shape (src/lift/npy.h), or the
+// DatasetError tables print as "not available: needs <provider> features".
+std::filesystem::path external_lift_path(const Manifest& dataset, std::size_t index, const DescriptorSpec& spec) {
+  const std::filesystem::path path = external_feature_path(dataset.folder, spec.lift.feature_name, dataset.shapes.at(index).id);
+  if (!std::filesystem::exists(path))
+    throw DatasetError("not available: needs " + spec.lift.provider + " features (" + path.string() + ")");
+  return path;
 }
 
 }  // namespace
@@ -120,6 +136,11 @@ Mat compute_local_descriptor(const ShapeGeometry& g, const DescriptorSpec& spec,
       const Vec times = Eigen::Map<const Vec>(spec.approx_times.data(), static_cast<Eigen::Index>(spec.approx_times.size()));
       return hks_multiresolution(g.mesh, g.graph, g.L, g.mass(spec.mass), times, spec.mr);
     }
+    case DescriptorFamily::lift:
+      if (spec.lift.source == LiftSource::normals) return lifted_normals(g.mesh, spec.lift.view);
+      // External features exist only for the dataset shapes they were made for (raw_local_descriptor).
+      throw DatasetError("not available: needs " + spec.lift.provider + " features (no per-vertex file for a mesh " +
+                         "outside a dataset's features/" + spec.lift.feature_name + " folder, e.g. a perturbed shape)");
   }
   throw std::logic_error("unknown descriptor family");
 }
@@ -158,7 +179,7 @@ const Manifest& Workspace::dataset(const std::string& name) {
   if (is_synthetic_name(name)) {
     const auto start = std::chrono::steady_clock::now();
     SyntheticSummary summary;
-    manifest_path = ensure_synthetic_view(options_.cache_root / "synthetic", name, options_.synthetic, &summary);
+    manifest_path = ensure_synthetic_view(options_.cache_root / "synthetic" / synthetic_options_tag(options_.synthetic), name, options_.synthetic, &summary);
     if (record_) record_->add_stage_time("synthetic:" + name, seconds_since(start));
     std::lock_guard lock(mutex_);
     synthetic_summaries_[name] = summary;
@@ -238,6 +259,9 @@ Mat Workspace::compute_raw(const ShapeGeometry& g, const Spectrum* spectrum, con
 }
 
 std::string Workspace::descriptor_key(const Manifest& dataset, std::size_t index, const DescriptorSpec& spec) {
+  if (is_external_lift(spec))  // fitted models downstream refresh when a feature file changes
+    return cache_key("descriptor-lift", descriptor_stage_version(spec.family), spec.raw_key_json(),
+                     {geometry(dataset, index).hash, sha256_file(external_lift_path(dataset, index, spec))});
   return raw_descriptor_key(geometry(dataset, index), spec);
 }
 
@@ -276,6 +300,8 @@ Mat select_moments(const Mat& full, const DescriptorSpec& spec) {
 Mat Workspace::raw_local_descriptor(const Manifest& dataset, std::size_t index, const DescriptorSpec& spec) {
   if (is_moment_subset(spec)) return select_moments(raw_local_descriptor(dataset, index, with_all_moments(spec)), spec);
   const ShapeGeometry& g = geometry(dataset, index);
+  // Feature files are read directly (not cached): cheap, and never stale when a file is replaced.
+  if (is_external_lift(spec)) return read_npy_matrix(external_lift_path(dataset, index, spec), g.mesh.num_vertices());
   const std::string key = raw_descriptor_key(g, spec);
   nlohmann::json details;
   Mat raw = cache_.matrix("descriptor-" + to_string(spec.family), key, [&] {

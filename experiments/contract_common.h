@@ -1,0 +1,163 @@
+#pragma once
+// Shared by the descriptor–solver contract tables (tab:spectral-compressibility, tab:csas-extended,
+// tab:symmetry-side): method rows that may be unavailable (lifted image features), per-shape local
+// descriptors of a few shapes, same-subject pairs with their ground-truth correspondence, and side
+// labels. Header-only so the group needs no build change.
+#include <algorithm>
+#include <map>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "common.h"
+#include "core/errors.h"
+#include "core/parallel.h"
+#include "core/progress.h"
+#include "data/manifest.h"
+#include "diagnostics/side_classifier.h"
+#include "mesh/geometry.h"
+#include "repro/config.h"
+#include "repro/workspace.h"
+
+namespace pr::experiments::contract {
+
+// A row of a contract table. `needs` (optional YAML key) marks a method whose definition or inputs
+// may be missing in this build or on this machine (e.g. DINOv2 features): then the row prints
+// "not available: needs <needs>" instead of failing the table, and the record says why.
+struct ContractMethod {
+  std::string name;
+  std::string descriptor;                // descriptors.yaml entry
+  std::optional<DescriptorSpec> spec;    // empty when unavailable
+  std::string needs;                     // "" for a required method
+  std::string unavailable;               // why the spec is empty (or why computing it failed)
+};
+
+inline std::string not_available_text(const ContractMethod& method) { return "not available: needs " + method.needs; }
+
+inline std::vector<ContractMethod> read_contract_methods(ExperimentContext& context, const ConfigNode& list) {
+  const ConfigNode library = ConfigNode::load_file(context.experiments_dir / "descriptors.yaml");
+  std::vector<ContractMethod> methods;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const ConfigNode item = list.at(i);
+    ContractMethod method;
+    method.name = item["name"].as_string();
+    method.descriptor = item["descriptor"].as_string();
+    method.needs = item.get_string("needs", "");
+    for (const auto& other : methods)
+      if (other.name == method.name) item.fail("duplicate method '" + method.name + "'");
+    if (method.needs.empty()) {
+      method.spec = descriptor_from_method(context, item);
+    } else if (!library.has(method.descriptor)) {
+      method.unavailable = "descriptor '" + method.descriptor + "' is not defined in descriptors.yaml";
+      item.allow({"with"});
+    } else {
+      // Defined but not parseable by this build (e.g. a family compiled only with optional
+      // dependencies): the row is unavailable, not the table.
+      try {
+        method.spec = descriptor_from_method(context, item);
+      } catch (const ConfigError& error) {
+        method.unavailable = error.what();
+      }
+    }
+    item.reject_unknown();
+    methods.push_back(std::move(method));
+  }
+  if (methods.empty()) list.fail("needs at least one method");
+  return methods;
+}
+
+// The local descriptor of one shape as the method defines it (raw, then the per-shape
+// normalisation of the spec; dataset-fitted normalisations are refused by name).
+inline Mat shape_descriptor(Workspace& workspace, const Manifest& dataset, std::size_t index,
+                            const DescriptorSpec& spec, const std::string& method_name) {
+  return normalize_shape_descriptor(workspace.raw_local_descriptor(dataset, index, spec), spec.normalization,
+                                    method_name);
+}
+
+// Descriptors of the listed shapes (parallel over shapes, deterministic), keyed by shape index.
+inline std::map<std::size_t, Mat> shape_descriptors(Workspace& workspace, const Manifest& dataset,
+                                                    const std::vector<std::size_t>& indices,
+                                                    const DescriptorSpec& spec, const std::string& method_name) {
+  std::vector<std::size_t> unique = indices;
+  std::sort(unique.begin(), unique.end());
+  unique.erase(std::unique(unique.begin(), unique.end()), unique.end());
+  std::vector<Mat> computed(unique.size());
+  {
+    Progress progress("descriptors " + method_name + " " + dataset.name, unique.size(), "shapes");
+    parallel_for(unique.size(), [&](std::size_t k) {
+      computed[k] = shape_descriptor(workspace, dataset, unique[k], spec, method_name);
+      progress.tick();
+    });
+  }
+  std::map<std::size_t, Mat> out;
+  for (std::size_t k = 0; k < unique.size(); ++k) out.emplace(unique[k], std::move(computed[k]));
+  return out;
+}
+
+// Same-subject pairs (same label, different shapes, i < j, manifest order), `count` of them spread
+// evenly over that list (spread_indices; count <= 0: all).
+inline std::vector<std::pair<std::size_t, std::size_t>> same_subject_pairs(const Manifest& dataset, int count) {
+  std::vector<std::pair<std::size_t, std::size_t>> all;
+  for (std::size_t i = 0; i < dataset.shapes.size(); ++i)
+    for (std::size_t j = i + 1; j < dataset.shapes.size(); ++j)
+      if (dataset.shapes[i].label == dataset.shapes[j].label) all.emplace_back(i, j);
+  std::vector<std::pair<std::size_t, std::size_t>> chosen;
+  for (std::size_t k : spread_indices(all.size(), count)) chosen.push_back(all[k]);
+  return chosen;
+}
+
+// Shape → reference-shape vertex map from the manifest's gt/ file; the reference shape itself
+// (id == reference_id) maps by identity. DatasetError when a shape has no ground truth.
+inline std::vector<int> reference_map(const Manifest& dataset, std::size_t index) {
+  const ShapeEntry& shape = dataset.shapes[index];
+  if (!shape.correspondence_file.empty())
+    return read_vertex_ints(dataset.folder / shape.correspondence_file, shape.vertices);
+  if (!dataset.reference_id.empty() && shape.id == dataset.reference_id) {
+    std::vector<int> identity(static_cast<std::size_t>(shape.vertices));
+    for (int v = 0; v < shape.vertices; ++v) identity[static_cast<std::size_t>(v)] = v;
+    return identity;
+  }
+  throw DatasetError(dataset.name + ": shape '" + shape.id + "' has no ground-truth correspondence file (gt/)");
+}
+
+// Ground-truth map source vertex → target vertex (−1: none) through the common reference: the
+// target vertex is the lowest-index target vertex with the same reference vertex (shared topology:
+// the identity).
+inline std::vector<int> pair_correspondence(const Manifest& dataset, std::size_t source, std::size_t target) {
+  const std::vector<int> source_ref = reference_map(dataset, source);
+  const std::vector<int> target_ref = reference_map(dataset, target);
+  int reference_size = 0;
+  for (int r : source_ref) reference_size = std::max(reference_size, r + 1);
+  for (int r : target_ref) reference_size = std::max(reference_size, r + 1);
+  std::vector<int> target_of_reference(static_cast<std::size_t>(reference_size), -1);
+  for (std::size_t v = target_ref.size(); v-- > 0;)  // descending, so the lowest index is kept
+    if (target_ref[v] >= 0) target_of_reference[static_cast<std::size_t>(target_ref[v])] = static_cast<int>(v);
+  std::vector<int> correspondence(source_ref.size(), -1);
+  for (std::size_t v = 0; v < source_ref.size(); ++v)
+    if (source_ref[v] >= 0) correspondence[v] = target_of_reference[static_cast<std::size_t>(source_ref[v])];
+  return correspondence;
+}
+
+// Fallback side rule for datasets without side/ files: the mass-centred coordinate along `axis`,
+// vertices within margin_edges × mean edge length of the median plane labelled 0 (the built-in
+// benchmark's rule: 0.75 mean edges on the rest-pose x coordinate).
+struct SideRule {
+  int axis = 0;
+  double margin_edges = 0.75;
+};
+
+// Side labels of one shape (−1/0/+1) and whether they came from the dataset's side/ file.
+inline std::pair<std::vector<int>, bool> shape_side_labels(Workspace& workspace, const Manifest& dataset,
+                                                           std::size_t index, const SideRule& rule,
+                                                           MassType mass_type) {
+  const ShapeEntry& shape = dataset.shapes[index];
+  if (!shape.side_file.empty()) return {read_vertex_ints(dataset.folder / shape.side_file, shape.vertices), true};
+  const ShapeGeometry& geometry = workspace.geometry(dataset, index);
+  const Vec& mass = geometry.mass(mass_type);
+  const Vec coordinate = geometry.mesh.V.col(rule.axis);
+  const Vec centred = coordinate.array() - mass.dot(coordinate) / mass.sum();
+  return {side_labels_from_coordinate(centred, rule.margin_edges * mean_edge_length(geometry.mesh)), false};
+}
+
+}  // namespace pr::experiments::contract

@@ -1,0 +1,104 @@
+#pragma once
+// Shared by the functional-map tables (tab:pyfm-correspondence, tab:pyfm-bandwidth,
+// tab:synchronized-seed-dgm; paper "Descriptor–Solver Compatibility", METHODS.md §9 and §11):
+// same-subject shape pairs, their ground truth through the manifest's correspondence files, the
+// pyFM fit + ZoomOut protocol and its geodesic evaluation.
+//
+// Direction (METHODS.md §11): in every pair "source" is pyFM's mesh1 and "target" its mesh2; point
+// maps are indexed by TARGET vertex and hold source vertices (pyFM p2p_21), errors are geodesic
+// distances on the source mesh divided by √(source area).
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "diagnostics/csas.h"
+#include "matching/evaluation.h"
+#include "matching/functional_map.h"
+#include "repro/protocols.h"
+#include "repro/workspace.h"
+
+namespace pr::experiments {
+
+struct ShapePair {
+  std::size_t source = 0;  // manifest indices
+  std::size_t target = 0;
+};
+
+// `count` pairs of shapes with the same label: labels in sorted order, round-robin; the r-th pair of
+// a label is its members (2r mod m, (2r+1) mod m) in manifest order (m members), i.e. disjoint
+// consecutive poses first. DatasetError if no label has two shapes or a pair would repeat.
+std::vector<ShapePair> same_label_pairs(const Manifest& dataset, int count);
+
+struct PairTruth {
+  std::vector<int> target_to_source;  // #V_target: source vertex of each target vertex, −1 = none
+  std::vector<int> source_to_target;  // #V_source: target vertex of each source vertex, −1 = none
+};
+// Through the manifest's per-vertex correspondence files (both shapes index the reference shape's
+// vertices; lowest vertex wins if two share one). DatasetError if a shape has no correspondence file
+// or the pair has no corresponding vertex.
+PairTruth pair_ground_truth(const Manifest& dataset, const ShapePair& pair, int source_vertices, int target_vertices);
+
+// The pyFM pipeline of the paper's matching diagnostics: fit_functional_map at k_fit modes, then
+// ZoomOut for `zoomout_iterations` steps of `zoomout_step` modes (pyFM zoomout_refine(nit, step)).
+struct FmapProtocol {
+  SpectrumOptions spectrum;            // eigenpairs per shape; needs k_fit + iterations·step
+  MassType mass = MassType::barycentric;
+  FunctionalMapOptions fit;            // fit.k_source = fit.k_target = k_fit
+  int zoomout_iterations = 15;
+  int zoomout_step = 1;
+  GeodesicErrorOptions evaluation;
+};
+// Reads `matching:` {spectrum: {count, shift}, mass, fit: {k, w_descriptor, w_laplacian, w_dcomm,
+// w_orient, descriptor_subsample, normalize_descriptors, init}, zoomout: {iterations, step}} and
+// `evaluation:` {samples, hit_fraction, seed}; every key is required (the YAML documents each).
+FmapProtocol read_fmap_protocol(const ConfigNode& matching, const ConfigNode& evaluation);
+nlohmann::json to_json(const FmapProtocol& protocol);
+// Eigenpairs the pipeline needs at fit size k (ConfigError-free check; throws InvalidInputError).
+int required_eigenpairs(const FmapProtocol& protocol, int k_fit);
+
+// One loaded pair: geometry and spectra from the workspace (cached), ground truth, an evaluator
+// holding the heat-method distances from the sampled ground-truth vertices.
+struct PairData {
+  ShapePair pair;
+  const ShapeGeometry* source = nullptr;  // owned by the workspace
+  const ShapeGeometry* target = nullptr;
+  std::shared_ptr<const Spectrum> source_spectrum, target_spectrum;
+  PairTruth truth;
+  std::shared_ptr<const GeodesicErrorEvaluator> evaluator;
+};
+// Loads every pair (parallel over pairs; spectra computed once per shape through the cache).
+std::vector<PairData> load_pairs(Workspace& workspace, const Manifest& dataset, const std::vector<ShapePair>& pairs,
+                                 const FmapProtocol& protocol);
+
+struct MapQuality {
+  double error = 0.0;  // mean geodesic error / √area
+  double hit = 0.0;    // hit@hit_fraction of the geodesic diameter
+};
+MapQuality evaluate_map(const PairData& pair, const std::vector<int>& target_to_source);
+
+// The descriptor a matching table uses for one shape: the raw local descriptor with the spec's
+// per-shape normalisation (none or per_shape; fitted scopes throw InvalidInputError).
+Mat matching_descriptor(Workspace& workspace, const Manifest& dataset, std::size_t index, const DescriptorSpec& spec);
+
+struct PyfmResult {
+  std::vector<int> point_map;  // #V_target, after ZoomOut
+  FunctionalMapFitSummary fit;
+  double seconds = 0.0;        // fit + ZoomOut wall time
+};
+// fit at k_fit (≤ the spectra) + ZoomOut to k_fit + iterations·step.
+PyfmResult run_pyfm(const PairData& pair, const Mat& source_descriptor, const Mat& target_descriptor,
+                    const FmapProtocol& protocol, int k_fit);
+
+// `csas:` {lambda, train_fraction, seed} (diagnostics/csas.h), every key required.
+CsasOptions read_matching_csas_options(const ConfigNode& node);
+
+// Mean and (population) standard deviation over pairs.
+struct MeanSpread {
+  double mean = 0.0;
+  double std = 0.0;
+};
+MeanSpread mean_spread(const std::vector<double>& values);
+
+}  // namespace pr::experiments

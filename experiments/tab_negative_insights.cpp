@@ -1,0 +1,331 @@
+// tab:negative-insights: the paper's negative results, each observation sentence written from the
+// run records of the tables it summarises (numbers and direction words computed, never typed in).
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <limits>
+
+#include "common.h"
+#include "core/errors.h"
+#include "experiments.h"
+
+namespace pr::experiments {
+
+namespace {
+
+// The reproduced value at values[role][row].reproduced.<path...>, or nullopt (dataset absent,
+// "not available" text, row missing).
+std::optional<double> number_at(const nlohmann::json& values, const std::string& role, const std::string& row,
+                                const std::vector<std::string>& path) {
+  if (!values.contains(role) || !values[role].contains(row)) return std::nullopt;
+  const nlohmann::json* node = &values[role][row];
+  if (!node->contains("reproduced")) return std::nullopt;
+  node = &(*node)["reproduced"];
+  for (const auto& key : path) {
+    if (!node->is_object() || !node->contains(key)) return std::nullopt;
+    node = &(*node)[key];
+  }
+  if (!node->is_number()) return std::nullopt;
+  return node->get<double>();
+}
+
+std::string text_at(const nlohmann::json& values, const std::string& role, const std::string& row) {
+  if (!values.contains(role) || !values[role].contains(row)) return "";
+  const nlohmann::json& reproduced = values[role][row].value("reproduced", nlohmann::json());
+  if (reproduced.is_string()) return reproduced.get<std::string>();
+  if (reproduced.is_object())
+    for (const auto& [key, child] : reproduced.items())
+      if (child.is_string() && child.get<std::string>().rfind("not available", 0) == 0) return child.get<std::string>();
+  return "";
+}
+
+std::string f3(double v) { return fmt::format("{:.3f}", v); }
+
+struct Observation {
+  std::string text;
+  bool agrees = false;
+  nlohmann::json numbers = nlohmann::json::object();
+};
+
+// Row 1: approximations vs eigensolver HKS (time) and vs the matched-retrieval references (mAP).
+Observation approximations(const ConfigNode& node, const nlohmann::json& retrieval, const nlohmann::json& timing,
+                           const nlohmann::json& exact_timing, const std::vector<std::string>& roles) {
+  const auto approx = node["approximations"].as_strings();
+  const auto references = node["references"].as_strings();
+  const std::string exact = node["exact"].as_string();
+  Observation o;
+  std::vector<std::string> parts;
+  bool all_below = true, any_faster = false;
+  for (const auto& role : roles) {
+    double best_approx = -1, best_reference = -1;
+    std::string best_approx_name, best_reference_name;
+    for (const auto& name : approx)
+      if (auto m = number_at(retrieval, role, name, {"map"}); m && *m > best_approx) best_approx = *m, best_approx_name = name;
+    for (const auto& name : references)
+      if (auto m = number_at(retrieval, role, name, {"map"}); m && *m > best_reference) best_reference = *m, best_reference_name = name;
+    if (best_approx < 0 || best_reference < 0) continue;
+    all_below = all_below && best_approx < best_reference;
+    o.numbers[role] = {{"best_approximation", best_approx_name}, {"best_approximation_map", best_approx},
+                       {"best_reference", best_reference_name}, {"best_reference_map", best_reference}};
+    parts.push_back(fmt::format("{}: best approximation {} {} vs {} {}", role, best_approx_name, f3(best_approx),
+                                best_reference_name, f3(best_reference)));
+  }
+  // Timing: the fastest approximation against exact HKS, on the first dataset with both.
+  std::string timing_text;
+  for (const auto& role : roles) {
+    const auto exact_seconds = number_at(exact_timing, role, exact, {"seconds_per_shape"});
+    double fastest = std::numeric_limits<double>::infinity();
+    std::string fastest_name;
+    for (const auto& name : approx)
+      if (auto s = number_at(timing, role, name, {"seconds_per_shape"}); s && *s < fastest) fastest = *s, fastest_name = name;
+    if (!exact_seconds || fastest_name.empty()) continue;
+    any_faster = fastest < *exact_seconds;
+    o.numbers[role]["fastest_approximation"] = fastest_name;
+    o.numbers[role]["fastest_seconds"] = fastest;
+    o.numbers[role]["exact_seconds"] = *exact_seconds;
+    timing_text = fmt::format("{} takes {:.3f} s per shape against {:.3f} s for eigensolver {} ({})", fastest_name, fastest,
+                              *exact_seconds, exact, any_faster ? "faster" : "not faster");
+    break;
+  }
+  if (parts.empty()) {
+    o.text = "not available: the source tables produced no values";
+    return o;
+  }
+  o.text = (timing_text.empty() ? std::string() : timing_text + "; ") + "matched-retrieval mAP " +
+           [&] {
+             std::string joined;
+             for (std::size_t i = 0; i < parts.size(); ++i) joined += (i ? "; " : "") + parts[i];
+             return joined;
+           }() +
+           (all_below ? " -- below the references on every dataset." : " -- not below the references everywhere.");
+  o.agrees = all_below && any_faster;  // paper: faster, but far below WKS and GMSD-HKS
+  return o;
+}
+
+// Row 2: DGM mAP against the number of implicit heat steps (tab:heat-steps, one aggregation block).
+Observation multistep(const ConfigNode& node, const nlohmann::json& values, const std::vector<std::string>& roles) {
+  const std::string aggregation = node["aggregation"].as_string();
+  Observation o;
+  std::vector<std::string> parts;
+  bool one_step_best_first = false, nonmonotonic = false;
+  for (std::size_t r = 0; r < roles.size(); ++r) {
+    const std::string& role = roles[r];
+    if (!values.contains(role)) continue;
+    std::vector<std::pair<std::string, double>> curve;  // steps label → mAP, in record order
+    for (const auto& [row, entry] : values[role].items()) {
+      const std::string prefix = aggregation + " / ";
+      if (row.rfind(prefix, 0) != 0) continue;
+      if (auto m = number_at(values, role, row, {"map"})) curve.emplace_back(row.substr(prefix.size()), *m);
+    }
+    if (curve.size() < 2) continue;
+    std::sort(curve.begin(), curve.end(), [](const auto& a, const auto& b) { return std::stod(a.first) < std::stod(b.first); });
+    const auto best = std::max_element(curve.begin(), curve.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
+    bool increasing = true, decreasing = true;
+    for (std::size_t i = 1; i < curve.size(); ++i) {
+      increasing = increasing && curve[i].second >= curve[i - 1].second;
+      decreasing = decreasing && curve[i].second <= curve[i - 1].second;
+    }
+    const bool this_nonmonotonic = !increasing && !decreasing;
+    if (r == 0) one_step_best_first = best == curve.begin();
+    nonmonotonic = nonmonotonic || this_nonmonotonic;
+    std::string series;
+    for (std::size_t i = 0; i < curve.size(); ++i)
+      series += fmt::format("{}{} step{} {}", i ? ", " : "", curve[i].first, curve[i].first == "1" ? "" : "s", f3(curve[i].second));
+    parts.push_back(fmt::format("{}: {} (best at {} step{}{})", role, series, best->first, best->first == "1" ? "" : "s",
+                                this_nonmonotonic ? ", non-monotonic" : increasing ? ", increasing" : ", decreasing"));
+    o.numbers[role] = {{"best_steps", best->first}, {"best_map", best->second}, {"monotonic", !this_nonmonotonic}};
+  }
+  if (parts.empty()) {
+    o.text = "not available: tab:heat-steps produced no values";
+    return o;
+  }
+  o.text = fmt::format("{} mAP: ", aggregation) + [&] {
+    std::string joined;
+    for (std::size_t i = 0; i < parts.size(); ++i) joined += (i ? "; " : "") + parts[i];
+    return joined;
+  }() + ".";
+  o.agrees = one_step_best_first || nonmonotonic;  // paper: one step best on FAUST-Reg, TOSCA non-monotonic
+  return o;
+}
+
+// Row 3: linear whitening against the hand normalisation under each aggregation (tab:dgm-linear).
+Observation linear_whitening(const ConfigNode& node, const nlohmann::json& values, const std::vector<std::string>& roles) {
+  const std::string linear = node["linear"].as_string();
+  const std::string nonlinear = node["nonlinear"].as_string();
+  Observation o;
+  std::vector<std::string> parts;
+  bool vlad_helps = true, pooled_helps = false;
+  int compared = 0;
+  for (const auto& role : roles) {
+    if (!values.contains(role) || !values[role].contains(linear)) continue;
+    const nlohmann::json& reproduced = values[role][linear].value("reproduced", nlohmann::json());
+    if (!reproduced.is_object()) continue;
+    for (const auto& [aggregation, scores] : reproduced.items()) {
+      const auto with_linear = number_at(values, role, linear, {aggregation, "map"});
+      const auto with_nonlinear = number_at(values, role, nonlinear, {aggregation, "map"});
+      if (!with_linear || !with_nonlinear) continue;
+      const bool helps = *with_linear > *with_nonlinear;
+      std::string lowered = aggregation;
+      std::transform(lowered.begin(), lowered.end(), lowered.begin(), [](unsigned char c) { return std::tolower(c); });
+      if (lowered == "vlad") vlad_helps = vlad_helps && helps;
+      else pooled_helps = pooled_helps || helps;
+      ++compared;
+      parts.push_back(fmt::format("{} {}: {} {} vs {} {} ({})", role, aggregation, linear, f3(*with_linear), nonlinear,
+                                  f3(*with_nonlinear), helps ? "improves" : "does not improve"));
+      o.numbers[role][aggregation] = {{"linear", *with_linear}, {"nonlinear", *with_nonlinear}};
+    }
+  }
+  if (compared == 0) {
+    o.text = "not available: tab:dgm-linear produced no values";
+    return o;
+  }
+  o.text = [&] {
+    std::string joined;
+    for (std::size_t i = 0; i < parts.size(); ++i) joined += (i ? "; " : "") + parts[i];
+    return joined;
+  }() + ".";
+  o.agrees = vlad_helps && !pooled_helps;  // paper: improves the VLAD variant but not the pooled one
+  return o;
+}
+
+
+// Row 4: lifted view features against the geometry descriptors in retrieval (tab:foundation-probe).
+Observation foundation(const ConfigNode& node, const nlohmann::json& values, const std::vector<std::string>& roles) {
+  const auto lifted = node["lifted"].as_strings();
+  const auto geometry = node["geometry"].as_strings();
+  Observation o;
+  std::vector<std::string> parts;
+  bool lifts_below = true;
+  int compared = 0;
+  for (const auto& role : roles) {
+    if (!values.contains(role)) continue;
+    double weakest_geometry = std::numeric_limits<double>::infinity();
+    std::string weakest_name;
+    for (const auto& name : geometry)
+      if (auto m = number_at(values, role, name, {"map"}); m && *m < weakest_geometry) weakest_geometry = *m, weakest_name = name;
+    if (weakest_name.empty()) continue;
+    std::string geometry_text;
+    for (const auto& name : geometry)
+      if (auto m = number_at(values, role, name, {"map"})) geometry_text += (geometry_text.empty() ? "" : ", ") + name + " " + f3(*m);
+    for (const auto& name : lifted) {
+      if (auto m = number_at(values, role, name, {"map"})) {
+        const bool below = *m < weakest_geometry;
+        lifts_below = lifts_below && below;
+        ++compared;
+        o.numbers[role][name] = *m;
+        parts.push_back(fmt::format("{} {}: mAP {} ({} every geometry descriptor)", role, name, f3(*m),
+                                    below ? "below" : "not below"));
+      } else if (const std::string why = text_at(values, role, name); !why.empty()) {
+        o.numbers[role][name] = why;
+        parts.push_back(fmt::format("{} {}: {}", role, name, why));
+      }
+    }
+    parts.push_back(fmt::format("{} geometry: {}", role, geometry_text));
+  }
+  if (parts.empty()) {
+    o.text = "not available: tab:foundation-probe produced no values";
+    return o;
+  }
+  o.text = [&] {
+    std::string joined;
+    for (std::size_t i = 0; i < parts.size(); ++i) joined += (i ? "; " : "") + parts[i];
+    return joined;
+  }() + ".";
+  o.agrees = compared > 0 && lifts_below;  // paper: the DINOv2 lift stays below WKS, DGM and GMSD-HKS
+  return o;
+}
+
+// Row 5: nearest-neighbour correspondence against functional-map refinement (tab:pyfm-correspondence).
+Observation solver(const ConfigNode& node, const nlohmann::json& values, const std::vector<std::string>& roles) {
+  const std::string descriptor = node["descriptor"].as_string();
+  Observation o;
+  std::vector<std::string> parts;
+  bool best_nn = true, worst_fm = true;
+  int compared = 0;
+  for (const auto& role : roles) {
+    if (!values.contains(role) || !values[role].contains(descriptor)) continue;
+    const auto nn = number_at(values, role, descriptor, {"nn_error"});
+    const auto fm = number_at(values, role, descriptor, {"pyfm_error"});
+    if (!nn || !fm) continue;
+    int nn_rank = 1, fm_rank = 1, methods = 1;
+    for (const auto& [row, entry] : values[role].items()) {
+      if (row == descriptor) continue;
+      const auto other_nn = number_at(values, role, row, {"nn_error"});
+      const auto other_fm = number_at(values, role, row, {"pyfm_error"});
+      if (!other_nn || !other_fm) continue;
+      ++methods;
+      nn_rank += *other_nn < *nn;
+      fm_rank += *other_fm < *fm;
+    }
+    ++compared;
+    best_nn = best_nn && nn_rank == 1;
+    worst_fm = worst_fm && fm_rank == methods;
+    o.numbers[role] = {{"nn_error", *nn}, {"pyfm_error", *fm}, {"nn_rank", nn_rank}, {"pyfm_rank", fm_rank}, {"methods", methods}};
+    parts.push_back(fmt::format("{} {}: NN geodesic error {} (rank {} of {}), after functional maps + ZoomOut {} (rank {} of {})",
+                                role, descriptor, f3(*nn), nn_rank, methods, f3(*fm), fm_rank, methods));
+  }
+  if (compared == 0) {
+    o.text = "not available: tab:pyfm-correspondence produced no values";
+    return o;
+  }
+  o.text = [&] {
+    std::string joined;
+    for (std::size_t i = 0; i < parts.size(); ++i) joined += (i ? "; " : "") + parts[i];
+    return joined;
+  }() + ".";
+  o.agrees = best_nn && worst_fm;  // paper: best NN correspondence, worst after refinement
+  return o;
+}
+
+}  // namespace
+
+ExperimentOutput run_tab_negative_insights(ExperimentContext& context) {
+  const ConfigNode& config = context.config;
+  auto columns = read_dataset_columns(context, config["datasets"]);
+  const ConfigNode rows = config["rows"];
+  ExperimentOutput output = open_table_run(context, columns);
+  std::vector<std::string> roles;
+  for (const auto& column : columns)
+    if (column.manifest) roles.push_back(column.role);
+
+  Table table = paper_table(context);
+  table.columns = {Column{"Question tested", {}, "p{0.25\\linewidth}", false},
+                   Column{"Observation", {}, "p{0.31\\linewidth}", false},
+                   Column{"Design lesson", {}, "p{0.32\\linewidth}", false}};
+  for (const std::string& key : rows.keys()) {
+    const ConfigNode row = rows[key];
+    const std::vector<std::string> sources = row["source"].as_strings();
+    std::vector<nlohmann::json> source_values;
+    for (const auto& label : sources) source_values.push_back(context.dependency_values(label));
+    Observation observation;
+    if (key == "approximations") {
+      if (source_values.size() != 3) row["source"].fail("needs [retrieval table, approximation timing table, HKS timing table]");
+      observation = approximations(row, source_values[0], source_values[1], source_values[2], roles);
+    } else if (key == "multistep") {
+      observation = multistep(row, source_values.at(0), roles);
+    } else if (key == "linear_whitening") {
+      observation = linear_whitening(row, source_values.at(0), roles);
+    } else if (key == "foundation") {
+      observation = foundation(row, source_values.at(0), roles);
+    } else if (key == "solver") {
+      observation = solver(row, source_values.at(0), roles);
+    } else {
+      row.fail("unknown row (approximations, multistep, linear_whitening, foundation, solver)");
+    }
+    row.allow({"question", "lesson"});
+    row.reject_unknown();
+    output.values["rows"][key] = {{"question", row["question"].as_string()},
+                                  {"observation", observation.text},
+                                  {"numbers", observation.numbers},
+                                  {"agrees_with_paper", observation.agrees},
+                                  {"sources", sources}};
+    Row table_row;
+    table_row.cells = {Cell::text(row["question"].as_string()), Cell::text(observation.text),
+                       Cell::text(row["lesson"].as_string())};
+    table.rows.push_back(std::move(table_row));
+  }
+  output.table = std::move(table);
+  return output;
+}
+
+}  // namespace pr::experiments

@@ -1,0 +1,196 @@
+// Tests of the functional-map tables (tab:pyfm-correspondence, tab:pyfm-bandwidth,
+// tab:synchronized-seed-dgm) and their shared pipeline (experiments/correspondence_common.h), on
+// the small built-in benchmark with cut-down configs.
+#include <doctest/doctest.h>
+
+#include <set>
+
+#include <cmath>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "core/errors.h"
+#include "correspondence_common.h"
+#include "experiments.h"
+#include "experiments_support.h"
+#include "matching/evaluation.h"
+#include "repro/protocols.h"
+
+namespace fs = std::filesystem;
+using namespace pr;
+using namespace pr::test;
+
+namespace {
+
+// Replaces every occurrence of `from` in `text` (the YAML edits below must all apply).
+std::string replace_all(std::string text, const std::string& from, const std::string& to) {
+  std::size_t at = text.find(from);
+  REQUIRE(at != std::string::npos);
+  while (at != std::string::npos) {
+    text.replace(at, from.size(), to);
+    at = text.find(from, at + to.size());
+  }
+  return text;
+}
+
+// A module's YAML with 2 pairs, a 24-eigenpair spectrum, fit k (or the bandwidth grid) small and 4
+// ZoomOut steps, 100 evaluation samples.
+std::string quick_config(const std::string& module, const std::string& fit_k_line, const std::string& small_k_line) {
+  std::string yaml = read_text(default_experiments_dir() / (module + ".yaml"));
+  yaml = replace_all(yaml, "pairs: 20", "pairs: 2");
+  const auto spectrum_at = yaml.find("spectrum: {count: ");
+  REQUIRE(spectrum_at != std::string::npos);
+  yaml.replace(spectrum_at, yaml.find(',', spectrum_at) - spectrum_at, "spectrum: {count: 24");
+  yaml = replace_all(yaml, fit_k_line, small_k_line);
+  yaml = replace_all(yaml, "zoomout: {iterations: 15, step: 1}", "zoomout: {iterations: 4, step: 2}");
+  yaml = replace_all(yaml, "samples: 500", "samples: 100");
+  return yaml;
+}
+
+// One scratch root for the whole file: the small benchmark is generated once and the spectra and
+// descriptors of the shared pairs are cached across the test cases.
+const fs::path& shared_root() {
+  static const fs::path root = scratch("experiments-correspondence");
+  return root;
+}
+
+void check_unit_interval(double value) {
+  CHECK(std::isfinite(value));
+  CHECK(value >= 0.0);
+  CHECK(value <= 1.0);
+}
+
+}  // namespace
+
+TEST_CASE("correspondence pipeline: pairs, ground truth and the self-pair sanity check") {
+  const fs::path& root = shared_root();
+  const RunOptions options = small_benchmark_run(root);
+  Workspace workspace(options.workspace);
+  const Manifest& dataset = workspace.dataset("synth_faust_reg");
+
+  // Same-label pairs: distinct shapes of one subject, consecutive poses first, round-robin.
+  const std::vector<experiments::ShapePair> pairs = experiments::same_label_pairs(dataset, 4);
+  REQUIRE(pairs.size() == 4);
+  for (const auto& pair : pairs) {
+    CHECK(pair.source != pair.target);
+    CHECK(dataset.shapes[pair.source].label == dataset.shapes[pair.target].label);
+  }
+  CHECK(dataset.shapes[pairs[0].source].label != dataset.shapes[pairs[1].source].label);
+  // 3 subjects × 3 poses: asking for more pairs than exist gives every distinct pair once.
+  const std::vector<experiments::ShapePair> all_pairs = experiments::same_label_pairs(dataset, 100);
+  CHECK(all_pairs.size() == 9);
+  std::set<std::pair<std::size_t, std::size_t>> distinct;
+  for (const auto& pair : all_pairs) distinct.insert({pair.source, pair.target});
+  CHECK(distinct.size() == all_pairs.size());
+
+  // A shape matched with itself: the ground truth is the identity, the DGM descriptor NN map and
+  // the pyFM + ZoomOut map both recover it (zero error, every sample a hit).
+  const ConfigNode matching = ConfigNode::parse(
+      "spectrum: {count: 24, shift: -0.01}\nmass: barycentric\n"
+      "fit: {k: 12, w_descriptor: 1.0, w_laplacian: 1.0e-2, w_dcomm: 1.0e-1, w_orient: 0, descriptor_subsample: 1, "
+      "normalize_descriptors: true, init: zeros}\nzoomout: {iterations: 6, step: 2}\n",
+      "matching.yaml");
+  const ConfigNode evaluation = ConfigNode::parse("samples: 100\nhit_fraction: 0.1\nseed: 13\n", "evaluation.yaml");
+  const experiments::FmapProtocol protocol = experiments::read_fmap_protocol(matching, evaluation);
+  CHECK(experiments::required_eigenpairs(protocol, 12) == 24);
+  const std::vector<experiments::PairData> self =
+      experiments::load_pairs(workspace, dataset, {{pairs[0].source, pairs[0].source}, pairs[0]}, protocol);
+  for (std::size_t t = 0; t < self[0].truth.target_to_source.size(); ++t)
+    REQUIRE(self[0].truth.target_to_source[t] == static_cast<int>(t));
+  // The benchmark shares one topology: the ground truth of a real pair is the identity as well.
+  for (std::size_t t = 0; t < self[1].truth.target_to_source.size(); ++t)
+    REQUIRE(self[1].truth.target_to_source[t] == static_cast<int>(t));
+
+  const DescriptorSpec dgm = parse_descriptor_spec(
+      ConfigNode::load_file(default_experiments_dir() / "descriptors.yaml")["dgm"]);
+  const Mat desc = experiments::matching_descriptor(workspace, dataset, pairs[0].source, dgm);
+  const experiments::MapQuality nn = experiments::evaluate_map(self[0], nn_descriptor_map(desc, desc));
+  CHECK(nn.error == 0.0);
+  CHECK(nn.hit == 1.0);
+  const experiments::PyfmResult fm = experiments::run_pyfm(self[0], desc, desc, protocol, 12);
+  const experiments::MapQuality refined = experiments::evaluate_map(self[0], fm.point_map);
+  CHECK(refined.error < 0.01);
+  CHECK(refined.hit > 0.99);
+
+  // A real pair is harder than the self pair, and still a valid map.
+  const Mat target = experiments::matching_descriptor(workspace, dataset, pairs[0].target, dgm);
+  const experiments::MapQuality real = experiments::evaluate_map(self[1], nn_descriptor_map(desc, target));
+  CHECK(real.error > refined.error);
+}
+
+TEST_CASE("tab:pyfm-correspondence runs on a cut-down config and scores every method") {
+  register_paper_experiments();
+  const fs::path& root = shared_root();
+  const RunOptions options = small_benchmark_run(root);
+  Workspace workspace(options.workspace);
+  const auto values = run_and_read("tab:pyfm-correspondence", options, workspace,
+                                   quick_config("tab_pyfm_correspondence", "k: 35 ", "k: 12 "));
+  for (const std::string method : {"WKS", "HKS", "DGM"}) {
+    CAPTURE(method);
+    CHECK(reproduced(values, "faust_reg", method, {"pairs"}) == 2);
+    for (const std::string key : {"nn_hit", "pyfm_hit"}) check_unit_interval(reproduced(values, "faust_reg", method, {key}));
+    for (const std::string key : {"nn_error", "pyfm_error"}) {
+      const double error = reproduced(values, "faust_reg", method, {key});
+      CHECK(std::isfinite(error));
+      CHECK(error > 0.0);
+      CHECK(error < 3.0);  // a unit-area shape's geodesic diameter is ~1.5-2 √area
+    }
+  }
+  // Different descriptors give different maps.
+  CHECK(reproduced(values, "faust_reg", "WKS", {"nn_error"}) != reproduced(values, "faust_reg", "DGM", {"nn_error"}));
+}
+
+TEST_CASE("tab:pyfm-bandwidth: low-passed DGM, spectral CSAS and pyFM per basis size") {
+  register_paper_experiments();
+  const fs::path& root = shared_root();
+  const RunOptions options = small_benchmark_run(root);
+  Workspace workspace(options.workspace);
+  std::string config = quick_config("tab_pyfm_bandwidth", "bases: [32, 64, 96, 128]", "bases: [4, 16]");
+  config = replace_all(config, "k: 32 ", "k: 4 ");
+  const auto values = run_and_read("tab:pyfm-bandwidth", options, workspace, config);
+  const double unprojected = reproduced(values, "faust_reg", "unprojected", {"nn_error"});
+  for (const std::string row : {"k4", "k16"}) {
+    CAPTURE(row);
+    check_unit_interval(reproduced(values, "faust_reg", row, {"spec_nn_hit"}));
+    check_unit_interval(reproduced(values, "faust_reg", row, {"pyfm_hit"}));
+    const double r2 = reproduced(values, "faust_reg", row, {"spec_csas"});
+    CHECK(std::isfinite(r2));
+    CHECK(r2 <= 1.0);
+    CHECK(reproduced(values, "faust_reg", row, {"zoomout_final_k"}) == (row == "k4" ? 12 : 24));
+  }
+  // The low-pass changes the descriptor: the projected NN maps differ from the unprojected one and
+  // from each other (on the small benchmark 4 modes can even beat the raw descriptor, so no order).
+  const double k4 = reproduced(values, "faust_reg", "k4", {"spec_nn_error"});
+  const double k16 = reproduced(values, "faust_reg", "k16", {"spec_nn_error"});
+  for (const double error : {unprojected, k4, k16}) {
+    CHECK(std::isfinite(error));
+    CHECK(error > 0.0);
+    CHECK(error < 3.0);
+  }
+  CHECK(k4 != unprojected);
+  CHECK(k4 != k16);
+}
+
+TEST_CASE("tab:synchronized-seed-dgm: synchronised seeds overlap exactly and align the descriptors") {
+  register_paper_experiments();
+  const fs::path& root = shared_root();
+  const RunOptions options = small_benchmark_run(root);
+  Workspace workspace(options.workspace);
+  const auto values = run_and_read("tab:synchronized-seed-dgm", options, workspace,
+                                   quick_config("tab_synchronized_seed_dgm", "k: 128 ", "k: 16 "));
+  for (const std::string frame : {"Euclidean", "Geodesic"}) {
+    CAPTURE(frame);
+    CHECK(reproduced(values, "faust_reg", frame + " / synchronized", {"overlap"}) == 1.0);
+    const double independent = reproduced(values, "faust_reg", frame + " / independent", {"overlap"});
+    check_unit_interval(independent);
+    CHECK(independent < 1.0);  // the poses differ, so independently sampled seeds do too
+    // The same seeds make the two descriptors more linearly comparable and the NN map better.
+    CHECK(reproduced(values, "faust_reg", frame + " / synchronized", {"csas"}) >
+          reproduced(values, "faust_reg", frame + " / independent", {"csas"}));
+    CHECK(reproduced(values, "faust_reg", frame + " / synchronized", {"nn_error"}) <
+          reproduced(values, "faust_reg", frame + " / independent", {"nn_error"}));
+    for (const std::string policy : {" / independent", " / synchronized"})
+      check_unit_interval(reproduced(values, "faust_reg", frame + policy, {"pyfm_hit"}));
+  }
+}
