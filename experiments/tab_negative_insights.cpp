@@ -41,6 +41,12 @@ std::string text_at(const nlohmann::json& values, const std::string& role, const
 
 std::string f3(double v) { return fmt::format("{:.3f}", v); }
 
+std::string join(const std::vector<std::string>& parts) {
+  std::string joined;
+  for (std::size_t i = 0; i < parts.size(); ++i) joined += (i ? "; " : "") + parts[i];
+  return joined;
+}
+
 struct Observation {
   std::string text;
   bool agrees = false;
@@ -92,11 +98,7 @@ Observation approximations(const ConfigNode& node, const nlohmann::json& retriev
     return o;
   }
   o.text = (timing_text.empty() ? std::string() : timing_text + "; ") + "matched-retrieval mAP " +
-           [&] {
-             std::string joined;
-             for (std::size_t i = 0; i < parts.size(); ++i) joined += (i ? "; " : "") + parts[i];
-             return joined;
-           }() +
+           join(parts) +
            (all_below ? " -- below the references on every dataset." : " -- not below the references everywhere.");
   o.agrees = all_below && any_faster;  // paper: faster, but far below WKS and GMSD-HKS
   return o;
@@ -139,11 +141,7 @@ Observation multistep(const ConfigNode& node, const nlohmann::json& values, cons
     o.text = "not available: tab:heat-steps produced no values";
     return o;
   }
-  o.text = fmt::format("{} mAP: ", aggregation) + [&] {
-    std::string joined;
-    for (std::size_t i = 0; i < parts.size(); ++i) joined += (i ? "; " : "") + parts[i];
-    return joined;
-  }() + ".";
+  o.text = fmt::format("{} mAP: ", aggregation) + join(parts) + ".";
   o.agrees = one_step_best_first || nonmonotonic;  // paper: one step best on FAUST-Reg, TOSCA non-monotonic
   return o;
 }
@@ -179,11 +177,7 @@ Observation linear_whitening(const ConfigNode& node, const nlohmann::json& value
     o.text = "not available: tab:dgm-linear produced no values";
     return o;
   }
-  o.text = [&] {
-    std::string joined;
-    for (std::size_t i = 0; i < parts.size(); ++i) joined += (i ? "; " : "") + parts[i];
-    return joined;
-  }() + ".";
+  o.text = join(parts) + ".";
   o.agrees = vlad_helps && !pooled_helps;  // paper: improves the VLAD variant but not the pooled one
   return o;
 }
@@ -226,11 +220,7 @@ Observation foundation(const ConfigNode& node, const nlohmann::json& values, con
     o.text = "not available: tab:foundation-probe produced no values";
     return o;
   }
-  o.text = [&] {
-    std::string joined;
-    for (std::size_t i = 0; i < parts.size(); ++i) joined += (i ? "; " : "") + parts[i];
-    return joined;
-  }() + ".";
+  o.text = join(parts) + ".";
   o.agrees = compared > 0 && lifts_below;  // paper: the DINOv2 lift stays below WKS, DGM and GMSD-HKS
   return o;
 }
@@ -268,11 +258,7 @@ Observation solver(const ConfigNode& node, const nlohmann::json& values, const s
     o.text = "not available: tab:pyfm-correspondence produced no values";
     return o;
   }
-  o.text = [&] {
-    std::string joined;
-    for (std::size_t i = 0; i < parts.size(); ++i) joined += (i ? "; " : "") + parts[i];
-    return joined;
-  }() + ".";
+  o.text = join(parts) + ".";
   o.agrees = best_nn && worst_fm;  // paper: best NN correspondence, worst after refinement
   return o;
 }
