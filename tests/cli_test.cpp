@@ -284,7 +284,7 @@ TEST_CASE("fig:field-channels renders seed fields and moment channels to PDF and
   CHECK(png.size() > 20000);  // 18 shaded renders, not an empty page
 }
 
-TEST_CASE("verify reports synthetic cells without passing them; --strict fails on a cell beyond its tolerance") {
+TEST_CASE("verify reports synthetic cells without passing them, and --strict fails on a cell beyond its tolerance") {
   const fs::path out = scratch("cli-verify");
   const std::string common = kSmall + "--cache-dir " + (out / "cache").string() + " --out " + (out / "results").string();
   // A table without a record is run first; its synthetic cells are listed, none passes.

@@ -432,7 +432,7 @@ TEST_CASE("compute_dgm_fields: the per-seed fields whose moments are compute_dgm
   CHECK_THROWS_AS(compute_dgm_fields(mesh, L, mass, graph, bad), InvalidInputError);
 }
 
-TEST_CASE("DGM explicit seeds replace sampling; probe noise is seeded, per-shape and thread-independent") {
+TEST_CASE("DGM explicit seeds replace sampling, and probe noise is seeded, per-shape and thread-independent") {
   const TriMesh mesh = test::icosphere(2);
   const SparseMatrix L = cotan_stiffness(mesh);
   const Vec mass = lumped_mass(mesh);

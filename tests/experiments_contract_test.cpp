@@ -61,7 +61,7 @@ const nlohmann::json& entry(const nlohmann::json& values, const std::string& row
 
 }  // namespace
 
-TEST_CASE("tab:csas-extended: spectral descriptors align across poses, DGM less; optional rows degrade to text") {
+TEST_CASE("tab:csas-extended: spectral descriptors align across poses, DGM less, and optional rows degrade to text") {
   Bench& b = bench();
   const std::string config = edited(
       "tab_csas_extended",
@@ -144,7 +144,7 @@ TEST_CASE("tab:spectral-compressibility: retained energy is a fraction, non-decr
                   ConfigError);
 }
 
-TEST_CASE("tab:symmetry-side: side labels from the benchmark's side/ files; intrinsic WKS stays at chance") {
+TEST_CASE("tab:symmetry-side: side labels from the benchmark's side/ files, and intrinsic WKS stays at chance") {
   Bench& b = bench();
   const std::string config = edited("tab_symmetry_side",
                                     {methods_edit("tab_symmetry_side",

@@ -32,7 +32,7 @@ std::string shown(double value) {
 
 }  // namespace
 
-TEST_CASE("tab:followup-design-probes: identity settings reproduce the plain runs; cells quote the record") {
+TEST_CASE("tab:followup-design-probes: identity settings reproduce the plain runs, and cells quote the record") {
   register_paper_experiments();
   const fs::path root = scratch("probes-followup");
   const RunOptions options = small_benchmark_run(root);
@@ -78,7 +78,7 @@ TEST_CASE("tab:followup-design-probes: identity settings reproduce the plain run
   }
 }
 
-TEST_CASE("tab:mechanism-probes: completes on the small benchmark; sigma 0 is clean; cells quote the record") {
+TEST_CASE("tab:mechanism-probes: completes on the small benchmark, and sigma 0 is clean, and cells quote the record") {
   register_paper_experiments();
   const fs::path root = scratch("probes-mechanism");
   const RunOptions options = small_benchmark_run(root);

@@ -95,7 +95,7 @@ TEST_CASE("normal lift: per view, a sphere's lifted camera-space normal matches 
   }
 }
 
-TEST_CASE("normal lift: 8 views see nearly every vertex of a convex shape; hidden geometry is never seen") {
+TEST_CASE("normal lift: 8 views see nearly every vertex of a convex shape, and hidden geometry is never seen") {
   TriMesh ellipsoid = test::icosphere(3);
   ellipsoid.V.col(1) *= 1.5;
   LiftStats stats;

@@ -513,7 +513,7 @@ TEST_CASE("environment_report and RunRecord") {
   CHECK(nlohmann::json::parse(dumped) == json);
 }
 
-TEST_CASE("verify: cells within the tolerance pass, others fail; synthetic and absent values never pass") {
+TEST_CASE("verify: cells within the tolerance pass, others fail, and synthetic and absent values never pass") {
   const nlohmann::json record = nlohmann::json::parse(R"({
     "label": "tab:fair-vlad", "tolerance": 0.02,
     "values": {
