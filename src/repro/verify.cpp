@@ -28,27 +28,38 @@ bool VerifyReport::passed() const { return count(VerifyStatus::fail) == 0 && mis
 
 namespace {
 
-std::string join_key(const std::string& prefix, const std::string& key) { return prefix.empty() ? key : prefix + "." + key; }
+using KeyPath = std::vector<std::string>;
 
-// Every numeric leaf of `node` with its dotted path (arrays by index).
-void numeric_leaves(const nlohmann::json& node, const std::string& prefix,
-                    std::vector<std::pair<std::string, double>>& leaves) {
+std::string join_key(const KeyPath& path) {
+  std::string joined;
+  for (const auto& part : path) joined += (joined.empty() ? "" : ".") + part;
+  return joined;
+}
+
+// Every numeric leaf of `node` with its key path (arrays by index). Keys may contain dots
+// (mean_t0.01), so paths stay lists until they are displayed.
+void numeric_leaves(const nlohmann::json& node, const KeyPath& prefix, std::vector<std::pair<KeyPath, double>>& leaves) {
   if (node.is_number()) {
     leaves.emplace_back(prefix, node.get<double>());
   } else if (node.is_object()) {
-    for (const auto& [key, child] : node.items()) numeric_leaves(child, join_key(prefix, key), leaves);
+    for (const auto& [key, child] : node.items()) {
+      KeyPath path = prefix;
+      path.push_back(key);
+      numeric_leaves(child, path, leaves);
+    }
   } else if (node.is_array()) {
-    for (std::size_t i = 0; i < node.size(); ++i) numeric_leaves(node[i], join_key(prefix, std::to_string(i)), leaves);
+    for (std::size_t i = 0; i < node.size(); ++i) {
+      KeyPath path = prefix;
+      path.push_back(std::to_string(i));
+      numeric_leaves(node[i], path, leaves);
+    }
   }
 }
 
-// The node at a dotted path, or null.
-const nlohmann::json* at_path(const nlohmann::json& node, const std::string& path) {
+// The node at a key path, or null.
+const nlohmann::json* at_path(const nlohmann::json& node, const KeyPath& path) {
   const nlohmann::json* current = &node;
-  std::size_t start = 0;
-  while (start <= path.size() && !path.empty()) {
-    const std::size_t dot = path.find('.', start);
-    const std::string part = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+  for (const auto& part : path) {
     if (current->is_object()) {
       if (!current->contains(part)) return nullptr;
       current = &(*current)[part];
@@ -59,8 +70,6 @@ const nlohmann::json* at_path(const nlohmann::json& node, const std::string& pat
     } else {
       return nullptr;
     }
-    if (dot == std::string::npos) break;
-    start = dot + 1;
   }
   return current;
 }
@@ -104,13 +113,13 @@ void verify_record(const nlohmann::json& record, VerifyReport& report) {
       base.tolerance = tolerance;
       const nlohmann::json reproduced = entry.value("reproduced", nlohmann::json());
       const nlohmann::json published = entry.value("published", nlohmann::json());
-      std::vector<std::pair<std::string, double>> leaves;
+      std::vector<std::pair<KeyPath, double>> leaves;
       if (published.is_string() || published.is_null()) {
         // Nothing to compare with: list what was computed, marked as such.
-        numeric_leaves(reproduced, "", leaves);
+        numeric_leaves(reproduced, {}, leaves);
         for (const auto& [key, value] : leaves) {
           VerifyCell cell = base;
-          cell.key = key;
+          cell.key = join_key(key);
           cell.reproduced = value;
           cell.status = published.is_string() ? VerifyStatus::synthetic : VerifyStatus::unpublished;
           if (published.is_string() && published.get<std::string>().rfind("synthetic", 0) != 0) {
@@ -127,10 +136,10 @@ void verify_record(const nlohmann::json& record, VerifyReport& report) {
         }
         continue;
       }
-      numeric_leaves(published, "", leaves);
+      numeric_leaves(published, {}, leaves);
       for (const auto& [key, value] : leaves) {
         VerifyCell cell = base;
-        cell.key = key;
+        cell.key = join_key(key);
         cell.published = value;
         const nlohmann::json* found = at_path(reproduced, key);
         if (found == nullptr && leaves.size() == 1 && reproduced.is_number()) found = &reproduced;
@@ -163,7 +172,7 @@ void annotate_nearest_conventions(VerifyReport& report, const nlohmann::json& co
     for (const auto& [key, entry] : values[cell.role].items()) {
       const nlohmann::json reproduced = entry.value("reproduced", nlohmann::json());
       if (!reproduced.is_object() || reproduced.value("method", std::string()) != cell.row) continue;
-      const nlohmann::json* map = at_path(reproduced, "alternative.map");
+      const nlohmann::json* map = at_path(reproduced, {"alternative", "map"});
       if (map == nullptr || !map->is_number()) continue;
       const double gap = std::abs(map->get<double>() - *cell.published);
       if (gap < best_gap) {
