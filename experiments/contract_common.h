@@ -3,6 +3,7 @@
 // tab:symmetry-side): method rows that may be unavailable (lifted image features), per-shape local
 // descriptors of a few shapes, same-subject pairs with their ground-truth correspondence, and side
 // labels. Header-only so the group needs no build change.
+#include <cmath>
 #include <algorithm>
 #include <map>
 #include <optional>
@@ -32,6 +33,20 @@ struct ContractMethod {
   std::string needs;                     // "" for a required method
   std::string unavailable;               // why the spec is empty (or why computing it failed)
 };
+
+// Mean and population standard deviation over shapes or pairs (NaN for none).
+inline double mean_of(const std::vector<double>& values) {
+  double sum = 0;
+  for (double v : values) sum += v;
+  return values.empty() ? std::nan("") : sum / static_cast<double>(values.size());
+}
+
+inline double population_std(const std::vector<double>& values) {
+  const double mean = mean_of(values);
+  double sum = 0;
+  for (double v : values) sum += (v - mean) * (v - mean);
+  return values.empty() ? std::nan("") : std::sqrt(sum / static_cast<double>(values.size()));
+}
 
 inline std::string not_available_text(const ContractMethod& method) { return "not available: needs " + method.needs; }
 

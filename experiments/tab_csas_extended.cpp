@@ -30,19 +30,6 @@ constexpr CsasMetric kMetrics[] = {{"direct_cosine", &CsasResult::direct_cosine}
                                    {"train_r2", &CsasResult::train_r2}};
 constexpr std::size_t kPrintedMetrics = 4;  // train_r2 is recorded only (overfitting check)
 
-double mean_of(const std::vector<double>& values) {
-  double sum = 0;
-  for (double v : values) sum += v;
-  return values.empty() ? std::nan("") : sum / static_cast<double>(values.size());
-}
-
-double population_std(const std::vector<double>& values) {
-  const double mean = mean_of(values);
-  double sum = 0;
-  for (double v : values) sum += (v - mean) * (v - mean);
-  return values.empty() ? std::nan("") : std::sqrt(sum / static_cast<double>(values.size()));
-}
-
 CsasOptions read_csas_options(const ConfigNode& node) {
   CsasOptions options;
   options.lambda = node.get_double("lambda", options.lambda);
@@ -134,9 +121,9 @@ ExperimentOutput run_tab_csas_extended(ExperimentContext& context) {
       for (std::size_t m = 0; m < std::size(kMetrics); ++m) {
         std::vector<double> values;
         for (const CsasResult& r : results) values.push_back(r.*kMetrics[m].field);
-        const double mean = mean_of(values);
+        const double mean = contract::mean_of(values);
         reproduced[kMetrics[m].key] = mean;
-        reproduced[std::string(kMetrics[m].key) + "_std"] = population_std(values);
+        reproduced[std::string(kMetrics[m].key) + "_std"] = contract::population_std(values);
         if (m < kPrintedMetrics) row.cells.push_back(number_or_na(std::isfinite(mean) ? std::optional<double>(mean) : std::nullopt));
       }
       int test_pairs = 0;

@@ -18,19 +18,6 @@ namespace pr::experiments {
 
 namespace {
 
-double mean_of(const std::vector<double>& values) {
-  double sum = 0;
-  for (double v : values) sum += v;
-  return values.empty() ? std::nan("") : sum / static_cast<double>(values.size());
-}
-
-double population_std(const std::vector<double>& values) {
-  const double mean = mean_of(values);
-  double sum = 0;
-  for (double v : values) sum += (v - mean) * (v - mean);
-  return values.empty() ? std::nan("") : std::sqrt(sum / static_cast<double>(values.size()));
-}
-
 }  // namespace
 
 ExperimentOutput run_tab_spectral_compressibility(ExperimentContext& context) {
@@ -116,16 +103,16 @@ ExperimentOutput run_tab_spectral_compressibility(ExperimentContext& context) {
         used_channels.push_back(static_cast<int>(result.channels.size()));
       }
       nlohmann::json reproduced = {{"shapes", chosen.size()},
-                                   {"roughness", mean_of(roughness)},
-                                   {"roughness_std", population_std(roughness)},
+                                   {"roughness", contract::mean_of(roughness)},
+                                   {"roughness_std", contract::population_std(roughness)},
                                    {"channels_used", used_channels}};
-      Cell rough = Cell::number(mean_of(roughness), roughness_decimals);
+      Cell rough = Cell::number(contract::mean_of(roughness), roughness_decimals);
       row.cells.push_back(rough);
       for (std::size_t q = 0; q < ks.size(); ++q) {
-        const double mean = mean_of(energy[q]);
+        const double mean = contract::mean_of(energy[q]);
         row.cells.push_back(Cell::number(mean));
         reproduced[fmt::format("r2_{}", ks[q])] = mean;
-        reproduced[fmt::format("r2_{}_std", ks[q])] = population_std(energy[q]);
+        reproduced[fmt::format("r2_{}_std", ks[q])] = contract::population_std(energy[q]);
       }
       record_value(output, published, column, method.name, reproduced);
       table.rows.push_back(std::move(row));
