@@ -186,14 +186,6 @@ TEST_CASE("fit_ridge recovers a known linear map: held-out R^2 >= 0.999 and W cl
   CHECK(max_abs(model.bias.transpose() - b) < 0.01);
 }
 
-TEST_CASE("nearest_rows: exact argmin with lowest-index tie break") {
-  Mat candidates(4, 2), queries(3, 2);
-  candidates << 0, 0, 1, 0, 1, 0, 5, 5;
-  queries << 0.9, 0.1, 4, 4, -1, 0;
-  const std::vector<int> nn = nearest_rows(queries, candidates);
-  CHECK(nn == std::vector<int>{1, 3, 0});
-}
-
 TEST_CASE("spectral_compressibility: eigenfunctions are fully in band above their index, out below") {
   const TriMesh mesh = test::icosphere(3);
   const SparseMatrix L = cotan_stiffness(mesh);

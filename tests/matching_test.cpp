@@ -20,7 +20,7 @@
 #include "descriptors/spectral.h"
 #include "matching/evaluation.h"
 #include "matching/functional_map.h"
-#include "matching/nearest.h"
+#include "retrieval/nearest.h"
 #include "matching/zoomout.h"
 #include "mesh/io.h"
 #include "operators/laplacian.h"
@@ -492,20 +492,7 @@ TEST_CASE("exact_nearest_rows: the pruned ball-tree path equals the brute-force 
   CHECK(exact_nearest_rows(queries, points) == pruned);
   set_thread_count(0);
 
-  // Unstructured data (no pruning possible) and exact duplicates: ties still go to the lowest index.
-  Mat cloud(1200, 6);
-  for (Eigen::Index i = 0; i < cloud.size(); ++i) cloud.data()[i] = rng.normal();
-  cloud.row(1100) = cloud.row(7);
-  cloud.row(900) = cloud.row(7);
-  Mat probes(300, 6);
-  for (Eigen::Index i = 0; i < probes.size(); ++i) probes.data()[i] = rng.normal();
-  probes.row(5) = cloud.row(7);
-  std::vector<int> naive;
-  naive_nearest_check(probes, cloud, naive);
-  const std::vector<int> found = exact_nearest_rows(probes, cloud, &stats);
-  CHECK(stats.clusters > 0);
-  CHECK(found == naive);
-  CHECK(found[5] == 7);
+  // Unstructured data and duplicates: tests/retrieval_test.cpp.
 }
 
 TEST_CASE("spectral_lowpass is the M-orthogonal projection onto the first k eigenfunctions") {

@@ -3,7 +3,10 @@
 #include <cmath>
 #include <vector>
 
+#include "core/errors.h"
+#include "core/rng.h"
 #include "retrieval/metrics.h"
+#include "retrieval/nearest.h"
 
 using pr::Mat;
 
@@ -111,4 +114,26 @@ TEST_CASE("fusion is scale-free and weights each matrix by its median") {
 TEST_CASE("bad input is rejected") {
   CHECK_THROWS(pr::evaluate_retrieval(Mat::Zero(3, 2), {0, 0, 1}));
   CHECK_THROWS(pr::evaluate_retrieval(Mat::Zero(3, 3), {0, 0}));
+}
+
+TEST_CASE("exact_nearest_rows: the argmin of a hand-made case, ties to the lowest index, equal to brute force") {
+  Mat candidates(4, 2), queries(3, 2);
+  candidates << 0, 0, 1, 0, 1, 0, 5, 5;
+  queries << 0.9, 0.1, 4, 4, -1, 0;
+  CHECK(pr::exact_nearest_rows(queries, candidates) == std::vector<int>{1, 3, 0});
+  // Unstructured points with exact duplicates, large enough for the clustered path.
+  pr::Rng rng(43);
+  Mat cloud(1200, 6), probes(300, 6);
+  for (Eigen::Index i = 0; i < cloud.size(); ++i) cloud.data()[i] = rng.normal();
+  for (Eigen::Index i = 0; i < probes.size(); ++i) probes.data()[i] = rng.normal();
+  cloud.row(1100) = cloud.row(7);
+  cloud.row(900) = cloud.row(7);
+  probes.row(5) = cloud.row(7);
+  pr::NearestRowsStats stats;
+  const std::vector<int> found = pr::exact_nearest_rows(probes, cloud, &stats);
+  CHECK(stats.clusters > 0);
+  CHECK(found == pr::brute_force_nearest_rows(probes, cloud));
+  CHECK(found[5] == 7);
+  CHECK_THROWS_AS(pr::exact_nearest_rows(queries, Mat(0, 2)), pr::InvalidInputError);
+  CHECK_THROWS_AS(pr::exact_nearest_rows(queries, Mat(4, 3)), pr::InvalidInputError);
 }

@@ -6,33 +6,9 @@
 #include <string>
 
 #include "core/errors.h"
-#include "core/parallel.h"
+#include "retrieval/nearest.h"
 
 namespace pr {
-
-std::vector<int> nearest_rows(const Mat& queries, const Mat& candidates) {
-  if (candidates.rows() == 0) throw InvalidInputError("nearest_rows: no candidate rows");
-  if (queries.cols() != candidates.cols())
-    throw InvalidInputError("nearest_rows: queries have " + std::to_string(queries.cols()) + " columns, candidates " +
-                            std::to_string(candidates.cols()));
-  const Eigen::Index block = 256;
-  const Eigen::Index nq = queries.rows();
-  const Vec candidate_norms = candidates.rowwise().squaredNorm();
-  std::vector<int> nearest(static_cast<std::size_t>(nq), -1);
-  const auto blocks = static_cast<std::size_t>((nq + block - 1) / block);
-  parallel_for(blocks, [&](std::size_t b) {
-    const Eigen::Index begin = static_cast<Eigen::Index>(b) * block;
-    const Eigen::Index rows = std::min(block, nq - begin);
-    // ‖q − c‖² − ‖q‖² = ‖c‖² − 2 c·q: the query norm does not change the argmin.
-    const Mat scores = (-2.0 * (candidates * queries.middleRows(begin, rows).transpose())).colwise() + candidate_norms;
-    for (Eigen::Index q = 0; q < rows; ++q) {
-      Eigen::Index best = 0;
-      scores.col(q).minCoeff(&best);  // Eigen returns the first minimum: lowest index wins ties
-      nearest[static_cast<std::size_t>(begin + q)] = static_cast<int>(best);
-    }
-  });
-  return nearest;
-}
 
 namespace {
 
@@ -109,7 +85,7 @@ CsasResult csas(const Mat& source_desc, const Mat& target_desc, const std::vecto
   result.relative_residual =
       y_norm > 0.0 ? (Y_pred - Y_test).norm() / y_norm : std::numeric_limits<double>::quiet_NaN();
 
-  const std::vector<int> nearest = nearest_rows(Y_pred, standardize(target_z, target_desc));
+  const std::vector<int> nearest = exact_nearest_rows(Y_pred, standardize(target_z, target_desc));
   int hits = 0;
   for (std::size_t r = 0; r < nearest.size(); ++r) hits += nearest[r] == test_t[r] ? 1 : 0;
   result.nn_accuracy = static_cast<double>(hits) / static_cast<double>(nearest.size());

@@ -47,8 +47,4 @@ struct CsasResult {
 CsasResult csas(const Mat& source_desc, const Mat& target_desc, const std::vector<int>& correspondence,
                 const CsasOptions& options = {});
 
-// Index of each query row's Euclidean nearest row of `candidates` (ties: lowest index). Blocked and
-// parallel over query blocks; deterministic.
-std::vector<int> nearest_rows(const Mat& queries, const Mat& candidates);
-
 }  // namespace pr

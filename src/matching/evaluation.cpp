@@ -7,7 +7,7 @@
 
 #include "core/errors.h"
 #include "matching/functional_map.h"
-#include "matching/nearest.h"
+#include "retrieval/nearest.h"
 #include "mesh/geometry.h"
 
 namespace pr {

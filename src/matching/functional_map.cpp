@@ -10,7 +10,7 @@
 
 #include "core/errors.h"
 #include "core/parallel.h"
-#include "matching/nearest.h"
+#include "retrieval/nearest.h"
 
 namespace pr {
 namespace {

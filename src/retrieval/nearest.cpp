@@ -1,4 +1,4 @@
-#include "matching/nearest.h"
+#include "retrieval/nearest.h"
 
 #include <algorithm>
 #include <atomic>
