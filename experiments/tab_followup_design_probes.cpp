@@ -15,15 +15,10 @@ namespace pr::experiments {
 
 namespace {
 
-std::string three_decimals(double value) {
-  std::string s = fmt::format("{:.3f}", value);
-  if (s == "-0.000") s = "0.000";
-  return s;
-}
 
 // "0.361 clean; \best{0.377} best": the larger displayed value is bold (both on a tie), as in the paper.
 Cell pair_cell(double first, const std::string& first_label, double second, const std::string& second_label) {
-  const std::string a = three_decimals(first), b = three_decimals(second);
+  const std::string a = format_number(first), b = format_number(second);
   const double shown_a = std::stod(a), shown_b = std::stod(b);
   const auto mark = [](const std::string& text, bool best) { return best ? "\\best{" + text + "}" : text; };
   return Cell::text(mark(a, shown_a >= shown_b) + " " + first_label + "; " + mark(b, shown_b >= shown_a) + " " + second_label);
@@ -212,11 +207,10 @@ ExperimentOutput run_tab_followup_design_probes(ExperimentContext& context) {
 
   // Interpretations: the paper's reading where the computed effects support it, the contrary one
   // where they do not; every number quoted is a recorded difference.
-  const auto signed3 = [](double v) { return (v >= 0 ? "+" : "") + three_decimals(v); };
   const auto quote = [&](double Effects::*field) {
     std::string s;
     for (std::size_t i = 0; i < effects.size(); ++i)
-      s += (i ? ", " : "") + signed3(effects[i].*field) + " on " + effects[i].display;
+      s += (i ? ", " : "") + format_number(effects[i].*field, 3, true) + " on " + effects[i].display;
     return s;
   };
   const auto all_of = [&](const std::function<bool(const Effects&)>& test) {

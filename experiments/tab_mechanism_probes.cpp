@@ -28,11 +28,6 @@ namespace pr::experiments {
 
 namespace {
 
-std::string three_decimals(double value) {
-  std::string s = fmt::format("{:.3f}", value);
-  if (s == "-0.000") s = "0.000";
-  return s;
-}
 std::string percent(double fraction) { return fmt::format("{:.1f}\\%", 100.0 * fraction); }
 std::string sigma_text(double sigma) { return fmt::format("{:g}", sigma); }
 
@@ -236,8 +231,8 @@ ExperimentOutput run_tab_mechanism_probes(ExperimentContext& context) {
       }
       result += fmt::format("{}{} heat-method VLAD {} from ${}$ to ${}$ mAP at $\\sigma={}$ (pooled ${}$ to ${}$ at $\\sigma={}$).",
                             result.empty() ? "" : " ", column->display, best > clean ? "improves" : "changes",
-                            three_decimals(clean), three_decimals(best), sigma_text(best_sigma), three_decimals(clean_pooled),
-                            three_decimals(best_pooled), sigma_text(best_pooled_sigma));
+                            format_number(clean), format_number(best), sigma_text(best_sigma), format_number(clean_pooled),
+                            format_number(best_pooled), sigma_text(best_pooled_sigma));
       // The implicit DGM under the same protocol: the gap the paper compares the noise gain with.
       const double implicit_map = run_retrieval(context.workspace, dataset, implicit, protocol).scores.map;
       record_value(output, published, *column, "noisy_heat_method",
@@ -253,7 +248,7 @@ ExperimentOutput run_tab_mechanism_probes(ExperimentContext& context) {
       const double gain = r["gain"].get<double>(), gap = r["implicit_gap"].get<double>();
       gain_smaller_than_gap = gain_smaller_than_gap && gain < gap;  // needs implicit DGM ahead at all
       comparison += fmt::format("{}{}: gain ${}$ vs implicit-DGM gap ${}$", comparison.empty() ? "" : "; ", column->display,
-                                three_decimals(gain), three_decimals(gap));
+                                format_number(gain), format_number(gap));
     }
     add_row("Noisy heat-method fields", available.empty() ? "no dataset available" : result,
             available.empty() ? "n/a"
@@ -280,7 +275,7 @@ ExperimentOutput run_tab_mechanism_probes(ExperimentContext& context) {
       std::sort(order.begin(), order.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
       nlohmann::json recorded = nlohmann::json::object();
       for (const auto& [value, name] : order) {
-        result += (result.empty() ? "" : ", ") + name + " $" + three_decimals(value) + "$";
+        result += (result.empty() ? "" : ", ") + name + " $" + format_number(value) + "$";
         recorded[name] = value;
       }
       result = "Linear CSAS $R^2$, highest first: " + result + ".";
@@ -347,7 +342,7 @@ ExperimentOutput run_tab_mechanism_probes(ExperimentContext& context) {
       }
       record_value(output, published, *column, "symmetry_seed_curve", curve);
       const std::size_t last = seed_counts.size() - 1;
-      const auto at = [&](const std::string& mode, std::size_t i) { return three_decimals(accuracy[mode][i]); };
+      const auto at = [&](const std::string& mode, std::size_t i) { return format_number(accuracy[mode][i]); };
       // The k closest to 16 (the paper's "by k = 16" point), for the geodesic rise.
       std::size_t mid = 0;
       for (std::size_t i = 0; i < seed_counts.size(); ++i)
@@ -371,7 +366,7 @@ ExperimentOutput run_tab_mechanism_probes(ExperimentContext& context) {
       output.values[column->role]["symmetry_seed_curve"]["reproduced"]["mode_spread"] = mode_spread;
       output.values[column->role]["symmetry_seed_curve"]["reproduced"]["k_spread"] = k_spread;
       const std::string spreads = fmt::format("the seed mode moves it by up to ${}$ at fixed $k$, $k$ by up to ${}$ within a mode",
-                                              three_decimals(mode_spread), three_decimals(k_spread));
+                                              format_number(mode_spread), format_number(k_spread));
       add_row("Symmetry seed curve", result,
               mode_spread > seed_frame_effect ? "Symmetry information is a controllable design axis governed by the seed frame, not simply by the number of seeds (" +
                                        spreads + ")."
@@ -422,14 +417,14 @@ ExperimentOutput run_tab_mechanism_probes(ExperimentContext& context) {
         reproduced["correlation"][names[p]] = mean;
         reproduced["correlation_per_shape"][names[p]] = correlation[p];
         largest_correlation = std::max(largest_correlation, std::abs(mean));
-        shown += fmt::format("{}${}$", p ? ", " : "", three_decimals(mean));
+        shown += fmt::format("{}${}$", p ? ", " : "", format_number(mean));
       }
       record_value(output, published, *column, "negative_heat", reproduced);
       result += fmt::format("{}Raw implicit responses are negative for ${}$ of {} samples", result.empty() ? "" : " ",
                             percent(fraction), column->display);
       result += "; vertexwise correlations with valence deviation, edge-length CV, aspect ratio and vertex area: " + shown + ".";
     }
-    const std::string largest = fmt::format("largest $|r| = {}$", three_decimals(largest_correlation));
+    const std::string largest = fmt::format("largest $|r| = {}$", format_number(largest_correlation));
     add_row("Negative heat values", available.empty() ? "no dataset available" : result,
             available.empty() ? "n/a"
             : largest_correlation < near_zero
@@ -467,7 +462,7 @@ ExperimentOutput run_tab_mechanism_probes(ExperimentContext& context) {
       const std::string result = fmt::format(
           "After {}\\% simplification with random geometric jitter, implicit DGM-VLAD is ${}$ mAP while heat-method VLAD is ${}$; "
           "the simplified meshes have {} distinct topology hashes (clean: {}).",
-          static_cast<int>(std::lround(100 * (1 - setup.vertex_fraction))), three_decimals(implicit_map), three_decimals(heat_method_map),
+          static_cast<int>(std::lround(100 * (1 - setup.vertex_fraction))), format_number(implicit_map), format_number(heat_method_map),
           topologies.size(), clean_topologies.size());
       add_row("Decimated FAUST", result,
               implicit_map > heat_method_map

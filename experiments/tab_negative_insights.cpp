@@ -39,7 +39,6 @@ std::string text_at(const nlohmann::json& values, const std::string& role, const
   return "";
 }
 
-std::string f3(double v) { return fmt::format("{:.3f}", v); }
 
 std::string join(const std::vector<std::string>& parts) {
   std::string joined;
@@ -73,8 +72,8 @@ Observation approximations(const ConfigNode& node, const nlohmann::json& retriev
     all_below = all_below && best_approx < best_reference;
     o.numbers[role] = {{"best_approximation", best_approx_name}, {"best_approximation_map", best_approx},
                        {"best_reference", best_reference_name}, {"best_reference_map", best_reference}};
-    parts.push_back(fmt::format("{}: best approximation {} {} vs {} {}", role, best_approx_name, f3(best_approx),
-                                best_reference_name, f3(best_reference)));
+    parts.push_back(fmt::format("{}: best approximation {} {} vs {} {}", role, best_approx_name, format_number(best_approx),
+                                best_reference_name, format_number(best_reference)));
   }
   // Timing: the fastest approximation against exact HKS, on the first dataset with both.
   std::string timing_text;
@@ -132,7 +131,7 @@ Observation multistep(const ConfigNode& node, const nlohmann::json& values, cons
     nonmonotonic = nonmonotonic || this_nonmonotonic;
     std::string series;
     for (std::size_t i = 0; i < curve.size(); ++i)
-      series += fmt::format("{}{} step{} {}", i ? ", " : "", curve[i].first, curve[i].first == "1" ? "" : "s", f3(curve[i].second));
+      series += fmt::format("{}{} step{} {}", i ? ", " : "", curve[i].first, curve[i].first == "1" ? "" : "s", format_number(curve[i].second));
     parts.push_back(fmt::format("{}: {} (best at {} step{}{})", role, series, best->first, best->first == "1" ? "" : "s",
                                 this_nonmonotonic ? ", non-monotonic" : increasing ? ", increasing" : ", decreasing"));
     o.numbers[role] = {{"best_steps", best->first}, {"best_map", best->second}, {"monotonic", !this_nonmonotonic}};
@@ -168,8 +167,8 @@ Observation linear_whitening(const ConfigNode& node, const nlohmann::json& value
       if (lowered == "vlad") vlad_helps = vlad_helps && helps;
       else pooled_helps = pooled_helps || helps;
       ++compared;
-      parts.push_back(fmt::format("{} {}: {} {} vs {} {} ({})", role, aggregation, linear, f3(*with_linear), nonlinear,
-                                  f3(*with_nonlinear), helps ? "improves" : "does not improve"));
+      parts.push_back(fmt::format("{} {}: {} {} vs {} {} ({})", role, aggregation, linear, format_number(*with_linear), nonlinear,
+                                  format_number(*with_nonlinear), helps ? "improves" : "does not improve"));
       o.numbers[role][aggregation] = {{"linear", *with_linear}, {"nonlinear", *with_nonlinear}};
     }
   }
@@ -200,14 +199,14 @@ Observation foundation(const ConfigNode& node, const nlohmann::json& values, con
     if (weakest_name.empty()) continue;
     std::string geometry_text;
     for (const auto& name : geometry)
-      if (auto m = number_at(values, role, name, {"map"})) geometry_text += (geometry_text.empty() ? "" : ", ") + name + " " + f3(*m);
+      if (auto m = number_at(values, role, name, {"map"})) geometry_text += (geometry_text.empty() ? "" : ", ") + name + " " + format_number(*m);
     for (const auto& name : lifted) {
       if (auto m = number_at(values, role, name, {"map"})) {
         const bool below = *m < weakest_geometry;
         lifts_below = lifts_below && below;
         ++compared;
         o.numbers[role][name] = *m;
-        parts.push_back(fmt::format("{} {}: mAP {} ({} every geometry descriptor)", role, name, f3(*m),
+        parts.push_back(fmt::format("{} {}: mAP {} ({} every geometry descriptor)", role, name, format_number(*m),
                                     below ? "below" : "not below"));
       } else if (const std::string why = text_at(values, role, name); !why.empty()) {
         o.numbers[role][name] = why;
@@ -252,7 +251,7 @@ Observation solver(const ConfigNode& node, const nlohmann::json& values, const s
     worst_fm = worst_fm && fm_rank == methods;
     o.numbers[role] = {{"nn_error", *nn}, {"pyfm_error", *fm}, {"nn_rank", nn_rank}, {"pyfm_rank", fm_rank}, {"methods", methods}};
     parts.push_back(fmt::format("{} {}: NN geodesic error {} (rank {} of {}), after functional maps + ZoomOut {} (rank {} of {})",
-                                role, descriptor, f3(*nn), nn_rank, methods, f3(*fm), fm_rank, methods));
+                                role, descriptor, format_number(*nn), nn_rank, methods, format_number(*fm), fm_rank, methods));
   }
   if (compared == 0) {
     o.text = "not available: tab:pyfm-correspondence produced no values";

@@ -74,6 +74,18 @@ std::string format_value(const CellValue& part) {
   return format_fixed_or_scientific(*part.value, part, part.show_sign);
 }
 
+}  // namespace
+
+std::string format_number(double value, int decimals, bool show_sign) {
+  CellValue part;
+  part.value = value;
+  part.decimals = decimals;
+  part.show_sign = show_sign;
+  return format_value(part);
+}
+
+namespace {
+
 std::string format_spread(const CellValue& part) {
   if (!std::isfinite(*part.spread)) return std::isnan(*part.spread) ? "nan" : "inf";
   return format_fixed_or_scientific(*part.spread, part, false);

@@ -63,6 +63,10 @@ struct TexHeader {
   std::vector<std::string> lines;  // extra comment lines (dataset provenance, "synthetic: ...")
 };
 
+// A number as a number cell prints it (fixed decimals, never -0.000), for text cells that quote
+// computed values (tab:mechanism-probes, tab:negative-insights) so both spellings agree.
+std::string format_number(double value, int decimals = 3, bool show_sign = false);
+
 // Ranking: for every ranked column and every part p with a direction, among rows of one rank
 // group, the best displayed value (after rounding to the printed decimals) is bold and the
 // second-best underlined; equal displayed values share the mark. Groups with < 2 numeric
