@@ -175,4 +175,35 @@ inline std::pair<std::vector<int>, bool> shape_side_labels(Workspace& workspace,
   return {side_labels_from_coordinate(centred, rule.margin_edges * mean_edge_length(geometry.mesh)), false};
 }
 
+// A table row's descriptors of `shapes`, or the text and reason to print instead: "n/a" when the
+// dataset is absent, "not available: needs …" when an optional method is undefined here or its
+// inputs (e.g. DINOv2 feature files) are missing. A missing input of a required method is rethrown.
+struct RowDescriptors {
+  std::map<std::size_t, Mat> by_shape;
+  std::string unavailable_text;  // empty when available
+  std::string reason;
+  bool available() const { return unavailable_text.empty(); }
+};
+
+inline RowDescriptors row_descriptors(Workspace& workspace, const DatasetColumn& column, const ContractMethod& method,
+                                      const std::vector<std::size_t>& shapes) {
+  RowDescriptors row;
+  if (!column.manifest) {
+    row.unavailable_text = "n/a";
+    row.reason = column.unavailable;
+  } else if (!method.spec) {
+    row.unavailable_text = not_available_text(method);
+    row.reason = method.unavailable;
+  } else {
+    try {
+      row.by_shape = shape_descriptors(workspace, *column.manifest, shapes, *method.spec, method.name);
+    } catch (const DatasetError& error) {
+      if (method.needs.empty()) throw;
+      row.unavailable_text = not_available_text(method);
+      row.reason = error.what();
+    }
+  }
+  return row;
+}
+
 }  // namespace pr::experiments::contract

@@ -92,23 +92,12 @@ ExperimentOutput run_tab_csas_extended(ExperimentContext& context) {
                        {{"available", false}, {"text", text}, {"reason", reason}});
         table.rows.push_back(std::move(row));
       };
-      if (!column.manifest) {
-        unavailable_row("n/a", column.unavailable);
+      const contract::RowDescriptors computed = contract::row_descriptors(context.workspace, column, method, shapes);
+      if (!computed.available()) {
+        unavailable_row(computed.unavailable_text, computed.reason);
         continue;
       }
-      if (!method.spec) {
-        unavailable_row(contract::not_available_text(method), method.unavailable);
-        continue;
-      }
-      std::map<std::size_t, Mat> descriptors;
-      try {
-        descriptors = contract::shape_descriptors(context.workspace, *column.manifest, shapes, *method.spec, method.name);
-      } catch (const DatasetError& error) {
-        // Missing inputs of an optional method (e.g. no DINOv2 features on this machine).
-        if (method.needs.empty()) throw;
-        unavailable_row(contract::not_available_text(method), error.what());
-        continue;
-      }
+      const std::map<std::size_t, Mat>& descriptors = computed.by_shape;
       std::vector<CsasResult> results(pairs.size());
       {
         Progress progress("csas " + method.name + " " + column.name, pairs.size(), "pairs");

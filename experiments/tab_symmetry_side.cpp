@@ -102,24 +102,13 @@ ExperimentOutput run_tab_symmetry_side(ExperimentContext& context) {
           record_value(output, published, column, method.name, {{"available", false}, {"text", text}, {"reason", reason}});
         table.rows.push_back(std::move(row));
       };
-      if (!column.manifest) {
-        unavailable_row("n/a", column.unavailable);
-        continue;
-      }
-      if (!method.spec) {
-        unavailable_row(contract::not_available_text(method), method.unavailable);
-        continue;
-      }
-      std::map<std::size_t, Mat> by_index;
-      try {
-        by_index = contract::shape_descriptors(context.workspace, *column.manifest, chosen, *method.spec, method.name);
-      } catch (const DatasetError& error) {
-        if (method.needs.empty()) throw;
-        unavailable_row(contract::not_available_text(method), error.what());
+      const contract::RowDescriptors computed = contract::row_descriptors(context.workspace, column, method, chosen);
+      if (!computed.available()) {
+        unavailable_row(computed.unavailable_text, computed.reason);
         continue;
       }
       std::vector<Mat> descriptors;
-      for (const std::size_t index : chosen) descriptors.push_back(by_index.at(index));
+      for (const std::size_t index : chosen) descriptors.push_back(computed.by_shape.at(index));
       const SideResult result = side_classifier(descriptors, labels, options);
       row.cells.push_back(Cell::text(std::to_string(chosen.size())));
       row.cells.push_back(mean_std_cell(result.balanced_accuracy_mean, result.balanced_accuracy_std));
