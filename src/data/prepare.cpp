@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -79,23 +80,36 @@ std::string lowercase_extension(const fs::path& path) {
 
 // ---- ASCII TOSCA (.vert / .tri) ----------------------------------------------------------------
 
-// Parses every non-blank line of `path` as exactly `columns` numbers.
-std::vector<double> read_number_rows(const fs::path& path, int columns) {
-  std::string text;
+// The text of a raw data file; a read failure is a DatasetError naming the file.
+std::string read_raw_text(const fs::path& path, const std::string& what) {
   try {
-    text = read_file(path);
+    return read_file(path);
   } catch (const InvalidInputError&) {
-    throw DatasetError(path.string() + ": cannot open file");
+    throw DatasetError(path.string() + ": cannot open " + what);
   }
-  std::vector<double> values;
+}
+
+// Calls visit(line_number, line) for every line of `text` with something other than blanks
+// (line numbers are 1-based, so errors can point at the line).
+void for_each_nonblank_line(const std::string& text, const std::function<void(int, std::string_view)>& visit) {
   std::size_t pos = 0;
   int line_number = 0;
   while (pos < text.size()) {
     std::size_t end = text.find('\n', pos);
     if (end == std::string::npos) end = text.size();
     ++line_number;
-    const char* cursor = text.data() + pos;
-    const char* line_end = text.data() + end;
+    const std::string_view line(text.data() + pos, end - pos);
+    pos = end + 1;
+    if (line.find_first_not_of(" \t\r") != std::string_view::npos) visit(line_number, line);
+  }
+}
+
+// Parses every non-blank line of `path` as exactly `columns` numbers.
+std::vector<double> read_number_rows(const fs::path& path, int columns) {
+  std::vector<double> values;
+  for_each_nonblank_line(read_raw_text(path, "file"), [&](int line_number, std::string_view line) {
+    const char* cursor = line.data();
+    const char* line_end = line.data() + line.size();
     int found = 0;
     while (true) {
       while (cursor < line_end && (*cursor == ' ' || *cursor == '\t' || *cursor == '\r')) ++cursor;
@@ -108,11 +122,10 @@ std::vector<double> read_number_rows(const fs::path& path, int columns) {
       ++found;
       cursor = next;
     }
-    if (found != 0 && found != columns)
+    if (found != columns)
       throw DatasetError(path.string() + ": line " + std::to_string(line_number) + ": expected " +
                          std::to_string(columns) + " numbers, found " + std::to_string(found));
-    pos = end + 1;
-  }
+  });
   return values;
 }
 
@@ -277,23 +290,9 @@ int raw_index_of(const PreparedShape& shape, std::size_t kept_vertex) {
 // A raw .vts file: one 1-based raw vertex index per non-blank line (integral values written as
 // floats, e.g. MATLAB's "1.2300000e+02", are accepted). Returns 0-based raw indices.
 std::vector<int> read_vts(const fs::path& path, int raw_vertex_count, const fs::path& mesh_path) {
-  std::string text;
-  try {
-    text = read_file(path);
-  } catch (const InvalidInputError&) {
-    throw DatasetError(path.string() + ": cannot open .vts file");
-  }
   std::vector<int> indices;
-  std::size_t pos = 0;
-  int line_number = 0;
-  while (pos < text.size()) {
-    std::size_t end = text.find('\n', pos);
-    if (end == std::string::npos) end = text.size();
-    ++line_number;
-    const std::string_view line(text.data() + pos, end - pos);
-    pos = end + 1;
+  for_each_nonblank_line(read_raw_text(path, ".vts file"), [&](int line_number, std::string_view line) {
     const auto first = line.find_first_not_of(" \t\r");
-    if (first == std::string_view::npos) continue;
     const auto last = line.find_last_not_of(" \t\r");
     const std::string_view token = line.substr(first, last + 1 - first);
     double value = 0;
@@ -306,7 +305,7 @@ std::vector<int> read_vts(const fs::path& path, int raw_vertex_count, const fs::
                          std::string(token) + " out of range 1.." + std::to_string(raw_vertex_count) +
                          " (1-based index into " + mesh_path.filename().string() + ")");
     indices.push_back(static_cast<int>(value) - 1);
-  }
+  });
   if (indices.empty()) throw DatasetError(path.string() + ": empty (expected one line per template vertex)");
   return indices;
 }
