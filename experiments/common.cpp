@@ -1,6 +1,13 @@
 #include "common.h"
 
+#include <fmt/format.h>
+
+#include <cmath>
+#include <map>
+#include <set>
+
 #include "core/errors.h"
+#include "core/log.h"
 #include "core/progress.h"
 
 namespace pr::experiments {
@@ -215,6 +222,53 @@ Table paper_table(ExperimentContext& context) {
 
 Cell number_or_na(const std::optional<double>& value, int decimals) {
   return value ? Cell::number(*value, decimals) : Cell::text("n/a");
+}
+
+std::vector<ShapePair> same_label_pairs(const Manifest& dataset, int count) {
+  if (count < 1) throw InvalidInputError("same_label_pairs: count must be ≥ 1");
+  std::map<std::string, std::vector<std::size_t>> members;  // sorted labels
+  for (std::size_t i = 0; i < dataset.shapes.size(); ++i) members[dataset.shapes[i].label].push_back(i);
+  std::vector<const std::vector<std::size_t>*> labels;
+  for (const auto& [label, shapes] : members)
+    if (shapes.size() >= 2) labels.push_back(&shapes);
+  if (labels.empty()) throw DatasetError(dataset.name + ": no label has two shapes to pair");
+  std::vector<ShapePair> pairs;
+  std::set<std::pair<std::size_t, std::size_t>> seen;
+  for (int j = 0; j < count; ++j) {
+    const auto& shapes = *labels[static_cast<std::size_t>(j) % labels.size()];
+    const std::size_t round = static_cast<std::size_t>(j) / labels.size();
+    const std::size_t m = shapes.size();
+    const ShapePair pair{shapes[(2 * round) % m], shapes[(2 * round + 1) % m]};
+    if (pair.source == pair.target || !seen.insert({pair.source, pair.target}).second) {
+      // A small dataset (the small benchmark) runs on the pairs it has; the record counts them.
+      log_warning(fmt::format("{}: only {} distinct same-label pairs of the {} asked for ({} labels with >= 2 shapes)",
+                              dataset.name, pairs.size(), count, labels.size()));
+      break;
+    }
+    pairs.push_back(pair);
+  }
+  return pairs;
+}
+
+MeanSpread mean_spread(const std::vector<double>& values) {
+  if (values.empty()) return {std::nan(""), std::nan("")};
+  double sum = 0.0;
+  for (double v : values) sum += v;
+  const double mean = sum / static_cast<double>(values.size());
+  double sq = 0.0;
+  for (double v : values) sq += (v - mean) * (v - mean);
+  return {mean, std::sqrt(sq / static_cast<double>(values.size()))};
+}
+
+CsasOptions read_csas_options(const ConfigNode& node) {
+  CsasOptions options;
+  options.lambda = node.get_double("lambda", options.lambda);
+  options.train_fraction = node.get_double("train_fraction", options.train_fraction);
+  options.seed = static_cast<std::uint64_t>(node.get_int("seed", static_cast<std::int64_t>(options.seed)));
+  node.reject_unknown();
+  if (!(options.lambda > 0)) node.fail("lambda must be > 0");
+  if (!(options.train_fraction > 0 && options.train_fraction < 1)) node.fail("train_fraction must lie in (0, 1)");
+  return options;
 }
 
 }  // namespace pr::experiments

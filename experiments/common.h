@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "diagnostics/csas.h"
 #include "repro/protocols.h"
 #include "repro/record.h"
 
@@ -101,5 +102,28 @@ Cell number_or_na(const std::optional<double>& value, int decimals = 3);
 // Records reproduced values and, for real datasets with published values, the comparison.
 void record_value(ExperimentOutput& output, const nlohmann::json& published, const DatasetColumn& column,
                   const std::string& row, const nlohmann::json& reproduced);
+
+// --- Shared by the correspondence and contract tables ---
+
+struct ShapePair {
+  std::size_t source = 0;  // manifest indices
+  std::size_t target = 0;
+};
+
+// `count` pairs of shapes with the same label: labels in sorted order, round-robin; the r-th pair of
+// a label is its members (2r mod m, (2r+1) mod m) in manifest order (m members), i.e. disjoint
+// consecutive poses first. DatasetError if no label has two shapes; a dataset with fewer distinct
+// pairs gives those it has (with a warning; the tables record the count).
+std::vector<ShapePair> same_label_pairs(const Manifest& dataset, int count);
+
+// Mean and population standard deviation (ddof 0) over shapes or pairs; NaN for none.
+struct MeanSpread {
+  double mean = 0.0;
+  double std = 0.0;
+};
+MeanSpread mean_spread(const std::vector<double>& values);
+
+// CSAS settings (`lambda`, `train_fraction`, `seed`; defaults of CsasOptions), validated.
+CsasOptions read_csas_options(const ConfigNode& node);
 
 }  // namespace pr::experiments

@@ -34,20 +34,6 @@ struct ContractMethod {
   std::string unavailable;               // why the spec is empty (or why computing it failed)
 };
 
-// Mean and population standard deviation over shapes or pairs (NaN for none).
-inline double mean_of(const std::vector<double>& values) {
-  double sum = 0;
-  for (double v : values) sum += v;
-  return values.empty() ? std::nan("") : sum / static_cast<double>(values.size());
-}
-
-inline double population_std(const std::vector<double>& values) {
-  const double mean = mean_of(values);
-  double sum = 0;
-  for (double v : values) sum += (v - mean) * (v - mean);
-  return values.empty() ? std::nan("") : std::sqrt(sum / static_cast<double>(values.size()));
-}
-
 inline std::string not_available_text(const ContractMethod& method) { return "not available: needs " + method.needs; }
 
 inline std::vector<ContractMethod> read_contract_methods(ExperimentContext& context, const ConfigNode& list) {
@@ -108,18 +94,6 @@ inline std::map<std::size_t, Mat> shape_descriptors(Workspace& workspace, const 
   std::map<std::size_t, Mat> out;
   for (std::size_t k = 0; k < unique.size(); ++k) out.emplace(unique[k], std::move(computed[k]));
   return out;
-}
-
-// Same-subject pairs (same label, different shapes, i < j, manifest order), `count` of them spread
-// evenly over that list (spread_indices; count <= 0: all).
-inline std::vector<std::pair<std::size_t, std::size_t>> same_subject_pairs(const Manifest& dataset, int count) {
-  std::vector<std::pair<std::size_t, std::size_t>> all;
-  for (std::size_t i = 0; i < dataset.shapes.size(); ++i)
-    for (std::size_t j = i + 1; j < dataset.shapes.size(); ++j)
-      if (dataset.shapes[i].label == dataset.shapes[j].label) all.emplace_back(i, j);
-  std::vector<std::pair<std::size_t, std::size_t>> chosen;
-  for (std::size_t k : spread_indices(all.size(), count)) chosen.push_back(all[k]);
-  return chosen;
 }
 
 // Shape → reference-shape vertex map from the manifest's gt/ file; the reference shape itself

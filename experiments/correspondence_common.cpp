@@ -15,32 +15,6 @@
 
 namespace pr::experiments {
 
-std::vector<ShapePair> same_label_pairs(const Manifest& dataset, int count) {
-  if (count < 1) throw InvalidInputError("same_label_pairs: count must be ≥ 1");
-  std::map<std::string, std::vector<std::size_t>> members;  // sorted labels
-  for (std::size_t i = 0; i < dataset.shapes.size(); ++i) members[dataset.shapes[i].label].push_back(i);
-  std::vector<const std::vector<std::size_t>*> labels;
-  for (const auto& [label, shapes] : members)
-    if (shapes.size() >= 2) labels.push_back(&shapes);
-  if (labels.empty()) throw DatasetError(dataset.name + ": no label has two shapes to pair");
-  std::vector<ShapePair> pairs;
-  std::set<std::pair<std::size_t, std::size_t>> seen;
-  for (int j = 0; j < count; ++j) {
-    const auto& shapes = *labels[static_cast<std::size_t>(j) % labels.size()];
-    const std::size_t round = static_cast<std::size_t>(j) / labels.size();
-    const std::size_t m = shapes.size();
-    const ShapePair pair{shapes[(2 * round) % m], shapes[(2 * round + 1) % m]};
-    if (pair.source == pair.target || !seen.insert({pair.source, pair.target}).second) {
-      // A small dataset (the small benchmark) runs on the pairs it has; the record counts them.
-      log_warning(fmt::format("{}: only {} distinct same-label pairs of the {} asked for ({} labels with >= 2 shapes)",
-                              dataset.name, pairs.size(), count, labels.size()));
-      break;
-    }
-    pairs.push_back(pair);
-  }
-  return pairs;
-}
-
 PairTruth pair_ground_truth(const Manifest& dataset, const ShapePair& pair, int source_vertices, int target_vertices) {
   const ShapeEntry& source = dataset.shapes[pair.source];
   const ShapeEntry& target = dataset.shapes[pair.target];
@@ -196,25 +170,6 @@ PyfmResult run_pyfm(const PairData& pair, const Mat& source_descriptor, const Ma
   }
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
-}
-
-CsasOptions read_matching_csas_options(const ConfigNode& node) {
-  CsasOptions options;
-  options.lambda = node["lambda"].as_double();
-  options.train_fraction = node["train_fraction"].as_double();
-  options.seed = static_cast<std::uint64_t>(node["seed"].as_int());
-  node.reject_unknown();
-  return options;
-}
-
-MeanSpread mean_spread(const std::vector<double>& values) {
-  if (values.empty()) return {};
-  double sum = 0.0;
-  for (double v : values) sum += v;
-  const double mean = sum / static_cast<double>(values.size());
-  double sq = 0.0;
-  for (double v : values) sq += (v - mean) * (v - mean);
-  return {mean, std::sqrt(sq / static_cast<double>(values.size()))};
 }
 
 }  // namespace pr::experiments

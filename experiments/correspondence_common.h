@@ -16,20 +16,12 @@
 #include "diagnostics/csas.h"
 #include "matching/evaluation.h"
 #include "matching/functional_map.h"
+#include "common.h"
 #include "repro/protocols.h"
 #include "repro/workspace.h"
 
 namespace pr::experiments {
 
-struct ShapePair {
-  std::size_t source = 0;  // manifest indices
-  std::size_t target = 0;
-};
-
-// `count` pairs of shapes with the same label: labels in sorted order, round-robin; the r-th pair of
-// a label is its members (2r mod m, (2r+1) mod m) in manifest order (m members), i.e. disjoint
-// consecutive poses first. DatasetError if no label has two shapes or a pair would repeat.
-std::vector<ShapePair> same_label_pairs(const Manifest& dataset, int count);
 
 struct PairTruth {
   std::vector<int> target_to_source;  // #V_target: source vertex of each target vertex, −1 = none
@@ -92,13 +84,6 @@ PyfmResult run_pyfm(const PairData& pair, const Mat& source_descriptor, const Ma
                     const FmapProtocol& protocol, int k_fit);
 
 // `csas:` {lambda, train_fraction, seed} (diagnostics/csas.h), every key required.
-CsasOptions read_matching_csas_options(const ConfigNode& node);
 
-// Mean and (population) standard deviation over pairs.
-struct MeanSpread {
-  double mean = 0.0;
-  double std = 0.0;
-};
-MeanSpread mean_spread(const std::vector<double>& values);
 
 }  // namespace pr::experiments

@@ -30,16 +30,6 @@ constexpr CsasMetric kMetrics[] = {{"direct_cosine", &CsasResult::direct_cosine}
                                    {"train_r2", &CsasResult::train_r2}};
 constexpr std::size_t kPrintedMetrics = 4;  // train_r2 is recorded only (overfitting check)
 
-CsasOptions read_csas_options(const ConfigNode& node) {
-  CsasOptions options;
-  options.lambda = node.get_double("lambda", options.lambda);
-  options.train_fraction = node.get_double("train_fraction", options.train_fraction);
-  options.seed = static_cast<std::uint64_t>(node.get_int("seed", static_cast<std::int64_t>(options.seed)));
-  node.reject_unknown();
-  if (!(options.lambda > 0)) node.fail("lambda must be > 0");
-  if (!(options.train_fraction > 0 && options.train_fraction < 1)) node.fail("train_fraction must lie in (0, 1)");
-  return options;
-}
 
 }  // namespace
 
@@ -63,21 +53,21 @@ ExperimentOutput run_tab_csas_extended(ExperimentContext& context) {
   table.columns.push_back(Column{"", {{"GT nearest-neighbor acc.", Direction::higher}}, "c", true});
 
   for (const auto& column : columns) {
-    std::vector<std::pair<std::size_t, std::size_t>> pairs;
+    std::vector<ShapePair> pairs;
     std::vector<std::vector<int>> correspondences;
     std::vector<std::size_t> shapes;
     if (column.manifest) {
-      pairs = contract::same_subject_pairs(*column.manifest, pair_count);
+      pairs = same_label_pairs(*column.manifest, pair_count);
       if (pairs.empty())
         throw DatasetError(column.manifest->name + ": no two shapes share a label, so there is no same-subject pair");
-      for (const auto& [source, target] : pairs) {
-        correspondences.push_back(contract::pair_correspondence(*column.manifest, source, target));
-        shapes.push_back(source);
-        shapes.push_back(target);
+      for (const ShapePair& pair : pairs) {
+        correspondences.push_back(contract::pair_correspondence(*column.manifest, pair.source, pair.target));
+        shapes.push_back(pair.source);
+        shapes.push_back(pair.target);
       }
       nlohmann::json listed = nlohmann::json::array();
-      for (const auto& [source, target] : pairs)
-        listed.push_back({column.manifest->shapes[source].id, column.manifest->shapes[target].id});
+      for (const ShapePair& pair : pairs)
+        listed.push_back({column.manifest->shapes[pair.source].id, column.manifest->shapes[pair.target].id});
       context.record.set("pairs_" + column.role, listed);
     }
     for (const auto& method : methods) {
@@ -102,7 +92,7 @@ ExperimentOutput run_tab_csas_extended(ExperimentContext& context) {
       {
         Progress progress("csas " + method.name + " " + column.name, pairs.size(), "pairs");
         parallel_for(pairs.size(), [&](std::size_t p) {
-          results[p] = csas(descriptors.at(pairs[p].first), descriptors.at(pairs[p].second), correspondences[p], options);
+          results[p] = csas(descriptors.at(pairs[p].source), descriptors.at(pairs[p].target), correspondences[p], options);
           progress.tick();
         });
       }
@@ -110,9 +100,9 @@ ExperimentOutput run_tab_csas_extended(ExperimentContext& context) {
       for (std::size_t m = 0; m < std::size(kMetrics); ++m) {
         std::vector<double> values;
         for (const CsasResult& r : results) values.push_back(r.*kMetrics[m].field);
-        const double mean = contract::mean_of(values);
+        const double mean = mean_spread(values).mean;
         reproduced[kMetrics[m].key] = mean;
-        reproduced[std::string(kMetrics[m].key) + "_std"] = contract::population_std(values);
+        reproduced[std::string(kMetrics[m].key) + "_std"] = mean_spread(values).std;
         if (m < kPrintedMetrics) row.cells.push_back(number_or_na(std::isfinite(mean) ? std::optional<double>(mean) : std::nullopt));
       }
       int test_pairs = 0;

@@ -15,8 +15,9 @@
 #     vertex (among ALL target vertices) is exactly the ground-truth one.
 # Then the mean over pairs (the run record also has the std and the training R^2).
 #
-# Pairs: every (i, j), i < j, of shapes with the same subject label (different poses), in manifest
-# order, and `pairs` of them spread evenly over that list. Ground truth: the manifest's gt/ files
+# Pairs: the same 20 pairs as tab:pyfm-correspondence (same_label_pairs: subjects in sorted order,
+# round-robin, the r-th pair of a subject is its poses (2r, 2r+1); on FAUST-Reg poses (0,1) and (2,3)
+# of every subject), so the CSAS and functional-map tables measure one set. Ground truth: the manifest's gt/ files
 # (shape vertex -> reference vertex), composed source -> reference -> target; identity on the
 # shared FAUST-Reg topology and on the built-in synth_faust_reg.
 #

@@ -23,7 +23,7 @@ ExperimentOutput run_tab_pyfm_bandwidth(ExperimentContext& context) {
   for (double k : config["bases"].as_doubles()) bases.push_back(static_cast<int>(k));
   const int pair_count = static_cast<int>(config["pairs"].as_int());
   const FmapProtocol protocol = read_fmap_protocol(config["matching"], config["evaluation"]);
-  const CsasOptions csas_options = read_matching_csas_options(config["csas"]);
+  const CsasOptions csas_options = read_csas_options(config["csas"]);
   for (int k : bases)
     if (k < 2 || required_eigenpairs(protocol, k) > protocol.spectrum.count)
       config["bases"].fail(fmt::format("k = {} needs 2 ≤ k and k + zoomout growth ≤ matching.spectrum.count = {}", k,

@@ -103,16 +103,16 @@ ExperimentOutput run_tab_spectral_compressibility(ExperimentContext& context) {
         used_channels.push_back(static_cast<int>(result.channels.size()));
       }
       nlohmann::json reproduced = {{"shapes", chosen.size()},
-                                   {"roughness", contract::mean_of(roughness)},
-                                   {"roughness_std", contract::population_std(roughness)},
+                                   {"roughness", mean_spread(roughness).mean},
+                                   {"roughness_std", mean_spread(roughness).std},
                                    {"channels_used", used_channels}};
-      Cell rough = Cell::number(contract::mean_of(roughness), roughness_decimals);
+      Cell rough = Cell::number(mean_spread(roughness).mean, roughness_decimals);
       row.cells.push_back(rough);
       for (std::size_t q = 0; q < ks.size(); ++q) {
-        const double mean = contract::mean_of(energy[q]);
+        const double mean = mean_spread(energy[q]).mean;
         row.cells.push_back(Cell::number(mean));
         reproduced[fmt::format("r2_{}", ks[q])] = mean;
-        reproduced[fmt::format("r2_{}_std", ks[q])] = contract::population_std(energy[q]);
+        reproduced[fmt::format("r2_{}_std", ks[q])] = mean_spread(energy[q]).std;
       }
       record_value(output, published, column, method.name, reproduced);
       table.rows.push_back(std::move(row));

@@ -58,7 +58,7 @@ ExperimentOutput run_tab_synchronized_seed_dgm(ExperimentContext& context) {
       config["policies"].fail("unknown policy '" + policy + "' (independent, synchronized)");
   const int pair_count = static_cast<int>(config["pairs"].as_int());
   const FmapProtocol protocol = read_fmap_protocol(config["matching"], config["evaluation"]);
-  const CsasOptions csas_options = read_matching_csas_options(config["csas"]);
+  const CsasOptions csas_options = read_csas_options(config["csas"]);
   ExperimentOutput output = open_table_run(context, columns);
   output.header_lines.push_back("matching protocol: " + to_json(protocol).dump());
   const nlohmann::json published = published_values(context);
