@@ -26,7 +26,7 @@ Bench& bench() {
   static Bench b = [] {
     register_paper_experiments();
     Bench made;
-    made.root = scratch("experiments_contract");
+    made.root = process_scratch("experiments_contract");
     made.options = small_benchmark_run(made.root);
     made.workspace = std::make_unique<Workspace>(made.options.workspace);
     return made;

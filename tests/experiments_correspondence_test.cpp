@@ -48,10 +48,10 @@ std::string quick_config(const std::string& module, const std::string& fit_k_lin
   return yaml;
 }
 
-// One scratch root for the whole file: the small benchmark is generated once and the spectra and
-// descriptors of the shared pairs are cached across the test cases.
+// One scratch root per process: when the whole binary runs, the small benchmark is generated once
+// and the spectra and descriptors of the shared pairs are cached across the test cases.
 const fs::path& shared_root() {
-  static const fs::path root = scratch("experiments-correspondence");
+  static const fs::path root = process_scratch("experiments-correspondence");
   return root;
 }
 

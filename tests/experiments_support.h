@@ -2,6 +2,7 @@
 // Helpers shared by the experiment test files (tests/experiments*_test.cpp): scratch folders, the
 // small built-in benchmark, running one table in-process and reading its record, YAML edits.
 #include <doctest/doctest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -34,6 +35,23 @@ inline fs::path scratch(const std::string& name) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
+}
+
+// A scratch folder that several test cases of one binary share. ctest runs every case as its own
+// process, in parallel, so the folder is private to this process (a shared name would be wiped by
+// one case while another writes into it) and removed when the process ends.
+inline fs::path process_scratch(const std::string& name) {
+  struct RemoveAtExit {
+    fs::path dir;
+    ~RemoveAtExit() {
+      std::error_code ignored;
+      fs::remove_all(dir, ignored);
+    }
+  };
+  static std::map<std::string, RemoveAtExit> folders;
+  auto [where, created] = folders.try_emplace(name);
+  if (created) where->second.dir = scratch(name + "." + std::to_string(::getpid()));
+  return where->second.dir;
 }
 
 // A small prepared dataset: ellipsoids of two aspect ratios ("class" a and b), 3 each.
