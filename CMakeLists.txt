@@ -1,6 +1,17 @@
 cmake_minimum_required(VERSION 3.18)
-# The version lives here and only here; everything else (CLI, run records, CITATION check) reads it.
-project(paper_repro VERSION 0.1.0 LANGUAGES C CXX)  # C is required: VTK (via PCL) needs MPI::MPI_C
+# The version lives in CITATION.cff and only there (with its release date): the CLI, the run records,
+# `paper_repro cite` and the source archive all read it from there through PROJECT_VERSION.
+file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/CITATION.cff PR_CFF_VERSION_LINE REGEX "^version:")
+string(REGEX REPLACE "^version:[ ]*\"?([0-9]+\\.[0-9]+\\.[0-9]+)\"?[ ]*$" "\\1" PR_VERSION "${PR_CFF_VERSION_LINE}")
+if(NOT PR_VERSION MATCHES "^[0-9]+\\.[0-9]+\\.[0-9]+$")
+  message(FATAL_ERROR "CITATION.cff: no 'version: X.Y.Z' line (found '${PR_CFF_VERSION_LINE}')")
+endif()
+file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/CITATION.cff PR_CFF_DATE_LINE REGEX "^date-released:")
+string(REGEX REPLACE "^date-released:[ ]*\"?([0-9-]+)\"?[ ]*$" "\\1" PR_RELEASE_DATE "${PR_CFF_DATE_LINE}")
+if(NOT PR_RELEASE_DATE MATCHES "^[0-9][0-9][0-9][0-9]-[0-9][0-9]-[0-9][0-9]$")
+  message(FATAL_ERROR "CITATION.cff: no 'date-released: YYYY-MM-DD' line (found '${PR_CFF_DATE_LINE}')")
+endif()
+project(paper_repro VERSION ${PR_VERSION} LANGUAGES C CXX)  # C is required: VTK (via PCL) needs MPI::MPI_C
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -104,3 +115,11 @@ add_subdirectory(src/repro)
 add_subdirectory(experiments)
 add_subdirectory(paper_repro)
 add_subdirectory(tests)
+
+# The release's source archive: `cmake --build build --target source-archive` writes
+# paper_repro-<version>.tar.gz (git archive of HEAD plus a SHA256SUMS of every file in it) and its
+# .sha256 beside it. It refuses to build if a mesh file would be in it: meshes are never distributed.
+add_custom_target(source-archive
+  COMMAND ${PROJECT_SOURCE_DIR}/scripts/source-archive.sh ${PROJECT_SOURCE_DIR} ${PROJECT_VERSION} ${CMAKE_BINARY_DIR}
+  COMMENT "source archive paper_repro-${PROJECT_VERSION}.tar.gz"
+  VERBATIM)

@@ -31,3 +31,10 @@ pr_add_test(experiments_contract LIBS pr_experiments pr_diagnostics)
 pr_add_test(experiments_probes LIBS pr_experiments pr_diagnostics)
 pr_add_test(experiments_foundation LIBS pr_experiments)
 pr_add_test(lift LIBS pr_lift pr_mesh)
+# The release's source archive (scripts/source-archive.sh); needs git and the built CLI.
+if(TARGET paper_repro)
+  add_test(NAME release:source_archive
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/release_test.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:paper_repro>
+                   ${CMAKE_BINARY_DIR}/test-scratch/release)
+  set_tests_properties(release:source_archive PROPERTIES SKIP_RETURN_CODE 77)
+endif()

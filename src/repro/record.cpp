@@ -141,6 +141,7 @@ json compute_environment_report() {
   json report;
   report["program"] = "paper_repro";
   report["version"] = build_info::kVersion;
+  report["release_date"] = build_info::kReleaseDate;
   add_git_state(report);
   report["build"] = {{"commit", build_info::kCommit},
                      {"compiler", build_info::kCompiler},
