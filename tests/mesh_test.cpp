@@ -275,14 +275,35 @@ TEST_CASE("bad inputs are rejected with the file name and a specific reason") {
   require_rejected(write_text("no_faces.off", "OFF\n4 0 0\n" + tetra), "no faces");
   require_rejected(scratch_dir() / "does_not_exist.off", "file not found");
   require_rejected(write_text("mesh.stl", "solid x\nendsolid x\n"), "unsupported file extension '.stl'");
-  require_rejected(write_text("garbage.off", "this is not a mesh\n"), "OpenMesh cannot read the file");
+  require_rejected(write_text("garbage.off", "this is not a mesh\n"), "expected an OFF header, got 'this'");
   // OpenMesh's OFF reader would report success with garbage faces here.
   require_rejected(write_text("comment.off", "OFF\n4 4 0\n# vertices\n" + tetra + tetra_faces(0)), "comment");
   require_rejected(write_text("bad_number.off", "OFF\n4 4 0\n1 1 1\n1 -1 x\n-1 1 -1\n-1 -1 1\n" + tetra_faces(0)),
                    "cannot parse coordinate 'x' of vertex 1");
   require_rejected(write_text("counts_on_header.off", "OFF 4 4 0\n" + tetra + tetra_faces(0)), "counts on the header line");
-  require_rejected(write_text("huge_count.off", "OFF\n4 2000000000 0\n" + tetra + tetra_faces(0)), "more records than");
+  require_rejected(write_text("huge_count.off", "OFF\n4 2000000000 0\n" + tetra + tetra_faces(0)), "declares 2000000000 faces, more than its remaining");
   require_rejected(write_text("short.off", "OFF\n4 4 0\n" + tetra + "3 0 1 2\n"), "unexpected end of file, expected the corner count of face 1");
+  // Counts are bounded by the file's size before OpenMesh sees them (it would allocate what they say):
+  // the first is a libFuzzer finding, 15 bytes that made OpenMesh ask for 1 GiB.
+  require_rejected(write_text("fuzz_oom.off", std::string("OFFFOl\0\0\0\0\0\0\0OF", 15)),
+                   "expected the vertex count");
+  require_rejected(write_text("huge_corners.off", "OFF\n4 1 0\n" + tetra + "1000000 0 1 2\n"),
+                   "declares 1000000 corners in face 0, more than its remaining");
+  require_rejected(write_text("binary.off", std::string("OFF BINARY\n\x04\0\0\0", 15)), "binary OFF is not supported");
+  const std::string ply_header = "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+                                 "property float z\nelement face 4\n";
+  require_rejected(write_text("huge_count.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 100000000\n"
+                                                "property float x\nelement face 0\n"
+                                                "property list uchar int vertex_indices\nend_header\n"),
+                   "declares 100000000 element records, more than its remaining 0 bytes");
+  require_rejected(write_text("int_list.ply", ply_header + "property list int int vertex_indices\nend_header\n"),
+                   "list property with a 'int' length");
+  require_rejected(write_text("no_end.ply", ply_header), "no end_header line");
+  // libFuzzer findings: OpenMesh hangs on this PLY header and crashes on a face before its vertices.
+  require_rejected(write_text("typo.ply", "ply\nformat ascii 1.0\nroperty float x\nelement face 1\nend_header\n"),
+                   "line 3: unexpected 'roperty' in the PLY header");
+  require_rejected(write_text("face_first.obj", "f 1 3 2\nv 0 0 0\nv 1 0 0\nv 0 1 0\n"),
+                   "line 1: face 0 has an invalid vertex reference '1'");
 
   TriMesh empty;
   CHECK_THROWS_AS(pr::validate_mesh(empty, "memory"), MeshError);

@@ -1,4 +1,5 @@
 #include "data/prepare.h"
+#include "data/raw_readers.h"
 
 #include <matio.h>
 
@@ -10,6 +11,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
+#include <limits>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -144,6 +146,8 @@ Eigen::MatrixX3i one_based_faces(const std::vector<double>& values, std::size_t 
   return faces;
 }
 
+}  // namespace
+
 TriMesh read_tosca_ascii(const fs::path& vert_path, const fs::path& tri_path) {
   const std::vector<double> coords = read_number_rows(vert_path, 3);
   const std::vector<double> tris = read_number_rows(tri_path, 3);
@@ -157,6 +161,8 @@ TriMesh read_tosca_ascii(const fs::path& vert_path, const fs::path& tri_path) {
   mesh.F = one_based_faces(tris, tris.size() / 3, false, tri_path);
   return mesh;
 }
+
+namespace {
 
 // ---- .mat TOSCA (matio) ------------------------------------------------------------------------
 
@@ -173,11 +179,23 @@ struct MatVarFreer {
 // Element values of a real numeric MATLAB array, converted to double (column-major order).
 std::vector<double> mat_numeric_values(const matvar_t* var, const fs::path& path, const std::string& what) {
   if (var->isComplex) throw DatasetError(path.string() + ": " + what + ": complex data is not supported");
+  // The dimensions are the file's claim; the element count must fit the bytes matio actually read
+  // (a fuzzed header declaring 2^40 elements would otherwise be read far past its buffer).
   std::size_t count = 1;
-  for (int d = 0; d < var->rank; ++d) count *= var->dims[d];
+  for (int d = 0; d < var->rank; ++d) {
+    if (var->dims[d] != 0 && count > std::numeric_limits<std::size_t>::max() / var->dims[d])
+      throw DatasetError(path.string() + ": " + what + ": dimensions overflow");
+    count *= var->dims[d];
+  }
   if (count > 0 && var->data == nullptr) throw DatasetError(path.string() + ": " + what + ": no data");
+  if (count > 0 && (var->data_size <= 0 || count > var->nbytes / static_cast<std::size_t>(var->data_size)))
+    throw DatasetError(path.string() + ": " + what + ": declares " + std::to_string(count) +
+                       " elements but holds only " + std::to_string(var->nbytes) + " bytes");
   std::vector<double> values(count);
   auto convert = [&](const auto* data) {
+    if (static_cast<std::size_t>(var->data_size) != sizeof(*data))
+      throw DatasetError(path.string() + ": " + what + ": element size " + std::to_string(var->data_size) +
+                         " does not match its class");
     for (std::size_t i = 0; i < count; ++i) values[i] = static_cast<double>(data[i]);
   };
   switch (var->class_type) {
@@ -195,6 +213,8 @@ std::vector<double> mat_numeric_values(const matvar_t* var, const fs::path& path
   }
   return values;
 }
+
+}  // namespace
 
 TriMesh read_tosca_mat(const fs::path& path) {
   std::lock_guard lock(g_matio_mutex);
@@ -248,6 +268,8 @@ TriMesh read_tosca_mat(const fs::path& path) {
   return mesh;
 }
 
+namespace {
+
 TriMesh read_raw(const RawShape& raw) {
   switch (raw.format) {
     case RawFormat::tosca_mat: return read_tosca_mat(raw.source);
@@ -289,6 +311,8 @@ int raw_index_of(const PreparedShape& shape, std::size_t kept_vertex) {
 
 // A raw .vts file: one 1-based raw vertex index per non-blank line (integral values written as
 // floats, e.g. MATLAB's "1.2300000e+02", are accepted). Returns 0-based raw indices.
+}  // namespace
+
 std::vector<int> read_vts(const fs::path& path, int raw_vertex_count, const fs::path& mesh_path) {
   std::vector<int> indices;
   for_each_nonblank_line(read_raw_text(path, ".vts file"), [&](int line_number, std::string_view line) {
@@ -309,6 +333,8 @@ std::vector<int> read_vts(const fs::path& path, int raw_vertex_count, const fs::
   if (indices.empty()) throw DatasetError(path.string() + ": empty (expected one line per template vertex)");
   return indices;
 }
+
+namespace {
 
 // Template vertex → processed vertex, following the vertices validation kept.
 std::vector<int> template_map_after_validation(const PreparedShape& prepared, const std::vector<int>& raw_targets) {

@@ -235,7 +235,6 @@ void check_off_text(std::string_view text, RawImporter& raw, const std::string& 
   TextCursor cursor{text};
   const std::string_view header = cursor.token_on_line();
   const std::string_view after_header = cursor.token_on_line();
-  if (after_header == "BINARY") return;  // binary floats: OpenMesh's values are exact
   if (!after_header.empty() && after_header[0] != '#')
     throw MeshError(source, "line 1: counts on the header line are not supported by OpenMesh's OFF reader");
   const std::size_t off_at = header.find("OFF");
@@ -290,8 +289,112 @@ void check_off_text(std::string_view text, RawImporter& raw, const std::string& 
   }
 }
 
+std::size_t ply_type_size(std::string_view type);
+
+// OpenMesh's readers trust the counts a file declares (a 15-byte OFF made it reserve 1 GiB for
+// one face's corners), so before OpenMesh runs every count is bounded by what the bytes can hold.
+void require_fits(long long count, std::size_t min_bytes_each, std::size_t bytes_left, const std::string& what,
+                  const std::string& source) {
+  if (count > 0 && static_cast<std::size_t>(count) > bytes_left / min_bytes_each)
+    throw MeshError(source, "declares " + std::to_string(count) + " " + what + ", more than its remaining " +
+                                std::to_string(bytes_left) + " bytes can hold (truncated or malformed file)");
+}
+
+void precheck_off_counts(std::string_view text, const std::string& source) {
+  TextCursor cursor{text};
+  const std::string_view header = cursor.token_on_line();
+  if (header.find("OFF") == std::string_view::npos)
+    throw MeshError(source, "line 1: expected an OFF header, got '" + std::string(header.substr(0, 32)) + "'");
+  const std::string_view after_header = cursor.token_on_line();
+  if (after_header == "BINARY")
+    throw MeshError(source, "binary OFF is not supported (its counts cannot be checked; convert it to ASCII OFF)");
+  if (!after_header.empty() && after_header[0] != '#')
+    throw MeshError(source, "line 1: counts on the header line are not supported by OpenMesh's OFF reader");
+  cursor.skip_line();
+  const int num_vertices = checked_count(cursor.token(), cursor.line, "vertex count", source);
+  const int num_faces = checked_count(cursor.token(), cursor.line, "face count", source);
+  require_fits(num_vertices, 6, text.size() - cursor.pos, "vertices", source);  // "0 0 0\n"
+  require_fits(num_faces, 8, text.size() - cursor.pos, "faces", source);        // "3 0 1 2\n"
+  cursor.skip_line();
+  for (int v = 0; v < num_vertices; ++v) {
+    cursor.token();  // crosses blank lines, as OpenMesh does
+    cursor.skip_line();
+  }
+  for (int f = 0; f < num_faces; ++f) {
+    const std::string_view token = cursor.token();
+    if (token.empty()) return;  // the full check after OpenMesh reports the missing faces
+    const int corners = checked_count(token, cursor.line, "corner count of face " + std::to_string(f), source);
+    require_fits(corners, 2, text.size() - cursor.pos, "corners in face " + std::to_string(f), source);
+    cursor.skip_line();
+  }
+}
+
+// PLY: every element count against the bytes after the header (a record takes at least one byte
+// in binary, two in ASCII), and list-valued properties only with a one-byte count (uchar/char/
+// uint8/int8), so no list can declare more entries than a record can carry.
+void precheck_ply_counts(std::string_view text, const std::string& source) {
+  TextCursor cursor{text};
+  if (cursor.token_on_line() != "ply") throw MeshError(source, "line 1: expected 'ply'");
+  std::vector<long long> counts;
+  std::vector<std::string> element_names;
+  bool ascii = true;
+  bool has_format = false;
+  bool ended = false;
+  while (!cursor.at_end()) {
+    const std::string_view keyword = cursor.token_on_line();
+    if (keyword == "end_header") {
+      cursor.skip_line();
+      ended = true;
+      break;
+    }
+    if (keyword == "format") {
+      const std::string_view format = cursor.token_on_line();
+      if (format != "ascii" && format != "binary_little_endian" && format != "binary_big_endian")
+        throw MeshError(source, line_prefix(cursor.line) + "unknown PLY format '" + std::string(format) + "'");
+      ascii = format == "ascii";
+      has_format = true;
+    } else if (keyword == "element") {
+      element_names.emplace_back(cursor.token_on_line());
+      const std::string_view count = cursor.token_on_line();
+      const std::optional<long long> value = parse_number<long long>(count);
+      if (!value || *value < 0 || *value > INT_MAX)
+        throw MeshError(source, line_prefix(cursor.line) + "invalid element count '" + std::string(count) + "'");
+      counts.push_back(*value);
+    } else if (keyword == "property") {
+      if (counts.empty()) throw MeshError(source, line_prefix(cursor.line) + "property before any element");
+      const std::string_view type = cursor.token_on_line();
+      if (type == "list") {
+        const std::string_view count_type = cursor.token_on_line();
+        if (ply_type_size(count_type) != 1)
+          throw MeshError(source, line_prefix(cursor.line) + "list property with a '" + std::string(count_type) +
+                                      "' length (only one-byte lengths such as uchar are supported)");
+        if (ply_type_size(cursor.token_on_line()) == 0)
+          throw MeshError(source, line_prefix(cursor.line) + "list property with an unknown entry type");
+      } else if (ply_type_size(type) == 0) {
+        throw MeshError(source, line_prefix(cursor.line) + "property of unknown type '" + std::string(type) + "'");
+      }
+    } else if (keyword != "comment" && keyword != "obj_info" && !keyword.empty()) {
+      // OpenMesh's PLY reader hangs on some malformed headers (a libFuzzer finding), so the header
+      // is held to the grammar before it runs.
+      throw MeshError(source, line_prefix(cursor.line) + "unexpected '" + std::string(keyword.substr(0, 32)) +
+                                  "' in the PLY header");
+    }
+    cursor.skip_line();
+  }
+  if (!ended) throw MeshError(source, "no end_header line");
+  if (!has_format) throw MeshError(source, "no format line in the PLY header");
+  if (std::find(element_names.begin(), element_names.end(), "vertex") == element_names.end() ||
+      std::find(element_names.begin(), element_names.end(), "face") == element_names.end())
+    throw MeshError(source, "the PLY header declares no vertex or no face element");
+  long long records = 0;
+  for (const long long count : counts) records += count;
+  require_fits(records, ascii ? 2 : 1, text.size() - cursor.pos, "element records", source);
+}
+
 // OBJ: "v x y z [...]" and "f a[/t[/n]] b ..." (1-based, negative = relative to the last vertex).
-void check_obj_text(std::string_view text, RawImporter& raw, const std::string& source) {
+// With raw == nullptr it only validates (before OpenMesh runs: OpenMesh's OBJ reader crashes on a
+// face that references a vertex not yet declared, a libFuzzer finding); with raw it also compares.
+void check_obj_text(std::string_view text, RawImporter* raw, const std::string& source) {
   TextCursor cursor{text};
   std::vector<std::array<double, 3>> points;
   std::vector<std::vector<int>> polygons;
@@ -302,8 +405,8 @@ void check_obj_text(std::string_view text, RawImporter& raw, const std::string& 
       const int v = static_cast<int>(points.size());
       std::array<double, 3> point{};
       for (int c = 0; c < 3; ++c) {
-        const double* openmesh_value = static_cast<std::size_t>(v) < raw.points.size()
-                                           ? &raw.points[static_cast<std::size_t>(v)][static_cast<std::size_t>(c)]
+        const double* openmesh_value = raw && static_cast<std::size_t>(v) < raw->points.size()
+                                           ? &raw->points[static_cast<std::size_t>(v)][static_cast<std::size_t>(c)]
                                            : nullptr;
         point[static_cast<std::size_t>(c)] = checked_coordinate(cursor.token_on_line(), line, v, source, openmesh_value);
       }
@@ -314,7 +417,9 @@ void check_obj_text(std::string_view text, RawImporter& raw, const std::string& 
       for (std::string_view corner = cursor.token_on_line(); !corner.empty(); corner = cursor.token_on_line()) {
         const std::string_view position = corner.substr(0, corner.find('/'));
         const std::optional<long long> index = parse_number<long long>(position);
-        if (!index || *index == 0 || *index > INT_MAX || *index < -static_cast<long long>(points.size()))
+        // Only vertices declared above: OpenMesh reads past its vertex list on a forward reference.
+        if (!index || *index == 0 || *index > static_cast<long long>(points.size()) ||
+            *index < -static_cast<long long>(points.size()))
           throw MeshError(source, line_prefix(line) + "face " + std::to_string(f) + " has an invalid vertex reference '" +
                                       std::string(corner) + "'");
         const long long zero_based = *index > 0 ? *index - 1 : static_cast<long long>(points.size()) + *index;
@@ -331,10 +436,11 @@ void check_obj_text(std::string_view text, RawImporter& raw, const std::string& 
     }
     cursor.skip_line();
   }
-  require_vertex_count(raw, static_cast<int>(points.size()), source);
-  require_face_count(raw, static_cast<int>(polygons.size()), source);
-  if (polygons != raw.polygons) throw MeshError(source, "OpenMesh read the faces differently (malformed file?)");
-  raw.points = std::move(points);
+  if (!raw) return;
+  require_vertex_count(*raw, static_cast<int>(points.size()), source);
+  require_face_count(*raw, static_cast<int>(polygons.size()), source);
+  if (polygons != raw->polygons) throw MeshError(source, "OpenMesh read the faces differently (malformed file?)");
+  raw->points = std::move(points);
 }
 
 // Size in bytes of a PLY scalar type, 0 when unknown.
@@ -470,6 +576,10 @@ TriMesh read_mesh(const std::filesystem::path& path) {
   }
   if (text.empty()) throw MeshError(source, "file is empty");
 
+  if (extension == ".off") precheck_off_counts(text, source);
+  if (extension == ".ply") precheck_ply_counts(text, source);
+  if (extension == ".obj") check_obj_text(text, nullptr, source);
+
   RawImporter raw(source, text.size());
   {
     // OpenMesh's IOManager is a singleton whose reader modules keep per-read state in mutable
@@ -481,7 +591,7 @@ TriMesh read_mesh(const std::filesystem::path& path) {
       throw MeshError(source, "OpenMesh cannot read the file (malformed or unsupported " + extension.substr(1) + " content)");
   }
   if (extension == ".off") check_off_text(text, raw, source);
-  if (extension == ".obj") check_obj_text(text, raw, source);
+  if (extension == ".obj") check_obj_text(text, &raw, source);
   if (extension == ".ply") check_ply_text(text, raw, source);
 
   TriMesh mesh;
