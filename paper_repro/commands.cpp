@@ -205,7 +205,9 @@ int cache_command(const GlobalOptions& global, const std::string& action) {
     std::vector<std::string> corrupt;
     const std::size_t ok = cache.verify_all(&corrupt);
     for (const auto& path : corrupt) std::cout << "corrupt: " << path << "\n";
-    std::cout << ok << " entries ok, " << corrupt.size() << " corrupt\n";
+    const std::size_t orphans = cache.remove_orphaned_temporaries();
+    std::cout << ok << " entries ok, " << corrupt.size() << " corrupt, " << orphans
+              << " temporary files of interrupted runs removed\n";
     return corrupt.empty() ? 0 : 1;
   }
   std::cout << "cache: " << cache.root().string() << "\n";

@@ -7,6 +7,12 @@
 #include <vector>
 
 #include <nlohmann/json.hpp>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <thread>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -51,6 +57,45 @@ fs::path scratch(const std::string& name) {
 
 // Small synthetic benchmark so the end-to-end runs take seconds, not minutes.
 const std::string kSmall = "--synthetic-size small --quiet ";
+
+std::size_t count_entries(const fs::path& cache_dir) {
+  std::size_t count = 0;
+  std::error_code ec;
+  if (!fs::exists(cache_dir / "entries", ec)) return 0;
+  for (const auto& entry : fs::recursive_directory_iterator(cache_dir / "entries", ec))
+    if (entry.is_regular_file() && entry.path().extension() == ".bin") ++count;
+  return count;
+}
+
+// Starts paper_repro with `arguments` (no shell), waits until its cache holds `entries` entries,
+// then kills it with SIGKILL: the interruption a user's Ctrl-\ or a scheduler's time limit makes.
+// Returns false if the run ended on its own first.
+bool run_and_kill(const std::vector<std::string>& arguments, const fs::path& cache_dir, std::size_t entries) {
+  std::vector<char*> argv;
+  std::string program = PR_CLI_PATH;
+  argv.push_back(program.data());
+  std::vector<std::string> copies = arguments;
+  for (std::string& argument : copies) argv.push_back(argument.data());
+  argv.push_back(nullptr);
+  const pid_t child = fork();
+  REQUIRE(child >= 0);
+  if (child == 0) {
+    std::freopen("/dev/null", "w", stdout);
+    std::freopen("/dev/null", "w", stderr);
+    execv(PR_CLI_PATH, argv.data());
+    _exit(127);
+  }
+  while (true) {
+    int status = 0;
+    if (waitpid(child, &status, WNOHANG) == child) return false;
+    if (count_entries(cache_dir) >= entries) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  kill(child, SIGKILL);
+  int status = 0;
+  waitpid(child, &status, 0);
+  return WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL;
+}
 
 }  // namespace
 
@@ -125,6 +170,56 @@ TEST_CASE("tab:fair-vlad is byte-identical across runs, thread counts and a warm
   CHECK(record.find("\"config_sha256\"") != std::string::npos);
   CHECK(record.find("\"cache\"") != std::string::npos);
   CHECK(record.find("\"hits\"") != std::string::npos);
+}
+
+TEST_CASE("a run killed mid-way resumes with no corrupt cache entry and the same table") {
+  const fs::path dir = scratch("resume");
+  const std::string data = "--data-root " + (dir / "data").string() + " ";
+  const Outcome reference = run(kSmall + data + "--cache-dir " + (dir / "reference-cache").string() + " --out " +
+                                (dir / "reference-out").string() + " table tab:native");
+  REQUIRE_MESSAGE(reference.exit_code == 0, reference.output);
+  const std::size_t all_entries = count_entries(dir / "reference-cache");
+  REQUIRE(all_entries > 40);
+
+  // Killed once about a third of the entries are written, while descriptors are being extracted.
+  const fs::path cache = dir / "cache";
+  const bool killed = run_and_kill({"--synthetic-size", "small", "--quiet", "--data-root", (dir / "data").string(),
+                                    "--cache-dir", cache.string(), "--out", (dir / "out").string(), "table", "tab:native"},
+                                   cache, all_entries / 3);
+  REQUIRE(killed);
+  const std::size_t entries_at_kill = count_entries(cache);
+  CHECK(entries_at_kill < all_entries);
+  CHECK_FALSE(fs::exists(dir / "out" / "tables" / "tab_native.tex"));  // no table from a killed run
+
+  // Every entry the killed run left is whole, and the next run finishes the job from them.
+  const Outcome check = run("--cache-dir " + cache.string() + " cache verify");
+  CHECK_MESSAGE(check.exit_code == 0, check.output);
+  CHECK(check.output.find(" 0 corrupt") != std::string::npos);
+  const Outcome resumed = run(kSmall + data + "--cache-dir " + cache.string() + " --out " + (dir / "out").string() +
+                              " table tab:native");
+  REQUIRE_MESSAGE(resumed.exit_code == 0, resumed.output);
+  CHECK(slurp(dir / "out" / "tables" / "tab_native.tex") == slurp(dir / "reference-out" / "tables" / "tab_native.tex"));
+  // Same entries as the uninterrupted run: none lost, none duplicated, none corrupt, no debris.
+  CHECK(count_entries(cache) == all_entries);
+  const Outcome final_check = run("--cache-dir " + cache.string() + " cache verify");
+  CHECK(final_check.output.find(std::to_string(all_entries) + " entries ok, 0 corrupt, 0 temporary") != std::string::npos);
+  for (const auto& entry : fs::recursive_directory_iterator(cache))
+    CHECK_MESSAGE(entry.path().filename().string().find(".tmp.") == std::string::npos, entry.path().string());
+}
+
+TEST_CASE("cache verify removes temporary files of writers that no longer run, and keeps a live writer's") {
+  const fs::path dir = scratch("orphans");
+  const fs::path shard = dir / "cache" / "entries" / "spectrum" / "ab";
+  fs::create_directories(shard);
+  // A pid far above any this machine hands out stands for a killed writer; our own pid for a live one.
+  std::ofstream(shard / "abcd.bin.tmp.2147483000.0") << "half";
+  const std::string live = "abce.bin.tmp." + std::to_string(getpid()) + ".0";
+  std::ofstream(shard / live) << "in progress";
+  const Outcome out = run("--cache-dir " + (dir / "cache").string() + " cache verify");
+  CHECK_MESSAGE(out.exit_code == 0, out.output);
+  CHECK(out.output.find("0 entries ok, 0 corrupt, 1 temporary files of interrupted runs removed") != std::string::npos);
+  CHECK_FALSE(fs::exists(shard / "abcd.bin.tmp.2147483000.0"));
+  CHECK(fs::exists(shard / live));
 }
 
 TEST_CASE("cite prints BibTeX for the software and the paper") {

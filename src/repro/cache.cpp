@@ -1,7 +1,11 @@
 #include "repro/cache.h"
 
+#include <signal.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <cctype>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -271,6 +275,28 @@ std::size_t Cache::verify_all(std::vector<std::string>* corrupt_paths) const {
     }
   }
   return ok;
+}
+
+std::size_t Cache::remove_orphaned_temporaries() const {
+  std::error_code ec;
+  if (!fs::is_directory(root_, ec)) return 0;
+  std::vector<fs::path> orphans;
+  for (const auto& entry : fs::recursive_directory_iterator(root_)) {
+    if (!entry.is_regular_file()) continue;
+    const std::string name = entry.path().filename().string();
+    const std::size_t marker = name.find(".bin.tmp.");
+    if (marker == std::string::npos) continue;
+    const std::string rest = name.substr(marker + 9);  // "<pid>.<n>"
+    long long pid = 0;
+    const auto [end, parse_error] = std::from_chars(rest.data(), rest.data() + rest.size(), pid);
+    if (parse_error != std::errc() || end == rest.data() || *end != '.' || pid <= 0) continue;
+    const bool alive = ::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM;
+    if (!alive) orphans.push_back(entry.path());
+  }
+  std::size_t removed = 0;
+  for (const auto& path : orphans)
+    if (fs::remove(path, ec)) ++removed;
+  return removed;
 }
 
 void Cache::clear() {

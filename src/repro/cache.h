@@ -53,6 +53,11 @@ class Cache {
   struct Usage { std::string stage; std::size_t entries = 0; std::uintmax_t bytes = 0; };
   std::vector<Usage> usage() const;
   std::size_t verify_all(std::vector<std::string>* corrupt_paths = nullptr) const;  // returns #ok
+  // Removes the temporary files (<entry>.bin.tmp.<pid>.<n>) of writers that no longer run, i.e.
+  // processes killed between writing and renaming; returns how many. Entries themselves are never
+  // half-written (rename is atomic), so these are the only debris an interrupted run leaves.
+  // Liveness is judged on this host: on a cache shared across machines, run it with no writers.
+  std::size_t remove_orphaned_temporaries() const;
   void clear();
 
  private:
