@@ -3,6 +3,10 @@
 #include <fmt/core.h>
 #include <yaml-cpp/yaml.h>
 
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <fstream>
 #include <iostream>
 #include <optional>
 
@@ -14,6 +18,7 @@
 #include "repro/cache.h"
 #include "repro/record.h"
 #include "repro/registry.h"
+#include "repro/paper.h"
 #include "repro/verify.h"
 #include "core/fs.h"
 
@@ -148,6 +153,101 @@ int verify_command(const GlobalOptions& global, const VerifyOptions& verify) {
     std::cout << "verify: markdown " << verify.markdown << "\n";
   }
   return verify.strict && !report.passed() ? 1 : 0;
+}
+
+namespace {
+
+std::filesystem::path default_paper_path() {
+  if (const char* env = std::getenv("PAPER_REPRO_PAPER"); env && *env) return env;
+  return std::filesystem::path(build_info::kSourceDir) / "paper" / "paper.tex";
+}
+
+bool have_program(const std::string& name) {
+  return std::system(("command -v " + name + " > /dev/null 2>&1").c_str()) == 0;
+}
+
+// The "! ..." error lines of a LaTeX log (what a user needs to see first), at most `limit`.
+std::string latex_errors(const std::filesystem::path& log, int limit) {
+  std::ifstream in(log);
+  std::string line, errors;
+  int found = 0;
+  while (found < limit && std::getline(in, line))
+    if (line.rfind("! ", 0) == 0 || line.find(".tex:") != std::string::npos) {
+      errors += "  " + line + "\n";
+      ++found;
+    }
+  return errors;
+}
+
+}  // namespace
+
+int paper_command(const GlobalOptions& global, const PaperOptions& paper) {
+  namespace fs = std::filesystem;
+  const fs::path source = paper.paper.empty() ? default_paper_path() : paper.paper;
+  if (!fs::exists(source)) throw InvalidInputError(source.string() + ": paper source not found (--paper FILE)");
+  RunOptions options = run_options(global);
+  options.datasets = paper.datasets;
+  const fs::path out_dir = options.output_dir;
+  auto output_of = [&](const std::string& label, const std::string& kind) {
+    return out_dir / (kind == "table" ? "tables" : "figures") / (module_name(label) + (kind == "table" ? ".tex" : ".pdf"));
+  };
+  // Regenerate what is missing first (unless --no-run), in catalogue order, as `all` would.
+  if (!paper.no_run) {
+    std::optional<Workspace> workspace;
+    for (const auto& entry : paper_catalogue()) {
+      if (!entry.in_paper || !is_implemented(entry.label) || fs::exists(output_of(entry.label, entry.kind))) continue;
+      if (!workspace) workspace.emplace(options.workspace);
+      if (!ran_in_this_process(entry.label, options, *workspace)) print_result(run_experiment(entry.label, options, *workspace));
+    }
+  }
+  const PaperAssembly assembly =
+      assemble_paper(read_file(source), source.string(), [&](const std::string& label, const std::string& kind) {
+        std::optional<std::string> file;
+        if (fs::exists(output_of(label, kind)))
+          file = (fs::path("..") / (kind == "table" ? "tables" : "figures") / output_of(label, kind).filename()).string();
+        return file;
+      });
+  const fs::path paper_dir = out_dir / "paper";
+  const fs::path assembled = paper_dir / "paper.tex";
+  write_file_atomic(assembled, "% Assembled by paper_repro " + std::string(build_info::kVersion) + " from " +
+                                   source.filename().string() + ": " + std::to_string(assembly.replaced.size()) +
+                                   " tables/figures regenerated, " + std::to_string(assembly.kept.size()) +
+                                   " as published.\n" + assembly.tex);
+  std::cout << fmt::format("paper: {} ({} regenerated, {} as published", assembled.string(), assembly.replaced.size(),
+                           assembly.kept.size());
+  if (!assembly.kept.empty()) {
+    std::string kept;
+    for (const auto& label : assembly.kept) kept += (kept.empty() ? ": " : ", ") + label;
+    std::cout << kept;
+  }
+  std::cout << ")\n";
+  if (paper.no_compile) return 0;
+  if (!have_program("latexmk"))
+    throw InvalidInputError("latexmk not found: install it with scripts/setup-debian.sh (latexmk, texlive-latex-recommended, "
+                            "texlive-latex-extra) or use the Docker image, or pass --no-compile");
+  // The paper's bibliography is not part of its .tex: .bib files beside the source are used when
+  // present, otherwise BibTeX is skipped and citations print as [?].
+  bool have_bib = false;
+  for (const auto& entry : fs::directory_iterator(source.parent_path().empty() ? fs::path(".") : source.parent_path()))
+    if (entry.path().extension() == ".bib") {
+      fs::copy_file(entry.path(), paper_dir / entry.path().filename(), fs::copy_options::overwrite_existing);
+      have_bib = true;
+    }
+  if (!have_bib) {
+    // An empty bibliography stands in, so latexmk does not keep asking for BibTeX's output.
+    log_warning("paper: no .bib file beside " + source.string() + ": BibTeX skipped, citations print as [?]");
+    write_file_atomic(paper_dir / "paper.bbl", "\\begin{thebibliography}{0}\n\\end{thebibliography}\n");
+  }
+  const fs::path log = paper_dir / "latexmk.log";
+  const std::string command = "cd '" + paper_dir.string() + "' && latexmk -pdf " + (have_bib ? "" : "-bibtex- ") +
+                              "-interaction=nonstopmode -halt-on-error -file-line-error paper.tex > '" +
+                              log.filename().string() + "' 2>&1";
+  const int status = std::system(command.c_str());
+  if (status != 0 || !fs::exists(paper_dir / "paper.pdf"))
+    throw std::runtime_error(assembled.string() + ": latexmk failed (log: " + log.string() + ", " +
+                             (paper_dir / "paper.log").string() + ")\n" + latex_errors(paper_dir / "paper.log", 5));
+  std::cout << "paper: " << (paper_dir / "paper.pdf").string() << "\n";
+  return 0;
 }
 
 int data_prepare(const GlobalOptions& global, const std::string& name, const std::string& raw, bool overwrite) {

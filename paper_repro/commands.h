@@ -48,5 +48,12 @@ struct VerifyOptions {
 };
 int verify_command(const GlobalOptions& global, const VerifyOptions& options);
 int bench_command(const GlobalOptions& global, const BenchOptions& options);
+struct PaperOptions {
+  std::filesystem::path paper;   // the paper's LaTeX (default: $PAPER_REPRO_PAPER or paper/paper.tex)
+  std::vector<std::string> datasets;
+  bool no_run = false;           // assemble only what is already generated
+  bool no_compile = false;       // write the assembled .tex, do not run latexmk
+};
+int paper_command(const GlobalOptions& global, const PaperOptions& options);
 
 }  // namespace pr::cli

@@ -112,6 +112,14 @@ int main(int argc, char** argv) {
   verify->add_flag("--no-run", verify_options.no_run, "never run an experiment; a missing record is reported");
   verify->add_option("--datasets", verify_datasets, "dataset names for the runs verify starts (as for table)");
 
+  pr::cli::PaperOptions paper_options;
+  std::string paper_datasets;
+  auto* paper = app.add_subcommand("paper", "assemble the paper's LaTeX with the generated tables and figures, and compile it");
+  paper->add_option("--paper", paper_options.paper, "the paper's LaTeX source (default: $PAPER_REPRO_PAPER or paper/paper.tex)");
+  paper->add_flag("--no-run", paper_options.no_run, "use only outputs already generated; never run an experiment");
+  paper->add_flag("--no-compile", paper_options.no_compile, "write the assembled .tex without running latexmk");
+  paper->add_option("--datasets", paper_datasets, "dataset names for the runs it starts (as for table)");
+
   pr::cli::BenchOptions bench_options;
   auto* bench = app.add_subcommand("bench", "time the hot stages against their bare lower bounds");
   bench->add_option("--mesh", bench_options.mesh, "mesh to time (default: a 6,890-vertex synthetic humanoid)");
@@ -149,6 +157,10 @@ int main(int argc, char** argv) {
       return pr::cli::verify_command(global, verify_options);
     }
     if (*bench) return pr::cli::bench_command(global, bench_options);
+    if (*paper) {
+      paper_options.datasets = split_list(paper_datasets);
+      return pr::cli::paper_command(global, paper_options);
+    }
   } catch (const pr::InvalidInputError& e) {
     std::fprintf(stderr, "paper_repro: error: %s\n", e.what());
     return 2;

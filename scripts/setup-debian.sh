@@ -10,7 +10,10 @@ PACKAGES=(
   libyaml-cpp-dev libceres-dev doctest-dev libcli11-dev libfmt-dev nlohmann-json3-dev
   libtbb-dev libmatio-dev libbenchmark-dev
   gnuplot-nox xvfb xauth libcairo2-dev
+  latexmk texlive-latex-recommended texlive-latex-extra
 )
+# latexmk and TeX: `paper_repro paper` compiles the paper with the generated tables (placeins is
+# in texlive-latex-extra). clang (for scripts/fuzz.sh) is installed by that script when used.
 
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi

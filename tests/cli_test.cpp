@@ -222,6 +222,33 @@ TEST_CASE("cache verify removes temporary files of writers that no longer run, a
   CHECK(fs::exists(shard / live));
 }
 
+TEST_CASE("paper assembles the paper with the generated tables, which compile in its own preamble") {
+  const fs::path dir = scratch("paper");
+  const std::string common = kSmall + "--data-root " + (dir / "data").string() + " --cache-dir " +
+                             (dir / "cache").string() + " --out " + (dir / "out").string() + " ";
+  // A text-cell table with paragraph columns and a numeric one; both define the \best/\second macros.
+  for (const char* label : {"tab:positioning", "tab:datasets"}) {
+    const Outcome table = run(common + "table " + label);
+    REQUIRE_MESSAGE(table.exit_code == 0, table.output);
+  }
+  const bool have_latexmk = std::system("command -v latexmk > /dev/null 2>&1") == 0;
+  const Outcome paper = run(common + "paper --no-run" + (have_latexmk ? "" : " --no-compile"));
+  REQUIRE_MESSAGE(paper.exit_code == 0, paper.output);
+  CHECK(paper.output.find("(2 regenerated, 36 as published") != std::string::npos);
+  const std::string tex = slurp(dir / "out" / "paper" / "paper.tex");
+  CHECK(tex.find("\\input{../tables/tab_positioning.tex}") != std::string::npos);
+  CHECK(tex.find("\\input{../tables/tab_datasets.tex}") != std::string::npos);
+  CHECK(tex.find("\\usepackage{booktabs,array,microtype}") != std::string::npos);  // the paper's own preamble
+  if (have_latexmk) {
+    CHECK(fs::file_size(dir / "out" / "paper" / "paper.pdf") > 10000);
+  } else {
+    MESSAGE("latexmk not installed: the assembled paper was not compiled (scripts/setup-debian.sh installs it)");
+  }
+  const Outcome missing = run(common + "paper --no-run --paper " + (dir / "nope.tex").string());
+  CHECK(missing.exit_code == 2);
+  CHECK(missing.output.find("nope.tex: paper source not found") != std::string::npos);
+}
+
 TEST_CASE("cite prints BibTeX for the software and the paper") {
   const Outcome out = run("cite");
   CHECK(out.exit_code == 0);

@@ -15,6 +15,7 @@
 #include "core/fs.h"
 #include "repro/cache.h"
 #include "repro/config.h"
+#include "repro/paper.h"
 #include "repro/record.h"
 #include "repro/table.h"
 #include "repro/verify.h"
@@ -577,4 +578,65 @@ TEST_CASE("verify names the convention that comes nearest a failed fair-VLAD cel
     if (cell.row == "DGM") CHECK(cell.note == "nearest convention: zscore_scope = dataset: 0.3650");
     if (cell.row == "HKS") CHECK(cell.note.empty());  // the alternative is further from the paper than the used setting
   }
+}
+
+TEST_CASE("assemble_paper replaces regenerated tables and figures and keeps the rest of the paper verbatim") {
+  const std::string paper = R"(\documentclass{article}
+\begin{document}
+Intro.
+\begin{table}[t]
+\caption{Published A.}
+\label{tab:a}
+\begin{tabular}{l}old A\end{tabular}
+\end{table}
+\begin{table}[t]
+\refstepcounter{algorithm}
+\label{alg:x}
+\begin{tabular}{l}algorithm\end{tabular}
+\end{table}
+\begin{table*}[!htbp]
+\label{tab:b}
+\begin{tabular}{l}old B\end{tabular}
+\end{table*}
+\begin{figure}[t]
+  \includegraphics[width=\linewidth]{ }
+  \caption{F.}
+  \label{fig:f}
+\end{figure}
+\begin{figure}[t]
+  \includegraphics{ }
+  \label{fig:g}
+\end{figure}
+Outro.
+\end{document}
+)";
+  std::vector<std::pair<std::string, std::string>> asked;
+  const PaperAssembly assembly = assemble_paper(paper, "paper.tex", [&](const std::string& label, const std::string& kind) {
+    asked.emplace_back(label, kind);
+    std::optional<std::string> file;
+    if (label == "tab:a") file = "../tables/tab_a.tex";
+    if (label == "fig:f") file = "../figures/fig_f.pdf";
+    return file;
+  });
+  // The algorithm float is not a paper table: it is never asked about and stays as it is.
+  CHECK(asked == std::vector<std::pair<std::string, std::string>>{
+                     {"tab:a", "table"}, {"tab:b", "table"}, {"fig:f", "figure"}, {"fig:g", "figure"}});
+  CHECK(assembly.replaced == std::vector<std::string>{"tab:a", "fig:f"});
+  CHECK(assembly.kept == std::vector<std::string>{"tab:b", "fig:g"});
+  const std::string& tex = assembly.tex;
+  CHECK(tex.find("\\input{../tables/tab_a.tex}") != std::string::npos);
+  CHECK(tex.find("old A") == std::string::npos);  // the whole published float is replaced
+  CHECK(tex.find("Published A.") == std::string::npos);
+  CHECK(tex.find("\\begin{tabular}{l}old B\\end{tabular}") != std::string::npos);
+  CHECK(tex.find("\\refstepcounter{algorithm}\n\\label{alg:x}") != std::string::npos);
+  CHECK(tex.find("\\includegraphics[width=\\linewidth]{../figures/fig_f.pdf}") != std::string::npos);
+  CHECK(tex.find("\\caption{F.}") != std::string::npos);  // a figure keeps its caption
+  CHECK(tex.find("fig:g: not regenerated") != std::string::npos);
+  CHECK(tex.find("\\includegraphics{ }") == std::string::npos);  // no empty file name is left to fail
+  CHECK(tex.find("Outro.\n\\end{document}") != std::string::npos);
+  CHECK(tex.substr(0, 40) == paper.substr(0, 40));
+
+  CHECK_THROWS_WITH_AS(assemble_paper("\\begin{table}\\label{tab:a}", "broken.tex",
+                                      [](const std::string&, const std::string&) { return std::optional<std::string>(); }),
+                       doctest::Contains("broken.tex: \\begin{table} at offset 0 is never closed"), InvalidInputError);
 }
