@@ -24,6 +24,11 @@ endif()
 set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
 set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g -DNDEBUG")
 option(PR_WERROR "Treat warnings as errors" OFF)
+# Fuzz build (scripts/fuzz.sh): clang, libFuzzer harnesses only (tests/fuzz), nothing else built.
+option(PR_FUZZ "Build the libFuzzer harnesses of tests/fuzz (needs clang)" OFF)
+if(PR_FUZZ AND NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "PR_FUZZ=ON needs clang: configure with -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang")
+endif()
 set(PR_WARNINGS -Wall -Wextra)
 if(PR_WERROR)
   list(APPEND PR_WARNINGS -Werror)
@@ -91,6 +96,11 @@ if(EXISTS ${PR_CGAL_DATA_TARBALL} AND NOT EXISTS ${PR_CGAL_DATA_DIR}/.extracted)
 endif()
 
 include(cmake/modules.cmake)
+
+if(PR_FUZZ)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 
 enable_testing()
 include(doctest)

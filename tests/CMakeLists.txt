@@ -38,3 +38,5 @@ if(TARGET paper_repro)
                    ${CMAKE_BINARY_DIR}/test-scratch/release)
   set_tests_properties(release:source_archive PROPERTIES SKIP_RETURN_CODE 77)
 endif()
+# Fuzz harnesses: corpus/regression replays as ctests (libFuzzer binaries with -DPR_FUZZ=ON).
+add_subdirectory(fuzz)

@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <functional>
 #include <limits>
+#include <cstring>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -138,7 +139,7 @@ Eigen::MatrixX3i one_based_faces(const std::vector<double>& values, std::size_t 
   for (std::size_t r = 0; r < rows; ++r)
     for (int c = 0; c < 3; ++c) {
       const double value = column_major ? values[static_cast<std::size_t>(c) * rows + r] : values[r * 3 + c];
-      if (value != static_cast<double>(static_cast<long long>(value)) || value < 1 || value > 2147483647.0)
+      if (!(value >= 1 && value <= 2147483647.0) || value != std::floor(value))  // range first: no UB cast
         throw DatasetError(source.string() + ": triangle " + std::to_string(r) +
                            ": expected 1-based integer vertex indices, got " + std::to_string(value));
       faces(static_cast<Eigen::Index>(r), c) = static_cast<int>(value) - 1;
@@ -216,7 +217,67 @@ std::vector<double> mat_numeric_values(const matvar_t* var, const fs::path& path
 
 }  // namespace
 
+// MAT-file level 5 structure, checked before matio parses it: every data element (and, inside an
+// uncompressed array, every sub-element) must fit in its parent, and an array may not declare more
+// elements than it has bytes. matio trusts these sizes (a fuzzed 640-byte file made it allocate
+// 8.5 GB). Compressed elements are checked only at the top level; matio inflates them itself.
+void check_mat5_structure(const std::string& bytes, const fs::path& path) {
+  if (bytes.size() < 128) throw DatasetError(path.string() + ": too short for a MATLAB 5 .mat file");
+  if (bytes[124] == 0 && bytes[125] == 0 && bytes[126] == 0 && bytes[127] == 0)
+    throw DatasetError(path.string() + ": MATLAB 4 .mat files are not supported (save with -v6 or -v7)");
+  const bool swap = bytes[126] == 'M' && bytes[127] == 'I';
+  if (!swap && !(bytes[126] == 'I' && bytes[127] == 'M'))
+    throw DatasetError(path.string() + ": not a MATLAB 5/7 .mat file (no endian indicator)");
+  auto u32 = [&](std::size_t at) {
+    std::uint32_t value = 0;
+    std::memcpy(&value, bytes.data() + at, 4);
+    return swap ? __builtin_bswap32(value) : value;
+  };
+  constexpr std::uint32_t kMatrix = 14, kCompressed = 15, kInt32 = 5;
+  std::function<void(std::size_t, std::size_t, int)> walk = [&](std::size_t begin, std::size_t end, int depth) {
+    if (depth > 16) throw DatasetError(path.string() + ": arrays nested deeper than 16 levels");
+    std::size_t at = begin;
+    int sub_element = 0;
+    while (at + 8 <= end) {
+      const std::uint32_t word = u32(at);
+      std::uint32_t type = word, size = 0;
+      std::size_t data = at + 8, next = 0;
+      if (word >> 16) {  // small data element: size and type in one word, data in the next four bytes
+        type = word & 0xffff;
+        size = word >> 16;
+        data = at + 4;
+        if (size > 4) throw DatasetError(path.string() + ": malformed small data element at byte " + std::to_string(at));
+        next = at + 8;
+      } else {
+        size = u32(at + 4);
+        if (size > end - data)
+          throw DatasetError(path.string() + ": data element at byte " + std::to_string(at) + " declares " +
+                             std::to_string(size) + " bytes, more than its container holds");
+        next = data + (type == kCompressed ? size : (size + 7) / 8 * 8);
+      }
+      if (depth > 0 && sub_element == 0 && (type != 6 || size != 8))  // array flags: two uint32, as matio reads them
+        throw DatasetError(path.string() + ": malformed array flags at byte " + std::to_string(at));
+      if (depth > 0 && sub_element == 1) {  // dimensions: their product is bounded by the array's bytes
+        if (type != kInt32 || size % 4 != 0 || size < 8)
+          throw DatasetError(path.string() + ": malformed array dimensions at byte " + std::to_string(at));
+        std::uint64_t elements = 1;
+        for (std::size_t d = 0; d < size / 4; ++d) {
+          elements *= u32(data + 4 * d);
+          if (elements > end - begin)
+            throw DatasetError(path.string() + ": array at byte " + std::to_string(begin) +
+                               " declares more elements than its " + std::to_string(end - begin) + " bytes can hold");
+        }
+      }
+      if (type == kMatrix) walk(data, data + size, depth + 1);
+      ++sub_element;
+      at = std::min(next, end);
+    }
+  };
+  walk(128, bytes.size(), 0);
+}
+
 TriMesh read_tosca_mat(const fs::path& path) {
+  check_mat5_structure(read_raw_text(path, ".mat file"), path);
   std::lock_guard lock(g_matio_mutex);
   std::unique_ptr<mat_t, MatFileCloser> mat(Mat_Open(path.c_str(), MAT_ACC_RDONLY));
   if (!mat) throw DatasetError(path.string() + ": cannot open as a MATLAB .mat file");

@@ -231,7 +231,9 @@ void require_face_count(const RawImporter& raw, int expected, const std::string&
 }
 
 // ASCII OFF: "[ST][C][N]OFF", then "#V #F #E", #V vertex lines, #F lines "n i1 .. in [colour]".
-void check_off_text(std::string_view text, RawImporter& raw, const std::string& source) {
+// With raw == nullptr it only validates, before OpenMesh runs: OpenMesh's OFF reader hangs or
+// allocates without bound on malformed faces (libFuzzer findings), so it only sees files that parse.
+void check_off_text(std::string_view text, RawImporter* raw, const std::string& source) {
   TextCursor cursor{text};
   const std::string_view header = cursor.token_on_line();
   const std::string_view after_header = cursor.token_on_line();
@@ -249,21 +251,22 @@ void check_off_text(std::string_view text, RawImporter& raw, const std::string& 
   const int num_faces = checked_count(token, cursor.line, "face count", source);
   token = cursor.token();
   checked_count(token, cursor.line, "edge count", source);
-  require_vertex_count(raw, num_vertices, source);
+  if (raw) require_vertex_count(*raw, num_vertices, source);
 
   for (int v = 0; v < num_vertices; ++v) {
-    auto& point = raw.points[static_cast<std::size_t>(v)];
+    std::array<double, 3> scratch{};
+    auto& point = raw ? raw->points[static_cast<std::size_t>(v)] : scratch;
     for (int c = 0; c < 3; ++c) {
       token = cursor.token();
       point[static_cast<std::size_t>(c)] =
-          checked_coordinate(token, cursor.line, v, source, &point[static_cast<std::size_t>(c)]);
+          checked_coordinate(token, cursor.line, v, source, raw ? &point[static_cast<std::size_t>(c)] : nullptr);
     }
     if (has_normals)
       for (int c = 0; c < 3; ++c) cursor.token();
     cursor.skip_line();  // colours / texture coordinates
   }
 
-  require_face_count(raw, num_faces, source);
+  if (raw) require_face_count(*raw, num_faces, source);
   for (int f = 0; f < num_faces; ++f) {
     token = cursor.token();
     const int line = cursor.line;
@@ -284,7 +287,7 @@ void check_off_text(std::string_view text, RawImporter& raw, const std::string& 
                                     std::to_string(f) + " (face colours need a COFF header)");
     }
     cursor.skip_line();
-    if (polygon != raw.polygons[static_cast<std::size_t>(f)])
+    if (raw && polygon != raw->polygons[static_cast<std::size_t>(f)])
       throw MeshError(source, line_prefix(line) + "OpenMesh read face " + std::to_string(f) + " differently (malformed file?)");
   }
 }
@@ -335,8 +338,13 @@ void precheck_off_counts(std::string_view text, const std::string& source) {
 void precheck_ply_counts(std::string_view text, const std::string& source) {
   TextCursor cursor{text};
   if (cursor.token_on_line() != "ply") throw MeshError(source, "line 1: expected 'ply'");
+  struct Field {
+    std::size_t size = 0;        // scalar, or a list's entry size
+    bool is_list = false;
+  };
   std::vector<long long> counts;
   std::vector<std::string> element_names;
+  std::vector<std::vector<Field>> fields;  // per element
   bool ascii = true;
   bool has_format = false;
   bool ended = false;
@@ -353,6 +361,7 @@ void precheck_ply_counts(std::string_view text, const std::string& source) {
         throw MeshError(source, line_prefix(cursor.line) + "unknown PLY format '" + std::string(format) + "'");
       ascii = format == "ascii";
       has_format = true;
+      if (cursor.token_on_line() != "1.0") throw MeshError(source, line_prefix(cursor.line) + "expected PLY version 1.0");
     } else if (keyword == "element") {
       element_names.emplace_back(cursor.token_on_line());
       const std::string_view count = cursor.token_on_line();
@@ -360,6 +369,7 @@ void precheck_ply_counts(std::string_view text, const std::string& source) {
       if (!value || *value < 0 || *value > INT_MAX)
         throw MeshError(source, line_prefix(cursor.line) + "invalid element count '" + std::string(count) + "'");
       counts.push_back(*value);
+      fields.emplace_back();
     } else if (keyword == "property") {
       if (counts.empty()) throw MeshError(source, line_prefix(cursor.line) + "property before any element");
       const std::string_view type = cursor.token_on_line();
@@ -368,10 +378,14 @@ void precheck_ply_counts(std::string_view text, const std::string& source) {
         if (ply_type_size(count_type) != 1)
           throw MeshError(source, line_prefix(cursor.line) + "list property with a '" + std::string(count_type) +
                                       "' length (only one-byte lengths such as uchar are supported)");
-        if (ply_type_size(cursor.token_on_line()) == 0)
+        const std::size_t entry_size = ply_type_size(cursor.token_on_line());
+        if (entry_size == 0)
           throw MeshError(source, line_prefix(cursor.line) + "list property with an unknown entry type");
+        fields.back().push_back({entry_size, true});
       } else if (ply_type_size(type) == 0) {
         throw MeshError(source, line_prefix(cursor.line) + "property of unknown type '" + std::string(type) + "'");
+      } else {
+        fields.back().push_back({ply_type_size(type), false});
       }
     } else if (keyword != "comment" && keyword != "obj_info" && !keyword.empty()) {
       // OpenMesh's PLY reader hangs on some malformed headers (a libFuzzer finding), so the header
@@ -389,6 +403,34 @@ void precheck_ply_counts(std::string_view text, const std::string& source) {
   long long records = 0;
   for (const long long count : counts) records += count;
   require_fits(records, ascii ? 2 : 1, text.size() - cursor.pos, "element records", source);
+
+  // The body, record by record, so OpenMesh never reads past the end or parses a non-number
+  // (it loops forever on some malformed bodies: libFuzzer findings).
+  for (std::size_t e = 0; e < counts.size(); ++e)
+    for (long long r = 0; r < counts[e]; ++r)
+      for (const Field& field : fields[e]) {
+        const std::string where = "element '" + element_names[e] + "' record " + std::to_string(r);
+        if (ascii) {
+          long long entries = 1;
+          if (field.is_list) {
+            const std::optional<long long> n = parse_number<long long>(cursor.token());
+            if (!n || *n < 0 || *n > 255)
+              throw MeshError(source, line_prefix(cursor.line) + where + ": invalid list length");
+            entries = *n;
+          }
+          for (long long i = 0; i < entries; ++i)
+            if (!parse_number<double>(cursor.token()))
+              throw MeshError(source, line_prefix(cursor.line) + where + ": expected a number");
+        } else {
+          std::size_t bytes = field.size;
+          if (field.is_list) {
+            if (cursor.pos >= text.size()) throw MeshError(source, where + ": binary data ends early");
+            bytes = 1 + static_cast<unsigned char>(text[cursor.pos]) * field.size;
+          }
+          if (bytes > text.size() - cursor.pos) throw MeshError(source, where + ": binary data ends early");
+          cursor.pos += bytes;
+        }
+      }
 }
 
 // OBJ: "v x y z [...]" and "f a[/t[/n]] b ..." (1-based, negative = relative to the last vertex).
@@ -576,7 +618,10 @@ TriMesh read_mesh(const std::filesystem::path& path) {
   }
   if (text.empty()) throw MeshError(source, "file is empty");
 
-  if (extension == ".off") precheck_off_counts(text, source);
+  if (extension == ".off") {
+    precheck_off_counts(text, source);
+    check_off_text(text, nullptr, source);
+  }
   if (extension == ".ply") precheck_ply_counts(text, source);
   if (extension == ".obj") check_obj_text(text, nullptr, source);
 
@@ -590,7 +635,7 @@ TriMesh read_mesh(const std::filesystem::path& path) {
     if (!OpenMesh::IO::IOManager().read(source, raw, options))
       throw MeshError(source, "OpenMesh cannot read the file (malformed or unsupported " + extension.substr(1) + " content)");
   }
-  if (extension == ".off") check_off_text(text, raw, source);
+  if (extension == ".off") check_off_text(text, &raw, source);
   if (extension == ".obj") check_obj_text(text, &raw, source);
   if (extension == ".ply") check_ply_text(text, raw, source);
 
