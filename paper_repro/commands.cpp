@@ -4,6 +4,9 @@
 #include <yaml-cpp/yaml.h>
 
 #include <sys/wait.h>
+#include <unistd.h>
+
+#include <charconv>
 
 #include <cstdlib>
 #include <fstream>
@@ -48,7 +51,37 @@ RunOptions run_options(const GlobalOptions& global) {
   options.workspace.use_cache = !global.no_cache;
   options.output_dir = global.output_dir;
   options.experiments_dir = default_experiments_dir();
+  options.workspace.shard_index = global.shard_index;
+  options.workspace.shard_count = global.shard_count;
+  // A shard's tables may rest on stand-in descriptors: they go to a private folder, removed after.
+  if (global.shard_count > 1)
+    options.output_dir = global.cache_dir / "shard-outputs" /
+                         fmt::format("shard-{}-of-{}.{}", global.shard_index, global.shard_count, ::getpid());
   return options;
+}
+
+// Runs one label in a shard: an experiment that fails on stand-in data only ends this shard's part
+// of it (the final run computes whatever is missing); a bad config still fails the run.
+void run_in_shard(const std::string& label, const RunOptions& options, Workspace& workspace) {
+  try {
+    run_experiment(label, options, workspace);
+  } catch (const InvalidInputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    log_info("[shard] " + label + " stopped early on stand-in data (" + e.what() + "); the final run computes the rest");
+  }
+}
+
+int finish_shard(const GlobalOptions& global, const RunOptions& options, Workspace& workspace) {
+  std::error_code ignored;
+  std::filesystem::remove_all(options.output_dir, ignored);
+  int written = 0;
+  for (const auto& [stage, stats] : workspace.cache().stats())
+    if (stage.rfind("descriptor-", 0) == 0) written += stats.computed;
+  std::cout << fmt::format("shard {}/{}: done, {} descriptor entries computed into {}; run without --shard to "
+                           "assemble the tables\n",
+                           global.shard_index, global.shard_count, written, (global.cache_dir / "entries").string());
+  return 0;
 }
 
 void print_result(const RunResult& result) {
@@ -83,6 +116,10 @@ int run_labels(const std::vector<std::string>& labels, const GlobalOptions& glob
   options.datasets = datasets;
   if (!config.empty()) options.config = config;
   Workspace workspace(options.workspace);
+  if (workspace.sharded()) {
+    for (const auto& label : labels) run_in_shard(label, options, workspace);
+    return finish_shard(global, options, workspace);
+  }
   for (const auto& label : labels) print_result(run_experiment(label, options, workspace));
   return 0;
 }
@@ -102,6 +139,10 @@ int run_all(const GlobalOptions& global, const std::vector<std::string>& dataset
       ++ran;
       continue;
     }
+    if (workspace.sharded()) {
+      run_in_shard(entry.label, options, workspace);
+      continue;
+    }
     try {
       print_result(run_experiment(entry.label, options, workspace));
       ++ran;
@@ -110,6 +151,7 @@ int run_all(const GlobalOptions& global, const std::vector<std::string>& dataset
       ++failures;
     }
   }
+  if (workspace.sharded()) return finish_shard(global, options, workspace);
   std::cout << fmt::format("all: {} ran, {} failed\n", ran, failures);
   return failures == 0 ? 0 : 1;
 }
@@ -152,7 +194,26 @@ int verify_command(const GlobalOptions& global, const VerifyOptions& verify) {
     write_file_atomic(verify.markdown, render_verify_markdown(report));
     std::cout << "verify: markdown " << verify.markdown << "\n";
   }
+  if (!verify.markdown_summary.empty()) {
+    write_file_atomic(verify.markdown_summary, render_verify_markdown(report, false));
+    std::cout << "verify: markdown summary " << verify.markdown_summary << "\n";
+  }
   return verify.strict && !report.passed() ? 1 : 0;
+}
+
+std::pair<int, int> parse_shard(const std::string& text) {
+  const std::size_t slash = text.find('/');
+  int index = -1, count = 0;
+  if (slash != std::string::npos) {
+    const auto [end_i, error_i] = std::from_chars(text.data(), text.data() + slash, index);
+    const auto [end_n, error_n] = std::from_chars(text.data() + slash + 1, text.data() + text.size(), count);
+    if (error_i != std::errc() || error_n != std::errc() || end_i != text.data() + slash ||
+        end_n != text.data() + text.size())
+      index = -1;
+  }
+  if (index < 0 || count < 1 || index >= count)
+    throw InvalidInputError("--shard '" + text + "': expected i/n with 0 <= i < n (e.g. 0/4 .. 3/4)");
+  return {index, count};
 }
 
 namespace {

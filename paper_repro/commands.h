@@ -2,6 +2,7 @@
 // The subcommands of paper_repro; main.cpp only parses arguments.
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace pr {
@@ -20,7 +21,13 @@ struct GlobalOptions {
   bool quiet = false;
   bool no_cache = false;
   std::string synthetic_size = "default";  // built-in benchmark preset: default | small (tests)
+  // --shard i/n on table/figure/all: fill the shared cache with shard i's extractions, keep no outputs.
+  int shard_index = 0;
+  int shard_count = 1;
 };
+
+// "i/n" → (i, n); InvalidInputError unless 0 <= i < n.
+std::pair<int, int> parse_shard(const std::string& text);
 
 struct BenchOptions {
   std::string mesh;
@@ -45,6 +52,7 @@ struct VerifyOptions {
   bool rerun = false;                  // run every label first, not only those without a record
   bool no_run = false;                 // never run: a missing record is reported as missing
   std::string markdown;                // also write the report as Markdown here
+  std::string markdown_summary;        // counts + only the cells with a published value (README)
 };
 int verify_command(const GlobalOptions& global, const VerifyOptions& options);
 int bench_command(const GlobalOptions& global, const BenchOptions& options);

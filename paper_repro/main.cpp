@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <tuple>
 
 #include "repro/build_info.h"
 #include "core/errors.h"
@@ -78,6 +79,11 @@ int main(int argc, char** argv) {
   figure->add_option("--config", config, "use this YAML instead of experiments/<module>.yaml");
   auto* all = app.add_subcommand("all", "regenerate every implemented table and figure");
   all->add_option("--datasets", datasets, "comma-separated dataset names for every table (as for table)");
+  std::string shard;
+  for (CLI::App* command : {table, figure, all})
+    command->add_option("--shard", shard,
+                        "i/n: compute shard i of n of the descriptor extraction into the shared cache (shapes with "
+                        "index mod n = i), write no tables; then run without --shard to assemble them");
 
   auto* data = app.add_subcommand("data", "prepare datasets from your own downloads");
   data->require_subcommand(1);
@@ -108,6 +114,8 @@ int main(int argc, char** argv) {
   verify->add_option("labels", verify_options.labels, "tables/figures to check (default: every implemented one)");
   verify->add_flag("--strict", verify_options.strict, "exit 1 if a cell fails or a record is missing");
   verify->add_option("--md", verify_options.markdown, "also write the report as Markdown to this file");
+  verify->add_option("--md-summary", verify_options.markdown_summary,
+                     "also write the counts and the cells with a published value as Markdown (the README's results)");
   verify->add_flag("--rerun", verify_options.rerun, "run every label first (default: only those without a record)");
   verify->add_flag("--no-run", verify_options.no_run, "never run an experiment; a missing record is reported");
   verify->add_option("--datasets", verify_datasets, "dataset names for the runs verify starts (as for table)");
@@ -135,6 +143,7 @@ int main(int argc, char** argv) {
     pr::register_paper_experiments();
 
     if (*list) return pr::cli::list_command();
+    if (!shard.empty()) std::tie(global.shard_index, global.shard_count) = pr::cli::parse_shard(shard);
     if (*table || *figure) {
       pr::catalogue_entry(label, *table ? "table" : "figure");
       return pr::cli::run_labels({label}, global, split_list(datasets), config);

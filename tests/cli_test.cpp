@@ -67,10 +67,8 @@ std::size_t count_entries(const fs::path& cache_dir) {
   return count;
 }
 
-// Starts paper_repro with `arguments` (no shell), waits until its cache holds `entries` entries,
-// then kills it with SIGKILL: the interruption a user's Ctrl-\ or a scheduler's time limit makes.
-// Returns false if the run ended on its own first.
-bool run_and_kill(const std::vector<std::string>& arguments, const fs::path& cache_dir, std::size_t entries) {
+// Starts paper_repro with `arguments` (no shell) in the background, its output going to `log`.
+pid_t spawn(const std::vector<std::string>& arguments, const fs::path& log = "/dev/null") {
   std::vector<char*> argv;
   std::string program = PR_CLI_PATH;
   argv.push_back(program.data());
@@ -80,11 +78,34 @@ bool run_and_kill(const std::vector<std::string>& arguments, const fs::path& cac
   const pid_t child = fork();
   REQUIRE(child >= 0);
   if (child == 0) {
-    std::freopen("/dev/null", "w", stdout);
-    std::freopen("/dev/null", "w", stderr);
+    std::freopen(log.c_str(), "w", stdout);
+    dup2(fileno(stdout), fileno(stderr));
     execv(PR_CLI_PATH, argv.data());
     _exit(127);
   }
+  return child;
+}
+
+int exit_code_of(pid_t child) {
+  int status = 0;
+  waitpid(child, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::size_t count_descriptor_entries(const fs::path& cache_dir) {
+  std::size_t count = 0;
+  for (const auto& stage : fs::directory_iterator(cache_dir / "entries"))
+    if (stage.path().filename().string().rfind("descriptor-", 0) == 0)
+      for (const auto& entry : fs::recursive_directory_iterator(stage.path()))
+        count += entry.is_regular_file() && entry.path().extension() == ".bin";
+  return count;
+}
+
+// Starts paper_repro with `arguments`, waits until its cache holds `entries` entries, then kills it
+// with SIGKILL: the interruption a user's Ctrl-\ or a scheduler's time limit makes.
+// Returns false if the run ended on its own first.
+bool run_and_kill(const std::vector<std::string>& arguments, const fs::path& cache_dir, std::size_t entries) {
+  const pid_t child = spawn(arguments);
   while (true) {
     int status = 0;
     if (waitpid(child, &status, WNOHANG) == child) return false;
@@ -205,6 +226,58 @@ TEST_CASE("a run killed mid-way resumes with no corrupt cache entry and the same
   CHECK(final_check.output.find(std::to_string(all_entries) + " entries ok, 0 corrupt, 0 temporary") != std::string::npos);
   for (const auto& entry : fs::recursive_directory_iterator(cache))
     CHECK_MESSAGE(entry.path().filename().string().find(".tmp.") == std::string::npos, entry.path().string());
+}
+
+TEST_CASE("three concurrent shards fill one cache with every extraction once, and the final run assembles the same table") {
+  const fs::path dir = scratch("shards");
+  const std::string data = "--data-root " + (dir / "data").string() + " ";
+  const Outcome reference = run(kSmall + data + "--cache-dir " + (dir / "reference-cache").string() + " --out " +
+                                (dir / "reference-out").string() + " table tab:native");
+  REQUIRE_MESSAGE(reference.exit_code == 0, reference.output);
+  const std::size_t descriptors = count_descriptor_entries(dir / "reference-cache");
+  REQUIRE(descriptors > 30);
+
+  // Three processes at once on one cache (they also generate the benchmark into it at once).
+  const fs::path cache = dir / "cache";
+  std::vector<pid_t> shards;
+  for (int i = 0; i < 3; ++i)
+    shards.push_back(spawn({"--synthetic-size", "small", "--quiet", "--data-root", (dir / "data").string(), "--cache-dir",
+                            cache.string(), "--out", (dir / "out").string(), "table", "tab:native", "--shard",
+                            std::to_string(i) + "/3"},
+                           dir / ("shard" + std::to_string(i) + ".log")));
+  std::size_t computed = 0;
+  for (int i = 0; i < 3; ++i) {
+    const int exit_code = exit_code_of(shards[static_cast<std::size_t>(i)]);
+    const std::string log = slurp(dir / ("shard" + std::to_string(i) + ".log"));
+    CHECK_MESSAGE(exit_code == 0, log);
+    const std::string done = "shard " + std::to_string(i) + "/3: done, ";
+    const std::size_t at = log.find(done);
+    REQUIRE_MESSAGE(at != std::string::npos, log);
+    const std::size_t share = std::stoul(log.substr(at + done.size()));
+    CHECK(share > 0);
+    computed += share;
+  }
+  // Every descriptor was extracted by exactly one shard, and no shard kept a table or a stand-in.
+  CHECK(computed == descriptors);
+  CHECK(count_descriptor_entries(cache) == descriptors);
+  CHECK_FALSE(fs::exists(dir / "out" / "tables"));
+  CHECK((!fs::exists(cache / "shard-outputs") || fs::is_empty(cache / "shard-outputs")));
+  const Outcome check = run("--cache-dir " + cache.string() + " cache verify");
+  CHECK_MESSAGE(check.output.find(" 0 corrupt, 0 temporary") != std::string::npos, check.output);
+
+  // The final, unsharded run extracts nothing and writes the reference table byte for byte.
+  const Outcome final_run =
+      run(kSmall + data + "--cache-dir " + cache.string() + " --out " + (dir / "out").string() + " table tab:native");
+  REQUIRE_MESSAGE(final_run.exit_code == 0, final_run.output);
+  CHECK(slurp(dir / "out" / "tables" / "tab_native.tex") == slurp(dir / "reference-out" / "tables" / "tab_native.tex"));
+  const nlohmann::json record = nlohmann::json::parse(slurp(dir / "out" / "tables" / "tab_native.json"));
+  for (const auto& [stage, stats] : record["cache"].items())
+    if (stage.rfind("descriptor-", 0) == 0) CHECK_MESSAGE(stats["computed"].get<int>() == 0, stage);
+  CHECK(count_entries(cache) == count_entries(dir / "reference-cache"));
+
+  const Outcome bad = run("table tab:native --shard 3/3");
+  CHECK(bad.exit_code == 2);
+  CHECK(bad.output.find("--shard '3/3': expected i/n with 0 <= i < n") != std::string::npos);
 }
 
 TEST_CASE("cache verify removes temporary files of writers that no longer run, and keeps a live writer's") {
@@ -428,6 +501,13 @@ TEST_CASE("verify reports synthetic cells without passing them, and --strict fai
   CHECK(lenient.exit_code == 0);
   CHECK(lenient.output.find("1 pass, 1 fail") != std::string::npos);
   CHECK(run(common + " verify tab:ph-diagnostic --no-run --strict").exit_code == 1);
+  // The README's summary keeps the counts and only the cells with a published value.
+  CHECK(run(common + " verify tab:ph-diagnostic --no-run --md-summary " + (out / "summary.md").string()).exit_code == 0);
+  const std::string summary = slurp(out / "summary.md");
+  CHECK(summary.find("| `tab:ph-diagnostic` | 1 | 1 | 0 |") != std::string::npos);
+  CHECK(summary.find("mean_t0.01") != std::string::npos);
+  CHECK(summary.find("synthetic: no published value |") == std::string::npos);
+  CHECK(slurp(out / "verify.md").find("synthetic: no published value |") != std::string::npos);
   // A label without a record under --no-run is missing, and --strict fails on it.
   const Outcome missing = run(common + " verify tab:native --no-run --strict");
   CHECK(missing.exit_code == 1);

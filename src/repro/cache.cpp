@@ -173,7 +173,7 @@ std::optional<std::string> Cache::load_blob(const std::string& stage, const std:
 
 void Cache::store_blob(const std::string& stage, const std::string& key, const std::string& bytes) {
   const fs::path path = entry_path(stage, key);
-  if (!enabled_) return;
+  if (!enabled_ || (write_allowed_ && !write_allowed_(stage))) return;
   std::string entry;
   entry.reserve(kHeaderSize + bytes.size() + kDigestSize);
   entry.append(kMagic, kMagicSize);
@@ -216,6 +216,7 @@ Mat Cache::matrix(const std::string& stage, const std::string& key, const std::f
   store_matrix(stage, key, result);
   std::lock_guard lock(mutex_);
   stats_[stage].compute_seconds += elapsed;
+  ++stats_[stage].computed;
   return result;
 }
 
@@ -228,6 +229,7 @@ std::string Cache::blob(const std::string& stage, const std::string& key,
   store_blob(stage, key, result);
   std::lock_guard lock(mutex_);
   stats_[stage].compute_seconds += elapsed;
+  ++stats_[stage].computed;
   return result;
 }
 

@@ -26,6 +26,7 @@ struct CacheStageStats {
   int hits = 0;
   int misses = 0;
   int corrupt = 0;
+  int computed = 0;  // entries computed by matrix()/blob() (a miss of load_* alone is not counted)
   double compute_seconds = 0;
 };
 
@@ -44,6 +45,10 @@ class Cache {
   Mat matrix(const std::string& stage, const std::string& key, const std::function<Mat()>& compute);
   std::string blob(const std::string& stage, const std::string& key,
                    const std::function<std::string()>& compute);
+
+  // Only stages for which `allow(stage)` is true are written from now on; the others still load.
+  // A shard run (`--shard i/n`) keeps everything derived from stand-in data out of the cache.
+  void restrict_writes(std::function<bool(const std::string& stage)> allow) { write_allowed_ = std::move(allow); }
 
   std::map<std::string, CacheStageStats> stats() const;
   const std::filesystem::path& root() const { return root_; }
@@ -64,6 +69,7 @@ class Cache {
   std::filesystem::path entry_path(const std::string& stage, const std::string& key) const;
   std::filesystem::path root_;
   bool enabled_;
+  std::function<bool(const std::string&)> write_allowed_;
   mutable std::mutex mutex_;
   std::map<std::string, CacheStageStats> stats_;
 };

@@ -215,7 +215,7 @@ RunResult run_experiment(const std::string& label, const RunOptions& options, Wo
     CacheStageStats before;  // this run's share only (paper_repro all shares one workspace)
     if (auto it = cache_before.find(stage); it != cache_before.end()) before = it->second;
     cache_stats[stage] = {{"hits", s.hits - before.hits}, {"misses", s.misses - before.misses},
-                          {"corrupt", s.corrupt - before.corrupt},
+                          {"corrupt", s.corrupt - before.corrupt}, {"computed", s.computed - before.computed}, {"computed", s.computed - before.computed},
                           {"compute_seconds", s.compute_seconds - before.compute_seconds}};
   }
   record.set("cache", cache_stats);

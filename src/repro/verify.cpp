@@ -203,7 +203,7 @@ std::string render_verify_text(const VerifyReport& report) {
   return text;
 }
 
-std::string render_verify_markdown(const VerifyReport& report) {
+std::string render_verify_markdown(const VerifyReport& report, bool every_cell) {
   const std::vector<VerifyStatus> order = {VerifyStatus::pass, VerifyStatus::fail, VerifyStatus::missing,
                                            VerifyStatus::informational, VerifyStatus::unpublished,
                                            VerifyStatus::synthetic};
@@ -230,6 +230,9 @@ std::string render_verify_markdown(const VerifyReport& report) {
   md += "\n| table | dataset | row | value | published | reproduced | Δ | tol. | status |\n";
   md += "|---|---|---|---|---:|---:|---:|---:|---|\n";
   for (const auto& cell : report.cells) {
+    const bool published = cell.status == VerifyStatus::pass || cell.status == VerifyStatus::fail ||
+                           cell.status == VerifyStatus::missing;
+    if (!every_cell && !published) continue;
     md += fmt::format("| `{}` | {} | {} | {} | {} | {} | {} | {} | {}{} |\n", cell.label,
                       cell.role == cell.dataset ? cell.role : cell.role + " (" + cell.dataset + ")", cell.row, cell.key,
                       number_text(cell.published), number_text(cell.reproduced), delta_text(cell),

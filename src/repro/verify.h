@@ -54,6 +54,8 @@ void annotate_nearest_conventions(VerifyReport& report, const nlohmann::json& co
 // Plain text: one line per cell, then the counts.
 std::string render_verify_text(const VerifyReport& report);
 // Markdown: a per-table summary (counts by status), then the per-cell table.
-std::string render_verify_markdown(const VerifyReport& report);
+// `every_cell` false lists only the cells with a published value (pass / fail / missing), after the
+// per-table counts: the README's results section, which is generated from it.
+std::string render_verify_markdown(const VerifyReport& report, bool every_cell = true);
 
 }  // namespace pr

@@ -146,7 +146,42 @@ Mat compute_local_descriptor(const ShapeGeometry& g, const DescriptorSpec& spec,
 }
 
 Workspace::Workspace(WorkspaceOptions options, RunRecord* record)
-    : options_(std::move(options)), cache_(options_.cache_root / "entries", options_.use_cache), record_(record) {}
+    : options_(std::move(options)), cache_(options_.cache_root / "entries", options_.use_cache), record_(record) {
+  if (options_.shard_count < 1 || options_.shard_index < 0 || options_.shard_index >= options_.shard_count)
+    throw InvalidInputError("--shard " + std::to_string(options_.shard_index) + "/" +
+                            std::to_string(options_.shard_count) + ": expected i/n with 0 <= i < n");
+  // A shard's models (codebooks, ...) may be fitted on stand-ins: only real extractions are kept.
+  if (sharded())
+    cache_.restrict_writes([](const std::string& stage) {
+      return stage.rfind("descriptor-", 0) == 0 || stage == "spectrum" || stage == "eigenvalues" ||
+             stage == "dgm_details" || stage == "perturbed-mesh";
+    });
+}
+
+void Workspace::fill_unowned(const Manifest& dataset, std::vector<Mat>& locals,
+                             const std::function<std::optional<Mat>(std::size_t)>& cached,
+                             const std::function<Mat(std::size_t)>& compute) {
+  std::optional<std::size_t> model;
+  for (std::size_t i = 0; i < locals.size() && !model; ++i)
+    if (owns(i)) model = i;
+  if (!model && !locals.empty()) {
+    locals[0] = compute(0);
+    model = 0;
+  }
+  for (std::size_t i = 0; i < locals.size(); ++i) {
+    if (owns(i) || (model && i == *model)) continue;
+    if (std::optional<Mat> hit = cached(i)) {
+      locals[i] = std::move(*hit);
+      continue;
+    }
+    const Mat& source = locals[*model];
+    const auto rows = static_cast<Eigen::Index>(dataset.shapes[i].vertices > 0 ? dataset.shapes[i].vertices
+                                                                              : geometry(dataset, i).mesh.num_vertices());
+    Mat stand_in(rows, source.cols());
+    for (Eigen::Index r = 0; r < rows; ++r) stand_in.row(r) = source.row(r % source.rows());
+    locals[i] = std::move(stand_in);
+  }
+}
 
 bool Workspace::is_synthetic_name(const std::string& name) {
   for (const auto& view : kSyntheticViews)
@@ -335,10 +370,21 @@ std::vector<Mat> Workspace::local_descriptors(const Manifest& dataset, const Des
   {
     Progress progress("descriptors " + to_string(spec.family) + " " + dataset.name, n, "shapes");
     parallel_for(n, [&](std::size_t i) {
-      locals[i] = raw_local_descriptor(dataset, i, spec);
+      if (owns(i)) locals[i] = raw_local_descriptor(dataset, i, spec);
       progress.tick();
     });
   }
+  if (sharded())
+    fill_unowned(
+        dataset, locals,
+        [&](std::size_t i) -> std::optional<Mat> {
+          if (is_external_lift(spec)) return raw_local_descriptor(dataset, i, spec);  // a file read, no work
+          const DescriptorSpec base = is_moment_subset(spec) ? with_all_moments(spec) : spec;
+          std::optional<Mat> hit = cache_.load_matrix("descriptor-" + to_string(base.family), descriptor_key(dataset, i, base));
+          if (hit && is_moment_subset(spec)) return select_moments(*hit, spec);
+          return hit;
+        },
+        [&](std::size_t i) { return raw_local_descriptor(dataset, i, spec); });
   switch (spec.normalization) {
     case NormalizationScope::none: break;
     case NormalizationScope::per_shape:
@@ -406,23 +452,35 @@ std::vector<Mat> Workspace::perturbed_local_descriptors(const Manifest& dataset,
   Progress progress("perturbed " + to_string(perturbation.kind) + " " + std::to_string(perturbation.severity).substr(0, 4) +
                         " " + to_string(spec.family) + " " + dataset.name,
                     n, "shapes");
-  parallel_for(n, [&](std::size_t i) {
+  auto key_of = [&](const TriMesh& mesh) {
+    return cache_key("descriptor-" + to_string(spec.family), descriptor_stage_version(spec.family), spec.raw_key_json(),
+                     {mesh_hash(mesh)});
+  };
+  auto extract = [&](std::size_t i) {
     TriMesh mesh = perturbed_mesh(dataset, i, perturbation);
-    const std::string key = cache_key("descriptor-" + to_string(spec.family), descriptor_stage_version(spec.family),
-                                      spec.raw_key_json(), {mesh_hash(mesh)});
-    locals[i] = cache_.matrix("descriptor-" + to_string(spec.family), key, [&] {
+    const std::string key = key_of(mesh);
+    return cache_.matrix("descriptor-" + to_string(spec.family), key, [&] {
       const ShapeGeometry g = make_geometry(std::move(mesh));
       Spectrum spectrum;
       if (spec.needs_spectrum()) spectrum = compute_shape_spectrum(g, spec.spectrum, spec.mass);
       return compute_raw(g, spec.needs_spectrum() ? &spectrum : nullptr, spec, nullptr);
     });
-    locals[i] = normalize_shape_descriptor(locals[i], spec.normalization, what);
+  };
+  parallel_for(n, [&](std::size_t i) {
+    if (owns(i)) locals[i] = extract(i);
     progress.tick();
   });
+  if (sharded())
+    fill_unowned(
+        dataset, locals,
+        [&](std::size_t i) { return cache_.load_matrix("descriptor-" + to_string(spec.family), key_of(perturbed_mesh(dataset, i, perturbation))); },
+        extract);
+  for (Mat& X : locals) X = normalize_shape_descriptor(X, spec.normalization, what);
   return locals;
 }
 
 double Workspace::time_extraction(const Manifest& dataset, std::size_t index, const DescriptorSpec& spec) {
+  if (!owns(index)) return 0.0;  // a shard times (and so extracts) only its own shapes
   TriMesh mesh = geometry(dataset, index).mesh;
   // Timed from the loaded mesh: operator assembly, spectrum (spectral families) and descriptor.
   const auto start = std::chrono::steady_clock::now();

@@ -41,6 +41,11 @@ struct WorkspaceOptions {
   std::filesystem::path cache_root;  // content-addressed cache + generated synthetic benchmark
   bool use_cache = true;
   SyntheticOptions synthetic;
+  // Shard `shard_index` of `shard_count` (`--shard i/n`): the batched extractions compute only the
+  // shapes they own (index mod n) and give stand-ins for the others that are not yet cached, and
+  // only extraction stages are written to the cache. See Workspace::owns.
+  int shard_index = 0;
+  int shard_count = 1;
 };
 
 class Workspace {
@@ -54,6 +59,13 @@ class Workspace {
   void set_record(RunRecord* record) { record_ = record; }
 
   static bool is_synthetic_name(const std::string& name);
+
+  // Shard mode. A shard run exists only to fill the shared cache with its part of the extraction
+  // work; its tables are not kept. Shape `index` belongs to shard index mod shard_count.
+  bool sharded() const { return options_.shard_count > 1; }
+  bool owns(std::size_t index) const {
+    return !sharded() || static_cast<int>(index % static_cast<std::size_t>(options_.shard_count)) == options_.shard_index;
+  }
   // Why a dataset cannot be used ("" if it can): e.g. "not prepared: run `paper_repro data prepare kids --raw <dir>`".
   std::string unavailable_reason(const std::string& name) const;
   // The dataset's manifest (synthetic views are generated on first use). DatasetError if missing.
@@ -98,6 +110,12 @@ class Workspace {
   std::string raw_descriptor_key(const ShapeGeometry& g, const DescriptorSpec& spec) const;
   Mat compute_raw(const ShapeGeometry& g, const Spectrum* spectrum, const DescriptorSpec& spec,
                   nlohmann::json* details) const;
+  // Shard mode: fills the non-owned shapes of a batch (empty matrices) with cached entries where
+  // they exist (`cached(i)`), else with stand-ins: an owned shape's rows, cycled to the shape's
+  // vertex count. Stand-ins are never cached. A batch with no owned shape computes shape 0.
+  void fill_unowned(const Manifest& dataset, std::vector<Mat>& locals,
+                    const std::function<std::optional<Mat>(std::size_t)>& cached,
+                    const std::function<Mat(std::size_t)>& compute);
 
   WorkspaceOptions options_;
   Cache cache_;
