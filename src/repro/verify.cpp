@@ -1,5 +1,7 @@
 #include "repro/verify.h"
 
+#include <algorithm>
+
 #include <cmath>
 #include <fmt/format.h>
 #include <map>
@@ -227,6 +229,12 @@ std::string render_verify_markdown(const VerifyReport& report, bool every_cell) 
     md += " |\n";
   }
   for (const auto& label : report.missing_records) md += "| `" + label + "` | no run record | | | | | |\n";
+  const bool any_published = std::any_of(report.cells.begin(), report.cells.end(), [](const VerifyCell& cell) {
+    return cell.status == VerifyStatus::pass || cell.status == VerifyStatus::fail || cell.status == VerifyStatus::missing;
+  });
+  if (!every_cell && !any_published)
+    return md + "\nNo cell has a published value to compare: every cell above was computed on the built-in synthetic "
+                "benchmark.\n";
   md += "\n| table | dataset | row | value | published | reproduced | Δ | tol. | status |\n";
   md += "|---|---|---|---|---:|---:|---:|---:|---|\n";
   for (const auto& cell : report.cells) {
