@@ -271,4 +271,9 @@ CsasOptions read_csas_options(const ConfigNode& node) {
   return options;
 }
 
+std::string brief_reason(const std::string& message) {
+  const auto paren = message.find(" (");
+  return paren == std::string::npos ? message : message.substr(0, paren);
+}
+
 }  // namespace pr::experiments

@@ -126,4 +126,8 @@ MeanSpread mean_spread(const std::vector<double>& values);
 // CSAS settings (`lambda`, `train_fraction`, `seed`; defaults of CsasOptions), validated.
 CsasOptions read_csas_options(const ConfigNode& node);
 
+// "not available: needs DINOv2 features (<path>)" → "not available: needs DINOv2 features": the
+// reason a table cell shows; the record keeps the full message with the file it looked for.
+std::string brief_reason(const std::string& message);
+
 }  // namespace pr::experiments

@@ -15,12 +15,6 @@ namespace {
 
 constexpr const char* kNotAvailable = "not available:";
 
-// "not available: needs DINOv2 features (<path>)" → "not available: needs DINOv2 features".
-std::string short_reason(const std::string& message) {
-  const auto paren = message.find(" (");
-  return paren == std::string::npos ? message : message.substr(0, paren);
-}
-
 // Mean fraction of vertices a pixel lands on, over a few shapes (normal lifts only): how much of
 // each lifted feature is rendered rather than filled in from neighbours.
 double mean_seen_fraction(ExperimentContext& context, const Manifest& dataset, const LiftOptions& options, int shapes) {
@@ -90,9 +84,9 @@ ExperimentOutput run_tab_foundation_probe(ExperimentContext& context) {
         const std::string message = error.what();
         if (message.rfind(kNotAvailable, 0) != 0) throw;  // a broken dataset is an error, not a row
         row.cells.push_back(Cell::text("n/a"));
-        row.cells.push_back(Cell::text(short_reason(message)));
+        row.cells.push_back(Cell::text(brief_reason(message)));
         row.cells.push_back(Cell::text("n/a"));
-        record_value(output, published, column, method.name, {{"status", short_reason(message)}, {"detail", message}});
+        record_value(output, published, column, method.name, {{"status", brief_reason(message)}, {"detail", message}});
         table.notes.push_back(fmt::format("{} on {}: {}", method.name, column.name, message));
       }
       table.rows.push_back(std::move(row));

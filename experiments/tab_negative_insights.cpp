@@ -32,10 +32,12 @@ std::optional<double> number_at(const nlohmann::json& values, const std::string&
 std::string text_at(const nlohmann::json& values, const std::string& role, const std::string& row) {
   if (!values.contains(role) || !values[role].contains(row)) return "";
   const nlohmann::json& reproduced = values[role][row].value("reproduced", nlohmann::json());
-  if (reproduced.is_string()) return reproduced.get<std::string>();
+  // The brief reason: a quoted file path would not break inside the table's paragraph column.
+  if (reproduced.is_string()) return brief_reason(reproduced.get<std::string>());
   if (reproduced.is_object())
     for (const auto& [key, child] : reproduced.items())
-      if (child.is_string() && child.get<std::string>().rfind("not available", 0) == 0) return child.get<std::string>();
+      if (child.is_string() && child.get<std::string>().rfind("not available", 0) == 0)
+        return brief_reason(child.get<std::string>());
   return "";
 }
 

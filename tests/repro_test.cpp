@@ -173,6 +173,21 @@ TEST_CASE("render_latex: ranking uses displayed values and the next distinct val
   CHECK(finer.find("\\second{0.3604} \\\\\n\\best{0.3601} \\\\\n0.5000 \\\\\n") != std::string::npos);
 }
 
+TEST_CASE("render_latex: a run of equal text cells is one multicolumn, other cells stay apart") {
+  Table table;
+  table.columns.resize(4);
+  table.columns[0].align = "l";
+  const std::string reason = "not available: needs DINOv2 features";
+  table.rows.push_back(row("", {Cell::text("DINOv2 lift"), Cell::text(reason), Cell::text(reason), Cell::text(reason)}));
+  table.rows.push_back(row("", {Cell::text("n/a"), Cell::text("n/a"), Cell::number(0.5), Cell::text("n/a")}));
+  table.rows.push_back(row("", {Cell::text("WKS"), Cell::number(0.25), Cell::text("x"), Cell::text("x")}));
+  const std::string tex = render_latex(table, {});
+  CHECK(tex.find("DINOv2 lift & \\multicolumn{3}{c}{" + reason + "} \\\\\n") != std::string::npos);
+  CHECK(tex.find("n/a & n/a & 0.500 & n/a \\\\\n") != std::string::npos);  // the label column never merges
+  CHECK(tex.find("WKS & 0.250 & \\multicolumn{2}{c}{x} \\\\\n") != std::string::npos);
+  CHECK(render_text(table).find(reason + " | " + reason) != std::string::npos);  // the terminal shows every cell
+}
+
 TEST_CASE("render_latex: rank_across_rows marks the best column of each row (tab:efficiency style)") {
   Table table;
   Column name;

@@ -225,6 +225,14 @@ void append_comment_lines(std::ostringstream& out, const std::string& text) {
   if (!any) out << "%\n";
 }
 
+bool is_text_only(const Cell& cell) {
+  return cell.parts.size() == 1 && !cell.parts[0].value && !cell.parts[0].text.empty();
+}
+
+bool same_text(const Cell& a, const Cell& b) {
+  return is_text_only(b) && a.parts[0].text == b.parts[0].text && a.parts[0].color == b.parts[0].color;
+}
+
 std::size_t display_width(const std::string& s) {
   std::size_t width = 0;
   for (const unsigned char c : s) width += (c & 0xC0) != 0x80;  // count UTF-8 code points
@@ -266,6 +274,15 @@ std::string render_latex(const Table& table, const TexHeader& header) {
     for (std::size_t c = 0; c < row.cells.size(); ++c) {
       const Cell& cell = row.cells[c];
       if (c > 0) out << " & ";
+      // A run of equal text-only cells ("not available: needs DINOv2 features" in every value
+      // column) is written once across them, so the reason does not widen every column.
+      std::size_t span = 1;
+      while (c > 0 && is_text_only(cell) && c + span < row.cells.size() && same_text(cell, row.cells[c + span])) ++span;
+      if (span > 1) {
+        out << "\\multicolumn{" << span << "}{c}{" << part_latex(cell.parts[0], Mark::none) << "}";
+        c += span - 1;
+        continue;
+      }
       for (std::size_t p = 0; p < cell.parts.size(); ++p) {
         if (p > 0) out << cell.separator;
         const auto mark = marks.find({r, c, p});
