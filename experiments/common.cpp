@@ -224,6 +224,10 @@ Cell number_or_na(const std::optional<double>& value, int decimals) {
   return value ? Cell::number(*value, decimals) : Cell::text("n/a");
 }
 
+void pad_with_not_available(Row& row, const Table& table) {
+  while (row.cells.size() < table.columns.size()) row.cells.push_back(Cell::text("n/a"));
+}
+
 std::vector<ShapePair> same_label_pairs(const Manifest& dataset, int count) {
   if (count < 1) throw InvalidInputError("same_label_pairs: count must be ≥ 1");
   std::map<std::string, std::vector<std::size_t>> members;  // sorted labels

@@ -98,6 +98,9 @@ Table paper_table(ExperimentContext& context);
 
 // A cell with one number, or "n/a" when absent.
 Cell number_or_na(const std::optional<double>& value, int decimals = 3);
+// Fills the rest of `row`, up to the table's column count, with "n/a" (a dataset that is absent):
+// the count follows the table's columns instead of being written out beside them.
+void pad_with_not_available(Row& row, const Table& table);
 
 // Records reproduced values and, for real datasets with published values, the comparison.
 void record_value(ExperimentOutput& output, const nlohmann::json& published, const DatasetColumn& column,

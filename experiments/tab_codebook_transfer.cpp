@@ -37,7 +37,7 @@ ExperimentOutput run_tab_codebook_transfer(ExperimentContext& context) {
     Row row;
     row.cells.push_back(Cell::text(target.name));
     if (!target.manifest || !source_run) {
-      for (int k = 0; k < 3; ++k) row.cells.push_back(Cell::text("n/a"));
+      pad_with_not_available(row, table);
       table.rows.push_back(std::move(row));
       continue;
     }

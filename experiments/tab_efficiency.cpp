@@ -30,7 +30,7 @@ ExperimentOutput run_tab_efficiency(ExperimentContext& context) {
     Row row;
     row.cells.push_back(Cell::text(column.name));
     if (!column.manifest) {
-      for (std::size_t m = 0; m < methods.size(); ++m) row.cells.push_back(Cell::text("n/a"));
+      pad_with_not_available(row, table);
       table.rows.push_back(row);
       continue;
     }

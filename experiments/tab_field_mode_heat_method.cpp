@@ -35,7 +35,7 @@ ExperimentOutput run_tab_field_mode_heat_method(ExperimentContext& context) {
         row.rank_group = column.name + "/" + variant.key;
         row.cells = {Cell::text(column.name), Cell::text(variant.labels[0]), Cell::text(aggregation.name)};
         if (!column.manifest) {
-          for (int c = 0; c < 3; ++c) row.cells.push_back(Cell::text("n/a"));
+          pad_with_not_available(row, table);
         } else {
           const RetrievalRun run = run_retrieval(context.workspace, *column.manifest, variant.spec, aggregation.protocol);
           row.cells.push_back(Cell::number(run.scores.map));

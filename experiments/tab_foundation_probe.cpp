@@ -64,7 +64,7 @@ ExperimentOutput run_tab_foundation_probe(ExperimentContext& context) {
       if (several) row.cells.push_back(Cell::text(column.display));
       row.cells.push_back(Cell::text(method.name));
       if (!column.manifest) {
-        for (int k = 0; k < 4; ++k) row.cells.push_back(Cell::text("n/a"));
+        pad_with_not_available(row, table);
         table.rows.push_back(std::move(row));
         continue;
       }

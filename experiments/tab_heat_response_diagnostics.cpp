@@ -33,7 +33,7 @@ ExperimentOutput run_tab_heat_response_diagnostics(ExperimentContext& context) {
       row.cells.push_back(Cell::text(system.name));
       row.cells.push_back(Cell::number(system.spec.dgm.heat.steps, 0));
       if (!column.manifest) {
-        for (int c = 0; c < 5; ++c) row.cells.push_back(Cell::text("n/a"));
+        pad_with_not_available(row, table);
         table.rows.push_back(row);
         continue;
       }

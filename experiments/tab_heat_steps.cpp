@@ -48,7 +48,7 @@ ExperimentOutput run_tab_heat_steps(ExperimentContext& context) {
         row.rank_group = column.name + "/" + aggregation.name;
         row.cells = {Cell::text(column.name), Cell::text(aggregation.name), Cell::text(variants[v].labels[0])};
         if (!column.manifest) {
-          for (int c = 0; c < 3; ++c) row.cells.push_back(Cell::text("n/a"));
+          pad_with_not_available(row, table);
         } else {
           const RetrievalRun run =
               run_retrieval(context.workspace, *column.manifest, variants[v].spec, aggregation.protocol);

@@ -64,7 +64,7 @@ ExperimentOutput run_tab_information_compression(ExperimentContext& context) {
       for (std::size_t j = 0; j < scales; ++j) {
         Row row;
         row.cells = {Cell::text(column.name), Cell::number(spec.dgm.heat.scales[j], 2)};
-        for (int c = 0; c < 4; ++c) row.cells.push_back(Cell::text("n/a"));
+        pad_with_not_available(row, table);
         table.rows.push_back(std::move(row));
       }
       continue;

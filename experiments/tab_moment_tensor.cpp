@@ -34,7 +34,7 @@ ExperimentOutput run_tab_moment_tensor(ExperimentContext& context) {
       row.rank_group = column.name;
       row.cells = {Cell::text(column.name), Cell::text(variant.labels[0])};
       if (!column.manifest) {
-        for (int c = 0; c < 3; ++c) row.cells.push_back(Cell::text("n/a"));
+        pad_with_not_available(row, table);
         table.rows.push_back(std::move(row));
         continue;
       }

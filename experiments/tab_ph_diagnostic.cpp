@@ -41,7 +41,7 @@ ExperimentOutput run_tab_ph_diagnostic(ExperimentContext& context) {
     Row row;
     row.cells.push_back(Cell::text(column.role == column.name ? column.name : column.role + " (" + column.name + ")"));
     if (!column.manifest) {
-      for (std::size_t c = 0; c < channels.size() * scales.size(); ++c) row.cells.push_back(Cell::text("n/a"));
+      pad_with_not_available(row, table);
       table.rows.push_back(std::move(row));
       continue;
     }

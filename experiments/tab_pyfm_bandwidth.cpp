@@ -46,7 +46,7 @@ ExperimentOutput run_tab_pyfm_bandwidth(ExperimentContext& context) {
         Row row;
         row.rank_group = column.role;
         row.cells = {Cell::text(prefix + std::to_string(k))};
-        for (int c = 0; c < 5; ++c) row.cells.push_back(Cell::text("n/a"));
+        pad_with_not_available(row, table);
         table.rows.push_back(std::move(row));
       }
       continue;

@@ -32,8 +32,8 @@ ExperimentOutput run_tab_pyfm_correspondence(ExperimentContext& context) {
       for (const NamedMethod& method : methods) {
         Row row;
         row.rank_group = column.role;
-        row.cells = {Cell::text(prefix + method.name), Cell::text("n/a"), Cell::text("n/a"), Cell::text("n/a"),
-                     Cell::text("n/a")};
+        row.cells = {Cell::text(prefix + method.name)};
+        pad_with_not_available(row, table);
         table.rows.push_back(std::move(row));
       }
       continue;

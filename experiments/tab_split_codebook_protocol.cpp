@@ -91,7 +91,7 @@ ExperimentOutput run_tab_split_codebook_protocol(ExperimentContext& context) {
         Row row;
         row.cells = {Cell::text(column.name), Cell::text(aggregation.name), Cell::text(method.name)};
         if (!column.manifest) {
-          for (int k = 0; k < 3; ++k) row.cells.push_back(Cell::text("n/a"));
+          pad_with_not_available(row, table);
           table.rows.push_back(std::move(row));
           continue;
         }

@@ -79,7 +79,7 @@ ExperimentOutput run_tab_synchronized_seed_dgm(ExperimentContext& context) {
           Row row;
           row.rank_group = column.role;
           row.cells = {Cell::text(prefix + frame.name), Cell::text(policy)};
-          for (int c = 0; c < 5; ++c) row.cells.push_back(Cell::text("n/a"));
+          pad_with_not_available(row, table);
           table.rows.push_back(std::move(row));
         }
       continue;
