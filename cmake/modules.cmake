@@ -8,12 +8,13 @@ function(pr_add_module name)
   target_link_libraries(pr_${name} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
 endfunction()
 
-# pr_add_test(<module> LIBS ...): tests/<module>_test.cpp as its own doctest executable.
+# pr_add_test(<module> LIBS ...): tests/<module>_test.cpp (which must exist) as its own doctest executable.
 function(pr_add_test module)
   cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
   set(src ${PROJECT_SOURCE_DIR}/tests/${module}_test.cpp)
+  # A registered test whose file is missing would be skipped silently and pass having tested nothing.
   if(NOT EXISTS ${src})
-    return()
+    message(FATAL_ERROR "pr_add_test(${module}): ${src} does not exist")
   endif()
   # doctest_discover_tests splits names at ';': such a case would pass in ctest without running.
   file(STRINGS ${src} semicolon_names REGEX "TEST_CASE\\(\"[^\"]*;[^\"]*\"\\)")

@@ -8,7 +8,7 @@ PACKAGES=(
   libeigen3-dev libspectra-dev libsuitesparse-dev libopenblas0-pthread
   libopenmesh-dev libcgal-dev libcgal-demo libpcl-dev libopen3d-dev open3d-gui-data
   libyaml-cpp-dev libceres-dev doctest-dev libcli11-dev libfmt-dev nlohmann-json3-dev
-  libtbb-dev libmatio-dev libbenchmark-dev
+  libtbb-dev libmatio-dev libbenchmark-dev libssl-dev
   gnuplot-nox xvfb xauth libcairo2-dev
   latexmk texlive-latex-recommended texlive-latex-extra
 )

@@ -1,4 +1,4 @@
-# One doctest executable per module; a module's test is added once tests/<module>_test.cpp exists.
+# One doctest executable per module (tests/<module>_test.cpp; a missing file is a configure error).
 pr_add_test(core LIBS pr_core)
 pr_add_test(mesh LIBS pr_mesh)
 pr_add_test(operators LIBS pr_operators pr_mesh)

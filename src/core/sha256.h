@@ -1,30 +1,36 @@
 #pragma once
-// SHA-256 (FIPS 180-4) for content-addressed cache keys, mesh hashes and manifest checksums.
-#include <array>
+// SHA-256 (FIPS 180-4) for content-addressed cache keys, mesh hashes and manifest checksums, computed
+// by OpenSSL's libcrypto (EVP): a checksum every cache entry depends on should come from a library
+// that is audited and hardware-accelerated, not from a hand-written compression function.
 #include <cstdint>
 #include <filesystem>
 #include <string>
 #include <string_view>
+
+struct evp_md_ctx_st;  // OpenSSL's EVP_MD_CTX, kept out of this header
 
 namespace pr {
 
 class Sha256 {
  public:
   Sha256();
+  ~Sha256();
+  Sha256(const Sha256&) = delete;
+  Sha256& operator=(const Sha256&) = delete;
+  Sha256(Sha256&& other) noexcept;
+  Sha256& operator=(Sha256&& other) noexcept;
+
   Sha256& update(const void* data, std::size_t size);
   Sha256& update(std::string_view text) { return update(text.data(), text.size()); }
   // Fixed-width little-endian encoding so hashes are identical on every platform we target.
   Sha256& update_u64(std::uint64_t value);
   Sha256& update_f64(double value);
-  std::string hex_digest();  // finalises; the object must not be updated afterwards
+  // Finalises on the first call (later updates are an error); later calls return the same digest.
+  std::string hex_digest();
 
  private:
-  void compress(const std::uint8_t* block);
-  std::array<std::uint32_t, 8> h_;
-  std::array<std::uint8_t, 64> buffer_{};
-  std::size_t buffered_ = 0;
-  std::uint64_t total_bytes_ = 0;
-  bool finished_ = false;
+  evp_md_ctx_st* context_ = nullptr;
+  std::string digest_;  // set once finalised
 };
 
 std::string sha256_hex(std::string_view text);
