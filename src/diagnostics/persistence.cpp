@@ -7,24 +7,9 @@
 #include <string>
 
 #include "core/errors.h"
+#include "core/union_find.h"
 
 namespace pr {
-
-namespace {
-
-struct UnionFind {
-  std::vector<int> parent;
-  explicit UnionFind(int n) : parent(static_cast<std::size_t>(n)) { std::iota(parent.begin(), parent.end(), 0); }
-  int find(int v) {
-    while (parent[static_cast<std::size_t>(v)] != v) {
-      parent[static_cast<std::size_t>(v)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(v)])];
-      v = parent[static_cast<std::size_t>(v)];
-    }
-    return v;
-  }
-};
-
-}  // namespace
 
 std::vector<PersistencePair> zero_dimensional_persistence(const EdgeGraph& graph, const Vec& values) {
   const int n = graph.num_vertices();
@@ -51,7 +36,7 @@ std::vector<PersistencePair> zero_dimensional_persistence(const EdgeGraph& graph
       if (a == b) continue;
       if (rank[static_cast<std::size_t>(a)] > rank[static_cast<std::size_t>(b)]) std::swap(a, b);  // a is older
       pairs.push_back({values(b), values(v)});  // the younger component dies when v joins them
-      components.parent[static_cast<std::size_t>(b)] = a;
+      components.attach(b, a);
     }
   }
   for (int v = 0; v < n; ++v)

@@ -6,6 +6,7 @@
 #include <numeric>
 
 #include "core/sha256.h"
+#include "core/union_find.h"
 
 namespace pr {
 
@@ -63,25 +64,14 @@ double mean_edge_length(const TriMesh& mesh) {
 
 std::vector<int> connected_components(const TriMesh& mesh, int* count) {
   const int n = mesh.num_vertices();
-  std::vector<int> parent(static_cast<std::size_t>(n));
-  std::iota(parent.begin(), parent.end(), 0);
-  auto find = [&](int x) {
-    while (parent[static_cast<std::size_t>(x)] != x) {
-      parent[static_cast<std::size_t>(x)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(x)])];
-      x = parent[static_cast<std::size_t>(x)];
-    }
-    return x;
-  };
+  UnionFind sets(n);
   for (int f = 0; f < mesh.num_faces(); ++f)
-    for (int c = 1; c < 3; ++c) {
-      const int a = find(mesh.F(f, 0)), b = find(mesh.F(f, c));
-      if (a != b) parent[static_cast<std::size_t>(std::max(a, b))] = std::min(a, b);
-    }
+    for (int c = 1; c < 3; ++c) sets.unite(mesh.F(f, 0), mesh.F(f, c));
   std::vector<int> component(static_cast<std::size_t>(n), -1);
   std::vector<int> root_id(static_cast<std::size_t>(n), -1);
   int next = 0;
   for (int v = 0; v < n; ++v) {
-    const int r = find(v);
+    const int r = sets.find(v);
     if (root_id[static_cast<std::size_t>(r)] < 0) root_id[static_cast<std::size_t>(r)] = next++;
     component[static_cast<std::size_t>(v)] = root_id[static_cast<std::size_t>(r)];
   }

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/errors.h"
+#include "core/union_find.h"
 #include "mesh/geometry.h"
 
 namespace pr {
@@ -93,15 +94,7 @@ void check_manifold(const TriMesh& mesh, const std::string& source) {
 
   // Union the corners (face, vertex) of the two faces across each interior edge, at both of the
   // edge's end vertices; a vertex whose corners end up in more than one set is a pinch point.
-  std::vector<int> parent(static_cast<std::size_t>(mesh.num_faces()) * 3);
-  std::iota(parent.begin(), parent.end(), 0);
-  auto find = [&](int x) {
-    while (parent[static_cast<std::size_t>(x)] != x) {
-      parent[static_cast<std::size_t>(x)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(x)])];
-      x = parent[static_cast<std::size_t>(x)];
-    }
-    return x;
-  };
+  UnionFind corners(mesh.num_faces() * 3);
   auto corner_of = [&](int face, int vertex) {
     for (int c = 0; c < 3; ++c)
       if (mesh.F(face, c) == vertex) return face * 3 + c;
@@ -112,14 +105,13 @@ void check_manifold(const TriMesh& mesh, const std::string& source) {
     const EdgeUse& b = uses[i + 1];
     if (a.low != b.low || a.high != b.high) continue;
     for (const int vertex : {a.low, a.high}) {
-      const int ra = find(corner_of(a.face, vertex)), rb = find(corner_of(b.face, vertex));
-      if (ra != rb) parent[static_cast<std::size_t>(std::max(ra, rb))] = std::min(ra, rb);
+      corners.unite(corner_of(a.face, vertex), corner_of(b.face, vertex));
     }
   }
   std::vector<std::pair<int, int>> vertex_fans;  // (vertex, fan root)
-  vertex_fans.reserve(parent.size());
+  vertex_fans.reserve(static_cast<std::size_t>(corners.size()));
   for (int f = 0; f < mesh.num_faces(); ++f)
-    for (int c = 0; c < 3; ++c) vertex_fans.emplace_back(mesh.F(f, c), find(f * 3 + c));
+    for (int c = 0; c < 3; ++c) vertex_fans.emplace_back(mesh.F(f, c), corners.find(f * 3 + c));
   std::sort(vertex_fans.begin(), vertex_fans.end());
   vertex_fans.erase(std::unique(vertex_fans.begin(), vertex_fans.end()), vertex_fans.end());
   for (std::size_t i = 0; i < vertex_fans.size();) {
