@@ -489,10 +489,6 @@ TEST_CASE("default_data_root: PAPER_REPRO_DATA overrides ./data") {
 TEST_CASE("import_dataset: real scanned meshes (libcgal-demo) are cleaned, centred and area-normalised") {
   const fs::path blobby = pr::test::cgal_mesh("blobby_3cc.off");  // three connected components
   const fs::path cow = pr::test::cgal_mesh("cow.off");
-  if (!fs::exists(blobby) || !fs::exists(cow)) {
-    MESSAGE("libcgal-demo meshes not available; skipped");
-    return;
-  }
   ScratchDir scratch("real");
   fs::create_directories(scratch.path / "raw");
   fs::copy_file(blobby, scratch.path / "raw" / "blobby_3cc.off");

@@ -177,10 +177,6 @@ TEST_CASE("real CGAL demo meshes load and validate") {
   for (const Expected& e : {Expected{"bunny00.off", 37706, 75408}, Expected{"elephant.off", 2775, 5558},
                             Expected{"camel.off", 9770, 19536}, Expected{"man.off", 17495, 34986}}) {
     const fs::path path = pr::test::cgal_mesh(e.name);
-    if (!fs::exists(path)) {
-      MESSAGE("skipping missing " << path.string());
-      continue;
-    }
     pr::ValidationReport report;
     const TriMesh mesh = pr::load_mesh(path, {.components = pr::ComponentPolicy::refuse}, &report);
     CHECK(mesh.num_vertices() == e.vertices);
@@ -192,7 +188,7 @@ TEST_CASE("real CGAL demo meshes load and validate") {
 
   // An open mesh (boundary loops) is accepted unchanged: boundaries are not defects.
   const fs::path holes = pr::test::cgal_mesh("elephant-with-holes.off");
-  if (fs::exists(holes)) {
+  {
     const TriMesh raw = pr::read_mesh(holes);
     pr::ValidationReport report;
     const TriMesh mesh = pr::load_mesh(holes, {}, &report);
@@ -201,10 +197,9 @@ TEST_CASE("real CGAL demo meshes load and validate") {
   }
 
   // Real defects in the demo data: a zero-area face, a pinched vertex, an unused vertex.
-  if (fs::exists(pr::test::cgal_mesh("mpi.off"))) require_rejected(pr::test::cgal_mesh("mpi.off"), "face 74 is degenerate");
-  if (fs::exists(pr::test::cgal_mesh("polygon_mesh.off")))
-    require_rejected(pr::test::cgal_mesh("polygon_mesh.off"), "non-manifold vertex 4113");
-  if (fs::exists(pr::test::cgal_mesh("cube-ouvert.off"))) {
+  require_rejected(pr::test::cgal_mesh("mpi.off"), "face 74 is degenerate");
+  require_rejected(pr::test::cgal_mesh("polygon_mesh.off"), "non-manifold vertex 4113");
+  {
     pr::ValidationReport report;
     const TriMesh mesh = pr::load_mesh(pr::test::cgal_mesh("cube-ouvert.off"), {}, &report);
     CHECK(report.removed_unreferenced_vertices == 1);
@@ -214,7 +209,6 @@ TEST_CASE("real CGAL demo meshes load and validate") {
 
 TEST_CASE("blobby_3cc.off: three components, refused or reduced to the largest by area") {
   const fs::path path = pr::test::cgal_mesh("blobby_3cc.off");
-  if (!fs::exists(path)) return;
   require_rejected(path, "3 connected components", {.components = pr::ComponentPolicy::refuse});
 
   const TriMesh raw = pr::read_mesh(path);
@@ -366,7 +360,6 @@ TEST_CASE("center_and_normalize_area gives unit area and zero area-weighted cent
 
 TEST_CASE("concurrent reads give the same meshes as serial reads") {
   const fs::path path = pr::test::cgal_mesh("elephant.off");
-  if (!fs::exists(path)) return;
   const TriMesh serial = pr::read_mesh(path);
   std::vector<TriMesh> parallel(8);
   pr::set_thread_count(2);

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -82,9 +83,15 @@ inline TriMesh permuted_mesh(const TriMesh& mesh, const std::vector<int>& perm) 
   return out;
 }
 
-// Path to a mesh of libcgal-demo's data set, e.g. cgal_mesh("bunny00.off").
+// Path to a mesh of libcgal-demo's data set, e.g. cgal_mesh("bunny00.off"). The set-up script installs
+// the package and configure extracts it, so a missing mesh is a failure (thrown, which doctest reports),
+// never a reason to skip: a test that skips silently passes having tested nothing.
 inline std::filesystem::path cgal_mesh(const std::string& name) {
-  return std::filesystem::path(PR_CGAL_DATA_DIR) / "data" / "meshes" / name;
+  const std::filesystem::path path = std::filesystem::path(PR_CGAL_DATA_DIR) / "data" / "meshes" / name;
+  if (!std::filesystem::exists(path))
+    throw std::runtime_error(path.string() + ": libcgal-demo test mesh missing (scripts/setup-debian.sh installs "
+                             "libcgal-demo; re-run cmake to extract /usr/share/doc/libcgal-dev/data.tar.gz)");
+  return path;
 }
 
 }  // namespace pr::test
