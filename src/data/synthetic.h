@@ -26,7 +26,7 @@ struct SyntheticOptions {
   int tosca_shapes = 80;
   // Variation levels (defaults chosen so retrieval is neither trivial nor hopeless; tunable).
   // Real FAUST subjects differ subtly while each scan carries non-isometric pose nuisance, and
-  // real TOSCA has near-duplicate classes; the defaults mimic both (see synthetic.cpp).
+  // real TOSCA has near-duplicate classes; the defaults mimic both (see synthetic/skeletons.cpp).
   double subject_variation = 0.10;       // synth_faust_reg subjects: per-bone length 1 ± v; limb girth 1 ± 0.6 v, global girth 1 ± 0.5 v
   double shape_nuisance = 0.06;          // per shape and bone group: girth 1 ± n, length 1 ± 0.4 n; smooth bumps up to n·thickness
   double tosca_shape_variation = 0.04;   // synth_tosca: per-shape build spread within a class (same scheme as subject_variation)
@@ -69,7 +69,7 @@ std::filesystem::path ensure_synthetic_view(const std::filesystem::path& root, c
 // validated, centred and area-normalised. For timing at a realistic size (FAUST: 6,890).
 TriMesh synthetic_benchmark_mesh(int target_vertices, std::uint64_t seed = 13);
 
-// Building blocks, exposed for tests (implemented in synthetic_mesher.cpp, the CGAL unit).
+// Building blocks, exposed for tests (implemented in synthetic/mesher.cpp, the CGAL unit).
 namespace synthetic_detail {
 
 using SignedDistance = std::function<double(const Eigen::Vector3d&)>;
