@@ -107,7 +107,7 @@ include(doctest)
 add_library(pr_test_main OBJECT tests/doctest_main.cpp)
 target_link_libraries(pr_test_main PUBLIC doctest::doctest)
 
-# Layers in the order of the paper's protocol cascade (see DESIGN.md).
+# Layers in the order of the paper's protocol cascade (see docs/design.md).
 add_subdirectory(src/core)
 add_subdirectory(src/mesh)
 add_subdirectory(src/operators)

@@ -1,10 +1,10 @@
 #pragma once
 // Shared by the functional-map tables (tab:pyfm-correspondence, tab:pyfm-bandwidth,
-// tab:synchronized-seed-dgm; paper "Descriptor–Solver Compatibility", METHODS.md §9 and §11):
+// tab:synchronized-seed-dgm; paper "Descriptor–Solver Compatibility", docs/methods.md#functional-maps):
 // same-subject shape pairs, their ground truth through the manifest's correspondence files, the
 // pyFM fit + ZoomOut protocol and its geodesic evaluation.
 //
-// Direction (METHODS.md §11): in every pair "source" is pyFM's mesh1 and "target" its mesh2; point
+// Direction (docs/conventions.md#map-direction): "source" is pyFM's mesh1 and "target" its mesh2; point
 // maps are indexed by TARGET vertex and hold source vertices (pyFM p2p_21), errors are geodesic
 // distances on the source mesh divided by √(source area).
 #include <memory>

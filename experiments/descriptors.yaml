@@ -3,7 +3,7 @@
 # Paper, "Implementation defaults": 24 seeds, four DGM scales {0.01, 0.03, 0.07, 0.15}, a six-channel
 # moment set, 48 spectral eigenpairs for HKS/WKS/SI-HKS, 24 HKS times or WKS bins. Everything the
 # paper leaves open is written out below with the value the paper experiments use and why
-# (METHODS.md §2-4 and §12). Changing a value here changes the cache key, so results are recomputed.
+# (docs/conventions.md). Changing a value here changes the cache key, so results are recomputed.
 #
 # Every mesh is centred and scaled to unit total area before any descriptor (paper, Notation:
 # "meshes are area-normalized by the benchmark preprocessing code").
@@ -23,7 +23,7 @@ dgm:
   heat:
     scales: [0.01, 0.03, 0.07, 0.15]  # paper: four DGM scales
     epsilon: 1.0e-8                   # paper Eq. 1: eps = 1e-8
-    # METHODS.md §12, the sign of L in Eq. 1. `as_written` = M + tL_psd (SPD, the Notation section's
+    # Sign of L (Eq. 1): docs/conventions.md#sign-of-l. `as_written` = M + tL_psd (SPD, the Notation section's
     # stiffness L); `paper` = M - tL_psd (indefinite, libigl-sign cotmatrix). Only `paper` reproduces
     # the paper's own tab:heat-response-diagnostics (mean negative fraction 0.47, responses ~1e4),
     # so the paper experiments use it. tab:heat-response-diagnostics reports both.
@@ -35,7 +35,7 @@ dgm:
   # Paper: m_t(x) = [mean, variance, skew, kurtosis, min, max]; population moments, excess kurtosis.
   moments: [mean, variance, skewness, kurtosis, min, max]
   # Paper: "feature-wise z-score normalization and signed-log compression". The scope is open
-  # (METHODS.md §12). Algorithm 1 step 6 calls it a *fixed* descriptor normalisation applied at
+  # (docs/conventions.md#z-score-scope). Algorithm 1 step 6 calls it a *fixed* normalisation applied at
   # extraction, i.e. per shape; `dataset` (statistics over the fitting shapes) is the alternative.
   normalization: per_shape
 
@@ -51,7 +51,7 @@ hks:
   grid: pyfm
   keep_zero_mode: true               # pyFM keeps phi_0 (Rodola's calc_HKS drops it)
   scaled: true                       # pyFM mesh_HKS divides by the heat trace
-  # Local z-score/signed-log before aggregation is open (METHODS.md §12); the spectral baselines are
+  # Open: local z-score/signed-log before aggregation (docs/conventions.md#local-z-score); the baselines are
   # used as their reference implementations define them, i.e. without it. Alternative: per_shape.
   normalization: none
 
@@ -63,7 +63,7 @@ wks:
     shift: -0.01
   count: 24                          # paper: 24 WKS bins
   # With only 24 energies pyFM's formula puts 2 sigma beyond half the log-range and its grid comes
-  # out reversed and narrow (METHODS.md §12); Aubry's grid does not, so the paper runs use `aubry`.
+  # out reversed and narrow (docs/conventions.md#wks-grid); Aubry's grid does not, so paper runs use `aubry`.
   grid: aubry
   variance_factor: 6.0               # Aubry: sigma = 6 * energy step (wks_variance = 6)
   zero_cutoff: 1.0e-5                # drop lambda <= 1e-5 (the zero mode)
@@ -97,7 +97,7 @@ gmsd_hks:
   family: gmsd
   # Paper: "a six-term GMSD-style baseline from the public definition: temporal mean, variance and
   # skewness over the signature scale axis, plus one-ring conditional expectation and variance".
-  # No public code exists (METHODS.md §5); the open choices are pinned here:
+  # No public code exists (docs/methods.md#gmsd); the open choices are pinned here:
   signature: hks
   signature_options: {count: 24, grid: pyfm, keep_zero_mode: true, scaled: true}  # the `hks` entry above
   mass: barycentric

@@ -29,7 +29,7 @@ shape_index: 0
 # seeds, scales 0.01/0.03/0.07/0.15, system `paper`, six moments), so the moment panels are exactly
 # that descriptor's raw (unnormalised) channels. A `with:` mapping could override fields of it,
 # e.g. `with: {field: graph_geodesic}` for the distance-field mode.
-# What to expect (METHODS.md §12): with system `paper` (M - tL, the tables' choice) about half of
+# Expected (docs/conventions.md#sign-of-l): with system `paper` (M - tL, the tables' choice) about half of
 # the Eq. 1 responses are negative; Eq. 2 clips them all to the same largest value, so each seed
 # field is close to two-level and the `max` channel is 1 at (almost) every vertex (its title then
 # says "constant"). `with: {heat: {system: as_written}}` (M + tL, SPD) shows smooth distance-like

@@ -1,4 +1,4 @@
-// tab:conventions (not in the paper): each open convention of METHODS.md §12 swapped one at a time
+// tab:conventions (not in the paper): each open convention of docs/conventions.md swapped one at a time
 // under the fair VLAD protocol; rows = conventions, cells = mAP used / alternative / Δ per dataset.
 #include <fmt/format.h>
 

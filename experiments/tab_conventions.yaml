@@ -1,4 +1,4 @@
-# tab:conventions -- a table the paper does not have: each open convention of METHODS.md §12, one at
+# tab:conventions -- a table the paper does not have: each open convention of docs/conventions.md, one at
 # a time, and its effect on fair-VLAD mAP (the tab:fair-vlad protocol, same codebook settings).
 #
 # Every row keeps the paper configs' choice (`used`, exactly the descriptor of tab:fair-vlad) and
@@ -11,7 +11,7 @@
 #   paper_repro table tab:conventions --datasets faust_reg,tosca   # every prepared dataset you have
 
 caption: >-
-  Open conventions of the paper's text (METHODS.md \S12), one at a time, under the fair VLAD protocol.
+  Open conventions of the paper's text, one at a time, under the fair VLAD protocol.
   Values are mAP ($\uparrow$) with the paper configs' choice, with the alternative, and their
   difference.
 

@@ -34,11 +34,11 @@ aggregation:
   seed: 13                  # paper: runtime seed 13 (k-means++ initialisation)
   restarts: 1               # one k-means++ initialisation; tab:vlad-repeat measures the variance
   max_iterations: 100       # Lloyd iterations (stops earlier at convergence)
-  # The k-means fitting sample is open (METHODS.md §12): 1000 vertices drawn per fitting shape,
+  # The k-means sample is open (docs/conventions.md#k-means-sample): 1000 vertices drawn per fitting shape,
   # from a per-shape stream of seed 13, so the codebook does not depend on thread count.
   samples_per_shape: 1000
   sample_seed: 13
-  # VLAD normalisation order (METHODS.md §8 recommended pipeline): signed square root, then
+  # VLAD normalisation order (docs/conventions.md#vlad-normalisation): signed square root, then
   # per-cluster L2, then global L2. Alternatives: any subset, e.g. [l2] (vl_vlad's default).
   normalization: [signed_sqrt, intra_l2, l2]
   # Paper: "principal component analysis (PCA) target dimension 96 in the fair runs". The PCA is

@@ -1,7 +1,7 @@
 # tab:heat-response-diagnostics -- Raw implicit heat-response statistics before positive-part
 # clipping and the log transform (paper, Appendix "Field, Heat, and Moment Diagnostics").
 #
-# METHODS.md §12: the sign of L in Eq. 1 decides these numbers. With the Notation section's PSD
+# docs/conventions.md#sign-of-l: the sign of L in Eq. 1 decides these numbers. With the Notation section's PSD
 # stiffness L, M + tL + eps I is SPD and close to an M-matrix, so point-source responses are almost
 # never negative; the paper's 0.47 mean negative fraction and responses of order 1e4 appear with
 # M - tL_psd + eps I (libigl's cotmatrix sign), an indefinite system that is singular when 1/t is a

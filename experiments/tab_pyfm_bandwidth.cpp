@@ -1,6 +1,6 @@
 // tab:pyfm-bandwidth: DGM restricted to the first k Laplacian modes (spectral NN, spectral CSAS)
 // and pyFM fit + ZoomOut at basis size k, on same-subject pairs (paper "Descriptor–Solver
-// Compatibility"; METHODS.md §9).
+// Compatibility"; docs/methods.md#functional-maps).
 #include <algorithm>
 
 #include <fmt/format.h>

@@ -10,7 +10,7 @@
 #                 receives the (unprojected) descriptors as in any pyFM run; its descriptor term
 #                 projects them onto the k modes anyway.
 # The paper gives the k grid and nothing else; every other value is tab:pyfm-correspondence's
-# (pyFM notebook weights, METHODS.md §9). Direction conventions: see tab_pyfm_correspondence.yaml
+# (pyFM notebook weights, docs/methods.md#functional-maps). Direction: see tab_pyfm_correspondence.yaml
 # (p2p indexed by target vertex, pyFM p2p_21; errors on the source mesh / sqrt(source area)).
 #
 #   paper_repro table tab:pyfm-bandwidth

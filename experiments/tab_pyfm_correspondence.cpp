@@ -1,5 +1,5 @@
 // tab:pyfm-correspondence: descriptor nearest-neighbour maps vs pyFM fit + ZoomOut on same-subject
-// pairs, for WKS, HKS and DGM (paper "Descriptor–Solver Compatibility"; METHODS.md §9, §11).
+// pairs, for WKS, HKS and DGM (paper "Descriptor–Solver Compatibility"; docs/methods.md#functional-maps).
 #include <fmt/format.h>
 
 #include "common.h"

@@ -3,11 +3,11 @@
 # descriptor term of a pyFM functional map refined by ZoomOut, on same-subject FAUST-Reg pairs.
 #
 # The paper names pyFM and ZoomOut but gives neither the basis size nor the weights; the values
-# below are pyFM's own example notebook (METHODS.md §9) and are read by
+# below are pyFM's own example notebook (docs/methods.md#functional-maps) and are read by
 # experiments/correspondence_common.cpp (every key is required). The matching code is
 # src/matching/ (functional_map.h, zoomout.h, evaluation.h).
 #
-# Direction (METHODS.md §11): in each pair "source" is pyFM's mesh1 and "target" its mesh2. C is
+# Direction (docs/conventions.md#map-direction): "source" is pyFM's mesh1 and "target" its mesh2. C is
 # k_target x k_source (source coefficients -> target coefficients); the point map is indexed by
 # TARGET vertex and holds source vertices (pyFM p2p_21 = NN of the rows of Phi_2 among the rows of
 # Phi_1 C^T). The NN baseline uses the same direction: each target vertex takes the source vertex
@@ -58,10 +58,10 @@ matching:
   zoomout: {iterations: 15, step: 1}
 
 evaluation:
-  # Mean geodesic error / sqrt(source area) (pyFM eval, METHODS.md §9) and hit@10% of the geodesic
+  # Mean geodesic error / sqrt(source area) (docs/methods.md#geodesic-error) and hit@10% of the geodesic
   # diameter, on `samples` target vertices drawn once per pair (the same points score every map);
   # heat-method distances (intrinsic Delaunay) from their ground-truth images. 500 samples as in
-  # the original ZoomOut evaluation (METHODS.md §9); 0 = every vertex.
+  # the original ZoomOut evaluation (docs/methods.md#geodesic-error); 0 = every vertex.
   samples: 500
   hit_fraction: 0.1
   seed: 13

@@ -2,7 +2,7 @@
 // and reports ratios (absolute seconds vary between machines; ratios measured together do not).
 //   DGM (complete descriptor: seeds, 4 factorisations, block solves, Eq. 2, moments) vs the bare
 //   bound: 4 factorisations + 4 × 24-column block solves of the same systems with the same
-//   factorisation; for both heat systems of METHODS.md §12.
+//   factorisation; for both heat systems of docs/conventions.md#sign-of-l.
 //   HKS / WKS / SI-HKS (48-eigenpair spectrum + signature) vs the bare 48-eigenpair eigensolve.
 //   The tab:extended-timing methods (GMSD-HKS/WKS, HKS-Cheb, HKS-Pade, HKS-MR proxy), configured as
 //   in experiments/descriptors.yaml, vs the eigen-based HKS of the same file, and DGM likewise.

@@ -415,7 +415,7 @@ TEST_CASE("bad meshes and missing downloads fail with the file and the reason") 
   CHECK(unknown.output.find("kidz") != std::string::npos);
 }
 
-TEST_CASE("tab:heat-response-diagnostics separates the two signs of L (METHODS.md §12)") {
+TEST_CASE("tab:heat-response-diagnostics separates the two signs of L in Eq. 1") {
   const fs::path dir = scratch("heat-response");
   const Outcome out = run(kSmall + "--cache-dir " + (dir / "cache").string() + " --out " + (dir / "out").string() +
                           " table tab:heat-response-diagnostics");

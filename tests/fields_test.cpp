@@ -196,7 +196,7 @@ TEST_CASE("as_written heat system: small residual, nonnegative responses") {
 }
 
 TEST_CASE("paper heat system on a unit-area sphere: indefinite, many negative responses") {
-  // METHODS.md §12: M − tL is indefinite once 1/t falls inside the spectrum of (L, M).
+  // docs/conventions.md#sign-of-l: M − tL is indefinite once 1/t falls inside the spectrum of (L, M).
   TriMesh mesh = test::icosphere(3);
   center_and_normalize_area(mesh);
   const SparseMatrix L = cotan_stiffness(mesh);

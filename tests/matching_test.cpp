@@ -1,5 +1,5 @@
 // Functional maps, ZoomOut and correspondence evaluation (paper "Descriptor–Solver Compatibility",
-// tab:pyfm-correspondence / tab:pyfm-bandwidth; METHODS.md §9).
+// tab:pyfm-correspondence / tab:pyfm-bandwidth; docs/methods.md#functional-maps).
 #include <doctest/doctest.h>
 
 #include <algorithm>

@@ -1,4 +1,4 @@
-// Properties of the discrete operators (METHODS.md §1), the factorisations (§12) and the spectrum.
+// Properties of the discrete operators (docs/methods.md#laplacian-and-mass), factorisations, spectrum.
 #include <dlfcn.h>
 #include <doctest/doctest.h>
 

@@ -15,7 +15,7 @@ Vec vlad_encode(const KMeansModel& codebook, const Mat& local, const VladOptions
                             " columns, codebook has " + std::to_string(d));
   if (!local.allFinite()) throw InvalidInputError("vlad_encode: local descriptors contain NaN or Inf");
 
-  // v_k = Σ_{i: a(i)=k} (x_i − μ_k), summed in index order (METHODS.md §8, hard assignment).
+  // v_k = Σ_{i: a(i)=k} (x_i − μ_k), summed in index order (docs/methods.md#vlad, hard assignment).
   Mat residuals = Mat::Zero(k, d);
   if (local.rows() > 0) {
     const Eigen::VectorXi assignment = kmeans_assign(codebook, local);

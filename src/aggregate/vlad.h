@@ -1,6 +1,6 @@
 #pragma once
 // VLAD (Jégou et al. 2010): residual sums against a codebook, then the normalisations of
-// METHODS.md §8 in this fixed order: signed square root → intra (per-cluster) L2 → global L2.
+// docs/methods.md#vlad in this fixed order: signed square root → intra (per-cluster) L2 → global L2.
 #include "aggregate/kmeans.h"
 
 namespace pr {

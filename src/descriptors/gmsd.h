@@ -1,6 +1,6 @@
 #pragma once
 // GMSD-style six-term moment descriptor over a spectral signature's scale axis (paper, "Moment
-// descriptors" and "Moment and heat-approximation baselines"; METHODS.md §5). Independent
+// descriptors" and "Moment and heat-approximation baselines"; docs/methods.md#gmsd). Independent
 // implementation from the published six-term description, not the authors' code.
 #include "core/types.h"
 #include "operators/laplacian.h"

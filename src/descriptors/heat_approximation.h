@@ -1,6 +1,6 @@
 #pragma once
 // Heat-kernel-diagonal (HKS) approximations that avoid the mesh eigensolver (paper, "Moment and
-// heat-approximation baselines"; METHODS.md §7). All return #V×|times| with
+// heat-approximation baselines"; docs/methods.md#heat-approximations). All return #V×|times| with
 // HKS(x,t) ≈ k_t(x,x) = Σ_k e^{−λ_k t} φ_k(x)² (unscaled, zero mode kept: pr::hks with
 // scaled=false, keep_zero_mode=true). Controlled implementations, not optimised reference solvers.
 #include <cstdint>
@@ -35,7 +35,7 @@ struct HksChebyshevOptions {
 };
 // diag e^{−tS} ≈ (1/p) Σ_j z_j ⊙ p_t(S) z_j, divided by m_x. One Chebyshev recurrence serves all
 // times (the T_k(S)Z blocks are shared; only the coefficients depend on t). Degree needed grows
-// like √(tλ_max), so large times are poorly resolved at degree 24 (METHODS.md §7).
+// like √(tλ_max), so large times are poorly resolved at degree 24 (docs/methods.md#heat-approximations).
 Mat hks_chebyshev(const SparseMatrix& L, const Vec& mass, const Vec& times, const HksChebyshevOptions& options = {});
 
 struct HksPadeOptions {

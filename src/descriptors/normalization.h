@@ -1,7 +1,7 @@
 #pragma once
 // Descriptor normalisation: feature-wise z-score followed by signed-log compression (paper,
 // "Moments and Local Descriptors"). The z-score statistics can be fitted per shape or over a
-// whole dataset (METHODS.md §12: the scope is open in the text).
+// whole dataset (docs/conventions.md#z-score-scope: open in the text).
 #include <string>
 #include <vector>
 

@@ -59,7 +59,7 @@ Vec linspace(double a, double b, int n) {
 
 }  // namespace
 
-// ---------------------------------------------------------------- HKS (METHODS.md §2)
+// ---------------------------------------------------------------- HKS (docs/methods.md#hks)
 
 Vec hks_times(const Vec& eigenvalues, const HksOptions& options) {
   if (options.num_times < 1)
@@ -104,7 +104,7 @@ Mat hks(const Spectrum& spectrum, const HksOptions& options) {
   return signature;
 }
 
-// ---------------------------------------------------------------- WKS (METHODS.md §3)
+// ---------------------------------------------------------------- WKS (docs/methods.md#wks)
 
 Mat wks(const Spectrum& spectrum, const WksOptions& options) {
   check_spectrum(spectrum, "wks");
@@ -147,7 +147,7 @@ Mat wks(const Spectrum& spectrum, const WksOptions& options) {
   return signature;
 }
 
-// ---------------------------------------------------------------- SI-HKS (METHODS.md §4)
+// ---------------------------------------------------------------- SI-HKS (docs/methods.md#si-hks)
 
 Mat sihks(const Spectrum& spectrum, const SihksOptions& options) {
   check_spectrum(spectrum, "sihks");

@@ -1,5 +1,5 @@
 #pragma once
-// Spectral point signatures from a partial eigendecomposition (METHODS.md §2–4). Every open
+// Spectral point signatures from a partial eigendecomposition (docs/methods.md#hks to #si-hks). Every open
 // convention is an option; the experiment configs say which value the paper runs use and why.
 #include <string>
 

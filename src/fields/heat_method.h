@@ -1,5 +1,5 @@
 #pragma once
-// Heat-method geodesic distances (Crane et al. 2013; METHODS.md §6) through CGAL's
+// Heat-method geodesic distances (Crane et al. 2013; docs/methods.md#heat-method) through CGAL's
 // Heat_method_3::Surface_mesh_geodesic_distances_3. CGAL is confined to heat_method.cpp (pimpl):
 // its headers cost ~20 s and ~1 GB per translation unit.
 #include <memory>
@@ -22,7 +22,7 @@ enum class HeatMethodMode {
 std::string to_string(HeatMethodMode mode);
 HeatMethodMode heat_method_mode_from_string(const std::string& name);  // throws InvalidInputError
 
-// CGAL's conventions (METHODS.md §6): t = (mean edge length)², heat step (M + tL) u = δ_s with the
+// CGAL's conventions (docs/methods.md#heat-method): t = (mean edge)², heat step (M + tL)u = δ_s with the
 // Kronecker δ (SimplicialLDLT), Poisson step on L + 1e-8·I, distance d_i = |φ_i − φ_s| so d_s = 0.
 // Both factorisations happen once, in the constructor; each distances(s) call is then one heat
 // solve, one gradient/divergence pass and one Poisson solve.

@@ -12,7 +12,7 @@
 namespace pr {
 namespace {
 
-// Eq. 1 system matrix: M ± t·L + εI (METHODS.md §12: the sign decides SPD vs indefinite).
+// Eq. 1 system matrix: M ± t·L + εI (docs/conventions.md#sign-of-l: the sign decides SPD vs indefinite).
 SparseMatrix heat_system_matrix(const SparseMatrix& L, const Vec& mass, double t, double epsilon,
                                 HeatSystem system) {
   const double sign = system == HeatSystem::as_written ? 1.0 : -1.0;

@@ -10,7 +10,7 @@
 
 namespace pr {
 
-// METHODS.md §12: the sign of L in Eq. 1.
+// The sign of L in Eq. 1 (docs/conventions.md#sign-of-l).
 enum class HeatSystem {
   as_written,  // M + t·L_psd + εI: SPD (the Notation section's stiffness L), CHOLMOD supernodal
   paper,       // M − t·L_psd + εI: indefinite (libigl-sign cotmatrix), reproduces the paper's

@@ -1,10 +1,10 @@
 #pragma once
-// Correspondence evaluation (METHODS.md §9, pyFM eval/evaluate.py) and the descriptor
+// Correspondence evaluation (docs/methods.md#geodesic-error, pyFM eval/evaluate.py) and the descriptor
 // nearest-neighbour baseline of tab:pyfm-correspondence.
 //
 // Conventions: maps are indexed by TARGET vertex and hold SOURCE vertices (pyFM p2p_21), so errors
 // are geodesic distances on the SOURCE mesh: err[t] = d_source(predicted[t], ground_truth[t]).
-// Mean error is divided by √(area of the source mesh) (METHODS.md: √area, not the diameter);
+// Mean error is divided by √(area of the source mesh), not the diameter (docs/conventions.md#map-direction);
 // hit@10% counts err ≤ 0.1 × geodesic diameter of the source mesh.
 #include <cstdint>
 #include <vector>

@@ -1,8 +1,8 @@
 #pragma once
-// Functional maps (Ovsjanikov et al. 2012) with pyFM's energy and defaults (METHODS.md §9), for the
+// Functional maps (Ovsjanikov et al. 2012) with pyFM's energy and defaults (docs/methods.md), for the
 // paper's "Descriptor–Solver Compatibility" diagnostic (tab:pyfm-correspondence, tab:pyfm-bandwidth).
 //
-// Conventions (METHODS.md §11 lists the classic confusions):
+// Conventions (docs/conventions.md#map-direction):
 // - "source" is pyFM's mesh1, "target" is pyFM's mesh2.
 // - C is k_target × k_source and maps source spectral coefficients to target ones: g = C f
 //   transfers f (coefficients in Φ_s) to g (coefficients in Φ_t), i.e. C ≈ Φ_tᵀ M_t Π Φ_s.

@@ -1,5 +1,5 @@
 #pragma once
-// ZoomOut (Melzi et al. 2019) as in pyFM refine/zoomout.py (METHODS.md §9): alternate point map
+// ZoomOut (Melzi et al. 2019) as in pyFM refine/zoomout.py (docs/methods.md#zoomout): alternate point map
 // and functional map while the basis grows by `step`. Direction conventions as in functional_map.h
 // (C: k_target × k_source, source → target coefficients; point maps indexed by target vertex).
 #include <vector>

@@ -1,6 +1,6 @@
 #include "mesh/io.h"
 
-// TOOLCHAIN.md pitfall 10: MeshIO.hh must come before any OpenMesh kernel header.
+// docs/design.md#toolchain-notes: MeshIO.hh must come before any OpenMesh kernel header.
 #include <OpenMesh/Core/IO/MeshIO.hh>
 #include <OpenMesh/Core/IO/importer/BaseImporter.hh>
 

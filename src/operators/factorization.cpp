@@ -50,7 +50,7 @@ using UmfpackLU = Eigen::UmfPackLU<SparseMatrix>;
 using EigenLDLT = Eigen::SimplicialLDLT<SparseMatrix, Eigen::Lower, Eigen::AMDOrdering<int>>;
 
 // AMD only (CHOLMOD's default may also try METIS, whose analysis costs more than it saves here,
-// TOOLCHAIN.md); failures are reported through our exceptions, so CHOLMOD stays quiet.
+// docs/design.md#toolchain-notes); failures are reported through our exceptions, so CHOLMOD stays quiet.
 void configure_cholmod(cholmod_common& common) {
   common.nmethods = 1;
   common.method[0].ordering = CHOLMOD_AMD;

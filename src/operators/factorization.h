@@ -1,5 +1,5 @@
 #pragma once
-// Sparse direct factorisations behind one interface, so the two heat systems of METHODS.md §12
+// Sparse direct factorisations behind one interface, so the two heat systems of docs/conventions.md#sign-of-l
 // can each use the factorisation they need. Heavy solver headers stay in the .cpp (pimpl).
 #include <memory>
 #include <string>
@@ -16,7 +16,7 @@ enum class FactorizationKind {
 };
 
 // Pins OpenBLAS (used by CHOLMOD's supernodal kernels) to one thread, so factorisations do not
-// depend on the machine's core count; parallelism is across shapes instead (TOOLCHAIN.md).
+// depend on the machine's core count; parallelism is across shapes instead (docs/design.md#toolchain-notes).
 // Also sets OPENBLAS_NUM_THREADS=1 (unless already set) for BLAS libraries loaded later.
 // Call once at start-up (the CLI does); a no-op when the BLAS is not OpenBLAS.
 void limit_blas_threads();

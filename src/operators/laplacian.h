@@ -1,5 +1,5 @@
 #pragma once
-// Discrete Laplace–Beltrami operators. Convention (METHODS.md §1): L is the PSD cotangent
+// Discrete Laplace–Beltrami operators (docs/methods.md#laplacian-and-mass): L is the PSD cotangent
 // *stiffness* matrix, the eigenproblem is L φ = λ M φ.
 #include <vector>
 

@@ -47,7 +47,7 @@ struct RetrievalRun {
 RetrievalRun run_retrieval(Workspace& workspace, const Manifest& dataset, const DescriptorSpec& spec,
                            const AggregationProtocol& protocol, const std::vector<int>& fit = {});
 
-// METHODS.md §12: for each DGM scale t, the distance of 1/t to the nearest generalised eigenvalue
+// docs/conventions.md#sign-of-l: per DGM scale t, the distance of 1/t to the nearest generalised eigenvalue
 // of (L, M) over the dataset's shapes (min / median / max, absolute and relative to 1/t). The
 // `paper` system is singular where the distance is 0. Uses the cached 48-eigenpair spectra.
 nlohmann::json heat_resonance_report(Workspace& workspace, const Manifest& dataset, const DescriptorSpec& spec);

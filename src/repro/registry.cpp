@@ -68,7 +68,7 @@ const std::vector<CatalogueEntry>& paper_catalogue() {
       {"tab:negative-insights", "table", "negative results as design evidence"},
       {"tab:symmetry-side", "table", "left/right side proxy diagnostic"},
       {"tab:foundation-probe", "table", "foundation-feature probe"},
-      // Not in the paper: the open conventions of METHODS.md §12, one at a time.
+      // Not in the paper: the open conventions of docs/conventions.md, one at a time.
       {"tab:conventions", "table", "open conventions of the text and their mAP effect (not in the paper)", false},
   };
   return catalogue;

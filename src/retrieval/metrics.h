@@ -1,5 +1,5 @@
 #pragma once
-// Retrieval by cosine distance and leave-one-out evaluation (METHODS.md §8).
+// Retrieval by cosine distance and leave-one-out evaluation (docs/methods.md#retrieval-metrics).
 #include <vector>
 
 #include "core/types.h"
