@@ -38,5 +38,9 @@ if(TARGET paper_repro)
                    ${CMAKE_BINARY_DIR}/test-scratch/release)
   set_tests_properties(release:source_archive PROPERTIES SKIP_RETURN_CODE 77)
 endif()
+# Every *.md file and #section the sources, configs, tests, scripts and docs cite exists (docs/README.md).
+add_test(NAME docs:references COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docs_references_test.sh ${PROJECT_SOURCE_DIR})
+add_test(NAME docs:references_self_test
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docs_references_test.sh --self-test ${CMAKE_BINARY_DIR}/test-scratch/docs)
 # Fuzz harnesses: corpus/regression replays as ctests (libFuzzer binaries with -DPR_FUZZ=ON).
 add_subdirectory(fuzz)
