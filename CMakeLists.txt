@@ -77,12 +77,35 @@ find_path(UMFPACK_INCLUDE_DIR umfpack.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(UMFPACK_LIBRARY umfpack REQUIRED)
 find_library(AMD_LIBRARY amd REQUIRED)
 
-# Git commit and dirty flag, recorded in every .tex header and .json run record.
-execute_process(COMMAND git rev-parse HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                OUTPUT_VARIABLE PR_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+# Git commit and dirty flag, recorded in every .tex header and .json run record. The program asks git
+# at run time; these configure-time values are what it reports where the source tree is no git
+# checkout, e.g. the Docker image, which is built without .git and given them as build arguments
+# (-DPR_GIT_COMMIT=<sha> -DPR_GIT_DIRTY=true|false; "unknown" when not given).
+if(NOT PR_GIT_COMMIT)
+  execute_process(COMMAND git rev-parse HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                  OUTPUT_VARIABLE PR_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  if(PR_GIT_COMMIT)
+    execute_process(COMMAND git status --porcelain --untracked-files=no WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                    OUTPUT_VARIABLE _pr_git_status RESULT_VARIABLE _pr_git_status_rc ERROR_QUIET)
+    if(_pr_git_status_rc EQUAL 0)
+      if(_pr_git_status)
+        set(PR_GIT_DIRTY true)
+      else()
+        set(PR_GIT_DIRTY false)
+      endif()
+    endif()
+  endif()
+endif()
 if(NOT PR_GIT_COMMIT)
   set(PR_GIT_COMMIT "unknown")
 endif()
+if(NOT PR_GIT_DIRTY MATCHES "^(true|false)$")
+  set(PR_GIT_DIRTY "unknown")
+endif()
+# Versions of the Debian packages the environment report names for libraries without a version
+# macro, as built against: the runtime image has the shared libraries but not these -dev packages.
+execute_process(COMMAND dpkg-query -W [=[-f=${Package}=${Version};]=] libspectra-dev libyaml-cpp-dev libpcl-dev
+                        libopen3d-dev OUTPUT_VARIABLE PR_BUILD_PACKAGE_VERSIONS ERROR_QUIET)
 
 # Real scanned meshes for tests, from Debian's libcgal-demo (never committed to this repository).
 set(PR_CGAL_DATA_TARBALL /usr/share/doc/libcgal-dev/data.tar.gz)

@@ -13,6 +13,7 @@
 
 #include "core/errors.h"
 #include "core/fs.h"
+#include "repro/build_info.h"
 #include "repro/cache.h"
 #include "repro/config.h"
 #include "repro/paper.h"
@@ -502,6 +503,12 @@ TEST_CASE("environment_report and RunRecord") {
     CHECK(env["commit"].get<std::string>().size() == 40);
     CHECK(env["dirty"].is_boolean());
   }
+  // The versions built against are recorded for a runtime without the -dev packages (the image).
+  for (const char* package : {"libspectra-dev=", "libyaml-cpp-dev=", "libpcl-dev=", "libopen3d-dev="}) {
+    CHECK_MESSAGE(std::string(build_info::kPackageVersions).find(package) != std::string::npos, package);
+  }
+  const std::string dirty_at_build = build_info::kDirty;
+  CHECK((dirty_at_build == "true" || dirty_at_build == "false" || dirty_at_build == "unknown"));
 
   const TexHeader header = make_tex_header("experiments/x.yaml", "abcd");
   CHECK(header.commit == env["commit"].get<std::string>());

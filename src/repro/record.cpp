@@ -76,7 +76,8 @@ void add_git_state(json& report) {
   } else {
     report["commit"] = build_info::kCommit;
     report["commit_source"] = "build";
-    report["dirty"] = nullptr;
+    const std::string dirty = build_info::kDirty;
+    report["dirty"] = dirty == "true" ? json(true) : dirty == "false" ? json(false) : json(nullptr);
   }
 }
 
@@ -100,9 +101,22 @@ void add_package_versions(json& libraries) {
       }
     }
   }
+  // Without the package here (the runtime image has no -dev packages), the version built against.
+  std::map<std::string, std::string> at_build;
+  std::istringstream built(build_info::kPackageVersions);
+  for (std::string entry; std::getline(built, entry, ';');) {
+    const auto equals = entry.find('=');
+    if (equals != std::string::npos && equals + 1 < entry.size())
+      at_build[entry.substr(0, equals)] = entry.substr(equals + 1);
+  }
   for (const auto& [name, package] : packages) {
-    const auto it = installed.find(package);
-    libraries[name] = it == installed.end() ? "unknown" : it->second + " (" + package + ")";
+    if (const auto it = installed.find(package); it != installed.end()) {
+      libraries[name] = it->second + " (" + package + ")";
+    } else if (const auto built_it = at_build.find(package); built_it != at_build.end()) {
+      libraries[name] = built_it->second + " (" + package + ", at build time)";
+    } else {
+      libraries[name] = "unknown";
+    }
   }
 }
 
@@ -206,7 +220,12 @@ TexHeader make_tex_header(const std::string& config_path, const std::string& con
   header.program_version = env["version"].get<std::string>();
   header.commit = env["commit"].get<std::string>();
   header.dirty = !env["dirty"].is_boolean() || env["dirty"].get<bool>();
-  if (!env["dirty"].is_boolean()) header.lines.push_back("dirty flag unknown: the source tree is not a readable git checkout");
+  if (!env["dirty"].is_boolean()) {
+    header.lines.push_back("dirty flag unknown: the source tree is not a readable git checkout");
+  } else if (env["commit_source"] == "build") {
+    header.lines.push_back(
+        "commit and dirty flag as recorded at build time: the source tree is not a git checkout");
+  }
   header.config_path = config_path;
   header.config_hash = config_hash;
   return header;
