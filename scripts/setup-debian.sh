@@ -15,6 +15,16 @@ PACKAGES=(
 # latexmk and TeX: `paper_repro paper` compiles the paper with the generated tables (placeins is
 # in texlive-latex-extra). clang (for scripts/fuzz.sh) is installed by that script when used.
 
+# `setup-debian.sh FILE [PACKAGE...]` installs the packages listed in FILE (one a line) and the
+# PACKAGEs instead: the Dockerfile's runtime stage, with the list scripts/runtime-packages.sh
+# derived from the built binary.
+if [ $# -gt 0 ]; then
+  [ -f "$1" ] || { echo "setup-debian: $1: no such package list" >&2; exit 1; }
+  mapfile -t PACKAGES < <(grep -v '^[[:space:]]*\(#\|$\)' "$1")
+  PACKAGES+=("${@:2}")
+  [ ${#PACKAGES[@]} -gt 0 ] || { echo "setup-debian: $1: no package listed" >&2; exit 1; }
+fi
+
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
 
