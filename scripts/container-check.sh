@@ -208,20 +208,24 @@ import_cgal_demo() {
     data import cgal_demo --dir /meshes --label-regex '^([a-z]+)_[0-9]+$'
 }
 
-# --- 5. the host's table
-host_table() {
-  "$host_cli" --quiet --cache-dir "$work/host-cache" --out "$work/host-results" table tab:fair-vlad
+# --- 5. the same tables from the host's build
+host_table() {  # host_table NAME [TABLE-OPTIONS...]: tab:fair-vlad by the host build into $work/host-NAME
+  local name=$1
+  shift
+  "$host_cli" --quiet --data-root "$data" --cache-dir "$work/host-cache" --out "$work/host-$name" table tab:fair-vlad "$@"
 }
-compare_tables() {
-  local container_tex=$work/results/tables/tab_fair_vlad.tex host_tex=$work/host-results/tables/tab_fair_vlad.tex
-  if diff <(grep -v '^%' "$container_tex") <(grep -v '^%' "$host_tex") > "$work/table.diff"; then
-    echo "container-check: tab_fair_vlad.tex: container equals host ($(grep -vc '^%' "$host_tex") lines, header comments aside)" >&2
+keep_container_table() { cp "$work/results/tables/tab_fair_vlad.tex" "$work/container-$1.tex"; }
+compare_tables() {  # compare_tables NAME: the container's and the host's tab_fair_vlad.tex, header comments aside
+  local container_tex=$work/container-$1.tex host_tex=$work/host-$1/tables/tab_fair_vlad.tex
+  if diff <(grep -v '^%' "$container_tex") <(grep -v '^%' "$host_tex") > "$work/table-$1.diff"; then
+    echo "container-check: tab_fair_vlad.tex ($1): container equals host ($(grep -vc '^%' "$host_tex") lines, header comments aside)" >&2
   else
-    cat "$work/table.diff" >&2
-    echo "container-check: tab_fair_vlad.tex differs between container and host (diff above)" >&2
+    cat "$work/table-$1.diff" >&2
+    echo "container-check: tab_fair_vlad.tex ($1) differs between container and host (diff above)" >&2
     exit 1
   fi
 }
+expect_file() { [[ -s $work/$1 ]] || { echo "container-check: $1 was not written" >&2; exit 1; }; }
 
 step "install podman runc debootstrap" install_tools
 step "base image $base" make_base_image
@@ -229,15 +233,19 @@ step "base image $base" make_base_image
 mkdir -p "$work/results" "$work/cache"  # podman, unlike docker, does not create missing mount sources
 if [[ $build -eq 1 ]]; then step "podman build (both stages, tests)" build_image; fi
 step "table tab:fair-vlad (built-in benchmark)" run_readme_line 'paper_repro table tab:fair-vlad$'
-step "host: table tab:fair-vlad" host_table
-step "compare tab_fair_vlad.tex" compare_tables
+keep_container_table builtin
+step "host: table tab:fair-vlad (built-in)" host_table builtin
+compare_tables builtin
 step "data import cgal_demo (CGAL demo meshes)" import_cgal_demo
 step "table tab:fair-vlad --datasets (data :ro)" run_readme_line 'paper_repro table tab:fair-vlad --datasets' \
   "${to_local_data[@]}"
+keep_container_table cgal_demo
+step "host: table tab:fair-vlad (cgal_demo)" host_table cgal_demo --datasets cgal_demo
+compare_tables cgal_demo
 step "verify --no-run" run_readme_line 'paper_repro verify --no-run' "${to_local_data[@]}"
+expect_file results/verify.md
 step "paper --no-run" run_readme_line 'paper_repro paper --no-run'
-
-[[ -f $work/results/paper/paper.pdf ]] || { echo "container-check: paper --no-run wrote no results/paper/paper.pdf" >&2; exit 1; }
+expect_file results/paper/paper.pdf
 
 echo
 echo "container-check: image sizes"
