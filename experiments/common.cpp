@@ -9,6 +9,7 @@
 #include "core/errors.h"
 #include "core/log.h"
 #include "core/progress.h"
+#include "descriptors/normalization.h"
 
 namespace pr::experiments {
 
@@ -157,11 +158,34 @@ RobustnessRetrieval robustness_retrieval_from_config(const ConfigNode& config) {
              : RobustnessRetrieval::perturbed_queries_clean_gallery;
 }
 
+PerturbedNormalization perturbed_normalization_from_config(const ConfigNode& config) {
+  const std::string value = config.get_choice("perturbed_normalization", {"own", "clean_shape", "skipped"}, "own");
+  return value == "clean_shape" ? PerturbedNormalization::clean_shape
+         : value == "skipped"   ? PerturbedNormalization::skipped
+                                : PerturbedNormalization::own;
+}
+
 RobustnessResult frozen_codebook_drop(ExperimentContext& context, const Manifest& dataset, const DescriptorSpec& spec,
                                       const AggregationProtocol& protocol, const Perturbation& perturbation,
-                                      RobustnessRetrieval retrieval) {
+                                      RobustnessRetrieval retrieval, PerturbedNormalization normalization) {
   const RetrievalRun clean = run_retrieval(context.workspace, dataset, spec, protocol);
-  const std::vector<Mat> perturbed = context.workspace.perturbed_local_descriptors(dataset, spec, perturbation);
+  std::vector<Mat> perturbed;
+  if (normalization == PerturbedNormalization::own || spec.normalization == NormalizationScope::none) {
+    perturbed = context.workspace.perturbed_local_descriptors(dataset, spec, perturbation);
+  } else {
+    DescriptorSpec raw_spec = spec;
+    raw_spec.normalization = NormalizationScope::none;
+    perturbed = context.workspace.perturbed_local_descriptors(dataset, raw_spec, perturbation);
+    if (normalization == PerturbedNormalization::clean_shape) {
+      if (spec.normalization != NormalizationScope::per_shape)
+        throw InvalidInputError("perturbed_normalization clean_shape needs a per_shape normalisation, not " +
+                                to_string(spec.normalization));
+      for (std::size_t i = 0; i < perturbed.size(); ++i) {
+        const FeatureStandardizer clean_statistics = FeatureStandardizer::fit(context.workspace.raw_local_descriptor(dataset, i, spec));
+        perturbed[i] = signed_log(clean_statistics.apply(perturbed[i]));
+      }
+    }
+  }
   const Mat codes = clean.encoder.encode(perturbed);  // frozen: nothing is refitted
   const Mat distances = retrieval == RobustnessRetrieval::perturbed_set ? cosine_distance_matrix(codes)
                                                                         : cosine_distance_matrix(codes, clean.codes);

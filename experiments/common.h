@@ -79,13 +79,22 @@ enum class RobustnessRetrieval {
   perturbed_queries_clean_gallery,  // perturbed queries ranked against the clean shapes
 };
 RobustnessRetrieval robustness_retrieval_from_config(const ConfigNode& config);  // key `retrieval`
+// How the perturbed shapes' local descriptors are normalised before the frozen encoder
+// (`perturbed_normalization`): as the spec says on each perturbed shape (own, the default), with
+// the z-score statistics of the shape's CLEAN version (clean_shape: statistics frozen from the clean
+// set), or not at all (skipped). Only per-shape-normalised methods (DGM) differ. Together with
+// `perturbed_scale: none` (Perturbation::rescale_to_unit_area) these are the candidate readings of
+// a perturbation path that loses the per-shape normalisation.
+enum class PerturbedNormalization { own, clean_shape, skipped };
+PerturbedNormalization perturbed_normalization_from_config(const ConfigNode& config);
 struct RobustnessResult {
   double clean_map = 0, perturbed_map = 0, perturbed_top1 = 0, drop = 0;
   double mean_vertex_ratio = 0;  // perturbed / clean vertex count, mean over shapes
 };
 RobustnessResult frozen_codebook_drop(ExperimentContext& context, const Manifest& dataset, const DescriptorSpec& spec,
                                       const AggregationProtocol& protocol, const Perturbation& perturbation,
-                                      RobustnessRetrieval retrieval);
+                                      RobustnessRetrieval retrieval,
+                                      PerturbedNormalization normalization = PerturbedNormalization::own);
 // `perturbations:` list of {kind, severity} or {kind, severities: [...]} → in file order.
 std::vector<Perturbation> read_perturbations(const ConfigNode& list, std::uint64_t seed);
 

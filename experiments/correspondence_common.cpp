@@ -84,6 +84,15 @@ FmapProtocol read_fmap_protocol(const ConfigNode& matching, const ConfigNode& ev
   if (protocol.evaluation.max_samples < 0) evaluation["samples"].fail("must be ≥ 0 (0 = every vertex)");
   protocol.evaluation.hit_fraction = evaluation["hit_fraction"].as_double();
   protocol.evaluation.seed = static_cast<std::uint64_t>(evaluation["seed"].as_int());
+  const std::string direction =
+      evaluation.get_choice("map_direction", {"target_to_source", "source_to_target", "misread"}, "target_to_source");
+  protocol.direction = direction == "source_to_target" ? MapDirection::source_to_target
+                       : direction == "misread"        ? MapDirection::misread
+                                                       : MapDirection::target_to_source;
+  const std::string normalization = evaluation.get_choice("error_normalization", {"sqrt_area", "diameter", "none"}, "sqrt_area");
+  protocol.normalization = normalization == "diameter" ? ErrorNormalization::diameter
+                           : normalization == "none"   ? ErrorNormalization::none
+                                                       : ErrorNormalization::sqrt_area;
   evaluation.reject_unknown();
   if (required_eigenpairs(protocol, k) > protocol.spectrum.count)
     spectrum["count"].fail(fmt::format("needs at least k + iterations·step = {} eigenpairs", required_eigenpairs(protocol, k)));
@@ -94,8 +103,23 @@ int required_eigenpairs(const FmapProtocol& protocol, int k_fit) {
   return k_fit + protocol.zoomout_iterations * protocol.zoomout_step;
 }
 
+namespace {
+
+nlohmann::json with_conventions(nlohmann::json j, const FmapProtocol& p) {
+  // Only a non-default reading is written, so default records and table headers stay as they were.
+  if (p.direction == MapDirection::source_to_target)
+    j["direction"] = "roles swapped: p2p indexed by the pair's first shape; errors on its second shape";
+  if (p.direction == MapDirection::misread)
+    j["direction"] = "p2p_21 misread as p2p_12: errors d_target(map[v], gt(v)) on the target mesh";
+  if (p.normalization == ErrorNormalization::diameter) j["evaluation"]["error_normalization"] = "diameter";
+  if (p.normalization == ErrorNormalization::none) j["evaluation"]["error_normalization"] = "none";
+  return j;
+}
+
+}  // namespace
+
 nlohmann::json to_json(const FmapProtocol& p) {
-  return {{"spectrum", {{"count", p.spectrum.count}, {"shift", p.spectrum.shift}}},
+  return with_conventions({{"spectrum", {{"count", p.spectrum.count}, {"shift", p.spectrum.shift}}},
           {"mass", p.mass == MassType::voronoi ? "voronoi" : "barycentric"},
           {"fit",
            {{"k", p.fit.k_source},
@@ -109,7 +133,14 @@ nlohmann::json to_json(const FmapProtocol& p) {
           {"zoomout", {{"iterations", p.zoomout_iterations}, {"step", p.zoomout_step}}},
           {"evaluation",
            {{"samples", p.evaluation.max_samples}, {"hit_fraction", p.evaluation.hit_fraction}, {"seed", p.evaluation.seed}}},
-          {"direction", "p2p indexed by target vertex (pyFM p2p_21); errors on the source mesh / sqrt(source area)"}};
+          {"direction", "p2p indexed by target vertex (pyFM p2p_21); errors on the source mesh / sqrt(source area)"}}, p);
+}
+
+
+std::vector<ShapePair> orient_pairs(std::vector<ShapePair> pairs, const FmapProtocol& protocol) {
+  if (protocol.direction == MapDirection::source_to_target)
+    for (ShapePair& p : pairs) std::swap(p.source, p.target);
+  return pairs;
 }
 
 std::vector<PairData> load_pairs(Workspace& workspace, const Manifest& dataset, const std::vector<ShapePair>& pairs,
@@ -134,15 +165,31 @@ std::vector<PairData> load_pairs(Workspace& workspace, const Manifest& dataset, 
     data.source_spectrum = spectra.at(pairs[i].source);
     data.target_spectrum = spectra.at(pairs[i].target);
     data.truth = pair_ground_truth(dataset, pairs[i], data.source->mesh.num_vertices(), data.target->mesh.num_vertices());
-    data.evaluator = std::make_shared<const GeodesicErrorEvaluator>(data.source->mesh, data.truth.target_to_source,
-                                                                    protocol.evaluation);
+    data.normalization = protocol.normalization;
+    if (protocol.direction == MapDirection::misread) {
+      // The target-indexed map is read as source-indexed: scored on the target mesh against the
+      // source→target truth, which only lines up when both meshes have as many vertices.
+      if (data.source->mesh.num_vertices() != data.target->mesh.num_vertices())
+        throw InvalidInputError(fmt::format("map_direction misread: {} and {} have {} and {} vertices; a map can be "
+                                            "misread this way only between meshes of equal size",
+                                            dataset.shapes[pairs[i].source].id, dataset.shapes[pairs[i].target].id,
+                                            data.source->mesh.num_vertices(), data.target->mesh.num_vertices()));
+      data.evaluator = std::make_shared<const GeodesicErrorEvaluator>(data.target->mesh, data.truth.source_to_target,
+                                                                      protocol.evaluation);
+    } else {
+      data.evaluator = std::make_shared<const GeodesicErrorEvaluator>(data.source->mesh, data.truth.target_to_source,
+                                                                      protocol.evaluation);
+    }
   });
   return loaded;
 }
 
 MapQuality evaluate_map(const PairData& pair, const std::vector<int>& target_to_source) {
   const GeodesicErrorResult result = pair.evaluator->evaluate(target_to_source);
-  return {result.mean_error, result.hit_rate};
+  double error = result.mean_error;  // mean d / √area
+  if (pair.normalization == ErrorNormalization::none) error *= result.sqrt_area;
+  if (pair.normalization == ErrorNormalization::diameter) error *= result.sqrt_area / result.diameter;
+  return {error, result.hit_rate};
 }
 
 Mat matching_descriptor(Workspace& workspace, const Manifest& dataset, std::size_t index, const DescriptorSpec& spec) {

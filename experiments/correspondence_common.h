@@ -34,6 +34,23 @@ PairTruth pair_ground_truth(const Manifest& dataset, const ShapePair& pair, int 
 
 // The pyFM pipeline of the paper's matching diagnostics: fit_functional_map at k_fit modes, then
 // ZoomOut for `zoomout_iterations` steps of `zoomout_step` modes (pyFM zoomout_refine(nit, step)).
+// Which way round a point map is computed and read (`evaluation.map_direction`; docs/conventions.md). The
+// paper's errors (0.75-1.2) sit 3-10x above this code's; a map read the wrong way round is one
+// candidate explanation, so each reading is a key `paper_repro explain` can try.
+enum class MapDirection {
+  target_to_source,  // default: maps indexed by target vertex, holding source vertices (pyFM p2p_21)
+  source_to_target,  // the roles swapped: maps indexed by source vertex, errors on the target mesh
+  // The default map misread as indexed by SOURCE vertex holding TARGET vertices: errors
+  // d_target(map[v], gt_source_to_target[v]); defined only for pairs with equal vertex counts.
+  misread,
+};
+// What the mean geodesic error is divided by (`evaluation.error_normalization`).
+enum class ErrorNormalization {
+  sqrt_area,  // default: √(area of the mesh the error is measured on) (pyFM eval)
+  diameter,   // the estimated geodesic diameter (the hit@ threshold's unit)
+  none,       // raw distances in the prepared mesh's units (unit area: equal to sqrt_area)
+};
+
 struct FmapProtocol {
   SpectrumOptions spectrum;            // eigenpairs per shape; needs k_fit + iterations·step
   MassType mass = MassType::barycentric;
@@ -41,10 +58,17 @@ struct FmapProtocol {
   int zoomout_iterations = 15;
   int zoomout_step = 1;
   GeodesicErrorOptions evaluation;
+  MapDirection direction = MapDirection::target_to_source;
+  ErrorNormalization normalization = ErrorNormalization::sqrt_area;
 };
+// The pairs in the protocol's direction (source_to_target swaps each pair's roles), so that tables
+// extract descriptors and fit maps for the shapes in the roles they are evaluated in.
+std::vector<ShapePair> orient_pairs(std::vector<ShapePair> pairs, const FmapProtocol& protocol);
 // Reads `matching:` {spectrum: {count, shift}, mass, fit: {k, w_descriptor, w_laplacian, w_dcomm,
 // w_orient, descriptor_subsample, normalize_descriptors, init}, zoomout: {iterations, step}} and
-// `evaluation:` {samples, hit_fraction, seed}; every key is required (the YAML documents each).
+// `evaluation:` {samples, hit_fraction, seed}; every key is required (the YAML documents each), except
+// the open conventions map_direction (target_to_source | source_to_target | misread) and
+// error_normalization (sqrt_area | diameter | none), whose defaults are the first values.
 FmapProtocol read_fmap_protocol(const ConfigNode& matching, const ConfigNode& evaluation);
 nlohmann::json to_json(const FmapProtocol& protocol);
 // Eigenpairs the pipeline needs at fit size k (ConfigError-free check; throws InvalidInputError).
@@ -58,7 +82,8 @@ struct PairData {
   const ShapeGeometry* target = nullptr;
   std::shared_ptr<const Spectrum> source_spectrum, target_spectrum;
   PairTruth truth;
-  std::shared_ptr<const GeodesicErrorEvaluator> evaluator;
+  std::shared_ptr<const GeodesicErrorEvaluator> evaluator;  // misread: on the target mesh, source-indexed truth
+  ErrorNormalization normalization = ErrorNormalization::sqrt_area;
 };
 // Loads every pair (parallel over pairs; spectra computed once per shape through the cache).
 std::vector<PairData> load_pairs(Workspace& workspace, const Manifest& dataset, const std::vector<ShapePair>& pairs,

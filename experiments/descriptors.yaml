@@ -32,6 +32,10 @@ dgm:
     # (spd_factorization: cholmod_supernodal is used when system = as_written.)
     indefinite_factorization: umfpack_lu
     steps: 1                          # one implicit step; tab:heat-steps varies it
+    # With steps > 1: every step solves at the full t (the paper's "sequential implicit smoothing":
+    # the diffusion time grows to steps*t, one factorisation per scale) or at t/steps (`split`, the
+    # total time stays t). tab:heat-steps' published rows are read as `full`.
+    step_time: full
   # Paper: m_t(x) = [mean, variance, skew, kurtosis, min, max]; population moments, excess kurtosis.
   moments: [mean, variance, skewness, kurtosis, min, max]
   # Paper: "feature-wise z-score normalization and signed-log compression". The scope is open
@@ -45,6 +49,10 @@ hks:
   spectrum:
     count: 48                        # paper: 48 eigenpairs
     shift: -0.01                     # shift-invert sigma (pyFM's eigsh sigma = -0.01)
+    # The stiffness sign handed to the eigensolver (descriptors/spectral.h SpectrumSign): psd, or
+    # the libigl-sign matrix the DGM numbers imply, read by pyFM's code (libigl_pyfm: sorted |lambda|
+    # beside the solver's reversed modes) or by code using the signed eigenvalues (libigl_signed).
+    sign: psd
   count: 24                          # paper: 24 HKS times
   # pyFM's grid geomspace(4 ln10/lambda_max, 4 ln10/lambda_1, 24): the paper's functional-map
   # diagnostics name pyFM, so its signature conventions are the natural reading. Alternative: fixed.
@@ -61,6 +69,7 @@ wks:
   spectrum:
     count: 48
     shift: -0.01
+    sign: psd                        # as for hks (WKS takes log|lambda|, so libigl_signed equals psd)
   count: 24                          # paper: 24 WKS bins
   # With only 24 energies pyFM's formula puts 2 sigma beyond half the log-range and its grid comes
   # out reversed and narrow (METHODS.md §12); Aubry's grid does not, so the paper runs use `aubry`.
@@ -76,6 +85,7 @@ sihks:
   spectrum:
     count: 48
     shift: -0.01
+    sign: psd                        # as for hks
   # Bronstein & Kokkinos: t = t0 * alpha^tau, analytic d/dtau log h, |FFT| over tau. With t0 = 1 the
   # grid is nearly degenerate on unit-area meshes (lambda_1 ~ 10 makes h flat after tau ~ 2), so the
   # SHREC'11 setting t0 = 0.01, tau in [0, 15] step 1/16 is used.
@@ -86,6 +96,9 @@ sihks:
   tau_step: 0.0625
   count: 24                          # 24 frequency bins, matching the 24 HKS times / WKS bins
   drop_dc: true                      # the DC bin carries the scale-dependent mean: skip it
+  # The scale derivative of log h before the |FFT|: analytic (Bronstein's sihks.m), the finite
+  # difference of log h, or an extra difference (ChunyuanLI's Get_Signature.m); docs/conventions.md.
+  derivative: analytic
   # Bronstein's sihks.m sums over all eigenpairs: phi_0 adds nothing to the numerator but keeps the
   # denominator from being dominated by lambda_1 at large tau (without it sc grows like lambda_1 t).
   keep_zero_mode: true

@@ -52,7 +52,7 @@ ExperimentOutput run_tab_pyfm_bandwidth(ExperimentContext& context) {
       continue;
     }
     const Manifest& dataset = *column.manifest;
-    const std::vector<ShapePair> pairs = same_label_pairs(dataset, pair_count);
+    const std::vector<ShapePair> pairs = orient_pairs(same_label_pairs(dataset, pair_count), protocol);
     const std::vector<PairData> data = load_pairs(context.workspace, dataset, pairs, protocol);
     std::vector<Mat> source_desc(pairs.size()), target_desc(pairs.size());
     std::vector<double> nn_error(pairs.size()), nn_hit(pairs.size());

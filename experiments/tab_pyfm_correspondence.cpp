@@ -39,7 +39,7 @@ ExperimentOutput run_tab_pyfm_correspondence(ExperimentContext& context) {
       continue;
     }
     const Manifest& dataset = *column.manifest;
-    const std::vector<ShapePair> pairs = same_label_pairs(dataset, pair_count);
+    const std::vector<ShapePair> pairs = orient_pairs(same_label_pairs(dataset, pair_count), protocol);
     const std::vector<PairData> data = load_pairs(context.workspace, dataset, pairs, protocol);
     for (const NamedMethod& method : methods) {
       std::vector<double> nn_error(pairs.size()), nn_hit(pairs.size()), fm_error(pairs.size()), fm_hit(pairs.size()),

@@ -13,8 +13,12 @@ ExperimentOutput run_robustness_table(ExperimentContext& context, bool severity_
   const auto methods = read_methods(context, config["methods"]);
   const AggregationProtocol protocol = parse_aggregation(config["aggregation"]);
   const auto seed = static_cast<std::uint64_t>(config.get_int("seed", 13));
-  const auto perturbations = read_perturbations(config["perturbations"], seed);
+  auto perturbations = read_perturbations(config["perturbations"], seed);
   const RobustnessRetrieval retrieval = robustness_retrieval_from_config(config);
+  // Open conventions of the perturbation path (common.h PerturbedNormalization; defaults = as stated).
+  const bool rescale = config.get_choice("perturbed_scale", {"unit_area", "none"}, "unit_area") == "unit_area";
+  for (Perturbation& p : perturbations) p.rescale_to_unit_area = rescale;
+  const PerturbedNormalization perturbed_normalization = perturbed_normalization_from_config(config);
   const bool mark_best = config.get_bool("mark_best", true);
   config.allow({"caption", "published", "tolerance", "severity_meanings"});
   config.reject_unknown();
@@ -52,7 +56,8 @@ ExperimentOutput run_robustness_table(ExperimentContext& context, bool severity_
           continue;
         }
         const RobustnessResult r =
-            frozen_codebook_drop(context, *column.manifest, method.spec, protocol, perturbation, retrieval);
+            frozen_codebook_drop(context, *column.manifest, method.spec, protocol, perturbation, retrieval,
+                                 perturbed_normalization);
         row.cells.push_back(Cell::number(r.drop));
         reproduced[method.name] = {{"drop", r.drop}, {"clean_map", r.clean_map}, {"perturbed_map", r.perturbed_map},
                                    {"perturbed_top1", r.perturbed_top1}, {"mean_vertex_ratio", r.mean_vertex_ratio},

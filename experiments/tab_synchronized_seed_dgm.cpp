@@ -85,7 +85,7 @@ ExperimentOutput run_tab_synchronized_seed_dgm(ExperimentContext& context) {
       continue;
     }
     const Manifest& dataset = *column.manifest;
-    const std::vector<ShapePair> pairs = same_label_pairs(dataset, pair_count);
+    const std::vector<ShapePair> pairs = orient_pairs(same_label_pairs(dataset, pair_count), protocol);
     const std::vector<PairData> data = load_pairs(context.workspace, dataset, pairs, protocol);
     for (const NamedMethod& frame : frames) {
       for (const std::string& policy : policies) {

@@ -136,6 +136,29 @@ TEST_CASE("compute_dgm assembles Algorithm 1 scale-major from its parts") {
   CHECK((dgm.moments.col(0) - dgm.moments.col(9)).norm() > 1e-3);
 }
 
+TEST_CASE("multistep DGM: split step time solves each step at t/steps, full step time at t") {
+  const TriMesh mesh = test::icosphere(2);
+  const SparseMatrix L = cotan_stiffness(mesh);
+  const Vec mass = lumped_mass(mesh);
+  const EdgeGraph graph = edge_graph(mesh);
+  DgmOptions split;
+  split.seed_count = 8;
+  split.heat.steps = 2;
+  split.heat.scales = {0.02, 0.06};
+  split.split_step_time = true;
+  DgmOptions full = split;
+  full.split_step_time = false;
+  full.heat.scales = {0.01, 0.03};  // t/steps
+  const DgmResult a = compute_dgm(mesh, L, mass, graph, split), b = compute_dgm(mesh, L, mass, graph, full);
+  CHECK((a.moments - b.moments).norm() == 0.0);
+  CHECK(a.scales == split.heat.scales);  // the scales a table reports stay t
+  full.heat.scales = split.heat.scales;
+  CHECK((compute_dgm(mesh, L, mass, graph, full).moments - a.moments).norm() > 1e-6);
+  // One step: both readings are the same solve.
+  split.heat.steps = full.heat.steps = 1;
+  CHECK((compute_dgm(mesh, L, mass, graph, split).moments - compute_dgm(mesh, L, mass, graph, full).moments).norm() == 0.0);
+}
+
 TEST_CASE("compute_dgm does not depend on the thread count") {
   const TriMesh mesh = test::icosphere(3);
   const SparseMatrix L = cotan_stiffness(mesh);

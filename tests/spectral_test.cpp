@@ -255,3 +255,129 @@ TEST_CASE("spectral signatures reject malformed spectra") {
   CHECK_THROWS_AS(pr::wks(bad), pr::InvalidInputError);
   CHECK_THROWS_AS(pr::sihks(bad), pr::InvalidInputError);
 }
+
+// ---------------------------------------------------------------- sign of L in the spectrum
+
+namespace {
+
+// HKS by loops over a given list of (λ, φ) pairs and times, unscaled or scaled by the heat trace.
+Mat naive_hks(const Vec& values, const Mat& vectors, const Vec& times, bool scaled) {
+  Mat out(vectors.rows(), times.size());
+  for (Eigen::Index t = 0; t < times.size(); ++t) {
+    double trace = 0;
+    for (Eigen::Index k = 0; k < values.size(); ++k) trace += std::exp(-values(k) * times(t));
+    for (Eigen::Index x = 0; x < vectors.rows(); ++x) {
+      double sum = 0;
+      for (Eigen::Index k = 0; k < values.size(); ++k) sum += std::exp(-values(k) * times(t)) * vectors(x, k) * vectors(x, k);
+      out(x, t) = scaled ? sum / trace : sum;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("solver_spectrum: a negated stiffness gives -lambda in solver order, pyFM pairs sorted |lambda| with reversed modes") {
+  const pr::Spectrum& psd = sphere48();
+  const Eigen::Index K = psd.values.size();
+  CHECK(pr::solver_spectrum(psd, pr::SpectrumSign::psd).values == psd.values);
+  const pr::Spectrum signed_ = pr::solver_spectrum(psd, pr::SpectrumSign::libigl_signed);
+  const pr::Spectrum pyfm = pr::solver_spectrum(psd, pr::SpectrumSign::libigl_pyfm);
+  for (Eigen::Index j = 0; j < K; ++j) {
+    CHECK(signed_.values(j) == -psd.values(K - 1 - j));  // ascending −λ (scipy eigsh order)
+    CHECK(signed_.vectors.col(j) == psd.vectors.col(K - 1 - j));
+    CHECK(pyfm.values(j) == doctest::Approx(std::abs(psd.values(j))).epsilon(1e-12));  // sorted |λ|
+    CHECK(pyfm.vectors.col(j) == psd.vectors.col(K - 1 - j));                         // modes not re-sorted
+  }
+  CHECK(pr::spectrum_sign_from_string("libigl_pyfm") == pr::SpectrumSign::libigl_pyfm);
+  CHECK_THROWS_AS(pr::spectrum_sign_from_string("nsd"), pr::InvalidInputError);
+}
+
+TEST_CASE("hks on a negated spectrum: e^{+t lambda} on the |lambda| grid, the PSD values again on the signed (sun) grid") {
+  const pr::Spectrum& psd = sphere48();
+  const pr::Spectrum negated = pr::solver_spectrum(psd, pr::SpectrumSign::libigl_signed);
+  pr::HksOptions options;
+  options.num_times = 6;
+  for (bool scaled : {true, false}) {
+    CAPTURE(scaled);
+    options.scaled = scaled;
+    options.grid = pr::HksTimeGrid::pyfm;
+    const Vec times = pr::hks_times(psd.values, options);
+    CHECK(pr::hks_times(negated.values, options) == times);  // |λ|: the grid does not see the sign
+    // pyfm grid + signed eigenvalues: Σ e^{+tλ} φ², exactly what code using the raw eigenvalues computes.
+    if (scaled) {
+      const Mat expected = naive_hks(negated.values, negated.vectors, times, scaled);
+      CHECK(relative_difference(expected, pr::hks(negated, options)) < 1e-9);
+      CHECK(relative_difference(pr::hks(psd, options), pr::hks(negated, options)) > 0.1);
+    }
+    // sun grid: t = 4 ln10 / λ from the signed λ, so every t is negative and e^{−tλ} decays again.
+    options.grid = pr::HksTimeGrid::sun;
+    const Vec signed_times = pr::hks_times(negated.values, options);
+    CHECK((signed_times.array() < 0).all());
+    CHECK(relative_difference(-times, signed_times) < 1e-12);
+    CHECK(relative_difference(pr::hks(psd, options), pr::hks(negated, options)) < 1e-9);
+    CHECK(pr::hks_times(psd.values, options) == times);  // on a PSD spectrum sun is pyFM's grid
+  }
+  // pyFM's pairing of sorted |λ| with the reversed modes is a different signature.
+  const pr::Spectrum pyfm = pr::solver_spectrum(psd, pr::SpectrumSign::libigl_pyfm);
+  options.grid = pr::HksTimeGrid::pyfm;
+  options.scaled = true;
+  CHECK(relative_difference(pr::hks(psd, options), pr::hks(pyfm, options)) > 0.1);
+  CHECK(relative_difference(naive_hks(pyfm.values, pyfm.vectors, pr::hks_times(pyfm.values, options), true),
+                            pr::hks(pyfm, options)) < 1e-9);
+}
+
+TEST_CASE("wks and sihks on a negated spectrum") {
+  const pr::Spectrum& psd = sphere48();
+  const pr::Spectrum negated = pr::solver_spectrum(psd, pr::SpectrumSign::libigl_signed);
+  // WKS works on log|λ|: the signed spectrum gives the PSD signature; pyFM's reversed pairing does not.
+  pr::WksOptions wks;
+  CHECK(relative_difference(pr::wks(psd, wks), pr::wks(negated, wks)) < 1e-12);
+  CHECK(relative_difference(pr::wks(psd, wks), pr::wks(pr::solver_spectrum(psd, pr::SpectrumSign::libigl_pyfm), wks)) > 0.1);
+  // SI-HKS differentiates log Σ e^{+λt} φ²: finite, and not the PSD signature.
+  pr::SihksOptions sihks;
+  sihks.keep_zero_mode = true;
+  const Mat a = pr::sihks(psd, sihks), b = pr::sihks(negated, sihks);
+  CHECK(b.allFinite());
+  CHECK(relative_difference(a, b) > 0.1);
+}
+
+TEST_CASE("sihks derivative variants: |DFT| of diff(log h) and of diff of the analytic derivative") {
+  const pr::Spectrum& s = sphere48();
+  pr::SihksOptions o;
+  o.tau_max = 6.0;  // 97 samples keep the loops short
+  o.num_frequencies = 8;
+  o.keep_zero_mode = true;
+  const int n = static_cast<int>(std::floor((o.tau_max - o.tau_min) / o.tau_step + 1e-9)) + 1;
+  for (pr::SihksDerivative derivative : {pr::SihksDerivative::finite_difference, pr::SihksDerivative::second_difference}) {
+    CAPTURE(pr::to_string(derivative));
+    o.derivative = derivative;
+    const Mat signature = pr::sihks(s, o);
+    REQUIRE(signature.cols() == o.num_frequencies);
+    for (Eigen::Index x : {Eigen::Index{0}, Eigen::Index{100}, Eigen::Index{517}}) {
+      std::vector<double> series(static_cast<std::size_t>(n));
+      for (int i = 0; i < n; ++i) {
+        const double t = o.t0 * std::pow(o.alpha, o.tau_min + i * o.tau_step);
+        double h = 0, num = 0;
+        for (Eigen::Index k = 0; k < s.values.size(); ++k) {
+          const double w = std::exp(-s.values(k) * t) * s.vectors(x, k) * s.vectors(x, k);
+          h += w;
+          num += s.values(k) * t * w;
+        }
+        series[static_cast<std::size_t>(i)] =
+            derivative == pr::SihksDerivative::finite_difference ? std::log(h) : -std::log(o.alpha) * num / h;
+      }
+      const int m = n - 1;  // one sample fewer after the difference
+      for (int f = 0; f < o.num_frequencies; ++f) {
+        std::complex<double> sum = 0;
+        for (int j = 0; j < m; ++j)
+          sum += (series[static_cast<std::size_t>(j + 1)] - series[static_cast<std::size_t>(j)]) *
+                 std::polar(1.0, -2.0 * std::numbers::pi * j * (f + 1) / m);
+        CHECK(signature(x, f) == doctest::Approx(std::abs(sum)).epsilon(1e-8).scale(1e-12));
+      }
+    }
+  }
+  // The analytic default is untouched by the option's existence.
+  o.derivative = pr::SihksDerivative::analytic;
+  CHECK(relative_difference(naive_sihks_row(s, 5, o), pr::sihks(s, o).row(5).transpose()) < 1e-10);
+}

@@ -131,7 +131,7 @@ class SeedFieldSource {
     Mat fields;
     if (options_.field == DgmField::implicit_heat) {
       HeatResponseOptions single_scale = options_.heat;
-      single_scale.scales = {scales_[j]};
+      single_scale.scales = {options_.split_step_time ? scales_[j] / options_.heat.steps : scales_[j]};
       const HeatResponseSolver solver(L_, mass_, single_scale);
       fields = solver.raw_responses(0, seeds_);
       if (options_.noise_sigma > 0) add_column_noise(fields, noise_stream_ + 1000003ULL * (j + 1));

@@ -43,6 +43,9 @@ struct DgmOptions {
   // Replace heat.scales by adaptive_scales(eigenvalues, heat.scales.size()): needs the overload of
   // compute_dgm that takes the eigenvalues.
   bool scales_from_spectrum = false;
+  // heat.steps > 1: solve each step at t/steps instead of the full t (the total diffusion time stays
+  // t; one factorisation per scale either way). tab:heat-steps' published numbers use the full t.
+  bool split_step_time = false;
   // Append kTensorChannels (λ1 ≥ λ2 ≥ λ3 of the seed covariance, descriptors/tensor.h) per scale.
   bool tensor_branch = false;
   double tensor_temperature = kDefaultTensorTemperature;

@@ -11,9 +11,36 @@ namespace pr {
 // A "zero mode" is an eigenpair with λ ≤ 1e-8·max|λ| (φ₀, one per connected component).
 // Ratios (scaled HKS, SI-HKS) factor out e^{−λ_min t} so that large times do not underflow to 0/0.
 
+// Which stiffness sign the eigensolver was handed ("sign of L in the spectrum", docs/conventions.md), and
+// so which (λ, φ) pairs the signature code receives. The paper's DGM numbers imply a libigl-sign
+// (negative semidefinite) cotangent matrix; if its spectral baselines used the same matrix, a
+// shift-invert solve at σ = −0.01 (scipy eigsh, as pyFM's laplacian_spectrum) returns the same
+// eigenvectors with eigenvalues −λ, in ascending order, i.e. the mode order reversed:
+// [−λ_{K−1}, …, −λ_1, −λ_0] (checked with scipy 1.10: eigsh(−L, M=M, sigma=−0.01) ascending).
+enum class SpectrumSign {
+  psd,            // L_psd: (λ_k, φ_k) ascending, λ_0 ≈ 0 (this repository; pyFM's cotangent_weights)
+  // −L_psd into pyFM's auto_HKS / auto_WKS: they take sorted(|λ|) = [λ_0, …, λ_{K−1}] but leave the
+  // eigenvectors in solver order [φ_{K−1}, …, φ_0], so λ_j is paired with φ_{K−1−j}.
+  libigl_pyfm,
+  // −L_psd into code that uses the eigenvalues as returned (pairs intact, signs negative): HKS
+  // becomes Σ e^{+tλ}φ² on a grid from |λ|, SI-HKS differentiates log Σ e^{+λt}φ², WKS works on
+  // log|λ| (so it is unchanged), and a grid built from the signed λ (HksTimeGrid::sun) changes sign.
+  libigl_signed,
+};
+std::string to_string(SpectrumSign sign);
+SpectrumSign spectrum_sign_from_string(const std::string& name);  // InvalidInputError otherwise
+// The (values, vectors) the signature code receives under `sign`, from the PSD spectrum.
+Spectrum solver_spectrum(const Spectrum& psd, SpectrumSign sign);
+
 enum class HksTimeGrid {
-  pyfm,   // geomspace(4 ln10/λ_max, 4 ln10/λ_1, n)   (λ_1: first eigenvalue > 1e-8 relative)
+  pyfm,   // geomspace(4 ln10/λ_max, 4 ln10/λ_1, n) over |λ| (pyFM auto_HKS: sorted(np.abs(evals)));
+          // λ_1 the smallest |λ| > 1e-8·max|λ|, λ_max the largest |λ|
   fixed,  // t = t0·base^τ, τ = 0..n−1 (Shape Google style; options.fixed_t0, fixed_base)
+  // Sun et al. 2009 §5 written out on the eigenvalues as given, signs kept: t log-spaced from
+  // 4 ln10/λ_max to 4 ln10/λ_1 where λ_1, λ_max are the signed eigenvalues of smallest non-zero and
+  // largest |λ|. On a PSD spectrum it equals `pyfm`; on a negated one every t is negative, so
+  // e^{−tλ} decays again (HKS as in the PSD case, unlike `pyfm` with libigl_signed).
+  sun,
 };
 
 struct HksOptions {
@@ -41,6 +68,16 @@ struct WksOptions {
 };
 Mat wks(const Spectrum& spectrum, const WksOptions& options = {});  // #V×num_energies
 
+// How SI-HKS takes the scale derivative of log h(x, t0·α^τ) before the |FFT| over τ.
+enum class SihksDerivative {
+  analytic,           // −ln α · Σ λ t e^{−λt}φ² / Σ e^{−λt}φ² (Bronstein's sihks.m), one value per τ
+  finite_difference,  // log h(τ_{i+1}) − log h(τ_i): the discrete derivative (one τ sample fewer)
+  // The finite difference of the analytic derivative (ChunyuanLI/spectral_descriptors
+  // Get_Signature.m takes an extra difference before the FFT: effectively a second derivative).
+  second_difference,
+};
+std::string to_string(SihksDerivative derivative);
+
 struct SihksOptions {
   double alpha = 2.0;        // t = t0·α^τ
   double t0 = 0.01;          // Bronstein's t0 = 1 is nearly degenerate on unit-area meshes
@@ -50,6 +87,7 @@ struct SihksOptions {
   int num_frequencies = 24;  // |FFT| bins kept
   bool drop_dc = true;       // skip the DC bin (1-based index 1 in Bronstein's Omega)
   bool keep_zero_mode = false;  // λ₀ contributes nothing to the derivative numerator
+  SihksDerivative derivative = SihksDerivative::analytic;
 };
 // τ = tau_min:tau_step:tau_max (MATLAB colon, 241 samples by default); |DFT| bins 1..F (0..F−1 with DC).
 Mat sihks(const Spectrum& spectrum, const SihksOptions& options = {});  // #V×num_frequencies

@@ -54,6 +54,10 @@ struct Perturbation {
   PerturbationKind kind;
   double severity;
   std::uint64_t seed = kDefaultSeed;  // used by partial (plane normal) and noise (displacements)
+  // The robustness path (Workspace::perturbed_mesh) re-centres and rescales every perturbed mesh to
+  // unit area like an input; false keeps it in the clean shape's frame (a path that loses the
+  // per-shape normalisation: a candidate reading of the paper's drops, `perturbed_scale: none`).
+  bool rescale_to_unit_area = true;
 };
 
 // The severity at which the perturbation is the identity: partial 1, decimation 1, remeshing 0, noise 0.

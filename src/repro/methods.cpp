@@ -15,12 +15,14 @@ MassType parse_mass(const ConfigNode& node) {
 
 std::string mass_name(MassType mass) { return mass == MassType::voronoi ? "voronoi" : "barycentric"; }
 
-void parse_spectrum(const ConfigNode& node, SpectrumOptions& spectrum) {
+void parse_spectrum(const ConfigNode& node, SpectrumOptions& spectrum, SpectrumSign* sign = nullptr) {
   if (!node.has("spectrum")) return;
   const ConfigNode s = node["spectrum"];
   spectrum.count = static_cast<int>(s.get_int("count", spectrum.count));
   spectrum.shift = s.get_double("shift", spectrum.shift);
   spectrum.tolerance = s.get_double("tolerance", spectrum.tolerance);
+  if (sign)
+    *sign = spectrum_sign_from_string(s.get_choice("sign", {"psd", "libigl_pyfm", "libigl_signed"}, to_string(*sign)));
   if (spectrum.count < 2) s.fail("count must be at least 2");
   if (spectrum.shift >= 0) s.fail("shift must be negative so that L - shift*M is positive definite");
   s.reject_unknown();
@@ -35,8 +37,19 @@ NormalizationScope parse_normalization(const ConfigNode& node) {
   return NormalizationScope::none;
 }
 
-nlohmann::json spectrum_json(const SpectrumOptions& s) {
-  return {{"count", s.count}, {"shift", s.shift}, {"tolerance", s.tolerance}};
+nlohmann::json spectrum_json(const SpectrumOptions& s, SpectrumSign sign = SpectrumSign::psd) {
+  nlohmann::json j = {{"count", s.count}, {"shift", s.shift}, {"tolerance", s.tolerance}};
+  if (sign != SpectrumSign::psd) j["sign"] = to_string(sign);  // absent by default: older cache keys stay valid
+  return j;
+}
+
+std::string hks_grid_name(HksTimeGrid grid) {
+  switch (grid) {
+    case HksTimeGrid::pyfm: return "pyfm";
+    case HksTimeGrid::fixed: return "fixed";
+    case HksTimeGrid::sun: return "sun";
+  }
+  return "?";
 }
 
 }  // namespace
@@ -109,6 +122,9 @@ DescriptorSpec parse_descriptor_spec(const ConfigNode& node) {
       o.heat.epsilon = h.get_double("epsilon", o.heat.epsilon);
       o.heat.system = heat_system_from_string(h.get_choice("system", {"as_written", "paper"}, to_string(o.heat.system)));
       o.heat.steps = static_cast<int>(h.get_int("steps", o.heat.steps));
+      // Multistep: each of the `steps` solves at the full t (one factorisation per scale; the
+      // diffusion time grows to steps·t) or at t/steps (total time t, as a time-split scheme would).
+      o.split_step_time = h.get_choice("step_time", {"full", "split"}, o.split_step_time ? "split" : "full") == "split";
       if (h.has("spd_factorization"))
         o.heat.spd_factorization = factorization_from_string(h["spd_factorization"].as_string());
       if (h.has("indefinite_factorization"))
@@ -176,7 +192,7 @@ DescriptorSpec parse_descriptor_spec(const ConfigNode& node) {
     spec.pade.steps = static_cast<int>(node.get_int("steps", spec.pade.steps));
     spec.mr.landmarks = static_cast<int>(node.get_int("landmarks", spec.mr.landmarks));
   } else {
-    parse_spectrum(node, spec.spectrum);
+    parse_spectrum(node, spec.spectrum, &spec.spectrum_sign);
     if (spec.family_name == "gmsd") {
       spec.family = DescriptorFamily::gmsd;
       const std::string signature = node.get_choice("signature", {"hks", "wks"}, "hks");
@@ -201,8 +217,8 @@ DescriptorSpec parse_descriptor_spec(const ConfigNode& node) {
       spec.family = DescriptorFamily::hks;
       HksOptions& o = spec.hks;
       o.num_times = static_cast<int>(node.get_int("count", o.num_times));
-      o.grid = node.get_choice("grid", {"pyfm", "fixed"}, o.grid == HksTimeGrid::pyfm ? "pyfm" : "fixed") == "pyfm"
-                   ? HksTimeGrid::pyfm : HksTimeGrid::fixed;
+      const std::string grid = node.get_choice("grid", {"pyfm", "fixed", "sun"}, hks_grid_name(o.grid));
+      o.grid = grid == "pyfm" ? HksTimeGrid::pyfm : grid == "sun" ? HksTimeGrid::sun : HksTimeGrid::fixed;
       o.keep_zero_mode = node.get_bool("keep_zero_mode", o.keep_zero_mode);
       o.scaled = node.get_bool("scaled", o.scaled);
       o.fixed_t0 = node.get_double("fixed_t0", o.fixed_t0);
@@ -227,6 +243,11 @@ DescriptorSpec parse_descriptor_spec(const ConfigNode& node) {
       o.num_frequencies = static_cast<int>(node.get_int("count", o.num_frequencies));
       o.drop_dc = node.get_bool("drop_dc", o.drop_dc);
       o.keep_zero_mode = node.get_bool("keep_zero_mode", o.keep_zero_mode);
+      const std::string derivative = node.get_choice("derivative", {"analytic", "finite_difference", "second_difference"},
+                                                     to_string(o.derivative));
+      o.derivative = derivative == "analytic"            ? SihksDerivative::analytic
+                     : derivative == "finite_difference" ? SihksDerivative::finite_difference
+                                                         : SihksDerivative::second_difference;
       if (!(o.tau_max > o.tau_min) || !(o.tau_step > 0)) node.fail("need tau_max > tau_min and tau_step > 0");
     }
   }
@@ -246,6 +267,7 @@ nlohmann::json DescriptorSpec::raw_key_json() const {
                    {"epsilon", o.heat.epsilon},
                    {"system", to_string(o.heat.system)},
                    {"steps", o.heat.steps}};
+      if (o.split_step_time && o.heat.steps > 1) j["heat"]["step_time"] = "split";  // one step: the same solve
       // The factorisation changes round-off only; it is recorded but part of the key for honesty.
       j["heat"]["factorization"] = o.heat.system == HeatSystem::as_written ? to_string(o.heat.spd_factorization)
                                                                            : to_string(o.heat.indefinite_factorization);
@@ -261,15 +283,15 @@ nlohmann::json DescriptorSpec::raw_key_json() const {
       break;
     }
     case DescriptorFamily::hks:
-      j["spectrum"] = spectrum_json(spectrum);
+      j["spectrum"] = spectrum_json(spectrum, spectrum_sign);
       j["count"] = hks.num_times;
-      j["grid"] = hks.grid == HksTimeGrid::pyfm ? "pyfm" : "fixed";
+      j["grid"] = hks_grid_name(hks.grid);
       j["keep_zero_mode"] = hks.keep_zero_mode;
       j["scaled"] = hks.scaled;
       if (hks.grid == HksTimeGrid::fixed) j["fixed"] = {hks.fixed_t0, hks.fixed_base};
       break;
     case DescriptorFamily::wks:
-      j["spectrum"] = spectrum_json(spectrum);
+      j["spectrum"] = spectrum_json(spectrum, spectrum_sign);
       j["count"] = wks.num_energies;
       j["grid"] = wks.grid == WksEnergyGrid::pyfm ? "pyfm" : "aubry";
       j["variance_factor"] = wks.variance_factor;
@@ -277,13 +299,14 @@ nlohmann::json DescriptorSpec::raw_key_json() const {
       j["scaled"] = wks.scaled;
       break;
     case DescriptorFamily::sihks:
-      j["spectrum"] = spectrum_json(spectrum);
+      j["spectrum"] = spectrum_json(spectrum, spectrum_sign);
       j["alpha"] = sihks.alpha;
       j["t0"] = sihks.t0;
       j["tau"] = {sihks.tau_min, sihks.tau_max, sihks.tau_step};
       j["count"] = sihks.num_frequencies;
       j["drop_dc"] = sihks.drop_dc;
       j["keep_zero_mode"] = sihks.keep_zero_mode;
+      if (sihks.derivative != SihksDerivative::analytic) j["derivative"] = to_string(sihks.derivative);
       break;
     case DescriptorFamily::gmsd: {
       DescriptorSpec base = *this;

@@ -65,6 +65,9 @@ struct DescriptorSpec {
   HksMultiresolutionOptions mr;
   LiftSpec lift;
   NormalizationScope normalization = NormalizationScope::none;
+  // `spectrum.sign` (hks, wks, sihks, gmsd): which stiffness sign the eigensolver was handed
+  // (descriptors/spectral.h SpectrumSign). The cached PSD spectrum is transformed, not recomputed.
+  SpectrumSign spectrum_sign = SpectrumSign::psd;
 
   bool needs_spectrum() const {
     switch (family) {

@@ -117,11 +117,13 @@ Mat compute_local_descriptor(const ShapeGeometry& g, const DescriptorSpec& spec,
     case DescriptorFamily::dgm:
       return spectrum ? compute_dgm(g.mesh, g.L, g.mass(spec.mass), g.graph, spec.dgm, spectrum->values).moments
                       : compute_dgm(g.mesh, g.L, g.mass(spec.mass), g.graph, spec.dgm).moments;
-    case DescriptorFamily::hks: return hks(*spectrum, spec.hks);
-    case DescriptorFamily::wks: return wks(*spectrum, spec.wks);
-    case DescriptorFamily::sihks: return sihks(*spectrum, spec.sihks);
+    // The signatures see the spectrum as the eigensolver would have returned it (spec.spectrum_sign).
+    case DescriptorFamily::hks: return hks(solver_spectrum(*spectrum, spec.spectrum_sign), spec.hks);
+    case DescriptorFamily::wks: return wks(solver_spectrum(*spectrum, spec.spectrum_sign), spec.wks);
+    case DescriptorFamily::sihks: return sihks(solver_spectrum(*spectrum, spec.spectrum_sign), spec.sihks);
     case DescriptorFamily::gmsd: {
-      const Mat signature = spec.gmsd_signature == DescriptorFamily::hks ? hks(*spectrum, spec.hks) : wks(*spectrum, spec.wks);
+      const Spectrum solved = solver_spectrum(*spectrum, spec.spectrum_sign);
+      const Mat signature = spec.gmsd_signature == DescriptorFamily::hks ? hks(solved, spec.hks) : wks(solved, spec.wks);
       return gmsd(signature, g.graph, g.mass(spec.mass), spec.gmsd);
     }
     case DescriptorFamily::hks_cheb: {
@@ -425,16 +427,17 @@ TriMesh Workspace::perturbed_mesh(const Manifest& dataset, std::size_t index, co
   // The identity severity is the clean shape itself, bit for bit (no re-normalisation round-off),
   // so a frozen encoder reproduces the clean scores exactly.
   if (perturbation.severity == identity_severity(perturbation.kind)) return clean.mesh;
-  const nlohmann::json config = {{"kind", to_string(perturbation.kind)},
-                                 {"severity", perturbation.severity},
-                                 {"seed", perturbation.seed}};
+  nlohmann::json config = {{"kind", to_string(perturbation.kind)},
+                           {"severity", perturbation.severity},
+                           {"seed", perturbation.seed}};
+  if (!perturbation.rescale_to_unit_area) config["rescale"] = "none";  // absent by default: keys unchanged
   const std::string key = cache_key("perturbed-mesh", kPerturbedMeshStageVersion, config, {clean.hash});
   const Mat packed = cache_.matrix("perturbed-mesh", key, [&] {
     // Each shape gets its own seed stream, so a shape's perturbation does not depend on the others.
     Perturbation own = perturbation;
     own.seed = Rng(perturbation.seed).split(index).next_u64();
     TriMesh mesh = apply_perturbation(clean.mesh, own);
-    center_and_normalize_area(mesh);
+    if (perturbation.rescale_to_unit_area) center_and_normalize_area(mesh);
     return pack_mesh(mesh);
   });
   return unpack_mesh(packed);
