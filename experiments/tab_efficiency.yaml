@@ -30,8 +30,27 @@ timing:
   shapes: 20
   decimals: 3
 
+# Published seconds per shape (paper, Table tab:efficiency), keyed like the run record's values
+# (`seconds_per_shape`, a runtime: verify shows it beside the measured one and never passes or fails
+# it, experiments/tolerances.yaml).
 published:
-  faust_reg: {DGM: 0.655, HKS: 2.059, WKS: 1.972, SI-HKS: 1.925}
-  tosca: {DGM: 3.377, HKS: 7.416, WKS: 7.578, SI-HKS: 7.649}
-  kids: {DGM: 4.665, HKS: 7.252, WKS: 7.485, SI-HKS: 7.269}
-  shrec20b: {DGM: 2.835, HKS: 4.223, WKS: 4.236, SI-HKS: 4.502}
+  faust_reg:
+    DGM: {seconds_per_shape: 0.655}
+    HKS: {seconds_per_shape: 2.059}
+    WKS: {seconds_per_shape: 1.972}
+    SI-HKS: {seconds_per_shape: 1.925}
+  tosca:
+    DGM: {seconds_per_shape: 3.377}
+    HKS: {seconds_per_shape: 7.416}
+    WKS: {seconds_per_shape: 7.578}
+    SI-HKS: {seconds_per_shape: 7.649}
+  kids:
+    DGM: {seconds_per_shape: 4.665}
+    HKS: {seconds_per_shape: 7.252}
+    WKS: {seconds_per_shape: 7.485}
+    SI-HKS: {seconds_per_shape: 7.269}
+  shrec20b:
+    DGM: {seconds_per_shape: 2.835}
+    HKS: {seconds_per_shape: 4.223}
+    WKS: {seconds_per_shape: 4.236}
+    SI-HKS: {seconds_per_shape: 4.502}

@@ -41,8 +41,6 @@ SyntheticOptions synthetic_preset(const std::string& size) {
   return options;
 }
 
-namespace {
-
 RunOptions run_options(const GlobalOptions& global) {
   RunOptions options;
   options.workspace.synthetic = synthetic_preset(global.synthetic_size);
@@ -59,6 +57,8 @@ RunOptions run_options(const GlobalOptions& global) {
                          fmt::format("shard-{}-of-{}.{}", global.shard_index, global.shard_count, ::getpid());
   return options;
 }
+
+namespace {
 
 // Runs one label in a shard: an experiment that fails on stand-in data only ends this shard's part
 // of it (the final run computes whatever is missing); a bad config still fails the run.
@@ -111,10 +111,12 @@ int list_command() {
 }
 
 int run_labels(const std::vector<std::string>& labels, const GlobalOptions& global,
-               const std::vector<std::string>& datasets, const std::string& config) {
+               const std::vector<std::string>& datasets, const std::string& config,
+               const std::vector<std::string>& overrides) {
   RunOptions options = run_options(global);
   options.datasets = datasets;
   if (!config.empty()) options.config = config;
+  for (const std::string& text : overrides) options.overrides.push_back(parse_config_override(text));
   Workspace workspace(options.workspace);
   if (workspace.sharded()) {
     for (const auto& label : labels) run_in_shard(label, options, workspace);
@@ -189,6 +191,9 @@ int verify_command(const GlobalOptions& global, const VerifyOptions& verify) {
   // Name the convention that comes nearest a failed fair-protocol cell, if tab:conventions ran.
   const std::filesystem::path conventions = options.output_dir / "tables" / (module_name("tab:conventions") + ".json");
   if (std::filesystem::exists(conventions)) annotate_nearest_conventions(report, nlohmann::json::parse(read_file(conventions)));
+  // And, if `paper_repro explain` ran, its verdict per cell: reproduced / explained by / unexplained.
+  const std::filesystem::path explained = options.output_dir / "tables" / "tab_explain.json";
+  if (std::filesystem::exists(explained)) annotate_explanations(report, nlohmann::json::parse(read_file(explained)));
   std::cout << render_verify_text(report);
   if (!verify.markdown.empty()) {
     write_file_atomic(verify.markdown, render_verify_markdown(report));

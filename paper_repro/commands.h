@@ -7,6 +7,7 @@
 
 namespace pr {
 struct SyntheticOptions;
+struct RunOptions;
 }
 
 namespace pr::cli {
@@ -26,6 +27,9 @@ struct GlobalOptions {
   int shard_count = 1;
 };
 
+// The run options of a table run under the global options (workspace, output folder, shard).
+RunOptions run_options(const GlobalOptions& global);
+
 // "i/n" → (i, n); InvalidInputError unless 0 <= i < n.
 std::pair<int, int> parse_shard(const std::string& text);
 
@@ -36,8 +40,10 @@ struct BenchOptions {
 };
 
 int list_command();
+// `overrides`: --set values ("[descriptors:]path=yaml", repro/config.h ConfigOverride).
 int run_labels(const std::vector<std::string>& labels, const GlobalOptions& global,
-               const std::vector<std::string>& datasets, const std::string& config);
+               const std::vector<std::string>& datasets, const std::string& config,
+               const std::vector<std::string>& overrides = {});
 int run_all(const GlobalOptions& global, const std::vector<std::string>& datasets = {});
 int data_prepare(const GlobalOptions& global, const std::string& name, const std::string& raw, bool overwrite);
 int data_import(const GlobalOptions& global, const std::string& name, const std::string& dir,

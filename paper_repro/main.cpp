@@ -79,6 +79,13 @@ int main(int argc, char** argv) {
   figure->add_option("--config", config, "use this YAML instead of experiments/<module>.yaml");
   auto* all = app.add_subcommand("all", "regenerate every implemented table and figure");
   all->add_option("--datasets", datasets, "comma-separated dataset names for every table (as for table)");
+  std::vector<std::string> set_values;
+  for (CLI::App* command : {table, figure})
+    command->add_option("--set", set_values,
+                        "<path>=<yaml value>: run with one key of the config replaced (repeatable); "
+                        "`descriptors:<path>` addresses experiments/descriptors.yaml, `*` matches every "
+                        "key or list element, `[N]` a list element, e.g. --set aggregation.clusters=8 "
+                        "--set descriptors:hks.grid=fixed --set 'aggregations.*.pca_whiten=true'");
   std::string shard;
   for (CLI::App* command : {table, figure, all})
     command->add_option("--shard", shard,
@@ -146,7 +153,7 @@ int main(int argc, char** argv) {
     if (!shard.empty()) std::tie(global.shard_index, global.shard_count) = pr::cli::parse_shard(shard);
     if (*table || *figure) {
       pr::catalogue_entry(label, *table ? "table" : "figure");
-      return pr::cli::run_labels({label}, global, split_list(datasets), config);
+      return pr::cli::run_labels({label}, global, split_list(datasets), config, set_values);
     }
     if (*all) return pr::cli::run_all(global, split_list(datasets));
     if (*data) {

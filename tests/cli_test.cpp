@@ -482,34 +482,121 @@ TEST_CASE("fig:field-channels renders seed fields and moment channels to PDF and
 TEST_CASE("verify reports synthetic cells without passing them, and --strict fails on a cell beyond its tolerance") {
   const fs::path out = scratch("cli-verify");
   const std::string common = kSmall + "--cache-dir " + (out / "cache").string() + " --out " + (out / "results").string();
-  // A table without a record is run first; its synthetic cells are listed, none passes.
+  // A table without a record is run first; its published cells on synthetic columns are listed, none passes.
   Outcome first = run(common + " verify tab:ph-diagnostic --strict --md " + (out / "verify.md").string());
-  CHECK(first.exit_code == 0);
-  CHECK(first.output.find("0 pass, 0 fail") != std::string::npos);
-  CHECK(first.output.find("synthetic: no published value") != std::string::npos);
+  CHECK_MESSAGE(first.exit_code == 0, first.output);
+  CHECK(first.output.find("0 pass, 0 fail, 0 missing") != std::string::npos);
+  CHECK(first.output.find("synthetic (built-in synthetic benchmark") != std::string::npos);
   CHECK(fs::exists(out / "results" / "tables" / "tab_ph_diagnostic.json"));
-  CHECK(slurp(out / "verify.md").find("| `tab:ph-diagnostic` | 0 | 0 | 0 | 0 | 0 |") != std::string::npos);
-  // A record whose published value is off by more than the tolerance fails under --strict only.
+  CHECK(slurp(out / "verify.md").find("| `tab:ph-diagnostic` | 0 | 0 | 0 | 0 | 12 | 0 | 0 |") != std::string::npos);
+  // Values planted on the synthetic column (published_on names it) are compared; one off by more
+  // than the tolerance fails under --strict only.
   const fs::path record = out / "results" / "tables" / "tab_ph_diagnostic.json";
   nlohmann::json json = nlohmann::json::parse(slurp(record));
-  json["tolerance"] = 0.05;
-  auto& entry = json["values"]["faust_reg"]["total_persistence"];
-  entry["published"] = {{"mean_t0.01", entry["reproduced"]["mean_t0.01"].get<double>() + 0.5},
-                        {"mean_t0.15", entry["reproduced"]["mean_t0.15"].get<double>() + 0.01}};
+  const auto& reproduced = json["values"]["faust_reg"]["total_persistence"]["reproduced"];
+  json["published"] = {{"faust_reg", {{"total_persistence", {{"mean_t0.01", reproduced["mean_t0.01"].get<double>() + 0.5},
+                                                             {"mean_t0.15", reproduced["mean_t0.15"].get<double>() + 0.01}}}}}};
+  json["published_on"] = {{"faust_reg", "synth_faust_reg"}};
   std::ofstream(record) << json.dump();
   const Outcome lenient = run(common + " verify tab:ph-diagnostic --no-run");
   CHECK(lenient.exit_code == 0);
   CHECK(lenient.output.find("1 pass, 1 fail") != std::string::npos);
   CHECK(run(common + " verify tab:ph-diagnostic --no-run --strict").exit_code == 1);
-  // The README's summary keeps the counts and only the cells with a published value.
+  // The README's summary keeps the counts and only the compared, missing and stand-in cells.
   CHECK(run(common + " verify tab:ph-diagnostic --no-run --md-summary " + (out / "summary.md").string()).exit_code == 0);
   const std::string summary = slurp(out / "summary.md");
   CHECK(summary.find("| `tab:ph-diagnostic` | 1 | 1 | 0 |") != std::string::npos);
   CHECK(summary.find("mean_t0.01") != std::string::npos);
-  CHECK(summary.find("synthetic: no published value |") == std::string::npos);
-  CHECK(slurp(out / "verify.md").find("synthetic: no published value |") != std::string::npos);
+  CHECK(summary.find("| synthetic: ") == std::string::npos);
+  CHECK(slurp(out / "verify.md").find("| synthetic: ") != std::string::npos);
   // A label without a record under --no-run is missing, and --strict fails on it.
   const Outcome missing = run(common + " verify tab:native --no-run --strict");
   CHECK(missing.exit_code == 1);
   CHECK(missing.output.find("tab:native: no run record") != std::string::npos);
+}
+
+namespace {
+
+// tab_fair_vlad.yaml with its `published:` block replaced by the values of a run record and a
+// `published_on` naming the datasets they were planted on (the one case a synthetic column is compared).
+std::string planted_config(const nlohmann::json& record, const std::vector<std::string>& roles) {
+  std::string text = slurp(fs::path(PR_SOURCE_DIR) / "experiments" / "tab_fair_vlad.yaml");
+  const std::size_t published = text.find("\npublished:");
+  const std::size_t tolerance = text.find("\ntolerance:");
+  REQUIRE(published != std::string::npos);
+  REQUIRE(tolerance != std::string::npos);
+  nlohmann::json values = nlohmann::json::object(), on = nlohmann::json::object();
+  for (const std::string& role : roles) {
+    for (const auto& [row, entry] : record["values"][role].items())
+      values[role][row] = {{"map", entry["reproduced"]["map"]}, {"top1", entry["reproduced"]["top1"]}};
+    on[role] = record["values"][role]["DGM"]["dataset"];
+  }
+  return text.substr(0, published) + "\npublished: " + values.dump() + "\npublished_on: " + on.dump() +
+         text.substr(tolerance);
+}
+
+}  // namespace
+
+TEST_CASE("table --set replaces a key of the table's YAML or of descriptors.yaml, and says so in the record") {
+  const fs::path dir = scratch("cli-set");
+  const std::string common = kSmall + "--cache-dir " + (dir / "cache").string() + " --out " + (dir / "out").string();
+  const fs::path json = dir / "out" / "tables" / "tab_fair_vlad.json";
+  REQUIRE(run(common + " table tab:fair-vlad").exit_code == 0);
+  const nlohmann::json base = nlohmann::json::parse(slurp(json));
+  const Outcome set = run(common + " table tab:fair-vlad --set descriptors:hks.grid=fixed --set 'aggregation.normalization=[l2]'");
+  REQUIRE_MESSAGE(set.exit_code == 0, set.output);
+  const nlohmann::json changed = nlohmann::json::parse(slurp(json));
+  CHECK(changed["overrides"].size() == 2);
+  CHECK(changed["config_sha256"] != base["config_sha256"]);
+  CHECK(changed["aggregation"]["normalization"] == nlohmann::json::array({"l2"}));
+  CHECK(changed["methods"][1]["descriptor"]["grid"] == "fixed");
+  CHECK(changed["values"]["faust_reg"]["HKS"]["reproduced"]["map"] != base["values"]["faust_reg"]["HKS"]["reproduced"]["map"]);
+  CHECK(slurp(dir / "out" / "tables" / "tab_fair_vlad.tex").find("% override: descriptors:hks.grid=fixed") != std::string::npos);
+  // A path that does not exist is a one-line error naming the override.
+  const Outcome bad = run(common + " table tab:fair-vlad --set aggregaton.clusters=8");
+  CHECK(bad.exit_code != 0);
+  CHECK(bad.output.find("override aggregaton.clusters=8") != std::string::npos);
+  CHECK(bad.output.find("no key 'aggregaton'") != std::string::npos);
+}
+
+TEST_CASE("verify --strict fails when a published dataset is left out of the run, and passes on planted values") {
+  const fs::path dir = scratch("cli-verify-left-out");
+  const std::string common = kSmall + "--cache-dir " + (dir / "cache").string() + " --out " + (dir / "out").string();
+  REQUIRE(run(common + " table tab:fair-vlad").exit_code == 0);
+  const nlohmann::json record = nlohmann::json::parse(slurp(dir / "out" / "tables" / "tab_fair_vlad.json"));
+  std::ofstream(dir / "planted.yaml") << planted_config(record, {"faust_reg", "tosca"});
+  const std::string planted = " --config " + (dir / "planted.yaml").string();
+  REQUIRE(run(common + " table tab:fair-vlad" + planted).exit_code == 0);
+  const Outcome all = run(common + " verify tab:fair-vlad --no-run --strict");
+  CHECK_MESSAGE(all.exit_code == 0, all.output);
+  CHECK(all.output.find("16 pass, 0 fail, 0 missing") != std::string::npos);
+  // The tosca column left out: its published cells are missing, and --strict fails on them.
+  REQUIRE(run(common + " table tab:fair-vlad --datasets faust_reg=synth_faust_reg" + planted).exit_code == 0);
+  const Outcome left_out = run(common + " verify tab:fair-vlad --no-run --strict");
+  CHECK(left_out.exit_code == 1);
+  CHECK(left_out.output.find("8 pass, 0 fail, 8 missing") != std::string::npos);
+  CHECK(left_out.output.find("no tosca column in this run (dataset left out)") != std::string::npos);
+}
+
+TEST_CASE("a column filled by role=other is a stand-in, never a pass, even when it matches the published value") {
+  const fs::path dir = scratch("cli-stand-in");
+  fs::create_directories(dir / "raw");
+  for (int i = 0; i < 4; ++i) {
+    write_ellipsoid_off(dir / "raw" / ("round_" + std::to_string(i) + ".off"), 1.0, 0.01 * i);
+    write_ellipsoid_off(dir / "raw" / ("long_" + std::to_string(i) + ".off"), 2.0, 0.01 * i);
+  }
+  const std::string common = "--quiet --data-root " + (dir / "data").string() + " --cache-dir " + (dir / "cache").string() +
+                             " --out " + (dir / "out").string();
+  REQUIRE(run(common + " data import mine --dir " + (dir / "raw").string() + " --label-regex '^([a-z]+)_[0-9]+$'").exit_code == 0);
+  REQUIRE(run(common + " table tab:fair-vlad --datasets faust_reg=mine").exit_code == 0);
+  nlohmann::json record = nlohmann::json::parse(slurp(dir / "out" / "tables" / "tab_fair_vlad.json"));
+  // Publish exactly what `mine` gives, without naming it in published_on: still only a stand-in.
+  std::string config = planted_config(record, {"faust_reg"});
+  config.replace(config.find("\npublished_on:"), config.find('\n', config.find("\npublished_on:") + 1) - config.find("\npublished_on:"), "");
+  std::ofstream(dir / "published.yaml") << config;
+  REQUIRE(run(common + " table tab:fair-vlad --datasets faust_reg=mine --config " + (dir / "published.yaml").string()).exit_code == 0);
+  const Outcome verified = run(common + " verify tab:fair-vlad --no-run");
+  CHECK(verified.exit_code == 0);
+  CHECK(verified.output.find("0 pass, 0 fail, 0 missing, 8 stand-in") != std::string::npos);
+  CHECK(verified.output.find("stand-in (mine for faust_reg), within tolerance") != std::string::npos);
 }

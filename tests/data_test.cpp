@@ -182,6 +182,7 @@ TEST_CASE("prepare_faust_reg: subject labels, checksums, centred unit-area meshe
   const Manifest manifest = pr::read_manifest(manifest_path);
   REQUIRE(manifest.shapes.size() == 20);
   CHECK(manifest.name == "faust_reg");
+  CHECK(manifest.paper_dataset == "faust_reg");  // verify compares this column's cells with the paper's
   CHECK(manifest.label_kind == "subject");
   CHECK(manifest.reference_id == "tr_reg_000");
   CHECK(manifest.num_classes() == 2);
@@ -327,6 +328,8 @@ TEST_CASE("import_dataset: recursive, sorted, labels from the regex's first grou
   const pr::PrepareOptions options{scratch.path / "data", false};
   const Manifest manifest = pr::read_manifest(pr::import_dataset("furniture", raw, "^([a-z]+)_[0-9]+$", options));
   REQUIRE(manifest.shapes.size() == 3);
+  CHECK(manifest.paper_dataset.empty());  // imported meshes are never the paper's dataset
+  CHECK(pr::read_file(options.data_root / "furniture" / "manifest.yaml").find("\npaper_dataset:") == std::string::npos);
   CHECK(manifest.shapes[0].id == "a_chair_01");
   CHECK(manifest.shapes[1].id == "b_chair_02");
   CHECK(manifest.shapes[2].id == "table_1");
@@ -361,6 +364,7 @@ TEST_CASE("manifest: write/read round trip keeps every field") {
   manifest.reference_id = "b";
   manifest.reference_file = "ref/template.off";
   manifest.generator = "paper_repro test --flag=1";
+  manifest.paper_dataset = "tosca";
   pr::ShapeEntry b{"b", "meshes/b.off", "zebra", "fit", std::string(64, 'a'), 10, 16, "gt/b.txt", "side/b.txt", "/raw/b.ply"};
   pr::ShapeEntry a{"a", "meshes/a.off", "ant", "eval", std::string(64, 'b'), 7, 10, "", "", ""};
   pr::ShapeEntry c{"c", "meshes/c.off", "yes", "all", std::string(64, 'c'), 1, 2, "", "", ""};  // YAML-special word
@@ -373,6 +377,7 @@ TEST_CASE("manifest: write/read round trip keeps every field") {
   CHECK(back.name == manifest.name);
   CHECK(back.description == manifest.description);
   CHECK(back.label_kind == manifest.label_kind);
+  CHECK(back.paper_dataset == "tosca");
   CHECK(back.synthetic);
   CHECK(back.reference_id == manifest.reference_id);
   CHECK(back.reference_file == manifest.reference_file);
@@ -804,6 +809,7 @@ TEST_CASE("prepare_remeshed: .vts template correspondences in both directions, a
   CHECK(ids_of(tosca_r) == std::vector<std::string>{"cat0", "cat2", "cat10", "dog0"});
   CHECK(labels_of(tosca_r) == std::vector<std::string>{"cat", "cat", "cat", "dog"});
   CHECK(tosca_r.label_kind == "class");
+  CHECK(tosca_r.paper_dataset.empty());  // a remeshed variant stands in for tosca, it is not the paper's tosca
   const fs::path scape = scratch.path / "scape_r";
   write_remeshed_shape(scape, "mesh000", base, 5);
   write_remeshed_shape(scape, "mesh001", base, 11);

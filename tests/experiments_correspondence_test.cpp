@@ -139,6 +139,35 @@ TEST_CASE("tab:pyfm-correspondence runs on a cut-down config and scores every me
   }
   // Different descriptors give different maps.
   CHECK(reproduced(values, "faust_reg", "WKS", {"nn_error"}) != reproduced(values, "faust_reg", "DGM", {"nn_error"}));
+
+  // The open conventions of the evaluation (`paper_repro explain` searches them).
+  const std::string config = quick_config("tab_pyfm_correspondence", "k: 35 ", "k: 12 ");
+  auto run_with = [&](const std::string& override) {
+    RunOptions changed = options;
+    changed.overrides = {parse_config_override(override)};
+    return run_and_read("tab:pyfm-correspondence", changed, workspace, config);
+  };
+  // Per diameter instead of per √area (unit-area meshes: √area = 1): the same maps and hits, errors
+  // divided by a diameter above 1.
+  const auto by_diameter = run_with("evaluation.error_normalization=diameter");
+  const auto raw = run_with("evaluation.error_normalization=none");
+  for (const std::string method : {"WKS", "DGM"}) {
+    CAPTURE(method);
+    CHECK(reproduced(by_diameter, "faust_reg", method, {"nn_hit"}) == reproduced(values, "faust_reg", method, {"nn_hit"}));
+    CHECK(reproduced(by_diameter, "faust_reg", method, {"nn_error"}) < reproduced(values, "faust_reg", method, {"nn_error"}));
+    CHECK(reproduced(raw, "faust_reg", method, {"nn_error"}) ==
+          doctest::Approx(reproduced(values, "faust_reg", method, {"nn_error"})).epsilon(1e-9));
+  }
+  // The other direction (roles swapped) and the default map misread as source-indexed are real,
+  // different maps/evaluations of the same pairs.
+  for (const std::string direction : {"source_to_target", "misread"}) {
+    CAPTURE(direction);
+    const auto other = run_with("evaluation.map_direction=" + direction);
+    const double error = reproduced(other, "faust_reg", "WKS", {"nn_error"});
+    CHECK(std::isfinite(error));
+    CHECK(error > 0.0);
+    CHECK(error != reproduced(values, "faust_reg", "WKS", {"nn_error"}));
+  }
 }
 
 TEST_CASE("tab:pyfm-bandwidth: low-passed DGM, spectral CSAS and pyFM per basis size") {

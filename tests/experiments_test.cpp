@@ -338,7 +338,25 @@ TEST_CASE("robustness: a frozen encoder on identity perturbations reproduces the
       CHECK(mesh_hash(workspace.perturbed_mesh(a, index, noise)) == mesh_hash(other.perturbed_mesh(b, index, noise)));
       const Perturbation cut{PerturbationKind::partial, 0.8, 13};
       CHECK(mesh_hash(workspace.perturbed_mesh(a, index, cut)) == mesh_hash(other.perturbed_mesh(b, index, cut)));
+      // `perturbed_scale: none` keeps the cut mesh in the clean shape's frame: 80 % of its unit area.
+      CHECK(surface_area(workspace.perturbed_mesh(a, index, cut)) == doctest::Approx(1.0));
+      Perturbation unscaled = cut;
+      unscaled.rescale_to_unit_area = false;
+      CHECK(surface_area(workspace.perturbed_mesh(a, index, unscaled)) == doctest::Approx(0.8).epsilon(0.05));
     }
+  }
+  // The perturbed shapes' normalisation: skipped or with the clean shapes' statistics, DGM's drops
+  // move (it is z-scored per shape); HKS and WKS are not normalised, so theirs stay.
+  for (const std::string reading : {"skipped", "clean_shape"}) {
+    CAPTURE(reading);
+    RunOptions changed = options;
+    changed.overrides = {parse_config_override("perturbed_normalization=" + reading)};
+    const auto other_run = run_and_read("tab:robustness-full-grid", changed, workspace, yaml);
+    CHECK(reproduced(other_run, "faust_reg", "partial / 1.000", {"HKS-VLAD", "drop"}) == 0.0);
+    CHECK(reproduced(other_run, "faust_reg", "decimation / 0.800", {"HKS-VLAD", "drop"}) ==
+          reproduced(first, "faust_reg", "decimation / 0.800", {"HKS-VLAD", "drop"}));
+    CHECK(reproduced(other_run, "faust_reg", "decimation / 0.800", {"DGM-VLAD", "drop"}) !=
+          reproduced(first, "faust_reg", "decimation / 0.800", {"DGM-VLAD", "drop"}));
   }
 }
 

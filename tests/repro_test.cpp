@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <string>
 #include <thread>
 
@@ -476,6 +477,63 @@ TEST_CASE("config: to_json is sorted and typed") {
   CHECK(ConfigNode::parse("a: ~\nb: -3\nc: 1e-3\n", "x.yaml").to_json().dump() == R"({"a":null,"b":-3,"c":0.001})");
 }
 
+TEST_CASE("config overrides: path syntax, wildcards, list elements, modes and errors naming the path") {
+  const std::string text =
+      "aggregation: {kind: vlad, normalization: [signed_sqrt, l2]}\n"
+      "aggregations:\n  vlad: {kind: vlad, normalization: [l2]}\n  pooled: {kind: pooling}\n"
+      "methods:\n  - {name: DGM, descriptor: dgm}\n  - {name: HKS, descriptor: hks}\n"
+      "published: {faust_reg: {\"t=0.01\": {map: 0.1}}}\n";
+  auto apply = [&](std::vector<ConfigOverride> overrides, std::vector<int>* applied = nullptr) {
+    return ConfigNode::parse(text, "t.yaml", overrides, ConfigOverride::File::table, applied).to_json();
+  };
+  ConfigOverride clusters = parse_config_override("aggregation.clusters=8");
+  CHECK(clusters.file == ConfigOverride::File::table);
+  CHECK(apply({clusters})["aggregation"]["clusters"] == 8);  // created under an existing parent
+  CHECK(apply({parse_config_override("aggregation.normalization=[l2]")})["aggregation"]["normalization"] ==
+        nlohmann::json::array({"l2"}));
+  // `*` over a mapping; in Mode::set a child without the rest of the path is skipped.
+  std::vector<int> applied;
+  const auto all = apply({parse_config_override("aggregations.*.normalization=[intra_l2]")}, &applied);
+  CHECK(applied == std::vector<int>{2});
+  CHECK(all["aggregations"]["pooled"]["normalization"] == nlohmann::json::array({"intra_l2"}));
+  // replace_existing touches only keys that exist.
+  ConfigOverride replace = parse_config_override("aggregations.*.normalization=[intra_l2]");
+  replace.mode = ConfigOverride::Mode::replace_existing;
+  const auto replaced = apply({replace}, &applied);
+  CHECK(applied == std::vector<int>{1});
+  CHECK_FALSE(replaced["aggregations"]["pooled"].contains("normalization"));
+  CHECK(replaced["aggregations"]["vlad"]["normalization"] == nlohmann::json::array({"intra_l2"}));
+  // List elements by index and by `[*]`; quoted keys with dots.
+  CHECK(apply({parse_config_override("methods[1].descriptor=wks")})["methods"][1]["descriptor"] == "wks");
+  CHECK(apply({parse_config_override("methods[*].descriptor=sihks")})["methods"][0]["descriptor"] == "sihks");
+  CHECK(apply({parse_config_override("published.faust_reg.\"t=0.01\".map=0.2")})["published"]["faust_reg"]["t=0.01"]["map"] == 0.2);
+  // Structured values are YAML.
+  CHECK(apply({parse_config_override("aggregation={kind: pooling}")})["aggregation"] == nlohmann::json({{"kind", "pooling"}}));
+  // The descriptors: prefix addresses descriptors.yaml: a table parse ignores it.
+  const ConfigOverride descriptor = parse_config_override("descriptors:hks.grid=fixed");
+  CHECK(descriptor.file == ConfigOverride::File::descriptors);
+  CHECK(descriptor.path == "hks.grid");
+  CHECK(descriptor.text() == "descriptors:hks.grid=fixed");
+  CHECK(apply({descriptor}) == ConfigNode::parse(text, "t.yaml").to_json());
+  // Errors: bad syntax, a missing parent, an index out of range, a wildcard matching nothing.
+  CHECK_THROWS_AS(parse_config_override("aggregation.clusters"), ConfigError);
+  CHECK_THROWS_AS(parse_config_override("aggregation..clusters=1"), ConfigError);
+  CHECK_THROWS_AS(parse_config_override("methods[x]=1"), ConfigError);
+  try {
+    apply({parse_config_override("aggregaton.clusters=8")});
+    FAIL("a missing parent must throw");
+  } catch (const ConfigError& e) {
+    CHECK(std::string(e.what()).find("t.yaml: override aggregaton.clusters=8") != std::string::npos);
+    CHECK(std::string(e.what()).find("no key 'aggregaton'") != std::string::npos);
+  }
+  CHECK_THROWS_AS(apply({parse_config_override("methods[5].name=x")}), ConfigError);
+  CHECK_THROWS_AS(apply({parse_config_override("published.*.nothing.map=1")}), ConfigError);
+  ConfigOverride skipped = parse_config_override("aggregaton.clusters=8");
+  skipped.mode = ConfigOverride::Mode::set_in_existing;
+  CHECK(apply({skipped}, &applied) == ConfigNode::parse(text, "t.yaml").to_json());
+  CHECK(applied == std::vector<int>{0});
+}
+
 TEST_CASE("close_matches: edit distance suggestions, best first") {
   const std::vector<std::string> labels = {"tab:native", "tab:fair-vlad", "tab:vlad-repeat", "tab:fair-vlad-ext"};
   const auto matches = close_matches("tab:fair-vald", labels);
@@ -529,58 +587,155 @@ TEST_CASE("environment_report and RunRecord") {
   CHECK(nlohmann::json::parse(dumped) == json);
 }
 
-TEST_CASE("verify: cells within the tolerance pass, others fail, and synthetic and absent values never pass") {
-  const nlohmann::json record = nlohmann::json::parse(R"({
-    "label": "tab:fair-vlad", "tolerance": 0.02,
+namespace {
+
+// A run record as registry.cpp writes it: published block, tolerance rules, the columns' datasets.
+nlohmann::json verify_fixture() {
+  return nlohmann::json::parse(R"({
+    "label": "tab:fair-vlad",
+    "published": {
+      "faust_reg": {"dgm": {"map": 0.361, "top1": 0.5, "map_std": 0.010, "runs": 5, "seconds_per_shape": 0.6},
+                    "wks": {"map": 0.697}, "hks": {"map": 0.3}, "sihks": {"mAP": 0.2}},
+      "tosca": {"dgm": {"map": 0.58}},
+      "kids": {"dgm": {"map": 0.8}}
+    },
+    "tolerances": {"default_kind": "score",
+                   "kinds": {"score": {"absolute": 0.02}, "spread": {"relative": 0.5},
+                             "runtime": {"informational": true}, "fixed": {"fixed": true}},
+                   "keys": {"*_std": "spread", "seconds_per_shape": "runtime", "runs": "fixed"}},
+    "datasets": [
+      {"role": "faust_reg", "name": "faust_reg", "available": true, "synthetic": false, "paper_dataset": "faust_reg"},
+      {"role": "tosca", "name": "synth_tosca", "available": true, "synthetic": true, "paper_dataset": ""}
+    ],
     "values": {
       "faust_reg": {
-        "dgm": {"dataset": "faust_reg", "published": {"map": 0.361, "top1": 0.5},
-                "reproduced": {"map": 0.370, "top1": 0.45}},
-        "wks": {"dataset": "faust_reg", "published": {"map": 0.697},
-                "reproduced": {"map": "not available: needs DINOv2 features"}},
-        "hks": {"dataset": "faust_reg", "reproduced": {"map": 0.2}}
+        "dgm": {"dataset": "faust_reg", "reproduced": {"map": 0.370, "top1": 0.45, "map_std": 0.014, "runs": 5,
+                                                      "seconds_per_shape": 0.2}},
+        "wks": {"dataset": "faust_reg", "reproduced": {"map": "not available: needs DINOv2 features"}},
+        "hks": {"dataset": "faust_reg", "reproduced": {"map": 0.25}},
+        "sihks": {"dataset": "faust_reg", "reproduced": {"map": 0.2}}
       },
-      "tosca": {
-        "dgm": {"dataset": "synth_tosca", "published": "synthetic: no published value",
-                "reproduced": {"map": 0.58, "top1": 0.7}}
-      }
+      "tosca": {"dgm": {"dataset": "synth_tosca", "published": "synthetic: no published value",
+                        "reproduced": {"map": 0.58}}}
     }})");
+}
+
+const VerifyCell& find_cell(const VerifyReport& report, const std::string& role, const std::string& row,
+                            const std::string& key) {
+  for (const auto& cell : report.cells)
+    if (cell.role == role && cell.row == row && cell.key == key) return cell;
+  FAIL("no cell " << role << " " << row << " " << key);
+  static VerifyCell none;
+  return none;
+}
+
+}  // namespace
+
+TEST_CASE("verify loops over the published values: pass, fail, missing, synthetic, runtimes and fixed values") {
+  VerifyReport report;
+  verify_record(verify_fixture(), report);
+  REQUIRE(report.cells.size() == 10);  // every published leaf, none of the unpublished ones
+  CHECK(find_cell(report, "faust_reg", "dgm", "map").status == VerifyStatus::pass);   // |0.370 − 0.361| ≤ 0.02
+  CHECK(find_cell(report, "faust_reg", "dgm", "top1").status == VerifyStatus::fail);  // |0.45 − 0.5| > 0.02
+  CHECK(find_cell(report, "faust_reg", "hks", "map").status == VerifyStatus::fail);
+  // A spread is compared within a fraction of its value: 0.014 vs 0.010 is within 50 %, not ±0.02 by luck.
+  const VerifyCell& spread = find_cell(report, "faust_reg", "dgm", "map_std");
+  CHECK(spread.status == VerifyStatus::pass);
+  CHECK(*spread.tolerance == doctest::Approx(0.005));
+  CHECK(spread.kind == "spread");
+  CHECK(find_cell(report, "faust_reg", "dgm", "seconds_per_shape").status == VerifyStatus::informational);
+  CHECK(find_cell(report, "faust_reg", "dgm", "runs").status == VerifyStatus::fixed);
+  // Published but not reproduced: the record's own words, a mistyped key, a dataset left out.
+  const VerifyCell& text = find_cell(report, "faust_reg", "wks", "map");
+  CHECK(text.status == VerifyStatus::missing);
+  CHECK(text.note == "not available: needs DINOv2 features");
+  const VerifyCell& typo = find_cell(report, "faust_reg", "sihks", "mAP");
+  CHECK(typo.status == VerifyStatus::missing);
+  CHECK(typo.note.find("mistyped") != std::string::npos);
+  const VerifyCell& left_out = find_cell(report, "kids", "dgm", "map");
+  CHECK(left_out.status == VerifyStatus::missing);
+  CHECK(left_out.note.find("left out") != std::string::npos);
+  // The synthetic stand-in is shown, never passed, even with the published number reproduced exactly.
+  const VerifyCell& synthetic = find_cell(report, "tosca", "dgm", "map");
+  CHECK(synthetic.status == VerifyStatus::synthetic);
+  CHECK(synthetic.within_tolerance);
+  CHECK(report.count(VerifyStatus::pass) == 2);
+  CHECK(report.count(VerifyStatus::fail) == 2);
+  CHECK(report.count(VerifyStatus::missing) == 3);
+  CHECK_FALSE(report.passed());
+  const std::string md = render_verify_markdown(report);
+  CHECK(md.find("| `tab:fair-vlad` | 2 | 2 | 3 | 0 | 1 | 1 | 1 |") != std::string::npos);
+  CHECK(render_verify_text(report).find("2 pass, 2 fail, 3 missing") != std::string::npos);
+
+  // Missing cells alone fail --strict: the failed ones removed, it still does not pass.
+  nlohmann::json only_missing = verify_fixture();
+  only_missing["published"]["faust_reg"].erase("hks");
+  only_missing["published"]["faust_reg"]["dgm"].erase("top1");
+  VerifyReport strict;
+  verify_record(only_missing, strict);
+  CHECK(strict.count(VerifyStatus::fail) == 0);
+  CHECK_FALSE(strict.passed());
+  only_missing["published"].erase("kids");
+  only_missing["published"]["faust_reg"].erase("wks");
+  only_missing["published"]["faust_reg"].erase("sihks");
+  VerifyReport clean;
+  verify_record(only_missing, clean);
+  CHECK(clean.passed());
+}
+
+TEST_CASE("verify: a column filled by another dataset is a stand-in with its delta, never a pass, and planted values compare") {
+  nlohmann::json record = verify_fixture();
+  // role=other: faust_reg filled by an imported set whose manifest names no paper dataset.
+  record["datasets"][0] = {{"role", "faust_reg"}, {"name", "mine"}, {"available", true}, {"synthetic", false},
+                           {"paper_dataset", ""}};
   VerifyReport report;
   verify_record(record, report);
-  REQUIRE(report.cells.size() == 6);
-  CHECK(report.count(VerifyStatus::pass) == 1);       // |0.370 − 0.361| ≤ 0.02
-  CHECK(report.count(VerifyStatus::fail) == 1);       // |0.45 − 0.5| > 0.02
-  CHECK(report.count(VerifyStatus::missing) == 1);    // published, but only a text came out
-  CHECK(report.count(VerifyStatus::unpublished) == 1);
-  CHECK(report.count(VerifyStatus::synthetic) == 2);  // shown, never passed
-  CHECK_FALSE(report.passed());
-  for (const auto& cell : report.cells) {
-    if (cell.status == VerifyStatus::missing) CHECK(cell.note == "not available: needs DINOv2 features");
-    if (cell.status == VerifyStatus::fail) {
-      CHECK(cell.row == "dgm");
-      CHECK(cell.key == "top1");
-    }
-  }
-  const std::string md = render_verify_markdown(report);
-  CHECK(md.find("| `tab:fair-vlad` | 1 | 1 | 1 | 0 | 1 | 2 |") != std::string::npos);
-  CHECK(md.find("synthetic: no published value") != std::string::npos);
-  CHECK(render_verify_text(report).find("1 pass, 1 fail") != std::string::npos);
+  const VerifyCell& cell = find_cell(report, "faust_reg", "dgm", "map");
+  CHECK(cell.status == VerifyStatus::stand_in);
+  CHECK(cell.within_tolerance);  // its value is within tolerance, and it is still not a pass
+  CHECK(cell.note == "stand-in (mine for faust_reg), within tolerance");
+  CHECK(report.count(VerifyStatus::pass) == 0);
+  CHECK(render_verify_text(report).find("+0.0090") != std::string::npos);  // the delta is shown
+  // Another paper dataset in the column (tosca_r for tosca) is a stand-in too.
+  record["datasets"][0]["paper_dataset"] = "tosca";
+  VerifyReport other;
+  verify_record(record, other);
+  CHECK(find_cell(other, "faust_reg", "dgm", "map").status == VerifyStatus::stand_in);
+  // A config copy that names the dataset its values were planted on is compared on it.
+  record["published_on"] = {{"tosca", "synth_tosca"}};
+  VerifyReport planted;
+  verify_record(record, planted);
+  CHECK(find_cell(planted, "tosca", "dgm", "map").status == VerifyStatus::pass);
+  CHECK(find_cell(planted, "faust_reg", "dgm", "map").status == VerifyStatus::stand_in);
+}
 
-  // Without a tolerance (runtime tables) a published cell is informational, not a pass.
-  nlohmann::json timing = record;
-  timing.erase("tolerance");
-  VerifyReport untimed;
-  verify_record(timing, untimed);
-  CHECK(untimed.count(VerifyStatus::pass) == 0);
-  CHECK(untimed.count(VerifyStatus::informational) == 2);
-  CHECK(untimed.passed());
+TEST_CASE("tolerances: shared kinds, a table's tolerance and its own block, exact keys before globs") {
+  TempDir dir;
+  std::ofstream(dir.path / "tolerances.yaml") << "default_kind: score\n"
+                                                 "kinds:\n  score: {absolute: 0.02}\n  spread: {relative: 0.5}\n"
+                                                 "  runtime: {informational: true}\n  count: {exact: true}\n"
+                                                 "keys:\n  \"*_std\": spread\n  top1_std: count\n  seconds_per_shape: runtime\n";
+  const ConfigNode config = ConfigNode::parse("tolerance: 0.05\ntolerances: {kinds: {spread: {relative: 0.25}}}\n", "t.yaml");
+  const nlohmann::json t = resolve_tolerances(dir.path, config);
+  CHECK(*tolerance_rule(t, "map").accepted(0.5) == doctest::Approx(0.05));  // the table's tolerance
+  CHECK(*tolerance_rule(t, "map_std").accepted(0.2) == doctest::Approx(0.05));  // 25 % of 0.2
+  CHECK(*tolerance_rule(t, "top1_std").accepted(0.2) == 0.0);                  // exact key wins over the glob
+  CHECK_FALSE(tolerance_rule(t, "seconds_per_shape").accepted(1.0));
+  CHECK(tolerance_rule(t, "map_std").text(0.2) == "±25% (0.05)");
+  CHECK_THROWS_AS(resolve_tolerances(dir.path, ConfigNode::parse("tolerances: {keys: {map: nonsense}}\n", "u.yaml")),
+                  ConfigError);
+  CHECK_THROWS_AS(resolve_tolerances(dir.path, ConfigNode::parse("tolerances: {kinds: {x: {absolute: 1, relative: 1}}}\n", "v.yaml")),
+                  ConfigError);
 }
 
 TEST_CASE("verify names the convention that comes nearest a failed fair-VLAD cell") {
   VerifyReport report;
-  verify_record(nlohmann::json::parse(R"({"label": "tab:fair-vlad", "tolerance": 0.02, "values": {"faust_reg": {
-      "DGM": {"dataset": "faust_reg", "published": {"map": 0.360}, "reproduced": {"map": 0.300}},
-      "HKS": {"dataset": "faust_reg", "published": {"map": 0.297}, "reproduced": {"map": 0.200}}}}})"),
+  verify_record(nlohmann::json::parse(R"({"label": "tab:fair-vlad", "tolerance": 0.02,
+      "published": {"faust_reg": {"DGM": {"map": 0.360}, "HKS": {"map": 0.297}}},
+      "datasets": [{"role": "faust_reg", "name": "faust_reg", "available": true, "paper_dataset": "faust_reg"}],
+      "values": {"faust_reg": {
+      "DGM": {"dataset": "faust_reg", "reproduced": {"map": 0.300}},
+      "HKS": {"dataset": "faust_reg", "reproduced": {"map": 0.200}}}}})"),
                 report);
   const nlohmann::json conventions = nlohmann::json::parse(R"({"label": "tab:conventions", "values": {"faust_reg": {
       "sign_of_L": {"reproduced": {"method": "DGM", "used": {"map": 0.300}, "alternative": {"map": 0.340, "setting": "as written"}}},

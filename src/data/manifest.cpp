@@ -26,6 +26,7 @@ constexpr const char* kManifestHeader =
     "#   description     where the shapes come from and how the ground truth is defined\n"
     "#   label_kind      what `label` means: 'subject' (FAUST), 'class' (TOSCA), ...\n"
     "#   synthetic       true for the built-in benchmark (no published value applies)\n"
+    "#   paper_dataset   which of the paper's datasets this is (written by `data prepare` only)\n"
     "#   reference_id    shape whose vertices the correspondence files index into\n"
     "#   reference_file  reference mesh (OFF, relative) when it is not one of the shapes\n"
     "#   generator       program, version and options that produced these files\n"
@@ -137,6 +138,7 @@ Manifest read_manifest(const std::filesystem::path& manifest_path) {
   manifest.description = reader.string_at(root, "description", "", false);
   manifest.label_kind = reader.string_at(root, "label_kind", "", false);
   manifest.synthetic = reader.bool_at(root, "synthetic", "");
+  manifest.paper_dataset = reader.string_at(root, "paper_dataset", "", false);
   manifest.reference_id = reader.string_at(root, "reference_id", "", false);
   manifest.reference_file = reader.string_at(root, "reference_file", "", false);
   manifest.generator = reader.string_at(root, "generator", "", false);
@@ -176,6 +178,7 @@ void write_manifest(const std::filesystem::path& manifest_path, const Manifest& 
   emit(out, "description", manifest.description);
   emit(out, "label_kind", manifest.label_kind);
   out << YAML::Key << "synthetic" << YAML::Value << manifest.synthetic;
+  if (!manifest.paper_dataset.empty()) emit(out, "paper_dataset", manifest.paper_dataset);
   emit(out, "reference_id", manifest.reference_id);
   emit(out, "reference_file", manifest.reference_file);
   emit(out, "generator", manifest.generator);

@@ -33,6 +33,10 @@ struct Manifest {
   std::string description;
   std::string label_kind;          // "subject", "class", ...
   bool synthetic = false;          // built-in benchmark: no published value applies
+  // Which of the paper's datasets this is (faust_reg, tosca, kids, shrec20b, scape), written by
+  // `data prepare <that dataset>` only; "" for imported, remeshed and synthetic sets. `verify`
+  // compares a published cell only when its column holds the paper's own dataset.
+  std::string paper_dataset;
   std::string reference_id;        // shape whose vertices the correspondence files index into
   std::string reference_file;      // reference mesh (OFF) if it is not one of the shapes
   std::string generator;           // program + version + options that produced the files

@@ -674,6 +674,7 @@ fs::path prepare_faust_reg(const fs::path& raw_dir, const PrepareOptions& option
 
   Manifest manifest;
   manifest.name = "faust_reg";
+  manifest.paper_dataset = "faust_reg";  // the paper's own dataset: verify compares its cells
   manifest.description =
       "MPI-FAUST registered training meshes (Bogo et al. 2014), labels = subject (index / 10); "
       "ground truth = identity through the shared registration template, indexing " + reference_id;
@@ -728,6 +729,7 @@ fs::path prepare_tosca(const fs::path& raw_dir, const PrepareOptions& options) {
 
   Manifest manifest;
   manifest.name = "tosca";
+  manifest.paper_dataset = "tosca";  // the paper's own dataset: verify compares its cells
   manifest.description =
       "TOSCA high-resolution (Bronstein et al. 2008), labels = class (file stem without trailing "
       "digits); ground truth per class: gt/<id>.txt indexes the vertices of the class's null shape "
@@ -843,6 +845,7 @@ fs::path prepare_kids(const fs::path& raw_dir, const PrepareOptions& options) {
 
   Manifest manifest;
   manifest.name = "kids";
+  manifest.paper_dataset = "kids";  // the paper's own dataset: verify compares its cells
   manifest.description =
       std::string("Kids (Rodola et al. 2014), labels = subject (") +
       (by_folder ? "the mesh's folder" : by_prefix ? "file stem without its trailing number"
@@ -897,6 +900,7 @@ fs::path prepare_shrec20b(const fs::path& raw_dir, const PrepareOptions& options
 
   Manifest manifest;
   manifest.name = "shrec20b";
+  manifest.paper_dataset = "shrec20b";  // the paper's own dataset: verify compares its cells
   manifest.description =
       "SHREC'20 track B non-isometric correspondence benchmark, high-resolution models (Dyke et al. 2020); "
       "labels = class (lower-case stem without a trailing _<letter> variant suffix); no dense ground truth";
@@ -939,6 +943,7 @@ fs::path prepare_scape(const fs::path& raw_dir, const PrepareOptions& options) {
 
   Manifest manifest;
   manifest.name = "scape";
+  manifest.paper_dataset = "scape";  // the paper's own dataset: verify compares its cells
   manifest.description =
       "SCAPE registered meshes (Anguelov et al. 2005), one label 'scape' (not used for class retrieval); "
       "ground truth = identity through the shared template topology, indexing " + reference_id;

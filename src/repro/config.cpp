@@ -158,7 +158,213 @@ nlohmann::json node_to_json(const YAML::Node& node) {
   return nullptr;
 }
 
+// --- Overrides (ConfigOverride) ---
+
+struct PathSegment {
+  enum class Kind { key, index, wildcard } kind = Kind::key;
+  std::string key;
+  std::size_t index = 0;
+};
+
+std::vector<PathSegment> parse_path(const std::string& path, const std::string& source) {
+  std::vector<PathSegment> segments;
+  std::size_t i = 0;
+  auto bad = [&](const std::string& why) -> void {
+    throw ConfigError(source, "path '" + path + "': " + why);
+  };
+  if (path.empty()) bad("empty path");
+  bool expect_key = true;  // at the start and after a '.'
+  while (i < path.size()) {
+    const char c = path[i];
+    if (c == '[') {
+      const std::size_t close = path.find(']', i);
+      if (close == std::string::npos) bad("unclosed '['");
+      const std::string inside = path.substr(i + 1, close - i - 1);
+      PathSegment segment;
+      if (inside == "*") {
+        segment.kind = PathSegment::Kind::wildcard;
+      } else {
+        const auto index = parse_int(inside);
+        if (!index || *index < 0) bad("'[" + inside + "]' is not a list index (a number or *)");
+        segment.kind = PathSegment::Kind::index;
+        segment.index = static_cast<std::size_t>(*index);
+      }
+      segments.push_back(segment);
+      i = close + 1;
+      expect_key = false;
+    } else if (c == '.') {
+      if (expect_key) bad("empty key");
+      ++i;
+      expect_key = true;
+    } else {
+      if (!expect_key) bad("expected '.' or '[' after '" + path.substr(0, i) + "'");
+      PathSegment segment;
+      if (c == '"') {
+        const std::size_t close = path.find('"', i + 1);
+        if (close == std::string::npos) bad("unclosed '\"'");
+        segment.key = path.substr(i + 1, close - i - 1);
+        i = close + 1;
+      } else {
+        const std::size_t end = path.find_first_of(".[", i);
+        segment.key = path.substr(i, end == std::string::npos ? std::string::npos : end - i);
+        i = end == std::string::npos ? path.size() : end;
+        if (segment.key == "*") segment.kind = PathSegment::Kind::wildcard;
+      }
+      if (segment.kind == PathSegment::Kind::key && segment.key.empty()) bad("empty key");
+      segments.push_back(segment);
+      expect_key = false;
+    }
+  }
+  if (expect_key) bad("ends with '.'");
+  return segments;
+}
+
+// Applies `value` at segments[at..] below `node`; returns how many values were written. A part of
+// the path that does not exist is an error in Mode::set and skipped otherwise.
+int apply_segments(YAML::Node node, const std::vector<PathSegment>& segments, std::size_t at, const YAML::Node& value,
+                   ConfigOverride::Mode mode, const std::string& where) {
+  const PathSegment& segment = segments[at];
+  const bool last = at + 1 == segments.size();
+  auto missing = [&](const std::string& why) -> int {
+    if (mode == ConfigOverride::Mode::set) throw ConfigError(where, why);
+    return 0;
+  };
+  int written = 0;
+  switch (segment.kind) {
+    case PathSegment::Kind::key: {
+      if (!node.IsMap()) return missing("'" + segment.key + "' is looked up in " + describe(node) + ", not a mapping");
+      auto child = find_child(node, segment.key);
+      if (last) {
+        if (!child && mode == ConfigOverride::Mode::replace_existing) return 0;
+        node[segment.key] = YAML::Clone(value);
+        return 1;
+      }
+      if (!child) return missing("no key '" + segment.key + "'");
+      return apply_segments(*child, segments, at + 1, value, mode, where);
+    }
+    case PathSegment::Kind::index: {
+      if (!node.IsSequence()) return missing("[" + std::to_string(segment.index) + "] is looked up in " + describe(node) + ", not a list");
+      if (segment.index >= node.size())
+        return missing("list index " + std::to_string(segment.index) + " is out of range (" + std::to_string(node.size()) +
+                       " entries)");
+      if (last) {
+        node[segment.index] = YAML::Clone(value);
+        return 1;
+      }
+      return apply_segments(node[segment.index], segments, at + 1, value, mode, where);
+    }
+    case PathSegment::Kind::wildcard: {
+      std::vector<YAML::Node> children;
+      if (node.IsMap()) {
+        for (auto it = node.begin(); it != node.end(); ++it) children.push_back(it->second);
+      } else if (node.IsSequence()) {
+        for (std::size_t i = 0; i < node.size(); ++i) children.push_back(node[i]);
+      } else {
+        return missing("'*' is applied to " + describe(node) + ", not a mapping or list");
+      }
+      for (YAML::Node& child : children) {
+        if (last) {
+          child = YAML::Clone(value);
+          ++written;
+        } else {
+          // Below a wildcard a child without the rest of the path is skipped, not an error.
+          written += apply_segments(child, segments, at + 1, value,
+                                    mode == ConfigOverride::Mode::set ? ConfigOverride::Mode::set_in_existing : mode, where);
+        }
+      }
+      if (written == 0) return missing("'*' matches nothing");
+      return written;
+    }
+  }
+  return written;
+}
+
+YAML::Node apply_overrides_to(const YAML::Node& root, const std::string& source_name,
+                              const std::vector<ConfigOverride>& overrides, ConfigOverride::File file,
+                              std::vector<int>* applied) {
+  YAML::Node result = YAML::Clone(root);
+  for (const ConfigOverride& override : overrides) {
+    if (override.file != file) {
+      if (applied) applied->push_back(0);
+      continue;
+    }
+    const std::string where = source_name + ": override " + override.text();
+    YAML::Node value;
+    try {
+      value = YAML::Load(override.value);
+    } catch (const YAML::Exception& error) {
+      throw ConfigError(where, "the value is not YAML: " + error.msg);
+    }
+    const auto segments = parse_path(override.path, where);
+    const int written = apply_segments(result, segments, 0, value, override.mode, where);
+    if (applied) applied->push_back(written);
+  }
+  return result;
+}
+
 }  // namespace
+
+std::string ConfigOverride::text() const {
+  return std::string(file == File::descriptors ? "descriptors:" : "") + path + "=" + value;
+}
+
+ConfigOverride parse_config_override(const std::string& text) {
+  ConfigOverride override;
+  // The first '=' outside a quoted key separates the path from the value.
+  std::size_t equals = std::string::npos;
+  bool quoted = false;
+  for (std::size_t i = 0; i < text.size() && equals == std::string::npos; ++i) {
+    if (text[i] == '"') quoted = !quoted;
+    else if (text[i] == '=' && !quoted) equals = i;
+  }
+  if (equals == std::string::npos || equals == 0)
+    throw ConfigError("--set", "'" + text + "': expected <path>=<yaml value>, e.g. aggregation.clusters=8 or "
+                               "descriptors:hks.grid=fixed");
+  std::string path = text.substr(0, equals);
+  override.value = text.substr(equals + 1);
+  if (path.rfind("descriptors:", 0) == 0) {
+    override.file = ConfigOverride::File::descriptors;
+    path = path.substr(std::string("descriptors:").size());
+  } else if (path.rfind("table:", 0) == 0) {
+    path = path.substr(std::string("table:").size());
+  }
+  override.path = path;
+  parse_path(override.path, "--set " + text);  // syntax errors now, before anything runs
+  return override;
+}
+
+nlohmann::json to_json(const std::vector<ConfigOverride>& overrides) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const auto& o : overrides)
+    list.push_back({{"file", o.file == ConfigOverride::File::descriptors ? "descriptors" : "table"},
+                    {"path", o.path},
+                    {"value", o.value}});
+  return list;
+}
+
+ConfigNode ConfigNode::parse(const std::string& text, const std::string& source_name,
+                             const std::vector<ConfigOverride>& overrides, ConfigOverride::File file,
+                             std::vector<int>* applied) {
+  ConfigNode base = parse(text, source_name);
+  if (applied) applied->clear();
+  const bool any = std::any_of(overrides.begin(), overrides.end(), [&](const ConfigOverride& o) { return o.file == file; });
+  if (!any) {
+    if (applied) applied->assign(overrides.size(), 0);
+    return base;
+  }
+  YAML::Node root = apply_overrides_to(*base.node_, source_name, overrides, file, applied);
+  reject_duplicate_keys(root, source_name, "");
+  return ConfigNode(base.state_, std::make_shared<YAML::Node>(root), "");
+}
+
+ConfigNode ConfigNode::load_file(const std::filesystem::path& path, const std::vector<ConfigOverride>& overrides,
+                                 ConfigOverride::File file) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ConfigError(path.string(), "cannot read config file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse(text.str(), path.string(), overrides, file);
+}
 
 ConfigNode::ConfigNode(std::shared_ptr<State> state, std::shared_ptr<YAML::Node> node, std::string path)
     : state_(std::move(state)), node_(std::move(node)), path_(std::move(path)) {}

@@ -17,10 +17,45 @@ namespace YAML { class Node; }
 
 namespace pr {
 
+// One replaced value of a config: what `paper_repro table <label> --set <path>=<value>` and the
+// convention search (`paper_repro explain`) run a table with.
+//
+// Path syntax: `[descriptors:]key(.key)*`, where a key is a mapping key, `[N]` a list element
+// (`methods[1].descriptor`), `*` every key of a mapping or every element of a list
+// (`aggregations.*.normalization`), and a key in double quotes may contain dots
+// (`published.faust_reg."t=0.01"`). The `descriptors:` prefix addresses
+// experiments/descriptors.yaml (`descriptors:hks.grid`); without it the path is in the table's own
+// YAML. The value is YAML text (`16`, `[l2]`, `{count: 100}`, `fixed`).
+struct ConfigOverride {
+  enum class File { table, descriptors };
+  enum class Mode {
+    set,               // every parent must exist; the last key is created or replaced (the CLI)
+    replace_existing,  // only where the whole path exists; a path that matches nothing is skipped
+    set_in_existing,   // where every parent exists the last key is created or replaced; else skipped
+  };
+  File file = File::table;
+  std::string path;
+  std::string value;  // YAML text
+  Mode mode = Mode::set;
+  std::string text() const;  // "descriptors:hks.grid=fixed"
+};
+// "[descriptors:]path=value" → an override in Mode::set; ConfigError (source "--set") on bad syntax.
+ConfigOverride parse_config_override(const std::string& text);
+// The overrides as canonical JSON (for records and hashes): [{"file", "path", "value"}, ...].
+nlohmann::json to_json(const std::vector<ConfigOverride>& overrides);
+
 class ConfigNode {
  public:
   static ConfigNode load_file(const std::filesystem::path& path);  // ConfigError on parse errors
   static ConfigNode parse(const std::string& text, const std::string& source_name);
+  // The same, with `overrides` of the given file applied (the others are ignored). ConfigError
+  // naming the override and the path when a Mode::set path does not resolve. `applied`, if given,
+  // receives how many values each override replaced, in order.
+  static ConfigNode parse(const std::string& text, const std::string& source_name,
+                          const std::vector<ConfigOverride>& overrides, ConfigOverride::File file,
+                          std::vector<int>* applied = nullptr);
+  static ConfigNode load_file(const std::filesystem::path& path, const std::vector<ConfigOverride>& overrides,
+                              ConfigOverride::File file);
 
   bool has(const std::string& key) const;
   ConfigNode operator[](const std::string& key) const;  // ConfigError if missing

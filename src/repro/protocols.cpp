@@ -22,7 +22,8 @@ void merge_into(nlohmann::json& base, const nlohmann::json& overlay) {
 }
 
 ConfigNode descriptor_library(ExperimentContext& context) {
-  return ConfigNode::load_file(context.experiments_dir / "descriptors.yaml");
+  return ConfigNode::load_file(context.experiments_dir / "descriptors.yaml", context.descriptor_overrides,
+                               ConfigOverride::File::descriptors);
 }
 
 }  // namespace
@@ -280,6 +281,7 @@ void describe_datasets(ExperimentContext& context, const std::vector<DatasetColu
       const Manifest& m = *column.manifest;
       d["available"] = true;
       d["synthetic"] = m.synthetic;
+      d["paper_dataset"] = m.paper_dataset;
       d["shapes"] = m.shapes.size();
       d["classes"] = m.num_classes();
       d["manifest_sha256"] = sha256_file(m.folder / "manifest.yaml");

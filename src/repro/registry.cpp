@@ -10,6 +10,7 @@
 #include "core/log.h"
 #include "core/sha256.h"
 #include "repro/record.h"
+#include "repro/verify.h"
 
 namespace pr {
 namespace {
@@ -126,6 +127,7 @@ std::string memo_key(const std::string& label, const RunOptions& options, const 
   std::string key = label + "|" + options.output_dir.string() + "|" + workspace.options().cache_root.string() + "|" +
                     options.experiments_dir.string();
   for (const auto& d : options.datasets) key += "|" + d;
+  if (!options.overrides.empty()) key += "|" + to_json(options.overrides).dump();
   return key;
 }
 
@@ -149,15 +151,31 @@ RunResult run_experiment(const std::string& label, const RunOptions& options, Wo
   if (!std::filesystem::exists(config_path))
     throw InvalidInputError(config_path.string() + ": experiment config not found");
   const std::string config_text = read_file(config_path);
+  std::vector<ConfigOverride> descriptor_overrides;
+  for (const ConfigOverride& o : options.overrides)
+    if (o.file == ConfigOverride::File::descriptors) descriptor_overrides.push_back(o);
+  // The hash names what ran: the file, and the replaced keys if any.
+  const std::string config_hash =
+      options.overrides.empty() ? sha256_hex(config_text)
+                                : sha256_hex(config_text + "\n# overrides " + to_json(options.overrides).dump());
 
   RunRecord record(label, entry.kind);
-  ExperimentContext context{label, workspace, record, ConfigNode::parse(config_text, config_path.string()),
-                            config_path, options.experiments_dir, options.datasets,
-                            options.output_dir / "figures", {}};
+  ExperimentContext context{label,
+                            workspace,
+                            record,
+                            ConfigNode::parse(config_text, config_path.string(), options.overrides,
+                                              ConfigOverride::File::table),
+                            config_path,
+                            options.experiments_dir,
+                            options.datasets,
+                            options.output_dir / "figures",
+                            {},
+                            descriptor_overrides};
   context.dependency_values = [&](const std::string& dependency) -> nlohmann::json {
     if (dependency == label) throw std::logic_error(label + " depends on itself");
     RunOptions dependency_options = options;
     dependency_options.config.reset();  // the dependency's own YAML
+    dependency_options.overrides = descriptor_overrides;
     const std::string key = memo_key(dependency, dependency_options, workspace);
     auto found = dependency_memo().find(key);
     if (found == dependency_memo().end()) {
@@ -171,8 +189,16 @@ RunResult run_experiment(const std::string& label, const RunOptions& options, Wo
     return found->second.at("values");
   };
   record.set("config_path", config_path.string());
-  record.set("config_sha256", sha256_hex(config_text));
+  record.set("config_sha256", config_hash);
   record.set("dataset_override", options.datasets);
+  if (!options.overrides.empty()) record.set("overrides", to_json(options.overrides));
+  // What verify compares (src/repro/verify.h): the published values, the dataset each was planted on
+  // (a config copy made by a test or a user), and the tolerance per value kind.
+  record.set("published", context.config.has("published") ? context.config["published"].to_json()
+                                                          : nlohmann::json::object());
+  if (context.config.has("published_on")) record.set("published_on", context.config["published_on"].to_json());
+  context.config.allow({"published_on", "tolerances"});
+  record.set("tolerances", resolve_tolerances(options.experiments_dir, context.config));
   // verify's accepted |reproduced − published| for this table (absent for runtime tables).
   if (context.config.has("tolerance")) record.set("tolerance", context.config["tolerance"].as_double());
   log_info("[" + label + "] running " + module + " with " + config_path.string());
@@ -195,7 +221,8 @@ RunResult run_experiment(const std::string& label, const RunOptions& options, Wo
   const std::filesystem::path base = options.output_dir / folder / module;
   result.json = base.string() + ".json";
   if (output.table) {
-    TexHeader header = make_tex_header(config_path.filename().string(), sha256_hex(config_text));
+    TexHeader header = make_tex_header(config_path.filename().string(), config_hash);
+    for (const ConfigOverride& o : options.overrides) header.lines.push_back("override: " + o.text());
     header.lines.insert(header.lines.end(), output.header_lines.begin(), output.header_lines.end());
     result.tex = base.string() + ".tex";
     write_file_atomic(result.tex, render_latex(*output.table, header));
@@ -215,7 +242,7 @@ RunResult run_experiment(const std::string& label, const RunOptions& options, Wo
     CacheStageStats before;  // this run's share only (paper_repro all shares one workspace)
     if (auto it = cache_before.find(stage); it != cache_before.end()) before = it->second;
     cache_stats[stage] = {{"hits", s.hits - before.hits}, {"misses", s.misses - before.misses},
-                          {"corrupt", s.corrupt - before.corrupt}, {"computed", s.computed - before.computed}, {"computed", s.computed - before.computed},
+                          {"corrupt", s.corrupt - before.corrupt}, {"computed", s.computed - before.computed},
                           {"compute_seconds", s.compute_seconds - before.compute_seconds}};
   }
   record.set("cache", cache_stats);

@@ -41,6 +41,9 @@ struct ExperimentContext {
   // runs it with its own config, the same datasets and output folder, unless it already ran in this
   // process with the same options; its outputs are written as if the user had run it.
   std::function<nlohmann::json(const std::string& label)> dependency_values;
+  // Replaced keys of experiments/descriptors.yaml (`--set descriptors:...`, the convention search);
+  // every read of the descriptor library applies them, so `with:` blocks still win over them.
+  std::vector<ConfigOverride> descriptor_overrides;
 };
 
 struct ExperimentOutput {
@@ -69,6 +72,10 @@ struct RunOptions {
   std::filesystem::path experiments_dir;         // where <module>.yaml live
   std::optional<std::filesystem::path> config;   // --config override
   std::vector<std::string> datasets;             // --datasets override
+  // --set: replaced keys of the table's YAML and of descriptors.yaml (ConfigOverride). The run
+  // record lists them and the config hash covers them; a dependency inherits only the
+  // descriptors.yaml ones (the table ones name paths of this table's YAML).
+  std::vector<ConfigOverride> overrides;
 };
 
 struct RunResult {
