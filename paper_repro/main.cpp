@@ -18,6 +18,7 @@
 #include "repro/record.h"
 #include "repro/registry.h"
 #include "commands.h"
+#include "explain_command.h"
 
 namespace {
 
@@ -127,6 +128,8 @@ int main(int argc, char** argv) {
   verify->add_flag("--no-run", verify_options.no_run, "never run an experiment; a missing record is reported");
   verify->add_option("--datasets", verify_datasets, "dataset names for the runs verify starts (as for table)");
 
+  pr::cli::ExplainCommand& explain = pr::cli::add_explain_command(app);
+
   pr::cli::PaperOptions paper_options;
   std::string paper_datasets;
   auto* paper = app.add_subcommand("paper", "assemble the paper's LaTeX with the generated tables and figures, and compile it");
@@ -173,6 +176,7 @@ int main(int argc, char** argv) {
       return pr::cli::verify_command(global, verify_options);
     }
     if (*bench) return pr::cli::bench_command(global, bench_options);
+    if (*explain.app) return pr::cli::explain_command(global, explain);
     if (*paper) {
       paper_options.datasets = split_list(paper_datasets);
       return pr::cli::paper_command(global, paper_options);

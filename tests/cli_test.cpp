@@ -600,3 +600,86 @@ TEST_CASE("a column filled by role=other is a stand-in, never a pass, even when 
   CHECK(verified.output.find("0 pass, 0 fail, 0 missing, 8 stand-in") != std::string::npos);
   CHECK(verified.output.find("stand-in (mine for faust_reg), within tolerance") != std::string::npos);
 }
+
+TEST_CASE("explain finds a planted convention set as the joint fit and reports the defaults as not matching") {
+  const fs::path dir = scratch("cli-explain");
+  const std::string common = kSmall + "--cache-dir " + (dir / "cache").string() + " --out " + (dir / "out").string();
+  // On the built-in benchmark with the paper's configs there is nothing to explain.
+  const Outcome nothing = run(common + " explain tab:fair-vlad");
+  REQUIRE_MESSAGE(nothing.exit_code == 0, nothing.output);
+  CHECK(nothing.output.find("nothing to explain") != std::string::npos);
+  // S*: two non-default HKS conventions. Its values, planted as "published" on the synthetic columns.
+  REQUIRE(run(common + " table tab:fair-vlad --set descriptors:hks.grid=fixed --set descriptors:hks.scaled=false").exit_code == 0);
+  const nlohmann::json planted_record = nlohmann::json::parse(slurp(dir / "out" / "tables" / "tab_fair_vlad.json"));
+  std::ofstream(dir / "planted.yaml") << planted_config(planted_record, {"faust_reg", "tosca"});
+  // A small space: three HKS conventions (8 combinations) and a DGM one that must stay at its default.
+  std::ofstream(dir / "space.yaml") << R"(search: {exhaustive_limit: 32}
+tables: [tab:fair-vlad]
+methods:
+  HKS: {tab:fair-vlad: {rows: [HKS]}}
+  DGM: {tab:fair-vlad: {rows: [DGM]}}
+conventions:
+  - name: hks_grid
+    methods: [HKS]
+    values:
+      - {name: pyfm, set: {"descriptors:hks.grid": pyfm}}
+      - {name: fixed, set: {"descriptors:hks.grid": fixed}}
+  - name: hks_scaling
+    methods: [HKS]
+    values:
+      - {name: scaled, set: {"descriptors:hks.scaled": true}}
+      - {name: unscaled, set: {"descriptors:hks.scaled": false}}
+  - name: hks_zero_mode
+    methods: [HKS]
+    values:
+      - {name: kept, set: {"descriptors:hks.keep_zero_mode": true}}
+      - {name: dropped, set: {"descriptors:hks.keep_zero_mode": false}}
+  - name: vlad_normalization
+    methods: [DGM]
+    values:
+      - {name: ssr_intra_l2, set: {"aggregation.normalization": [signed_sqrt, intra_l2, l2]}}
+      - {name: l2, set: {"aggregation.normalization": [l2]}}
+)";
+  const Outcome explained = run(common + " explain tab:fair-vlad --conventions " + (dir / "space.yaml").string() +
+                                " --config tab:fair-vlad=" + (dir / "planted.yaml").string() + " --md " +
+                                (dir / "explain.md").string());
+  REQUIRE_MESSAGE(explained.exit_code == 0, explained.output);
+  const nlohmann::json report = nlohmann::json::parse(slurp(dir / "out" / "tables" / "tab_explain.json"));
+  const nlohmann::json& hks = report["joint"]["HKS"];
+  const nlohmann::json planted = {{"hks_grid", "fixed"}, {"hks_scaling", "unscaled"}, {"hks_zero_mode", "kept"}};
+  CAPTURE(hks.dump());
+  // The joint fit is S* or a set with identical values: every HKS cell reproduced exactly.
+  CHECK(hks["cells_total"] == 4);
+  CHECK(hks["cells_within"] == 4);
+  CHECK(hks["distance"].get<double>() < 1e-9);
+  bool found = hks["conventions"] == planted;
+  for (const auto& tie : hks["equal_scoring"]) found = found || tie == planted;
+  CHECK(found);
+  CHECK(hks["exhaustive"] == true);
+  CHECK(hks["evaluations"] == 8);
+  // The defaults do not match the planted values.
+  CHECK(hks["default"]["cells_within"].get<int>() < 4);
+  // DGM was planted at its defaults: reproduced, and its fit keeps them.
+  CHECK(report["joint"]["DGM"]["cells_within"] == 4);
+  CHECK(report["joint"]["DGM"]["conventions"]["vlad_normalization"] == "ssr_intra_l2");
+  int explained_cells = 0;
+  for (const auto& cell : report["cells"]) {
+    for (const char* key : {"label", "dataset", "row", "key", "published", "reproduced", "tolerance", "status", "nearest"})
+      CHECK(cell.contains(key));
+    if (cell["row"] == "HKS" && cell["status"] == "FAIL") {
+      ++explained_cells;
+      CHECK(cell["explanation"] == "explained_jointly");
+      CHECK(cell["nearest"]["within_tolerance"] == true);
+      CHECK(std::abs(cell["nearest"]["delta"].get<double>()) < 1e-9);
+    }
+    if (cell["row"] == "DGM") CHECK(cell["explanation"] == "reproduced");
+  }
+  CHECK(explained_cells > 0);
+  CHECK(fs::exists(dir / "out" / "tables" / "tab_explain.tex"));
+  CHECK(slurp(dir / "explain.md").find("| HKS | 4 / 4 |") != std::string::npos);
+  // verify now says, per cell, what explained it.
+  REQUIRE(run(common + " table tab:fair-vlad --config " + (dir / "planted.yaml").string()).exit_code == 0);
+  const Outcome verified = run(common + " verify tab:fair-vlad --no-run");
+  CHECK(verified.output.find("explained by {hks_grid=fixed") != std::string::npos);
+  CHECK(verified.output.find("[reproduced]") != std::string::npos);
+}

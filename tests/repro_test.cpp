@@ -16,6 +16,7 @@
 #include "core/fs.h"
 #include "repro/cache.h"
 #include "repro/config.h"
+#include "repro/explain.h"
 #include "repro/paper.h"
 #include "repro/record.h"
 #include "repro/table.h"
@@ -532,6 +533,55 @@ TEST_CASE("config overrides: path syntax, wildcards, list elements, modes and er
   skipped.mode = ConfigOverride::Mode::set_in_existing;
   CHECK(apply({skipped}, &applied) == ConfigNode::parse(text, "t.yaml").to_json());
   CHECK(applied == std::vector<int>{0});
+}
+
+TEST_CASE("search_combinations: exhaustive when small, coordinate search with restarts otherwise, one call per combination") {
+  // A separable objective with its optimum at (2, 0, 1, 3): coordinate search finds it from the defaults.
+  const std::vector<int> target = {2, 0, 1, 3};
+  std::map<std::vector<int>, int> calls;
+  auto objective = [&](const std::vector<int>& x) {
+    ++calls[x];
+    SearchScore s;
+    for (std::size_t d = 0; d < x.size(); ++d) {
+      s.misses += x[d] != target[d];
+      s.distance += std::abs(x[d] - target[d]);
+    }
+    return s;
+  };
+  SearchSettings settings;
+  settings.exhaustive_limit = 1000;
+  const std::vector<int> counts = {3, 2, 2, 4};
+  SearchResult all = search_combinations(counts, settings, objective);
+  CHECK(all.exhaustive);
+  CHECK(all.evaluations == 48);
+  CHECK(all.best == target);
+  CHECK(all.best_score.misses == 0);
+  CHECK(all.default_score.misses == 3);
+  for (const auto& [x, n] : calls) CHECK(n == 1);
+  calls.clear();
+  settings.exhaustive_limit = 10;
+  SearchResult greedy = search_combinations(counts, settings, objective);
+  CHECK_FALSE(greedy.exhaustive);
+  CHECK(greedy.best == target);
+  CHECK(greedy.evaluations < 48);
+  for (const auto& [x, n] : calls) CHECK(n == 1);
+  // A coupled objective: only the pair (1, 1) of the first two dimensions scores, a single flip
+  // never helps, so the defaults are a local optimum and a random restart must find it.
+  auto coupled = [&](const std::vector<int>& x) {
+    SearchScore s;
+    s.misses = (x[0] == 1 && x[1] == 1) ? 0 : 1;
+    s.distance = s.misses + 0.01 * (x[2] + x[3]);
+    return s;
+  };
+  settings.restarts = 0;
+  CHECK(search_combinations({2, 2, 2, 2}, settings, coupled).best_score.misses == 1);
+  settings.restarts = 12;
+  const SearchResult restarted = search_combinations({2, 2, 2, 2}, settings, coupled);
+  CHECK(restarted.best_score.misses == 0);
+  CHECK(restarted.best == std::vector<int>{1, 1, 0, 0});
+  // The budget caps distinct evaluations.
+  settings.max_evaluations = 5;
+  CHECK(search_combinations({3, 3, 3, 3}, settings, objective).evaluations <= 5);
 }
 
 TEST_CASE("close_matches: edit distance suggestions, best first") {
