@@ -598,7 +598,7 @@ TEST_CASE("a column filled by role=other is a stand-in, never a pass, even when 
   const Outcome verified = run(common + " verify tab:fair-vlad --no-run");
   CHECK(verified.exit_code == 0);
   CHECK(verified.output.find("0 pass, 0 fail, 0 missing, 8 stand-in") != std::string::npos);
-  CHECK(verified.output.find("stand-in (mine for faust_reg), within tolerance") != std::string::npos);
+  CHECK(verified.output.find("stand-in (mine for faust_reg, within tolerance)") != std::string::npos);
 }
 
 TEST_CASE("explain finds a planted convention set as the joint fit and reports the defaults as not matching") {

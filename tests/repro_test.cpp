@@ -743,7 +743,8 @@ TEST_CASE("verify: a column filled by another dataset is a stand-in with its del
   const VerifyCell& cell = find_cell(report, "faust_reg", "dgm", "map");
   CHECK(cell.status == VerifyStatus::stand_in);
   CHECK(cell.within_tolerance);  // its value is within tolerance, and it is still not a pass
-  CHECK(cell.note == "stand-in (mine for faust_reg), within tolerance");
+  CHECK(cell.note == "mine for faust_reg, within tolerance");
+  CHECK(render_verify_text(report).find("stand-in (mine for faust_reg, within tolerance)") != std::string::npos);
   CHECK(report.count(VerifyStatus::pass) == 0);
   CHECK(render_verify_text(report).find("+0.0090") != std::string::npos);  // the delta is shown
   // Another paper dataset in the column (tosca_r for tosca) is a stand-in too.

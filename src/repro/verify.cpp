@@ -359,7 +359,8 @@ void verify_record(const nlohmann::json& record, VerifyReport& report) {
           cell.note = "built-in synthetic benchmark: no published value applies";
         } else if (!planted && column.paper_dataset != role) {
           cell.status = VerifyStatus::stand_in;
-          cell.note = "stand-in (" + column.name + " for " + role + ")" +
+          // Rendered after the status: "stand-in (tosca_r for tosca, within tolerance)".
+          cell.note = column.name + " for " + role +
                       (rule.informational      ? ""
                        : cell.within_tolerance ? ", within tolerance"
                                                : ", beyond tolerance");
