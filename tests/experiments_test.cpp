@@ -25,6 +25,7 @@
 #include "repro/methods.h"
 #include "repro/protocols.h"
 #include "repro/registry.h"
+#include "repro/verify.h"
 #include "repro/workspace.h"
 #include "experiments_support.h"
 #include "test_meshes.h"
@@ -190,6 +191,52 @@ TEST_CASE("tab:extended-timing reports each method's computed local dimension an
       CHECK(reproduced(values, role, method, {"local_dim"}) == dim);
       CHECK(reproduced(values, role, method, {"seconds_per_shape"}) > 0.0);
     }
+}
+
+TEST_CASE(
+    "tab:efficiency's published runtimes are keyed like its record: shown beside the measured ones, none "
+    "missing") {
+  register_paper_experiments();
+  const fs::path root = scratch("efficiency-verify");
+  RunOptions options = small_benchmark_run(root);
+  Workspace workspace(options.workspace);
+  std::ifstream in(default_experiments_dir() / "tab_efficiency.yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string yaml = text.str();
+  const auto at = yaml.find("shapes: 20");
+  REQUIRE(at != std::string::npos);
+  yaml.replace(at, 10, "shapes: 1");
+  // Planted on the synthetic FAUST column: a compared runtime is informational, never a pass.
+  yaml += "\npublished_on: {faust_reg: synth_faust_reg}\n";
+  options.config = root / "tab_efficiency.yaml";
+  fs::create_directories(root);
+  std::ofstream(*options.config) << yaml;
+  const RunResult result = run_experiment("tab:efficiency", options, workspace);
+  std::ifstream record_in(result.json);
+  VerifyReport report;
+  verify_record(nlohmann::json::parse(record_in), report);
+  CHECK(report.cells.size() == 16);  // 4 datasets x 4 methods, every published runtime walked
+  int shown = 0;
+  for (const VerifyCell& cell : report.cells) {
+    CAPTURE(cell.role);
+    CAPTURE(cell.row);
+    CAPTURE(cell.note);
+    CHECK(cell.key == "seconds_per_shape");
+    CHECK(cell.note.find("mistyped") == std::string::npos);  // the key mismatch that made all 16 missing
+    if (cell.role == "faust_reg" || cell.role == "tosca") {
+      ++shown;
+      REQUIRE(cell.reproduced);
+      CHECK(*cell.reproduced > 0.0);
+      CHECK(cell.status ==
+            (cell.role == "faust_reg" ? VerifyStatus::informational : VerifyStatus::synthetic));
+    } else {
+      CHECK(cell.status == VerifyStatus::missing);  // kids / shrec20b are not on this machine
+    }
+  }
+  CHECK(shown == 8);
+  CHECK(report.count(VerifyStatus::pass) == 0);
+  CHECK(report.count(VerifyStatus::fail) == 0);
 }
 
 TEST_CASE("workspace: a timed extraction leaves the same descriptor in the cache as the cached path") {
