@@ -20,6 +20,7 @@ search:
   max_sweeps: 4            # sweeps over the conventions per start (stops earlier when none moves)
   max_evaluations: 150     # distinct combinations scored per search, at most
   seed: 13
+  search_when_defaults_fit: false   # a method whose cells all reproduce with the configs' values is not searched
 
 # `paper_repro explain` without labels explains these tables.
 tables: [tab:fair-vlad, tab:native, tab:pyfm-correspondence, tab:robustness-fixed, tab:heat-steps]

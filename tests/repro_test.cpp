@@ -582,6 +582,21 @@ TEST_CASE("search_combinations: exhaustive when small, coordinate search with re
   // The budget caps distinct evaluations.
   settings.max_evaluations = 5;
   CHECK(search_combinations({3, 3, 3, 3}, settings, objective).evaluations <= 5);
+  // Defaults that miss no cell end the search at one evaluation, unless asked to search on for a
+  // smaller distance (which then finds the nearer combination).
+  auto fits_at_defaults = [&](const std::vector<int>& x) {
+    SearchScore s;
+    s.distance = 1.0 - 0.1 * x[0];
+    return s;
+  };
+  settings.max_evaluations = 200;
+  const SearchResult stopped = search_combinations({3, 2}, settings, fits_at_defaults);
+  CHECK(stopped.evaluations == 1);
+  CHECK(stopped.best == std::vector<int>{0, 0});
+  settings.search_when_defaults_fit = true;
+  const SearchResult searched = search_combinations({3, 2}, settings, fits_at_defaults);
+  CHECK(searched.evaluations == 6);
+  CHECK(searched.best == std::vector<int>{2, 0});
 }
 
 TEST_CASE("close_matches: edit distance suggestions, best first") {

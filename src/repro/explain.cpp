@@ -87,6 +87,8 @@ ConventionSpace ConventionSpace::load(const std::filesystem::path& path) {
         static_cast<int>(s.get_int("max_evaluations", space.search.max_evaluations));
     space.search.seed =
         static_cast<std::uint64_t>(s.get_int("seed", static_cast<std::int64_t>(space.search.seed)));
+    space.search.search_when_defaults_fit =
+        s.get_bool("search_when_defaults_fit", space.search.search_when_defaults_fit);
     if (space.search.exhaustive_limit < 1 || space.search.restarts < 0 || space.search.max_sweeps < 1 ||
         space.search.max_evaluations < 1)
       s.fail("exhaustive_limit, max_sweeps and max_evaluations must be >= 1, restarts >= 0");
@@ -197,6 +199,12 @@ SearchResult search_combinations(const std::vector<int>& counts, const SearchSet
   for (int c : counts)
     product = std::min<long>(product * std::max(c, 1), std::numeric_limits<long>::max() / 64);
   result.default_score = *score(defaults);
+  if (result.default_score.misses == 0 && !settings.search_when_defaults_fit) {
+    result.best = defaults;
+    result.best_score = result.default_score;
+    result.evaluations = 1;
+    return result;
+  }
   if (product <= settings.exhaustive_limit) {
     result.exhaustive = true;
     std::vector<int> x(counts.size(), 0);
@@ -714,7 +722,8 @@ ExplainReport run_explain(const ExplainOptions& options, const RunOptions& base,
                       {"restarts", space.search.restarts},
                       {"max_sweeps", space.search.max_sweeps},
                       {"max_evaluations", space.search.max_evaluations},
-                      {"seed", space.search.seed}}},
+                      {"seed", space.search.seed},
+                      {"search_when_defaults_fit", space.search.search_when_defaults_fit}}},
                     {"cells_searched", to_search},
                     {"evaluations", report.evaluations},
                     {"table_runs", report.table_runs},

@@ -62,6 +62,9 @@ struct SearchSettings {
   int max_sweeps = 4;
   int max_evaluations = 200;  // distinct combinations per search
   std::uint64_t seed = 13;
+  // When the defaults put every scored cell within tolerance nothing can score fewer misses: stop
+  // there (one evaluation) unless this is set, which searches on for a smaller summed |Δ|.
+  bool search_when_defaults_fit = false;
 };
 
 struct ConventionSpace {
@@ -105,7 +108,8 @@ struct SearchResult {
 };
 
 // The search described above, over `counts[d]` values per dimension (value 0 = default); the
-// objective is called at most once per combination.
+// objective is called at most once per combination. It stops at the defaults when they miss no
+// cell (settings.search_when_defaults_fit false).
 SearchResult search_combinations(const std::vector<int>& counts, const SearchSettings& settings,
                                  const std::function<SearchScore(const std::vector<int>&)>& objective);
 
