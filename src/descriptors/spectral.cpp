@@ -11,6 +11,49 @@
 
 namespace pr {
 
+std::string to_string(SpectrumSign sign) {
+  switch (sign) {
+    case SpectrumSign::psd: return "psd";
+    case SpectrumSign::libigl_pyfm: return "libigl_pyfm";
+    case SpectrumSign::libigl_signed: return "libigl_signed";
+  }
+  return "?";
+}
+
+SpectrumSign spectrum_sign_from_string(const std::string& name) {
+  if (name == "psd") return SpectrumSign::psd;
+  if (name == "libigl_pyfm") return SpectrumSign::libigl_pyfm;
+  if (name == "libigl_signed") return SpectrumSign::libigl_signed;
+  throw InvalidInputError("spectrum sign '" + name + "': expected psd, libigl_pyfm or libigl_signed");
+}
+
+Spectrum solver_spectrum(const Spectrum& psd, SpectrumSign sign) {
+  if (sign == SpectrumSign::psd) return psd;
+  const Eigen::Index K = psd.values.size();
+  Spectrum out;
+  out.values.resize(K);
+  out.vectors.resize(psd.vectors.rows(), K);
+  // The solver's order for −L: ascending −λ, i.e. the PSD modes reversed.
+  for (Eigen::Index j = 0; j < K; ++j) out.vectors.col(j) = psd.vectors.col(K - 1 - j);
+  if (sign == SpectrumSign::libigl_signed) {
+    for (Eigen::Index j = 0; j < K; ++j) out.values(j) = -psd.values(K - 1 - j);
+  } else {
+    // pyFM: abs_ev = sorted(np.abs(evals)) = the PSD values again, now beside the reversed vectors.
+    out.values = psd.values.cwiseAbs();
+    std::sort(out.values.begin(), out.values.end());
+  }
+  return out;
+}
+
+std::string to_string(SihksDerivative derivative) {
+  switch (derivative) {
+    case SihksDerivative::analytic: return "analytic";
+    case SihksDerivative::finite_difference: return "finite_difference";
+    case SihksDerivative::second_difference: return "second_difference";
+  }
+  return "?";
+}
+
 namespace {
 
 // An eigenvalue at most this fraction of λ_max is a zero mode (the constant φ₀, one per component).
@@ -58,49 +101,6 @@ Vec linspace(double a, double b, int n) {
 }
 
 }  // namespace
-
-std::string to_string(SpectrumSign sign) {
-  switch (sign) {
-    case SpectrumSign::psd: return "psd";
-    case SpectrumSign::libigl_pyfm: return "libigl_pyfm";
-    case SpectrumSign::libigl_signed: return "libigl_signed";
-  }
-  return "?";
-}
-
-SpectrumSign spectrum_sign_from_string(const std::string& name) {
-  if (name == "psd") return SpectrumSign::psd;
-  if (name == "libigl_pyfm") return SpectrumSign::libigl_pyfm;
-  if (name == "libigl_signed") return SpectrumSign::libigl_signed;
-  throw InvalidInputError("spectrum sign '" + name + "': expected psd, libigl_pyfm or libigl_signed");
-}
-
-Spectrum solver_spectrum(const Spectrum& psd, SpectrumSign sign) {
-  if (sign == SpectrumSign::psd) return psd;
-  const Eigen::Index K = psd.values.size();
-  Spectrum out;
-  out.values.resize(K);
-  out.vectors.resize(psd.vectors.rows(), K);
-  // The solver's order for −L: ascending −λ, i.e. the PSD modes reversed.
-  for (Eigen::Index j = 0; j < K; ++j) out.vectors.col(j) = psd.vectors.col(K - 1 - j);
-  if (sign == SpectrumSign::libigl_signed) {
-    for (Eigen::Index j = 0; j < K; ++j) out.values(j) = -psd.values(K - 1 - j);
-  } else {
-    // pyFM: abs_ev = sorted(np.abs(evals)) = the PSD values again, now beside the reversed vectors.
-    out.values = psd.values.cwiseAbs();
-    std::sort(out.values.begin(), out.values.end());
-  }
-  return out;
-}
-
-std::string to_string(SihksDerivative derivative) {
-  switch (derivative) {
-    case SihksDerivative::analytic: return "analytic";
-    case SihksDerivative::finite_difference: return "finite_difference";
-    case SihksDerivative::second_difference: return "second_difference";
-  }
-  return "?";
-}
 
 // ---------------------------------------------------------------- HKS (METHODS.md §2)
 
