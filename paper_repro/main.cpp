@@ -18,6 +18,7 @@
 #include "repro/record.h"
 #include "repro/registry.h"
 #include "commands.h"
+#include "explain_command.h"
 
 namespace {
 
@@ -79,6 +80,13 @@ int main(int argc, char** argv) {
   figure->add_option("--config", config, "use this YAML instead of experiments/<module>.yaml");
   auto* all = app.add_subcommand("all", "regenerate every implemented table and figure");
   all->add_option("--datasets", datasets, "comma-separated dataset names for every table (as for table)");
+  std::vector<std::string> set_values;
+  for (CLI::App* command : {table, figure})
+    command->add_option("--set", set_values,
+                        "<path>=<yaml value>: run with one key of the config replaced (repeatable); "
+                        "`descriptors:<path>` addresses experiments/descriptors.yaml, `*` matches every "
+                        "key or list element, `[N]` a list element, e.g. --set aggregation.clusters=8 "
+                        "--set descriptors:hks.grid=fixed --set 'aggregations.*.pca_whiten=true'");
   std::string shard;
   for (CLI::App* command : {table, figure, all})
     command->add_option("--shard", shard,
@@ -120,6 +128,8 @@ int main(int argc, char** argv) {
   verify->add_flag("--no-run", verify_options.no_run, "never run an experiment; a missing record is reported");
   verify->add_option("--datasets", verify_datasets, "dataset names for the runs verify starts (as for table)");
 
+  pr::cli::ExplainCommand& explain = pr::cli::add_explain_command(app);
+
   pr::cli::PaperOptions paper_options;
   std::string paper_datasets;
   auto* paper = app.add_subcommand("paper", "assemble the paper's LaTeX with the generated tables and figures, and compile it");
@@ -146,7 +156,7 @@ int main(int argc, char** argv) {
     if (!shard.empty()) std::tie(global.shard_index, global.shard_count) = pr::cli::parse_shard(shard);
     if (*table || *figure) {
       pr::catalogue_entry(label, *table ? "table" : "figure");
-      return pr::cli::run_labels({label}, global, split_list(datasets), config);
+      return pr::cli::run_labels({label}, global, split_list(datasets), config, set_values);
     }
     if (*all) return pr::cli::run_all(global, split_list(datasets));
     if (*data) {
@@ -166,6 +176,7 @@ int main(int argc, char** argv) {
       return pr::cli::verify_command(global, verify_options);
     }
     if (*bench) return pr::cli::bench_command(global, bench_options);
+    if (*explain.app) return pr::cli::explain_command(global, explain);
     if (*paper) {
       paper_options.datasets = split_list(paper_datasets);
       return pr::cli::paper_command(global, paper_options);
