@@ -325,6 +325,7 @@ TEST_CASE("unreferenced vertices are removed and face indices remapped") {
   for (int f = 0; f < 4; ++f)
     for (int c = 0; c < 3; ++c) CHECK(mesh.V.row(mesh.F(f, c)) == raw.V.row(raw.F(f, c)));
   CHECK(mesh.V.row(2) == Eigen::RowVector3d(-1, 1, -1));  // order of the kept vertices preserved
+  CHECK(report.kept_vertices == std::vector<int>{0, 1, 3, 4});  // the row map back to the file
 }
 
 TEST_CASE("keep_largest keeps the component with the largest area, ties to the lower id") {
@@ -339,6 +340,7 @@ TEST_CASE("keep_largest keeps the component with the largest area, ties to the l
   REQUIRE(mesh.num_vertices() == 4);
   CHECK(mesh.V(0, 0) == doctest::Approx(13.0));  // first vertex of the large tetrahedron
   CHECK(pr::surface_area(mesh) == doctest::Approx(9 * 8 * std::sqrt(3.0)));
+  CHECK(report.kept_vertices == std::vector<int>{4, 5, 6, 7});
   require_rejected(path, "2 connected components", {.components = pr::ComponentPolicy::refuse});
 
   const std::string tie = "OFF\n8 8 0\n" + tetra_vertices(2, 10) + tetra_vertices(2, 0) + tetra_faces(0) + tetra_faces(4);
@@ -347,11 +349,27 @@ TEST_CASE("keep_largest keeps the component with the largest area, ties to the l
   CHECK(tied.V(0, 0) == doctest::Approx(12.0));  // component 0 (listed first) wins the tie
 }
 
+TEST_CASE("kept_vertices maps the cleaned mesh to the file through both removals") {
+  // Vertex 0 unreferenced, then a small and a large tetrahedron: the large one's file vertices 5..8 remain.
+  const std::string text =
+      "OFF\n9 8 0\n7 7 7\n" + tetra_vertices(1, 0) + tetra_vertices(3, 10) + tetra_faces(1) + tetra_faces(5);
+  const fs::path path = write_text("unreferenced_two_parts.off", text);
+  const TriMesh raw = pr::read_mesh(path);
+  pr::ValidationReport report;
+  const TriMesh mesh = pr::load_mesh(path, {.components = pr::ComponentPolicy::keep_largest}, &report);
+  REQUIRE(mesh.num_vertices() == 4);
+  CHECK(report.kept_vertices == std::vector<int>{5, 6, 7, 8});
+  for (int v = 0; v < 4; ++v)
+    CHECK(mesh.V.row(v) == raw.V.row(report.kept_vertices[static_cast<std::size_t>(v)]));
+}
+
 TEST_CASE("a grid with a boundary passes validation unchanged") {
   TriMesh mesh = pr::test::grid(4, 3);
   const TriMesh before = mesh;
   const pr::ValidationReport report = pr::validate_mesh(mesh, "grid");
   CHECK(report.warnings.empty());
+  CHECK(report.kept_vertices.size() == static_cast<std::size_t>(before.num_vertices()));
+  CHECK(report.kept_vertices.back() == before.num_vertices() - 1);
   CHECK(bitwise_equal(mesh, before));
 }
 

@@ -342,30 +342,6 @@ TriMesh read_raw(const RawShape& raw) {
 
 // ---- shared pipeline ---------------------------------------------------------------------------
 
-// Raw index of each vertex that survived validation. Validation keeps the surviving vertices in
-// their original order, so a forward walk suffices; an exact-coordinate lookup covers anything else.
-std::vector<int> recover_raw_indices(const Eigen::MatrixX3d& raw, const Eigen::MatrixX3d& kept) {
-  std::vector<int> index(static_cast<std::size_t>(kept.rows()), -1);
-  Eigen::Index cursor = 0;
-  bool walk_ok = true;
-  for (Eigen::Index j = 0; j < kept.rows() && walk_ok; ++j) {
-    while (cursor < raw.rows() && raw.row(cursor) != kept.row(j)) ++cursor;
-    if (cursor == raw.rows()) walk_ok = false;
-    else index[static_cast<std::size_t>(j)] = static_cast<int>(cursor++);
-  }
-  if (walk_ok) return index;
-  std::map<std::array<double, 3>, int> by_position;  // -1 marks an ambiguous (duplicated) position
-  for (Eigen::Index i = 0; i < raw.rows(); ++i) {
-    const auto [it, inserted] = by_position.emplace(std::array{raw(i, 0), raw(i, 1), raw(i, 2)}, static_cast<int>(i));
-    if (!inserted) it->second = -1;
-  }
-  for (Eigen::Index j = 0; j < kept.rows(); ++j) {
-    const auto it = by_position.find(std::array{kept(j, 0), kept(j, 1), kept(j, 2)});
-    index[static_cast<std::size_t>(j)] = it == by_position.end() ? -1 : it->second;
-  }
-  return index;
-}
-
 int raw_index_of(const PreparedShape& shape, std::size_t kept_vertex) {
   return shape.raw_index.empty() ? static_cast<int>(kept_vertex) : shape.raw_index[kept_vertex];
 }
@@ -395,6 +371,23 @@ std::vector<int> read_vts(const fs::path& path, int raw_vertex_count, const fs::
   return indices;
 }
 
+PreparedMesh prepare_mesh(TriMesh raw, const std::string& source, bool normalize) {
+  PreparedMesh prepared;
+  prepared.raw_vertex_count = raw.num_vertices();
+  ValidationOptions validation;
+  validation.components = ComponentPolicy::keep_largest;
+  prepared.report = validate_mesh(raw, source, validation);
+  for (const std::string& warning : prepared.report.warnings) log_warning(warning);
+  prepared.raw_index = prepared.report.kept_vertices;
+  if (normalize) center_and_normalize_area(raw);
+  prepared.mesh = std::move(raw);
+  return prepared;
+}
+
+PreparedMesh prepare_mesh_file(const fs::path& path, bool normalize) {
+  return prepare_mesh(read_mesh(path), path.string(), normalize);
+}
+
 namespace {
 
 // Template vertex → processed vertex, following the vertices validation kept.
@@ -410,18 +403,12 @@ std::vector<int> template_map_after_validation(const PreparedShape& prepared, co
 }
 
 PreparedShape prepare_one(const RawShape& raw, const fs::path& dataset_dir) {
-  TriMesh mesh = read_raw(raw);
+  PreparedMesh processed = prepare_mesh(read_raw(raw), raw.source.string());
+  TriMesh& mesh = processed.mesh;
   PreparedShape prepared;
-  prepared.raw_vertex_count = mesh.num_vertices();
-  const Eigen::MatrixX3d raw_positions = mesh.V;
-  ValidationOptions validation;
-  validation.components = ComponentPolicy::keep_largest;
-  const ValidationReport report = validate_mesh(mesh, raw.source.string(), validation);
-  for (const std::string& warning : report.warnings) log_warning(warning);
-  prepared.raw_index = mesh.num_vertices() == prepared.raw_vertex_count
-                           ? std::vector<int>()  // nothing removed: identity, stored implicitly
-                           : recover_raw_indices(raw_positions, mesh.V);
-  center_and_normalize_area(mesh);
+  prepared.raw_vertex_count = processed.raw_vertex_count;
+  if (processed.removed_vertices())
+    prepared.raw_index = std::move(processed.raw_index);  // else identity, implicit
 
   ShapeEntry& entry = prepared.entry;
   entry.id = raw.id;

@@ -13,6 +13,9 @@
 #include <string>
 #include <vector>
 
+#include "mesh/trimesh.h"
+#include "mesh/validate.h"
+
 namespace pr {
 
 struct Manifest;
@@ -23,6 +26,21 @@ struct PrepareOptions {
   // false: an existing <data_root>/<name>/manifest.yaml is kept and its path returned as is.
   bool overwrite = false;
 };
+
+// One mesh as every preparer (and `describe`, `match`, the Python module) processes it: validated
+// with the largest component kept (warnings logged; bad meshes are MeshError naming `source`),
+// then, with `normalize`, centred and scaled to unit area. raw_index[v] is the input vertex of
+// processed vertex v (ascending; the identity when validation removed nothing).
+struct PreparedMesh {
+  TriMesh mesh;
+  std::vector<int> raw_index;
+  int raw_vertex_count = 0;
+  ValidationReport report;
+  bool removed_vertices() const { return mesh.num_vertices() != raw_vertex_count; }
+};
+PreparedMesh prepare_mesh(TriMesh raw, const std::string& source, bool normalize = true);
+// read_mesh (OFF/PLY/OBJ) + prepare_mesh.
+PreparedMesh prepare_mesh_file(const std::filesystem::path& path, bool normalize = true);
 
 // $PAPER_REPRO_DATA if set and non-empty, else "./data" (relative to the working directory).
 // Raw downloads are expected (by convention, e.g. for dataset_status) under <root>/raw/<name>/.

@@ -142,6 +142,7 @@ void remove_unreferenced_vertices(TriMesh& mesh, const std::string& source, Vali
   const int removed = mesh.num_vertices() - static_cast<int>(kept.size());
   if (removed == 0) return;
   mesh = submesh(mesh, kept);
+  report.kept_vertices = std::move(kept);
   report.removed_unreferenced_vertices = removed;
   report.warnings.push_back(source + ": removed " + std::to_string(removed) + " unreferenced vertices");
 }
@@ -166,6 +167,8 @@ void handle_components(TriMesh& mesh, const std::string& source, ComponentPolicy
   for (int v = 0; v < mesh.num_vertices(); ++v)
     if (component[static_cast<std::size_t>(v)] == largest) kept.push_back(v);
   TriMesh kept_mesh = submesh(mesh, kept);
+  for (int& v : kept) v = report.kept_vertices[static_cast<std::size_t>(v)];  // back to input numbering
+  report.kept_vertices = std::move(kept);
   report.removed_component_vertices = mesh.num_vertices() - kept_mesh.num_vertices();
   report.removed_component_faces = mesh.num_faces() - kept_mesh.num_faces();
   report.warnings.push_back(source + ": kept the largest of " + std::to_string(count) + " connected components (area " +
@@ -188,6 +191,8 @@ ValidationReport validate_mesh(TriMesh& mesh, const std::string& source, const V
   check_manifold(mesh, source);
 
   ValidationReport report;
+  report.kept_vertices.resize(static_cast<std::size_t>(mesh.num_vertices()));
+  std::iota(report.kept_vertices.begin(), report.kept_vertices.end(), 0);
   remove_unreferenced_vertices(mesh, source, report);
   handle_components(mesh, source, options.components, report);
   return report;

@@ -25,6 +25,9 @@ struct ValidationReport {
   int removed_component_vertices = 0;
   int removed_component_faces = 0;
   int component_count = 1;
+  // Input vertex of every output vertex, ascending (0..#V-1 when nothing was removed): the row
+  // map from a cleaned mesh back to the file it came from.
+  std::vector<int> kept_vertices;
   std::vector<std::string> warnings;
 };
 
