@@ -1,5 +1,5 @@
 # One doctest executable per module; a module's test is added once tests/<module>_test.cpp exists.
-pr_add_test(core LIBS pr_core)
+pr_add_test(core LIBS pr_core glog::glog)
 pr_add_test(mesh LIBS pr_mesh)
 pr_add_test(operators LIBS pr_operators pr_mesh)
 pr_add_test(fields LIBS pr_fields pr_operators pr_mesh)

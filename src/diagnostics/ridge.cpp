@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "core/errors.h"
+#include "core/library_log.h"
 #include "core/parallel.h"
 
 namespace pr {
@@ -120,6 +121,7 @@ RidgeModel fit_ridge(const Mat& X, const Mat& Y, double lambda, const RidgeOptio
     // The Hessian is I ⊗ A: output columns decouple. Each column v_j minimises vᵀAv − 2c_jᵀv by
     // Ceres dense BFGS, whose quadratic termination (≈ d_x steps) is insensitive to the collinearity
     // of HKS/WKS channel blocks that makes L-BFGS crawl (cond(A) up to d_x/λ).
+    init_library_logging();  // Ceres logs through glog: counted, not printed
     ceres::GradientProblemSolver::Options solver_options;
     solver_options.line_search_direction_type = ceres::BFGS;
     // No Oren–Luenberger rescaling: Ceres applies it to the dense BFGS matrix every step, which

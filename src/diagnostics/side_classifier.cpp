@@ -10,6 +10,7 @@
 #include <string>
 
 #include "core/errors.h"
+#include "core/library_log.h"
 #include "core/parallel.h"
 #include "diagnostics/ridge.h"
 
@@ -105,6 +106,7 @@ LogisticModel fit_logistic(const Mat& X, const std::vector<int>& labels01, const
   auto* objective = new LogisticObjective(X, std::move(signs), std::move(weights), options.lambda);
   const ceres::GradientProblem problem(objective);  // takes ownership
 
+  init_library_logging();  // Ceres logs through glog: counted, not printed
   ceres::GradientProblemSolver::Options solver_options;
   solver_options.line_search_direction_type = ceres::LBFGS;
   solver_options.logging_type = ceres::SILENT;

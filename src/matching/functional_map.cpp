@@ -9,6 +9,7 @@
 #include <string>
 
 #include "core/errors.h"
+#include "core/library_log.h"
 #include "core/parallel.h"
 #include "retrieval/nearest.h"
 
@@ -203,6 +204,7 @@ Mat fit_functional_map(const Spectrum& source, const Vec& source_mass, const Mat
     return C;
   }
 
+  init_library_logging();  // Ceres logs through glog: counted, not printed
   ceres::GradientProblemSolver::Options solver_options;
   solver_options.line_search_direction_type = ceres::LBFGS;
   solver_options.max_lbfgs_rank = options.lbfgs_rank;

@@ -3,9 +3,11 @@
 #include <chrono>
 #include <cstdlib>
 #include <map>
+#include <tuple>
 
 #include "repro/build_info.h"
 #include "core/errors.h"
+#include "core/library_log.h"
 #include "core/fs.h"
 #include "core/log.h"
 #include "core/sha256.h"
@@ -137,6 +139,22 @@ bool ran_in_this_process(const std::string& label, const RunOptions& options, co
   return dependency_memo().count(memo_key(label, own, workspace)) > 0;
 }
 
+nlohmann::json library_log_since(const std::vector<LibraryLogEntry>& before) {
+  std::map<std::tuple<std::string, std::string, std::string>, long> earlier;
+  for (const LibraryLogEntry& e : before) earlier[{e.severity, e.where, e.message}] = e.count;
+  nlohmann::json messages = nlohmann::json::array();
+  long warnings = 0, errors = 0;
+  for (const LibraryLogEntry& e : library_log()) {
+    const auto it = earlier.find({e.severity, e.where, e.message});
+    const long count = e.count - (it == earlier.end() ? 0 : it->second);
+    if (count <= 0) continue;
+    (e.severity == "WARNING" ? warnings : errors) += count;
+    messages.push_back(
+        {{"severity", e.severity}, {"where", e.where}, {"message", e.message}, {"count", count}});
+  }
+  return {{"warnings", warnings}, {"errors", errors}, {"messages", messages}};
+}
+
 RunResult run_experiment(const std::string& label, const RunOptions& options, Workspace& workspace) {
   const CatalogueEntry& entry = catalogue_entry(label);
   const Experiment* experiment = find_experiment(label);
@@ -178,6 +196,7 @@ RunResult run_experiment(const std::string& label, const RunOptions& options, Wo
   log_info("[" + label + "] running " + module + " with " + config_path.string());
 
   const auto cache_before = workspace.cache().stats();
+  const std::vector<LibraryLogEntry> library_log_before = library_log();
   workspace.set_record(&record);
   ExperimentOutput output;
   try {
@@ -219,6 +238,7 @@ RunResult run_experiment(const std::string& label, const RunOptions& options, Wo
                           {"compute_seconds", s.compute_seconds - before.compute_seconds}};
   }
   record.set("cache", cache_stats);
+  record.set("library_log", library_log_since(library_log_before));
   write_file_atomic(result.json, record.dump());
   if (!options.config) dependency_memo()[memo_key(label, options, workspace)] = nlohmann::json::parse(record.dump());
   return result;

@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/library_log.h"
 #include "repro/config.h"
 #include "repro/table.h"
 #include "repro/workspace.h"
@@ -86,6 +87,10 @@ RunResult run_experiment(const std::string& label, const RunOptions& options, Wo
 // Whether `label` already ran in this process with these options (e.g. as another table's
 // dependency), so `paper_repro all` need not run it again.
 bool ran_in_this_process(const std::string& label, const RunOptions& options, const Workspace& workspace);
+
+// The library (glog) messages counted since `before` (a library_log() snapshot), for a run
+// record's `library_log`: {warnings, errors, messages: [{severity, where, message, count}]}.
+nlohmann::json library_log_since(const std::vector<LibraryLogEntry>& before);
 
 // Default location of the experiment configs: $PAPER_REPRO_EXPERIMENTS, else the source tree's
 // experiments/ folder recorded at build time.
