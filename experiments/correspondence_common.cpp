@@ -11,6 +11,7 @@
 #include "core/errors.h"
 #include "core/log.h"
 #include "core/parallel.h"
+#include "core/progress.h"
 #include "matching/zoomout.h"
 
 namespace pr::experiments {
@@ -120,12 +121,18 @@ std::vector<PairData> load_pairs(Workspace& workspace, const Manifest& dataset, 
   const std::vector<std::size_t> shapes(shape_set.begin(), shape_set.end());
   std::map<std::size_t, std::shared_ptr<const Spectrum>> spectra;
   std::vector<std::shared_ptr<const Spectrum>> computed(shapes.size());
-  parallel_for(shapes.size(), [&](std::size_t i) {
-    computed[i] = workspace.spectrum(dataset, shapes[i], protocol.spectrum, protocol.mass);
-  });
+  {
+    Progress progress(fmt::format("spectra {} eigenpairs {}", protocol.spectrum.count, dataset.name),
+                      shapes.size(), "shapes");
+    parallel_for(shapes.size(), [&](std::size_t i) {
+      computed[i] = workspace.spectrum(dataset, shapes[i], protocol.spectrum, protocol.mass);
+      progress.tick();
+    });
+  }
   for (std::size_t i = 0; i < shapes.size(); ++i) spectra[shapes[i]] = computed[i];
 
   std::vector<PairData> loaded(pairs.size());
+  Progress progress("ground truth + geodesics " + dataset.name, pairs.size(), "pairs");
   parallel_for(pairs.size(), [&](std::size_t i) {
     PairData& data = loaded[i];
     data.pair = pairs[i];
@@ -136,6 +143,7 @@ std::vector<PairData> load_pairs(Workspace& workspace, const Manifest& dataset, 
     data.truth = pair_ground_truth(dataset, pairs[i], data.source->mesh.num_vertices(), data.target->mesh.num_vertices());
     data.evaluator = std::make_shared<const GeodesicErrorEvaluator>(data.source->mesh, data.truth.target_to_source,
                                                                     protocol.evaluation);
+    progress.tick();
   });
   return loaded;
 }
@@ -151,7 +159,8 @@ Mat matching_descriptor(Workspace& workspace, const Manifest& dataset, std::size
 }
 
 PyfmResult run_pyfm(const PairData& pair, const Mat& source_descriptor, const Mat& target_descriptor,
-                    const FmapProtocol& protocol, int k_fit) {
+                    const FmapProtocol& protocol, int k_fit,
+                    const std::function<void(int, int)>& on_zoomout_iteration) {
   const auto start = std::chrono::steady_clock::now();
   FunctionalMapOptions fit = protocol.fit;
   fit.k_source = fit.k_target = k_fit;
@@ -165,6 +174,7 @@ PyfmResult run_pyfm(const PairData& pair, const Mat& source_descriptor, const Ma
     ZoomOutOptions refine;
     refine.k_final = required_eigenpairs(protocol, k_fit);
     refine.step = protocol.zoomout_step;
+    refine.on_iteration = on_zoomout_iteration;
     result.point_map =
         zoomout(C, *pair.source_spectrum, *pair.target_spectrum, pair.target->mass(protocol.mass), refine).point_map;
   }

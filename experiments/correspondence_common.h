@@ -7,6 +7,7 @@
 // Direction (METHODS.md §11): in every pair "source" is pyFM's mesh1 and "target" its mesh2; point
 // maps are indexed by TARGET vertex and hold source vertices (pyFM p2p_21), errors are geodesic
 // distances on the source mesh divided by √(source area).
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -79,9 +80,11 @@ struct PyfmResult {
   FunctionalMapFitSummary fit;
   double seconds = 0.0;        // fit + ZoomOut wall time
 };
-// fit at k_fit (≤ the spectra) + ZoomOut to k_fit + iterations·step.
+// fit at k_fit (≤ the spectra) + ZoomOut to k_fit + iterations·step; `on_zoomout_iteration` (if
+// set) is called after each ZoomOut iteration with (done, total).
 PyfmResult run_pyfm(const PairData& pair, const Mat& source_descriptor, const Mat& target_descriptor,
-                    const FmapProtocol& protocol, int k_fit);
+                    const FmapProtocol& protocol, int k_fit,
+                    const std::function<void(int, int)>& on_zoomout_iteration = {});
 
 // `csas:` {lambda, train_fraction, seed} (diagnostics/csas.h), every key required.
 

@@ -8,6 +8,7 @@
 #include "common.h"
 #include "core/errors.h"
 #include "core/parallel.h"
+#include "core/progress.h"
 #include "correspondence_common.h"
 #include "diagnostics/csas.h"
 #include "experiments.h"
@@ -56,12 +57,15 @@ ExperimentOutput run_tab_pyfm_bandwidth(ExperimentContext& context) {
     const std::vector<PairData> data = load_pairs(context.workspace, dataset, pairs, protocol);
     std::vector<Mat> source_desc(pairs.size()), target_desc(pairs.size());
     std::vector<double> nn_error(pairs.size()), nn_hit(pairs.size());
+    Progress descriptors("descriptors + NN maps " + spec.family_name + " " + dataset.name, pairs.size(),
+                         "pairs");
     parallel_for(pairs.size(), [&](std::size_t i) {
       source_desc[i] = matching_descriptor(context.workspace, dataset, pairs[i].source, spec);
       target_desc[i] = matching_descriptor(context.workspace, dataset, pairs[i].target, spec);
       const MapQuality nn = evaluate_map(data[i], nn_descriptor_map(source_desc[i], target_desc[i]));
       nn_error[i] = nn.error;
       nn_hit[i] = nn.hit;
+      descriptors.tick();
     });
     // The unprojected baseline the caption quotes (0.782 / 0.450 on FAUST-Reg).
     record_value(output, published, column, "unprojected",
@@ -71,6 +75,8 @@ ExperimentOutput run_tab_pyfm_bandwidth(ExperimentContext& context) {
     for (int k : bases) {
       std::vector<double> spec_error(pairs.size()), spec_hit(pairs.size()), spec_csas(pairs.size()),
           fm_error(pairs.size()), fm_hit(pairs.size()), seconds(pairs.size());
+      Progress progress(fmt::format("spectral NN, CSAS, functional maps k={} {}", k, dataset.name),
+                        pairs.size(), "pairs");
       parallel_for(pairs.size(), [&](std::size_t i) {
         const PairData& pair = data[i];
         const Mat low_s = spectral_lowpass(*pair.source_spectrum, pair.source->mass(protocol.mass), source_desc[i], k);
@@ -86,6 +92,7 @@ ExperimentOutput run_tab_pyfm_bandwidth(ExperimentContext& context) {
         fm_error[i] = refined.error;
         fm_hit[i] = refined.hit;
         seconds[i] = fm.seconds;
+        progress.tick();
       });
       const MeanSpread a = mean_spread(spec_error), b = mean_spread(spec_hit), c = mean_spread(spec_csas),
                        d = mean_spread(fm_error), e = mean_spread(fm_hit);

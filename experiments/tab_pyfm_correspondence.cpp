@@ -5,6 +5,7 @@
 #include "common.h"
 #include "core/errors.h"
 #include "core/parallel.h"
+#include "core/progress.h"
 #include "correspondence_common.h"
 #include "experiments.h"
 
@@ -44,6 +45,7 @@ ExperimentOutput run_tab_pyfm_correspondence(ExperimentContext& context) {
     for (const NamedMethod& method : methods) {
       std::vector<double> nn_error(pairs.size()), nn_hit(pairs.size()), fm_error(pairs.size()), fm_hit(pairs.size()),
           seconds(pairs.size()), iterations(pairs.size());
+      Progress progress("functional maps " + method.name + " " + dataset.name, pairs.size(), "pairs");
       parallel_for(pairs.size(), [&](std::size_t i) {
         const Mat source = matching_descriptor(context.workspace, dataset, pairs[i].source, method.spec);
         const Mat target = matching_descriptor(context.workspace, dataset, pairs[i].target, method.spec);
@@ -56,6 +58,7 @@ ExperimentOutput run_tab_pyfm_correspondence(ExperimentContext& context) {
         fm_hit[i] = refined.hit;
         seconds[i] = fm.seconds;
         iterations[i] = fm.fit.iterations;
+        progress.tick();
       });
       const MeanSpread a = mean_spread(nn_error), b = mean_spread(nn_hit), c = mean_spread(fm_error), d = mean_spread(fm_hit);
       Row row;

@@ -10,6 +10,7 @@
 #include "common.h"
 #include "core/errors.h"
 #include "core/parallel.h"
+#include "core/progress.h"
 #include "correspondence_common.h"
 #include "descriptors/dgm.h"
 #include "experiments.h"
@@ -92,6 +93,8 @@ ExperimentOutput run_tab_synchronized_seed_dgm(ExperimentContext& context) {
         const bool synchronized = policy == "synchronized";
         std::vector<double> overlap(pairs.size()), alignment(pairs.size()), nn_error(pairs.size()),
             fm_error(pairs.size()), fm_hit(pairs.size());
+        Progress progress("functional maps " + frame.name + " " + policy + " " + dataset.name, pairs.size(),
+                          "pairs");
         parallel_for(pairs.size(), [&](std::size_t i) {
           const PairData& pair = data[i];
           // Descriptor first: computing it caches the seeds that seeds_of reads.
@@ -125,6 +128,7 @@ ExperimentOutput run_tab_synchronized_seed_dgm(ExperimentContext& context) {
           const MapQuality refined = evaluate_map(pair, run_pyfm(pair, source, target, protocol, protocol.fit.k_source).point_map);
           fm_error[i] = refined.error;
           fm_hit[i] = refined.hit;
+          progress.tick();
         });
         const MeanSpread a = mean_spread(overlap), b = mean_spread(alignment), c = mean_spread(nn_error),
                          d = mean_spread(fm_error), e = mean_spread(fm_hit);

@@ -377,8 +377,11 @@ TEST_CASE("ZoomOut reaches k_final and does not increase the geodesic error of i
   ZoomOutOptions coarse;
   coarse.k_final = 23;
   coarse.step = 5;
+  std::vector<std::pair<int, int>> reported;  // the progress callback: (done, total) per iteration
+  coarse.on_iteration = [&](int done, int total) { reported.emplace_back(done, total); };
   const ZoomOutResult clamped = zoomout(C, source.spectrum, target.spectrum, target.mass, coarse);
   CHECK(clamped.iterations == 3);
+  CHECK(reported == std::vector<std::pair<int, int>>{{1, 3}, {2, 3}, {3, 3}});
   CHECK(clamped.C.rows() == 23);
   // k_init takes the top-left block of a larger initial map.
   ZoomOutOptions from_block;

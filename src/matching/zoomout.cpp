@@ -26,12 +26,15 @@ ZoomOutResult zoomout(const Mat& C_init, const Spectrum& source, const Spectrum&
                             std::to_string(source.vectors.cols()) + ", target " + std::to_string(target.vectors.cols()) +
                             ")");
   ZoomOutResult result;
+  const auto growth = std::max(options.k_final - C.rows(), options.k_final - C.cols());
+  const int iterations = static_cast<int>((growth + options.step - 1) / options.step);
   while (C.rows() < options.k_final || C.cols() < options.k_final) {
     const std::vector<int> p2p = point_map_from_fmap(C, source, target);
     const int k_target = static_cast<int>(std::min<Eigen::Index>(C.rows() + options.step, options.k_final));
     const int k_source = static_cast<int>(std::min<Eigen::Index>(C.cols() + options.step, options.k_final));
     C = fmap_from_point_map(p2p, source, target, target_mass, k_source, k_target);
     ++result.iterations;
+    if (options.on_iteration) options.on_iteration(result.iterations, iterations);
   }
   result.point_map = point_map_from_fmap(C, source, target);
   result.C = std::move(C);

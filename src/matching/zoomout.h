@@ -2,6 +2,7 @@
 // ZoomOut (Melzi et al. 2019) as in pyFM refine/zoomout.py (METHODS.md §9): alternate point map
 // and functional map while the basis grows by `step`. Direction conventions as in functional_map.h
 // (C: k_target × k_source, source → target coefficients; point maps indexed by target vertex).
+#include <functional>
 #include <vector>
 
 #include "core/types.h"
@@ -13,6 +14,8 @@ struct ZoomOutOptions {
   int k_init = 0;    // 0: start from C_init as given; else its top-left k_init × k_init block
   int k_final = 80;  // both sizes grow to k_final (needs k_final eigenpairs on both shapes)
   int step = 1;      // growth per iteration (pyFM step); the last step is clamped to k_final
+  // Called after each iteration with (iterations done, iterations in all), e.g. to tick a Progress.
+  std::function<void(int, int)> on_iteration;
 };
 
 struct ZoomOutResult {
