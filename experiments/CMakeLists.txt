@@ -1,6 +1,6 @@
 # One module per paper table/figure (see registry.cpp); the YAML configs beside them are read at run time.
 add_library(pr_experiments STATIC
-  registry.cpp common.cpp
+  registry.cpp common.cpp standalone.cpp
   tab_fair_vlad.cpp tab_native.cpp tab_efficiency.cpp tab_datasets.cpp tab_heat_response_diagnostics.cpp
   tab_extended_timing.cpp tab_field_time.cpp tab_field_mode_heat_method.cpp tab_heat_steps.cpp
   tab_moment_tensor.cpp tab_dgm_linear.cpp fig_field_channels.cpp

@@ -1,3 +1,3 @@
-add_executable(paper_repro main.cpp commands.cpp bench.cpp)
+add_executable(paper_repro main.cpp commands.cpp bench.cpp describe.cpp match.cpp)
 target_compile_options(paper_repro PRIVATE ${PR_WARNINGS})
 target_link_libraries(paper_repro PRIVATE pr_experiments pr_repro pr_data CLI11::CLI11 fmt::fmt yaml-cpp)

@@ -128,6 +128,12 @@ int run_all(const GlobalOptions& global, const std::vector<std::string>& dataset
   RunOptions options = run_options(global);
   options.datasets = datasets;
   Workspace workspace(options.workspace);
+  // A named dataset that is missing would fail every table: say it once, before any work.
+  for (const std::string& entry : datasets) {
+    const std::string name = entry.substr(entry.find('=') == std::string::npos ? 0 : entry.find('=') + 1);
+    if (const std::string reason = workspace.unavailable_reason(name); !reason.empty())
+      throw DatasetError("--datasets " + name + ": " + reason);
+  }
   int failures = 0, ran = 0;
   for (const auto& entry : paper_catalogue()) {
     if (!is_implemented(entry.label)) {

@@ -18,6 +18,8 @@
 #include "repro/record.h"
 #include "repro/registry.h"
 #include "commands.h"
+#include "core/library_log.h"
+#include "library_commands.h"
 
 namespace {
 
@@ -50,6 +52,7 @@ int main(int argc, char** argv) {
                ": regenerates the tables and figures of \"Auditing Training-Free 3D Shape Retrieval with "
                "Diffused Geodesic Moments\""};
   app.require_subcommand(1);
+  app.fallthrough();  // global options are accepted after the subcommand too (subcommands inherit this)
   app.set_version_flag("--version", std::string(pr::build_info::kVersion));
 
   pr::cli::GlobalOptions global;
@@ -59,7 +62,9 @@ int main(int argc, char** argv) {
                  "prepared datasets (default: $PAPER_REPRO_DATA or ./data)");
   app.add_option("--cache-dir", global.cache_dir,
                  "content-addressed cache (default: $PAPER_REPRO_CACHE, $XDG_CACHE_HOME/paper_repro or ~/.cache/paper_repro)");
-  app.add_option("--out", global.output_dir, "output folder for tables and figures (default: ./results)");
+  app.add_option("--out", global.output_dir,
+                 "output folder for tables and figures (default: ./results); describe: the .npy folder, "
+                 "match: the map file");
   app.add_option("--threads", global.threads, "worker threads (0 = all cores; results do not depend on it)");
   app.add_flag("--quiet,-q", global.quiet, "no progress lines");
   app.add_flag("--no-cache", global.no_cache, "recompute everything, write nothing to the cache");
@@ -134,15 +139,20 @@ int main(int argc, char** argv) {
   bench->add_option("--repeats", bench_options.repeats, "timed repetitions per stage (median reported)");
   bench->add_option("--json", bench_options.json, "also write the measurements to this JSON file");
 
+  pr::cli::LibraryCommands library;
+  pr::cli::add_library_commands(app, library);
+
   CLI11_PARSE(app, argc, argv);
 
   try {
     pr::set_quiet(global.quiet);
+    pr::init_library_logging();
     pr::set_thread_count(global.threads);
     pr::limit_blas_threads();
     pr::register_paper_experiments();
 
     if (*list) return pr::cli::list_command();
+    if (const auto code = pr::cli::run_library_commands(library, global)) return *code;
     if (!shard.empty()) std::tie(global.shard_index, global.shard_count) = pr::cli::parse_shard(shard);
     if (*table || *figure) {
       pr::catalogue_entry(label, *table ? "table" : "figure");

@@ -3,7 +3,9 @@
 
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <map>
+#include <numeric>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -19,6 +21,9 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+
+#include "mesh/io.h"
+#include "test_meshes.h"
 
 namespace fs = std::filesystem;
 
@@ -140,15 +145,59 @@ TEST_CASE("an unknown table label fails with close matches and a non-zero exit")
   CHECK(figure.output.find("unknown figure label") != std::string::npos);
 }
 
-TEST_CASE("a missing dataset is a clear error naming the dataset") {
+TEST_CASE(
+    "a dataset named by --datasets that is not prepared is an error, while the config's absent defaults "
+    "print n/a") {
   const fs::path dir = scratch("missing-dataset");
-  const Outcome out = run(kSmall + "--data-root " + (dir / "data").string() + " --cache-dir " + (dir / "cache").string() +
-                          " --out " + (dir / "out").string() + " table tab:fair-vlad --datasets faust_reg,tosca");
-  // Absent datasets leave their columns as n/a with a note, never crash.
-  CHECK(out.exit_code == 0);
-  const std::string tex = slurp(dir / "out" / "tables" / "tab_fair_vlad.tex");
-  CHECK(tex.find("faust_reg: not available") != std::string::npos);
+  // Global options after the subcommand (the order users type), as well as before it.
+  const std::string roots = " --synthetic-size small --quiet --data-root " + (dir / "data").string() +
+                            " --cache-dir " + (dir / "cache").string() + " --out " + (dir / "out").string();
+  const Outcome named = run("table tab:fair-vlad --datasets faust_reg,tosca" + roots);
+  CHECK(named.exit_code != 0);
+  CHECK(named.output.find("--datasets faust_reg: dataset 'faust_reg' is not prepared") != std::string::npos);
+  CHECK(named.output.find("paper_repro data prepare faust-reg --raw") != std::string::npos);
+  CHECK_FALSE(fs::exists(dir / "out" / "tables" / "tab_fair_vlad.tex"));
+  const Outcome imported_name = run("table tab:fair-vlad --datasets mine" + roots);
+  CHECK(imported_name.exit_code != 0);
+  CHECK(imported_name.output.find("paper_repro data import mine --dir") != std::string::npos);
+  // tab:datasets' config lists kids, shrec20b and scape, none prepared here: n/a rows, exit 0.
+  const Outcome defaults = run("table tab:datasets" + roots);
+  REQUIRE_MESSAGE(defaults.exit_code == 0, defaults.output);
+  const std::string tex = slurp(dir / "out" / "tables" / "tab_datasets.tex");
+  CHECK(tex.find("kids: not available") != std::string::npos);
   CHECK(tex.find("n/a") != std::string::npos);
+  // Every run record counts what the libraries logged through glog (nothing went to the terminal).
+  const nlohmann::json record = nlohmann::json::parse(slurp(dir / "out" / "tables" / "tab_datasets.json"));
+  CHECK(record.at("library_log").at("warnings").is_number_integer());
+  CHECK(record.at("library_log").at("messages").is_array());
+}
+
+TEST_CASE("global options are accepted before and after the subcommand") {
+  const fs::path dir = scratch("global-options");
+  for (const std::string& arguments : {"--data-root " + (dir / "d").string() + " data status",
+                                       "data status --data-root " + (dir / "d").string()}) {
+    const Outcome out = run(arguments);
+    CHECK_MESSAGE(out.exit_code == 0, out.output);
+    CHECK(out.output.find("data root: " + (dir / "d").string()) != std::string::npos);
+  }
+  for (const std::string& arguments : {"--cache-dir " + (dir / "c").string() + " cache info",
+                                       "cache info --cache-dir " + (dir / "c").string()}) {
+    const Outcome out = run(arguments);
+    CHECK_MESSAGE(out.exit_code == 0, out.output);
+    CHECK(out.output.find("cache: " + (dir / "c" / "entries").string()) != std::string::npos);
+  }
+  // --out, --threads, --no-cache and --quiet after a subcommand's positional arguments.
+  const fs::path mesh = pr::test::cgal_mesh("pig.off");
+  const Outcome described =
+      run("describe " + mesh.string() + " --descriptor hks --out " + (dir / "npy").string() +
+          " --cache-dir " + (dir / "cache").string() + " --no-cache --threads 1 --quiet");
+  REQUIRE_MESSAGE(described.exit_code == 0, described.output);
+  CHECK(fs::exists(dir / "npy" / "pig.hks.npy"));
+  CHECK(count_entries(dir / "cache") == 0);
+  CHECK(described.output.find("[describe") == std::string::npos);  // no progress line under --quiet
+  const Outcome unknown = run("data status --bogus");
+  CHECK(unknown.exit_code != 0);
+  CHECK(unknown.output.find("--bogus") != std::string::npos);
 }
 
 TEST_CASE("a malformed config key gives a message naming the file and key") {
@@ -512,4 +561,155 @@ TEST_CASE("verify reports synthetic cells without passing them, and --strict fai
   const Outcome missing = run(common + " verify tab:native --no-run --strict");
   CHECK(missing.exit_code == 1);
   CHECK(missing.output.find("tab:native: no run record") != std::string::npos);
+}
+
+namespace {
+
+// A 2-D float32 .npy as written by `describe` (NaN allowed, unlike the library's feature reader).
+struct Npy {
+  long rows = 0, cols = 0;
+  std::vector<float> values;  // C order
+};
+Npy read_npy_f32(const fs::path& path) {
+  const std::string bytes = slurp(path);
+  REQUIRE(bytes.size() > 10);
+  REQUIRE(bytes.substr(1, 5) == "NUMPY");
+  const std::size_t header_length =
+      static_cast<unsigned char>(bytes[8]) | (static_cast<unsigned char>(bytes[9]) << 8);
+  const std::string header = bytes.substr(10, header_length);
+  REQUIRE(header.find("'descr': '<f4'") != std::string::npos);
+  REQUIRE(header.find("'fortran_order': False") != std::string::npos);
+  Npy npy;
+  REQUIRE(std::sscanf(header.c_str() + header.find("'shape': (") + 10, "%ld, %ld", &npy.rows, &npy.cols) ==
+          2);
+  npy.values.resize(static_cast<std::size_t>(npy.rows * npy.cols));
+  REQUIRE(bytes.size() == 10 + header_length + 4 * npy.values.size());
+  std::memcpy(npy.values.data(), bytes.data() + 10 + header_length, 4 * npy.values.size());
+  return npy;
+}
+
+std::string error_line(const std::string& output) {
+  const auto at = output.find("paper_repro: error: ");
+  if (at == std::string::npos) return "";
+  return output.substr(at, output.find('\n', at) - at);
+}
+
+}  // namespace
+
+TEST_CASE(
+    "describe writes float32 rows in the file's vertex order, NaN rows for removed vertices, a sidecar, and "
+    "uses the cache") {
+  const fs::path dir = scratch("describe");
+  const pr::TriMesh mesh = pr::read_mesh(pr::test::cgal_mesh("elk.off"));
+  pr::write_off(dir / "elk.off", mesh);
+  // The same surface with an unreferenced vertex in front: validation removes it, rows shift by one.
+  pr::TriMesh padded;
+  padded.V.resize(mesh.num_vertices() + 1, 3);
+  padded.V.row(0) << 5, 5, 5;
+  padded.V.bottomRows(mesh.num_vertices()) = mesh.V;
+  padded.F = mesh.F.array() + 1;
+  pr::write_off(dir / "padded.off", padded);
+  const std::string roots = " --cache-dir " + (dir / "cache").string() + " --out " + (dir / "out").string();
+  const Outcome first = run("describe " + (dir / "elk.off").string() + " " + (dir / "padded.off").string() +
+                            " --descriptor hks" + roots);
+  REQUIRE_MESSAGE(first.exit_code == 0, first.output);
+  CHECK(first.output.find("[describe hks] 2/2 meshes") != std::string::npos);  // progress with counts
+  const Npy clean = read_npy_f32(dir / "out" / "elk.hks.npy");
+  const Npy shifted = read_npy_f32(dir / "out" / "padded.hks.npy");
+  CHECK(clean.rows == mesh.num_vertices());
+  CHECK(clean.cols == 24);
+  REQUIRE(shifted.rows == clean.rows + 1);
+  REQUIRE(shifted.cols == clean.cols);
+  for (long c = 0; c < shifted.cols; ++c) CHECK(std::isnan(shifted.values[static_cast<std::size_t>(c)]));
+  CHECK(std::equal(clean.values.begin(), clean.values.end(), shifted.values.begin() + shifted.cols));
+  const nlohmann::json sidecar = nlohmann::json::parse(slurp(dir / "out" / "padded.hks.json"));
+  CHECK(sidecar["mesh"]["removed_vertices"] == nlohmann::json::array({0}));
+  CHECK(sidecar["mesh"]["vertices_in_file"] == mesh.num_vertices() + 1);
+  CHECK(sidecar["output"]["dtype"] == "<f4");
+  CHECK(sidecar["descriptor"]["settings"]["family"] == "hks");
+  CHECK(sidecar["descriptor"]["settings"]["grid"] == "pyfm");  // descriptors.yaml's convention
+  // Both files are one processed mesh: the first computes the cache entry, the second reads it.
+  const nlohmann::json clean_sidecar = nlohmann::json::parse(slurp(dir / "out" / "elk.hks.json"));
+  CHECK(clean_sidecar["cache"]["state"] == "computed and stored");
+  CHECK(sidecar["cache"]["state"] == "hit");
+  CHECK(clean_sidecar["cache"]["key"] == sidecar["cache"]["key"]);
+  const Outcome again = run("describe " + (dir / "elk.off").string() + " --descriptor hks --quiet" + roots);
+  REQUIRE(again.exit_code == 0);
+  CHECK(again.output.find("cache hit") != std::string::npos);
+  // --set goes through the YAML parser: a typo names the key and the closest one.
+  const Outcome typo =
+      run("describe " + (dir / "elk.off").string() + " --set hks.gird=fixed --quiet" + roots);
+  CHECK(typo.exit_code == 2);
+  const Outcome unknown_key =
+      run("describe " + (dir / "elk.off").string() + " --descriptor hks --set gird=fixed" + roots);
+  CHECK(unknown_key.exit_code == 2);
+  CHECK(unknown_key.output.find("'gird'") != std::string::npos);
+  CHECK(unknown_key.output.find("grid") != std::string::npos);
+  const Outcome fitted =
+      run("describe " + (dir / "elk.off").string() + " --set normalization=dataset" + roots);
+  CHECK(fitted.exit_code == 2);
+  CHECK(fitted.output.find("fitted on a dataset") != std::string::npos);
+}
+
+TEST_CASE("describe rejects a bad mesh with the same one-line error as data import, writing nothing") {
+  const fs::path dir = scratch("describe-bad");
+  fs::create_directories(dir / "raw");
+  std::ofstream(dir / "raw" / "bad_0.off") << "OFF\n3 1 0\n0 0 0\n1 nan 0\n0 1 0\n3 0 1 2\n";
+  const Outcome imported =
+      run("--quiet --data-root " + (dir / "data").string() + " data import broken --dir " +
+          (dir / "raw").string() + " --label-regex '^(bad)'");
+  const Outcome described =
+      run("describe " + (dir / "raw" / "bad_0.off").string() + " --out " + (dir / "out").string());
+  CHECK(imported.exit_code != 0);
+  CHECK(described.exit_code == imported.exit_code);
+  CHECK(error_line(described.output).find("bad_0.off") != std::string::npos);
+  CHECK(error_line(described.output).find("non-finite") != std::string::npos);
+  CHECK(error_line(described.output) == error_line(imported.output));
+  CHECK_FALSE(fs::exists(dir / "out"));
+}
+
+TEST_CASE(
+    "match maps a vertex-shuffled copy back to the permutation, target to source, and scores it against "
+    "--gt") {
+  const fs::path dir = scratch("match");
+  const pr::TriMesh mesh = pr::read_mesh(pr::test::cgal_mesh("elk.off"));
+  std::vector<int> perm(static_cast<std::size_t>(mesh.num_vertices()));
+  std::iota(perm.begin(), perm.end(), 0);
+  std::uint64_t state = 12345;  // a fixed shuffle (Fisher-Yates with a small LCG)
+  for (std::size_t i = perm.size(); i-- > 1;) {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    std::swap(perm[i], perm[(state >> 33) % (i + 1)]);
+  }
+  pr::write_off(dir / "elk.off", mesh);
+  pr::write_off(dir / "shuffled.off",
+                pr::test::permuted_mesh(mesh, perm));  // new vertex t = old vertex perm[t]
+  {
+    std::ofstream gt(dir / "gt.txt");
+    for (int p : perm) gt << p << "\n";
+  }
+  const Outcome out = run("match " + (dir / "elk.off").string() + " " + (dir / "shuffled.off").string() +
+                          " --gt " + (dir / "gt.txt").string() + " --zoomout 20:40 --out " +
+                          (dir / "map.txt").string() + " --cache-dir " + (dir / "cache").string());
+  REQUIRE_MESSAGE(out.exit_code == 0, out.output);
+  CHECK(out.output.find("[match: ZoomOut] 20/20 iterations") != std::string::npos);  // progress with counts
+  CHECK(out.output.find("Logging before InitGoogleLogging") == std::string::npos);
+  std::ifstream in(dir / "map.txt");
+  std::vector<int> map;
+  for (int v; in >> v;) map.push_back(v);
+  REQUIRE(map.size() == perm.size());
+  std::size_t recovered = 0;
+  for (std::size_t t = 0; t < map.size(); ++t) recovered += map[t] == perm[t];
+  CHECK(static_cast<double>(recovered) > 0.99 * static_cast<double>(map.size()));
+  const nlohmann::json record = nlohmann::json::parse(slurp(dir / "map.json"));
+  CHECK(record["evaluation"]["hit_at_10_percent"].get<double>() > 0.99);
+  CHECK(record["evaluation"]["mean_geodesic_error"].get<double>() < 0.01);
+  CHECK(record["evaluation"]["evaluated_target_vertices"] == 500);
+  CHECK(record["protocol"]["fit"]["k"] == 20);
+  CHECK(record["protocol"]["zoomout"]["iterations"] == 20);
+  CHECK(out.output.find("hit@10%") != std::string::npos);
+  // ZoomOut must start from the fitted map.
+  const Outcome mismatch = run("match " + (dir / "elk.off").string() + " " + (dir / "shuffled.off").string() +
+                               " --k 30 --zoomout 35:60 --out " + (dir / "x.txt").string());
+  CHECK(mismatch.exit_code == 2);
+  CHECK(mismatch.output.find("K0 must be 30") != std::string::npos);
 }

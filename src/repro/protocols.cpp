@@ -38,6 +38,31 @@ DescriptorSpec named_descriptor(ExperimentContext& context, const std::string& n
   return parse_descriptor_spec(library[name]);
 }
 
+nlohmann::json merged_descriptor_settings(const std::filesystem::path& library_file, const std::string& name,
+                                          const nlohmann::json& overrides) {
+  const ConfigNode library = ConfigNode::load_file(library_file);
+  if (!library.has(name)) {
+    std::string message = "unknown descriptor '" + name + "'";
+    const auto hints = close_matches(name, library.keys());
+    if (!hints.empty()) message += " (did you mean '" + hints.front() + "'?)";
+    library.fail(message);
+  }
+  if (!overrides.is_null() && !overrides.is_object())
+    throw InvalidInputError("descriptor overrides must be a mapping of keys, got " + overrides.dump());
+  nlohmann::json merged = library[name].to_json();
+  if (!overrides.is_null()) merge_into(merged, overrides);
+  return merged;
+}
+
+DescriptorSpec resolve_descriptor(const std::filesystem::path& library_file, const std::string& name,
+                                  const nlohmann::json& overrides, const std::string& where) {
+  const nlohmann::json merged = merged_descriptor_settings(library_file, name, overrides);
+  if (overrides.is_null() || overrides.empty())
+    return parse_descriptor_spec(ConfigNode::load_file(library_file)[name]);
+  return parse_descriptor_spec(
+      ConfigNode::parse(merged.dump(), library_file.string() + ": " + name + " with " + where));
+}
+
 DescriptorSpec descriptor_from_method(ExperimentContext& context, const ConfigNode& method) {
   const std::string name = method["descriptor"].as_string();
   if (!method.has("with")) return named_descriptor(context, name);
@@ -135,6 +160,7 @@ std::vector<DatasetColumn> read_dataset_columns(ExperimentContext& context, cons
         column.name = entry;
         column.role = names_a_role ? entry : i < columns.size() ? columns[i].role : entry;
       }
+      column.requested = true;
       replaced.push_back(column);
     }
     columns = std::move(replaced);
@@ -146,6 +172,8 @@ std::vector<DatasetColumn> read_dataset_columns(ExperimentContext& context, cons
 void open_datasets(ExperimentContext& context, std::vector<DatasetColumn>& columns) {
   for (auto& column : columns) {
     column.unavailable = context.workspace.unavailable_reason(column.name);
+    if (!column.unavailable.empty() && column.requested)
+      throw DatasetError("--datasets " + column.name + ": " + column.unavailable);
     if (column.unavailable.empty()) column.manifest = &context.workspace.dataset(column.name);
   }
 }

@@ -2,6 +2,7 @@
 // Building blocks shared by the experiment modules: descriptor and aggregation specs from YAML,
 // dataset columns (with the synthetic/absent distinction), and the retrieval protocol
 // local descriptors → encoder fit → global codes → cosine distances → mAP / top-1.
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,15 @@ namespace pr {
 // an optional `with:` mapping overrides fields of it (deep merge).
 DescriptorSpec descriptor_from_method(ExperimentContext& context, const ConfigNode& method);
 DescriptorSpec named_descriptor(ExperimentContext& context, const std::string& name);
+// The entry `name` of a descriptors.yaml file with `overrides` (a JSON object, possibly nested)
+// deep-merged over it, exactly as a method's `with:`; `where` names the overrides in errors (e.g.
+// "--set"). An unknown name is a ConfigError with the closest entry; unknown or malformed keys
+// are ConfigErrors naming the key. Used by `describe`, `match` and the Python module.
+DescriptorSpec resolve_descriptor(const std::filesystem::path& library_file, const std::string& name,
+                                  const nlohmann::json& overrides, const std::string& where);
+// The merged mapping itself (the settings a user asked for, before defaults are filled in).
+nlohmann::json merged_descriptor_settings(const std::filesystem::path& library_file, const std::string& name,
+                                          const nlohmann::json& overrides);
 
 AggregationProtocol parse_aggregation(const ConfigNode& node);
 nlohmann::json to_json(const AggregationProtocol& protocol);
@@ -28,14 +38,16 @@ struct DatasetColumn {
   std::string display;   // header text, e.g. "FAUST-Reg" or "Synth. TOSCA"
   const Manifest* manifest = nullptr;  // null when unavailable
   std::string unavailable;             // reason, when manifest is null
+  bool requested = false;              // named by --datasets: unavailable is then an error, not n/a
   bool synthetic() const { return manifest && manifest->synthetic; }
 };
 
 // Reads `datasets:` (a list of {role, name}) and applies --datasets (a list of names that replaces
 // the configured columns; column i keeps the role of the config's column i). No I/O, so a config error is reported before any data is touched.
 std::vector<DatasetColumn> read_dataset_columns(ExperimentContext& context, const ConfigNode& list);
-// Opens each column's dataset (generating a synthetic view on first use). Unavailable datasets are
-// kept with a reason, never fatal.
+// Opens each column's dataset (generating a synthetic view on first use). A dataset the config
+// names that is unavailable is kept with a reason (its cells print n/a); one the user named with
+// --datasets is a DatasetError naming it and how to prepare it.
 void open_datasets(ExperimentContext& context, std::vector<DatasetColumn>& columns);
 std::string display_name(const std::string& dataset_name);
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <optional>
+#include <set>
 
 #include "core/errors.h"
 #include "core/log.h"
@@ -198,8 +199,14 @@ std::string Workspace::unavailable_reason(const std::string& name) const {
   std::string hint = name;
   for (char& c : hint)
     if (c == '_') c = '-';
-  return "dataset '" + name + "' is not prepared under " + options_.data_root.string() +
-         " (run `paper_repro data prepare " + hint + " --raw <download dir>`, or see `paper_repro data status`)";
+  static const std::set<std::string> preparable = {"faust_reg", "tosca",   "kids",    "shrec20b",
+                                                   "scape",     "faust_r", "scape_r", "tosca_r"};
+  const std::string how =
+      preparable.count(name)
+          ? "run `paper_repro data prepare " + hint + " --raw <download dir>`"
+          : "run `paper_repro data import " + name + " --dir <meshes> --label-regex <regex>`";
+  return "dataset '" + name + "' is not prepared under " + options_.data_root.string() + " (" + how +
+         ", or see `paper_repro data status`)";
 }
 
 const Manifest& Workspace::dataset(const std::string& name) {
@@ -258,7 +265,11 @@ const ShapeGeometry& Workspace::geometry(const Manifest& dataset, std::size_t in
 
 std::shared_ptr<const Spectrum> Workspace::spectrum(const Manifest& dataset, std::size_t index,
                                                     const SpectrumOptions& options, MassType mass) {
-  const ShapeGeometry& g = geometry(dataset, index);
+  return spectrum(geometry(dataset, index), options, mass);
+}
+
+std::shared_ptr<const Spectrum> Workspace::spectrum(const ShapeGeometry& g, const SpectrumOptions& options,
+                                                    MassType mass) {
   const Mat packed = cache_.matrix("spectrum", spectrum_key(g, options, mass),
                                    [&] { return pack_spectrum(compute_shape_spectrum(g, options, mass)); });
   return std::make_shared<const Spectrum>(unpack_spectrum(packed));
@@ -337,11 +348,16 @@ Mat Workspace::raw_local_descriptor(const Manifest& dataset, std::size_t index, 
   const ShapeGeometry& g = geometry(dataset, index);
   // Feature files are read directly (not cached): cheap, and never stale when a file is replaced.
   if (is_external_lift(spec)) return read_npy_matrix(external_lift_path(dataset, index, spec), g.mesh.num_vertices());
+  return raw_local_descriptor(g, spec);
+}
+
+Mat Workspace::raw_local_descriptor(const ShapeGeometry& g, const DescriptorSpec& spec) {
+  if (is_moment_subset(spec)) return select_moments(raw_local_descriptor(g, with_all_moments(spec)), spec);
   const std::string key = raw_descriptor_key(g, spec);
   nlohmann::json details;
   Mat raw = cache_.matrix("descriptor-" + to_string(spec.family), key, [&] {
     std::shared_ptr<const Spectrum> spectrum;
-    if (spec.needs_spectrum()) spectrum = this->spectrum(dataset, index, spec.spectrum, spec.mass);
+    if (spec.needs_spectrum()) spectrum = this->spectrum(g, spec.spectrum, spec.mass);
     return compute_raw(g, spectrum.get(), spec, &details);
   });
   if (!details.is_null()) cache_.store_blob("dgm_details", key, details.dump());

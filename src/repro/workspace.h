@@ -102,6 +102,15 @@ class Workspace {
   std::vector<Mat> perturbed_local_descriptors(const Manifest& dataset, const DescriptorSpec& spec,
                                                const Perturbation& perturbation);
 
+  // --- Meshes outside any dataset (`describe`, `match`): the same cache entries as a dataset
+  // shape with the same mesh (keys are mesh hashes). External-lift specs throw DatasetError. ---
+  std::shared_ptr<const Spectrum> spectrum(const ShapeGeometry& geometry, const SpectrumOptions& options,
+                                           MassType mass);
+  Mat raw_local_descriptor(const ShapeGeometry& geometry, const DescriptorSpec& spec);
+  std::string descriptor_key(const ShapeGeometry& geometry, const DescriptorSpec& spec) const {
+    return raw_descriptor_key(geometry, spec);
+  }
+
   // Computes one shape's descriptor from scratch (no cache), including the spectrum for spectral
   // families; returns seconds. Used by tab:efficiency and `paper_repro bench`.
   double time_extraction(const Manifest& dataset, std::size_t index, const DescriptorSpec& spec);
