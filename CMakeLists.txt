@@ -29,6 +29,8 @@ option(PR_FUZZ "Build the libFuzzer harnesses of tests/fuzz (needs clang)" OFF)
 if(PR_FUZZ AND NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   message(FATAL_ERROR "PR_FUZZ=ON needs clang: configure with -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang")
 endif()
+# The Python module (python/) links the static libraries into a shared object.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 set(PR_WARNINGS -Wall -Wextra)
 if(PR_WERROR)
   list(APPEND PR_WARNINGS -Werror)
@@ -124,6 +126,7 @@ add_subdirectory(src/data)
 add_subdirectory(src/repro)
 add_subdirectory(experiments)
 add_subdirectory(paper_repro)
+add_subdirectory(python)
 add_subdirectory(tests)
 
 # The release's source archive: `cmake --build build --target source-archive` writes

@@ -11,9 +11,11 @@ PACKAGES=(
   libtbb-dev libmatio-dev libbenchmark-dev
   gnuplot-nox xvfb xauth libcairo2-dev
   latexmk texlive-latex-recommended texlive-latex-extra
+  pybind11-dev python3-dev python3-numpy python3-scipy python3-pytest
 )
 # latexmk and TeX: `paper_repro paper` compiles the paper with the generated tables (placeins is
-# in texlive-latex-extra). clang (for scripts/fuzz.sh) is installed by that script when used.
+# in texlive-latex-extra). pybind11 and Debian's Python with NumPy/SciPy/pytest: the Python module
+# (build/python/) and its tests. clang (for scripts/fuzz.sh) is installed by that script when used.
 
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
