@@ -233,7 +233,8 @@ def test_errors_are_python_exceptions_with_the_library_messages(scratch):
         pr.dgm(bad, F)
     with pytest.raises(pr.ConfigError) as python_error:
         pr.dgm(V, F, seeds={"cuont": 3})
-    cli = run_cli("describe", MESHES / "pig.off", "--set", "seeds.cuont=3", "--out", scratch / "bad", check=False)
+    cli = run_cli("describe", MESHES / "pig.off", "--set", "seeds.cuont=3", "--out", scratch / "bad",
+                  "--cache-dir", scratch / "cache", check=False)
     assert cli.returncode == 2
     message = str(python_error.value)
     reason = message[message.index("key 'seeds.cuont'"):]
