@@ -25,13 +25,11 @@ void add_library_commands(CLI::App& app, LibraryCommands& commands) {
   DescribeOptions& d = commands.describe_options;
   commands.describe = app.add_subcommand(
       "describe",
-      "per-vertex descriptors of OFF/PLY/OBJ meshes: <out>/<stem>.<descriptor>.npy (float32, #V x d, rows in "
-      "the "
-      "file's vertex order; a vertex that validation removes -- unreferenced, or outside the largest "
-      "component -- "
-      "gets a row of NaN) and a .json sidecar (resolved settings, mesh hashes, removed vertices); --out DIR "
-      "(default: results/descriptors). Meshes are validated, centred and scaled to unit area as by `data "
-      "import`");
+      "per-vertex descriptors of OFF/PLY/OBJ meshes: <out>/<stem>.<descriptor>.npy (float32, #V x d, rows "
+      "in the file's vertex order; a vertex that validation removes -- unreferenced, or outside the largest "
+      "component -- gets a row of NaN) and a .json sidecar (resolved settings, mesh hashes, removed "
+      "vertices); --out DIR (default: results/descriptors). Meshes are validated, centred and scaled to "
+      "unit area as by `data import`");
   commands.describe->add_option("meshes", d.meshes, "mesh files (.off, .ply, .obj)")->required();
   commands.describe->add_option(
       "--descriptor", d.descriptor,
@@ -47,13 +45,11 @@ void add_library_commands(CLI::App& app, LibraryCommands& commands) {
   MatchOptions& m = commands.match_options;
   commands.match = app.add_subcommand(
       "match",
-      "point map between two meshes: functional map (pyFM's energy, tab_pyfm_correspondence.yaml's weights) "
-      "+ "
-      "ZoomOut. The map goes TARGET -> SOURCE: line t of --out (default "
-      "results/matches/<target>-to-<source>.txt) "
-      "is the 0-based source vertex matched to target vertex t (input numbering; -1 where validation removed "
-      "t). "
-      "With --gt: mean geodesic error (/ sqrt(source area)) and hit@10% printed and in the .json sidecar");
+      "point map between two meshes: functional map (pyFM's energy, tab_pyfm_correspondence.yaml's "
+      "weights) + ZoomOut. The map goes TARGET -> SOURCE: line t of --out (default "
+      "results/matches/<target>-to-<source>.txt) is the 0-based source vertex matched to target vertex t "
+      "(input numbering; -1 where validation removed t). With --gt: mean geodesic error (/ sqrt(source "
+      "area)) and hit@10% printed and in the .json sidecar");
   commands.match->add_option("source", m.source, "source mesh (pyFM's mesh1)")->required();
   commands.match->add_option("target", m.target, "target mesh (pyFM's mesh2)")->required();
   commands.match->add_option("--descriptor", m.descriptor, "descriptor entry (default wks)");
@@ -84,7 +80,7 @@ std::optional<int> run_library_commands(const LibraryCommands& commands, const G
 
 namespace {
 
-nlohmann::json workspace_free_provenance() {
+nlohmann::json provenance() {
   return {{"program", "paper_repro " + std::string(build_info::kVersion)}, {"commit", build_info::kCommit}};
 }
 
@@ -146,7 +142,7 @@ int describe_command(const GlobalOptions& global, const DescribeOptions& options
         if (!kept[static_cast<std::size_t>(v)]) removed.push_back(v);
     }
     const ShapeGeometry geometry = make_geometry(mesh.mesh);
-    nlohmann::json sidecar = workspace_free_provenance();
+    nlohmann::json sidecar = provenance();
     sidecar["mesh"] = {{"file", input.string()},
                        {"file_sha256", sha256_file(input)},
                        {"processed_mesh_hash", geometry.hash},

@@ -9,6 +9,7 @@
 
 #include "repro/build_info.h"
 #include "core/errors.h"
+#include "core/library_log.h"
 #include "core/log.h"
 #include "core/parallel.h"
 #include "data/prepare.h"
@@ -18,7 +19,6 @@
 #include "repro/record.h"
 #include "repro/registry.h"
 #include "commands.h"
-#include "core/library_log.h"
 #include "library_commands.h"
 
 namespace {

@@ -102,10 +102,10 @@ int match_command(const GlobalOptions& global, const MatchOptions& options, bool
                                       : std::string(", no ZoomOut")));
   std::optional<Progress> zoomout_progress;
   const experiments::MatchResult result = experiments::match_prepared_meshes(
-      source, target, settings, truth ? &*truth : nullptr, &workspace, [&](int done, int total) {
+      source, target, settings, truth ? &*truth : nullptr, &workspace, [&](int /*done*/, int total) {
+        // Progress counts its own ticks; only the total is needed, on the first call.
         if (!zoomout_progress)
           zoomout_progress.emplace("match: ZoomOut", static_cast<std::size_t>(total), "iterations");
-        (void)done;  // Progress counts the ticks itself
         zoomout_progress->tick();
       });
   zoomout_progress.reset();
@@ -154,8 +154,7 @@ int match_command(const GlobalOptions& global, const MatchOptions& options, bool
          "vertex, divided by sqrt(source area); hit: within 10% of the source's geodesic diameter"}};
     std::cout << fmt::format(
         "match: mean geodesic error {:.4f} (/ sqrt(area)), hit@10% {:.1f} % on {} target vertices "
-        "(descriptor "
-        "nearest neighbour: {:.4f}, {:.1f} %)\n",
+        "(descriptor nearest neighbour: {:.4f}, {:.1f} %)\n",
         q.mean_geodesic_error, 100.0 * q.hit_rate, q.evaluated, q.nn_mean_geodesic_error,
         100.0 * q.nn_hit_rate);
   }

@@ -7,8 +7,8 @@
 
 #include "repro/build_info.h"
 #include "core/errors.h"
-#include "core/library_log.h"
 #include "core/fs.h"
+#include "core/library_log.h"
 #include "core/log.h"
 #include "core/sha256.h"
 #include "repro/record.h"
