@@ -1,6 +1,6 @@
 # The Python module `paper_repro` (pybind11) for Debian's /usr/bin/python3 (with python3-numpy and
 # python3-scipy): part of the default build when pybind11 is found, written to build/python/.
-# Use it with PYTHONPATH=build/python (python/README.md).
+# Use it with PYTHONPATH=build/python (docs/python.md).
 option(PR_PYTHON "Build the Python module (needs pybind11-dev)" ON)
 if(NOT PR_PYTHON)
   return()

@@ -1,5 +1,5 @@
 // The Python module `paper_repro`: the library's descriptors, operators, functional maps and
-// retrieval for NumPy arrays, built from the same code as the command-line program (python/README.md).
+// retrieval for NumPy arrays, built from the same code as the command-line program (docs/python.md).
 //
 // Arrays: V is (#V, 3) float64, F is (#F, 3) integer; results are float64 NumPy arrays that own
 // the library's matrices (returned without a copy, Fortran order). Options are keyword arguments
@@ -13,7 +13,6 @@
 #include <pybind11/stl.h>
 
 #include <cmath>
-#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -213,7 +212,8 @@ py::object scipy_csr(const pr::SparseMatrix& matrix) {
 PYBIND11_MODULE(paper_repro, m) {
   m.doc() =
       "Descriptors (DGM, HKS, WKS, SI-HKS, GMSD, heat approximations), Laplacians, spectra, functional maps "
-      "with ZoomOut, VLAD and retrieval from the paper_repro C++ library. See python/README.md.";
+      "with ZoomOut, VLAD and retrieval from the paper_repro C++ library. See docs/python.md in the source "
+      "tree.";
   m.attr("__version__") = pr::build_info::kVersion;
   pr::init_library_logging();
   pr::set_quiet(true);  // no progress lines in notebooks; paper_repro.set_quiet(False) shows them
@@ -277,19 +277,16 @@ PYBIND11_MODULE(paper_repro, m) {
       },
       py::arg("V"), py::arg("F"), py::arg("normalize") = true,
       "What describe, match and the descriptor functions compute on: validated (largest component kept), "
-      "then, "
-      "with normalize, centred and scaled to unit area. Returns (V, F, kept): kept[i] = input vertex of "
-      "vertex i.");
+      "then, with normalize, centred and scaled to unit area. Returns (V, F, kept): kept[i] = input vertex "
+      "of vertex i.");
 
   // --- descriptors ---
   const char* descriptor_doc =
       "Per-vertex descriptor (#V, d) float64 with experiments/descriptors.yaml's settings for this entry, "
-      "overridden "
-      "by keyword options with the YAML's names (nested as dicts, or 'a__b' / 'a.b'), e.g. heat={'system': "
-      "'as_written'} or seeds__count=32. prepare=True validates, centres and scales to unit area as "
-      "`paper_repro "
-      "describe` does (prepare=False: validated only); rows follow the input vertices, NaN rows for vertices "
-      "validation removed.";
+      "overridden by keyword options with the YAML's names (nested as dicts, or 'a__b' / 'a.b'), e.g. "
+      "heat={'system': 'as_written'} or seeds__count=32. prepare=True validates, centres and scales to unit "
+      "area as `paper_repro describe` does (prepare=False: validated only); rows follow the input vertices, "
+      "NaN rows for vertices validation removed.";
   m.def(
       "descriptor",
       [](const ConstRowMatrix3d& V, const ConstRowMatrix3i& F, const std::string& name, bool prepare_mesh,
@@ -346,8 +343,8 @@ PYBIND11_MODULE(paper_repro, m) {
       },
       py::arg("V"), py::arg("F"), py::kw_only(), py::arg("mass") = "barycentric", py::arg("scipy") = true,
       "(L, M): L the PSD cotangent stiffness (rows sum to 0; libigl's cotmatrix is -L), M the lumped mass "
-      "(barycentric or voronoi), as scipy.sparse CSR matrices; scipy=False: ((data, indices, indptr, shape), "
-      "mass diagonal). The generalised eigenproblem is L phi = lambda M phi.");
+      "(barycentric or voronoi), as scipy.sparse CSR matrices; scipy=False: ((data, indices, indptr, "
+      "shape), mass diagonal). The generalised eigenproblem is L phi = lambda M phi.");
   m.def(
       "mass",
       [](const ConstRowMatrix3d& V, const ConstRowMatrix3i& F, const std::string& kind) {
@@ -373,8 +370,8 @@ PYBIND11_MODULE(paper_repro, m) {
       py::arg("V"), py::arg("F"), py::arg("k") = 48, py::kw_only(), py::arg("shift") = -0.01,
       py::arg("mass") = "barycentric",
       "(evals (k,), evecs (#V, k)): smallest eigenpairs of L phi = lambda M phi, ascending, M-orthonormal, "
-      "each "
-      "vector's largest-magnitude entry positive (shift-invert Lanczos at sigma = shift, as pyFM's eigsh).");
+      "each vector's largest-magnitude entry positive (shift-invert Lanczos at sigma = shift, as pyFM's "
+      "eigsh).");
 
   // --- functional maps ---
   m.def(
@@ -415,11 +412,9 @@ PYBIND11_MODULE(paper_repro, m) {
       py::arg("evals_target"), py::arg("evecs_target"), py::arg("mass_target"), py::arg("descr_target"),
       py::kw_only(), py::arg("summary") = false,
       "pyFM's functional-map fit (Ceres L-BFGS): C (k x k) maps source spectral coefficients to the "
-      "target's. Keyword "
-      "options: the `matching.fit` keys of experiments/tab_pyfm_correspondence.yaml (k=35, w_descriptor=1, "
-      "w_laplacian=0.01, w_dcomm=0.1, w_orient=0, descriptor_subsample=1, normalize_descriptors=True, "
-      "init='zeros'). "
-      "summary=True also returns the solver summary.");
+      "target's. Keyword options: the `matching.fit` keys of experiments/tab_pyfm_correspondence.yaml "
+      "(k=35, w_descriptor=1, w_laplacian=0.01, w_dcomm=0.1, w_orient=0, descriptor_subsample=1, "
+      "normalize_descriptors=True, init='zeros'). summary=True also returns the solver summary.");
   m.def(
       "point_map",
       [](const Eigen::Ref<const pr::Mat>& C, const Eigen::Ref<const pr::Mat>& evecs_source,
@@ -499,12 +494,10 @@ PYBIND11_MODULE(paper_repro, m) {
       py::arg("descriptor") = "wks", py::arg("k") = py::none(), py::arg("zoomout") = py::none(),
       py::arg("ground_truth") = py::none(), py::arg("samples") = py::none(),
       "`paper_repro match` on arrays: both meshes prepared as by describe, descriptor (keyword options as "
-      "for "
-      "descriptor()), functional map at k (35) and ZoomOut to `zoomout` (80). Returns a dict with "
-      "target_to_source "
-      "(per TARGET input vertex its source input vertex, -1 where validation removed it) and, given "
-      "ground_truth "
-      "(per target vertex the source vertex, -1 = none), the mean geodesic error and hit@10%.");
+      "for descriptor()), functional map at k (35) and ZoomOut to `zoomout` (80). Returns a dict with "
+      "target_to_source (per TARGET input vertex its source input vertex, -1 where validation removed it) "
+      "and, given ground_truth (per target vertex the source vertex, -1 = none), the mean geodesic error "
+      "and hit@10%.");
 
   // --- aggregation and retrieval ---
   py::class_<pr::FittedEncoder>(m, "Encoder", "A fitted VLAD/pooling encoder (codebook and optional PCA).")
@@ -539,10 +532,10 @@ PYBIND11_MODULE(paper_repro, m) {
       },
       py::arg("descriptors"), py::kw_only(), py::arg("fit") = py::none(),
       "Fits the codebook (k-means++) on sampled vertices of the `fit` shapes (all if None), then the PCA. "
-      "Keyword "
-      "options: a table config's `aggregation:` keys (kind='vlad', clusters=16, seed=13, max_iterations=100, "
-      "restarts=1, samples_per_shape=1000, sample_seed=13, normalization=['signed_sqrt','intra_l2','l2'], "
-      "pca_dimensions=0, pca_whiten=False; the fair protocol uses pca_dimensions=96).");
+      "Keyword options: a table config's `aggregation:` keys (kind='vlad', clusters=16, seed=13, "
+      "max_iterations=100, restarts=1, samples_per_shape=1000, sample_seed=13, "
+      "normalization=['signed_sqrt','intra_l2','l2'], pca_dimensions=0, pca_whiten=False; the fair "
+      "protocol uses pca_dimensions=96).");
   m.def(
       "vlad_encode",
       [](const pr::FittedEncoder& encoder, const std::vector<Eigen::Ref<const pr::Mat>>& descriptors) {
@@ -555,11 +548,12 @@ PYBIND11_MODULE(paper_repro, m) {
   m.def(
       "retrieval_scores",
       [](const py::object& codes, const py::sequence& labels, const py::object& distances) {
-        std::map<std::string, int> ids;
+        // Classes by Python equality and hash, as dict keys: 1, 1.0 and numpy.int64(1) are one class.
+        py::dict ids;
         std::vector<int> label_ids;
         for (const auto& label : labels) {
-          const std::string key = py::repr(label).cast<std::string>();
-          label_ids.push_back(ids.emplace(key, static_cast<int>(ids.size())).first->second);
+          if (!ids.contains(label)) ids[label] = py::int_(ids.size());
+          label_ids.push_back(ids[label].cast<int>());
         }
         pr::Mat D;
         if (!distances.is_none()) {
@@ -578,7 +572,7 @@ PYBIND11_MODULE(paper_repro, m) {
                         py::arg("average_precision") = scores.average_precision);
       },
       py::arg("codes"), py::arg("labels"), py::kw_only(), py::arg("distances") = py::none(),
-      "Leave-one-out retrieval by cosine distance of the codes (or a given distance matrix): mAP, top-1 and "
-      "the "
-      "per-query average precision (NaN for a query alone in its class), as the tables compute them.");
+      "Leave-one-out retrieval by cosine distance of the codes (or a given distance matrix): mAP, top-1 "
+      "and the per-query average precision (NaN for a query alone in its class), as the tables compute "
+      "them.");
 }

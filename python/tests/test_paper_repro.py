@@ -217,6 +217,10 @@ def test_vlad_and_retrieval_scores():
         aps.append((precision * hits).sum() / hits.sum())
     assert scores["map"] == pytest.approx(np.mean(aps), abs=1e-12)
     assert pr.retrieval_scores(None, labels, distances=D)["map"] == pytest.approx(scores["map"], abs=1e-12)
+    # Classes are grouped by Python equality, as a dict's keys: 1, 1.0 and numpy.int64(1) are one class.
+    ints = [i % 2 for i in range(8)]
+    mixed = [float(c) if i < 3 else np.int64(c) if i < 6 else c for i, c in enumerate(ints)]
+    assert pr.retrieval_scores(codes, mixed) == pr.retrieval_scores(codes, ints) == scores
     with pytest.raises(pr.ConfigError, match="clustres"):
         pr.vlad_fit(shapes, clustres=4)
 
