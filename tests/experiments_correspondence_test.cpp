@@ -1,12 +1,15 @@
 // Tests of the functional-map tables (tab:pyfm-correspondence, tab:pyfm-bandwidth,
 // tab:synchronized-seed-dgm) and their shared pipeline (experiments/correspondence_common.h), on
-// the small built-in benchmark with cut-down configs.
+// the small built-in benchmark with cut-down configs; and the ground-truth reader of `paper_repro match`
+// (experiments/standalone.h).
 #include <doctest/doctest.h>
 
 #include <set>
 
 #include <cmath>
+#include <fstream>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -16,6 +19,7 @@
 #include "experiments_support.h"
 #include "matching/evaluation.h"
 #include "repro/protocols.h"
+#include "standalone.h"
 
 namespace fs = std::filesystem;
 using namespace pr;
@@ -193,4 +197,44 @@ TEST_CASE("tab:synchronized-seed-dgm: synchronised seeds overlap exactly and ali
     for (const std::string policy : {" / independent", " / synchronized"})
       check_unit_interval(reproduced(values, "faust_reg", frame + policy, {"pyfm_hit"}));
   }
+}
+
+TEST_CASE(
+    "match --gt: a .vts is 1-based, a vertex-index file 0-based, two .vts compose through the template") {
+  const fs::path dir = scratch("match-ground-truth");
+  const auto write = [&](const std::string& name, const std::string& text) {
+    std::ofstream(dir / name) << text;
+    return dir / name;
+  };
+  const fs::path source = "source.off", target = "target.off";  // only named in errors
+  const auto read = [&](const std::vector<fs::path>& files, int source_vertices, int target_vertices) {
+    return experiments::read_match_ground_truth(files, source, source_vertices, target, target_vertices);
+  };
+  // Per target vertex its source vertex: 1-based in a .vts, 0-based (-1 = none) otherwise.
+  CHECK(read({write("gt.vts", "3\n1\n2\n")}, 3, 3) == std::vector<int>{2, 0, 1});
+  CHECK(read({write("gt.txt", "2\n-1\n1\n")}, 3, 3) == std::vector<int>{2, -1, 1});
+  // Template layout: template vertex j lies at source vertex s[j] and target vertex t[j]. Template
+  // vertices 1 and 2 land on target vertex 1: the lower template vertex decides; target vertex 2
+  // has no template vertex.
+  const fs::path source_vts = write("source.vts", "4\n1\n2\n");
+  const fs::path target_vts = write("target.vts", "1\n2\n2\n");
+  CHECK(read({source_vts, target_vts}, 4, 3) == std::vector<int>{3, 0, -1});
+  // Errors name the file and the reason.
+  const auto message = [&](const std::vector<fs::path>& files, int source_vertices, int target_vertices) {
+    try {
+      read(files, source_vertices, target_vertices);
+    } catch (const std::exception& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string short_file = message({dir / "gt.txt"}, 3, 4);
+  CHECK(short_file.find("gt.txt: 3 entries, but the target target.off has 4 vertices") != std::string::npos);
+  const std::string out_of_range = message({write("far.txt", "0\n5\n1\n")}, 3, 3);
+  CHECK(out_of_range.find("far.txt: entry 2 (target vertex 1): source vertex 5 outside -1..2") !=
+        std::string::npos);
+  CHECK(message({source_vts, write("short.vts", "1\n2\n")}, 4, 3).find("template vertices") !=
+        std::string::npos);
+  CHECK(message({dir / "gt.txt", dir / "gt.txt"}, 3, 3).find("--gt takes one file") != std::string::npos);
+  CHECK(message({write("zero.vts", "0\n1\n2\n")}, 3, 3).find("zero.vts") != std::string::npos);
 }
