@@ -14,6 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/progress.h"
 #include "diagnostics/csas.h"
 #include "matching/evaluation.h"
 #include "matching/functional_map.h"
@@ -85,6 +86,23 @@ struct PyfmResult {
 PyfmResult run_pyfm(const PairData& pair, const Mat& source_descriptor, const Mat& target_descriptor,
                     const FmapProtocol& protocol, int k_fit,
                     const std::function<void(int, int)>& on_zoomout_iteration = {});
+
+// Progress of a stage of run_pyfm calls, in steps: per pair its fit and each ZoomOut iteration, so
+// lines with counts and ETA appear within a pair (one pair at k = 128 takes minutes), not only after.
+class PyfmProgress {
+ public:
+  PyfmProgress(const std::string& stage, std::size_t pairs, const FmapProtocol& protocol)
+      : progress_(stage, pairs * static_cast<std::size_t>(1 + protocol.zoomout_iterations),
+                  "steps (fit + ZoomOut iterations per pair)") {}
+  // run_pyfm's on_zoomout_iteration.
+  std::function<void(int, int)> on_zoomout_iteration() {
+    return [this](int, int) { progress_.tick(); };
+  }
+  void fit_done() { progress_.tick(); }  // after run_pyfm returns: the pair's fit step
+
+ private:
+  Progress progress_;
+};
 
 // `csas:` {lambda, train_fraction, seed} (diagnostics/csas.h), every key required.
 

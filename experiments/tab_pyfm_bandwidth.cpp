@@ -75,8 +75,8 @@ ExperimentOutput run_tab_pyfm_bandwidth(ExperimentContext& context) {
     for (int k : bases) {
       std::vector<double> spec_error(pairs.size()), spec_hit(pairs.size()), spec_csas(pairs.size()),
           fm_error(pairs.size()), fm_hit(pairs.size()), seconds(pairs.size());
-      Progress progress(fmt::format("spectral NN, CSAS, functional maps k={} {}", k, dataset.name),
-                        pairs.size(), "pairs");
+      PyfmProgress progress(fmt::format("spectral NN, CSAS, functional maps k={} {}", k, dataset.name),
+                            pairs.size(), protocol);
       parallel_for(pairs.size(), [&](std::size_t i) {
         const PairData& pair = data[i];
         const Mat low_s = spectral_lowpass(*pair.source_spectrum, pair.source->mass(protocol.mass), source_desc[i], k);
@@ -87,12 +87,13 @@ ExperimentOutput run_tab_pyfm_bandwidth(ExperimentContext& context) {
         spec_csas[i] = csas(low_s, low_t, pair.truth.source_to_target, csas_options).csas_r2;
         // pyFM receives the descriptors as they are: its descriptor term projects them onto the k
         // modes anyway (A = Φᵀ M D); the commutativity operators use the full functions.
-        const PyfmResult fm = run_pyfm(pair, source_desc[i], target_desc[i], protocol, k);
+        const PyfmResult fm =
+            run_pyfm(pair, source_desc[i], target_desc[i], protocol, k, progress.on_zoomout_iteration());
         const MapQuality refined = evaluate_map(pair, fm.point_map);
         fm_error[i] = refined.error;
         fm_hit[i] = refined.hit;
         seconds[i] = fm.seconds;
-        progress.tick();
+        progress.fit_done();
       });
       const MeanSpread a = mean_spread(spec_error), b = mean_spread(spec_hit), c = mean_spread(spec_csas),
                        d = mean_spread(fm_error), e = mean_spread(fm_hit);

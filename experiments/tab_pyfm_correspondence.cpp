@@ -5,7 +5,6 @@
 #include "common.h"
 #include "core/errors.h"
 #include "core/parallel.h"
-#include "core/progress.h"
 #include "correspondence_common.h"
 #include "experiments.h"
 
@@ -45,12 +44,13 @@ ExperimentOutput run_tab_pyfm_correspondence(ExperimentContext& context) {
     for (const NamedMethod& method : methods) {
       std::vector<double> nn_error(pairs.size()), nn_hit(pairs.size()), fm_error(pairs.size()), fm_hit(pairs.size()),
           seconds(pairs.size()), iterations(pairs.size());
-      Progress progress("functional maps " + method.name + " " + dataset.name, pairs.size(), "pairs");
+      PyfmProgress progress("functional maps " + method.name + " " + dataset.name, pairs.size(), protocol);
       parallel_for(pairs.size(), [&](std::size_t i) {
         const Mat source = matching_descriptor(context.workspace, dataset, pairs[i].source, method.spec);
         const Mat target = matching_descriptor(context.workspace, dataset, pairs[i].target, method.spec);
         const MapQuality nn = evaluate_map(data[i], nn_descriptor_map(source, target));
-        const PyfmResult fm = run_pyfm(data[i], source, target, protocol, protocol.fit.k_source);
+        const PyfmResult fm = run_pyfm(data[i], source, target, protocol, protocol.fit.k_source,
+                                       progress.on_zoomout_iteration());
         const MapQuality refined = evaluate_map(data[i], fm.point_map);
         nn_error[i] = nn.error;
         nn_hit[i] = nn.hit;
@@ -58,7 +58,7 @@ ExperimentOutput run_tab_pyfm_correspondence(ExperimentContext& context) {
         fm_hit[i] = refined.hit;
         seconds[i] = fm.seconds;
         iterations[i] = fm.fit.iterations;
-        progress.tick();
+        progress.fit_done();
       });
       const MeanSpread a = mean_spread(nn_error), b = mean_spread(nn_hit), c = mean_spread(fm_error), d = mean_spread(fm_hit);
       Row row;

@@ -10,7 +10,6 @@
 #include "common.h"
 #include "core/errors.h"
 #include "core/parallel.h"
-#include "core/progress.h"
 #include "correspondence_common.h"
 #include "descriptors/dgm.h"
 #include "experiments.h"
@@ -93,8 +92,8 @@ ExperimentOutput run_tab_synchronized_seed_dgm(ExperimentContext& context) {
         const bool synchronized = policy == "synchronized";
         std::vector<double> overlap(pairs.size()), alignment(pairs.size()), nn_error(pairs.size()),
             fm_error(pairs.size()), fm_hit(pairs.size());
-        Progress progress("functional maps " + frame.name + " " + policy + " " + dataset.name, pairs.size(),
-                          "pairs");
+        PyfmProgress progress("functional maps " + frame.name + " " + policy + " " + dataset.name,
+                              pairs.size(), protocol);
         parallel_for(pairs.size(), [&](std::size_t i) {
           const PairData& pair = data[i];
           // Descriptor first: computing it caches the seeds that seeds_of reads.
@@ -125,10 +124,13 @@ ExperimentOutput run_tab_synchronized_seed_dgm(ExperimentContext& context) {
           overlap[i] = static_cast<double>(shared) / static_cast<double>(target_seeds.size());
           alignment[i] = csas(source, target, pair.truth.source_to_target, csas_options).csas_r2;
           nn_error[i] = evaluate_map(pair, nn_descriptor_map(source, target)).error;
-          const MapQuality refined = evaluate_map(pair, run_pyfm(pair, source, target, protocol, protocol.fit.k_source).point_map);
+          const MapQuality refined = evaluate_map(
+              pair,
+              run_pyfm(pair, source, target, protocol, protocol.fit.k_source, progress.on_zoomout_iteration())
+                  .point_map);
           fm_error[i] = refined.error;
           fm_hit[i] = refined.hit;
-          progress.tick();
+          progress.fit_done();
         });
         const MeanSpread a = mean_spread(overlap), b = mean_spread(alignment), c = mean_spread(nn_error),
                          d = mean_spread(fm_error), e = mean_spread(fm_hit);

@@ -3,10 +3,13 @@
 // the small built-in benchmark with cut-down configs; and the ground-truth reader of `paper_repro match`
 // (experiments/standalone.h).
 #include <doctest/doctest.h>
+#include <fcntl.h>
+#include <unistd.h>
 
 #include <set>
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -58,6 +61,32 @@ const fs::path& shared_root() {
   static const fs::path root = process_scratch("experiments-correspondence");
   return root;
 }
+
+// Redirects stderr into `file` with progress lines on while it lives (quiet again afterwards).
+class StderrToFile {
+ public:
+  explicit StderrToFile(const fs::path& file) {
+    std::fflush(stderr);
+    saved_ = ::dup(2);
+    const int fd = ::open(file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    REQUIRE(saved_ >= 0);
+    REQUIRE(fd >= 0);
+    ::dup2(fd, 2);
+    ::close(fd);
+    set_quiet(false);
+  }
+  ~StderrToFile() {
+    set_quiet(true);
+    std::fflush(stderr);
+    ::dup2(saved_, 2);
+    ::close(saved_);
+  }
+  StderrToFile(const StderrToFile&) = delete;
+  StderrToFile& operator=(const StderrToFile&) = delete;
+
+ private:
+  int saved_ = -1;
+};
 
 void check_unit_interval(double value) {
   CHECK(std::isfinite(value));
@@ -128,8 +157,20 @@ TEST_CASE("tab:pyfm-correspondence runs on a cut-down config and scores every me
   const fs::path& root = shared_root();
   const RunOptions options = small_benchmark_run(root);
   Workspace workspace(options.workspace);
-  const auto values = run_and_read("tab:pyfm-correspondence", options, workspace,
-                                   quick_config("tab_pyfm_correspondence", "k: 35 ", "k: 12 "));
+  // Progress goes to stderr: captured into a file for this run, with progress lines on.
+  const fs::path progress_log = root / "pyfm-correspondence-progress.txt";
+  const nlohmann::json values = [&] {
+    const StderrToFile capture(progress_log);
+    return run_and_read("tab:pyfm-correspondence", options, workspace,
+                        quick_config("tab_pyfm_correspondence", "k: 35 ", "k: 12 "));
+  }();
+  // Per method one stage of 2 pairs x (the fit + 4 ZoomOut iterations) steps, every step counted.
+  const std::string progress = read_text(progress_log);
+  const std::string unit = "steps (fit + ZoomOut iterations per pair)";
+  for (const std::string method : {"WKS", "HKS", "DGM"})
+    CHECK_MESSAGE(progress.find("[functional maps " + method + " synth_faust_reg] 10/10 " + unit) !=
+                      std::string::npos,
+                  progress);
   for (const std::string method : {"WKS", "HKS", "DGM"}) {
     CAPTURE(method);
     CHECK(reproduced(values, "faust_reg", method, {"pairs"}) == 2);
