@@ -8,6 +8,7 @@
 #include "core/errors.h"
 #include "core/fs.h"
 #include "core/library_log.h"
+#include "core/log.h"
 #include "core/progress.h"
 #include "core/sha256.h"
 #include "library_commands.h"
@@ -118,6 +119,9 @@ int describe_command(const GlobalOptions& global, const DescribeOptions& options
   for (std::size_t i = 0; i < meshes.size(); ++i) {
     const PreparedMesh& mesh = meshes[i];
     const fs::path input = options.meshes[i];
+    // A line before the work: one large mesh is a single step of the progress count.
+    log_info(fmt::format("[describe {}] {}: {} vertices, {} faces", options.descriptor, input.string(),
+                         mesh.mesh.num_vertices(), mesh.mesh.num_faces()));
     const auto start = std::chrono::steady_clock::now();
     const auto before = workspace.cache().stats();
     const Mat values = experiments::describe_prepared_mesh(mesh, spec, &workspace, input.string());

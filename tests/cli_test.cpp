@@ -614,6 +614,8 @@ TEST_CASE(
                             " --descriptor hks" + roots);
   REQUIRE_MESSAGE(first.exit_code == 0, first.output);
   CHECK(first.output.find("[describe hks] 2/2 meshes") != std::string::npos);  // progress with counts
+  CHECK(first.output.find("[describe hks] " + (dir / "padded.off").string() + ": " +
+                          std::to_string(mesh.num_vertices()) + " vertices") != std::string::npos);
   const Npy clean = read_npy_f32(dir / "out" / "elk.hks.npy");
   const Npy shifted = read_npy_f32(dir / "out" / "padded.hks.npy");
   CHECK(clean.rows == mesh.num_vertices());
