@@ -1,12 +1,18 @@
 // Tests of the functional-map tables (tab:pyfm-correspondence, tab:pyfm-bandwidth,
 // tab:synchronized-seed-dgm) and their shared pipeline (experiments/correspondence_common.h), on
-// the small built-in benchmark with cut-down configs.
+// the small built-in benchmark with cut-down configs; and the ground-truth reader of `paper_repro match`
+// (experiments/standalone.h).
 #include <doctest/doctest.h>
+#include <fcntl.h>
+#include <unistd.h>
 
 #include <set>
 
 #include <cmath>
+#include <cstdio>
+#include <fstream>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -16,6 +22,7 @@
 #include "experiments_support.h"
 #include "matching/evaluation.h"
 #include "repro/protocols.h"
+#include "standalone.h"
 
 namespace fs = std::filesystem;
 using namespace pr;
@@ -54,6 +61,32 @@ const fs::path& shared_root() {
   static const fs::path root = process_scratch("experiments-correspondence");
   return root;
 }
+
+// Redirects stderr into `file` with progress lines on while it lives (quiet again afterwards).
+class StderrToFile {
+ public:
+  explicit StderrToFile(const fs::path& file) {
+    std::fflush(stderr);
+    saved_ = ::dup(2);
+    const int fd = ::open(file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    REQUIRE(saved_ >= 0);
+    REQUIRE(fd >= 0);
+    ::dup2(fd, 2);
+    ::close(fd);
+    set_quiet(false);
+  }
+  ~StderrToFile() {
+    set_quiet(true);
+    std::fflush(stderr);
+    ::dup2(saved_, 2);
+    ::close(saved_);
+  }
+  StderrToFile(const StderrToFile&) = delete;
+  StderrToFile& operator=(const StderrToFile&) = delete;
+
+ private:
+  int saved_ = -1;
+};
 
 void check_unit_interval(double value) {
   CHECK(std::isfinite(value));
@@ -124,8 +157,20 @@ TEST_CASE("tab:pyfm-correspondence runs on a cut-down config and scores every me
   const fs::path& root = shared_root();
   const RunOptions options = small_benchmark_run(root);
   Workspace workspace(options.workspace);
-  const auto values = run_and_read("tab:pyfm-correspondence", options, workspace,
-                                   quick_config("tab_pyfm_correspondence", "k: 35 ", "k: 12 "));
+  // Progress goes to stderr: captured into a file for this run, with progress lines on.
+  const fs::path progress_log = root / "pyfm-correspondence-progress.txt";
+  const nlohmann::json values = [&] {
+    const StderrToFile capture(progress_log);
+    return run_and_read("tab:pyfm-correspondence", options, workspace,
+                        quick_config("tab_pyfm_correspondence", "k: 35 ", "k: 12 "));
+  }();
+  // Per method one stage of 2 pairs x (the fit + 4 ZoomOut iterations) steps, every step counted.
+  const std::string progress = read_text(progress_log);
+  const std::string unit = "steps (fit + ZoomOut iterations per pair)";
+  for (const std::string method : {"WKS", "HKS", "DGM"})
+    CHECK_MESSAGE(progress.find("[functional maps " + method + " synth_faust_reg] 10/10 " + unit) !=
+                      std::string::npos,
+                  progress);
   for (const std::string method : {"WKS", "HKS", "DGM"}) {
     CAPTURE(method);
     CHECK(reproduced(values, "faust_reg", method, {"pairs"}) == 2);
@@ -222,4 +267,44 @@ TEST_CASE("tab:synchronized-seed-dgm: synchronised seeds overlap exactly and ali
     for (const std::string policy : {" / independent", " / synchronized"})
       check_unit_interval(reproduced(values, "faust_reg", frame + policy, {"pyfm_hit"}));
   }
+}
+
+TEST_CASE(
+    "match --gt: a .vts is 1-based, a vertex-index file 0-based, two .vts compose through the template") {
+  const fs::path dir = scratch("match-ground-truth");
+  const auto write = [&](const std::string& name, const std::string& text) {
+    std::ofstream(dir / name) << text;
+    return dir / name;
+  };
+  const fs::path source = "source.off", target = "target.off";  // only named in errors
+  const auto read = [&](const std::vector<fs::path>& files, int source_vertices, int target_vertices) {
+    return experiments::read_match_ground_truth(files, source, source_vertices, target, target_vertices);
+  };
+  // Per target vertex its source vertex: 1-based in a .vts, 0-based (-1 = none) otherwise.
+  CHECK(read({write("gt.vts", "3\n1\n2\n")}, 3, 3) == std::vector<int>{2, 0, 1});
+  CHECK(read({write("gt.txt", "2\n-1\n1\n")}, 3, 3) == std::vector<int>{2, -1, 1});
+  // Template layout: template vertex j lies at source vertex s[j] and target vertex t[j]. Template
+  // vertices 1 and 2 land on target vertex 1: the lower template vertex decides; target vertex 2
+  // has no template vertex.
+  const fs::path source_vts = write("source.vts", "4\n1\n2\n");
+  const fs::path target_vts = write("target.vts", "1\n2\n2\n");
+  CHECK(read({source_vts, target_vts}, 4, 3) == std::vector<int>{3, 0, -1});
+  // Errors name the file and the reason.
+  const auto message = [&](const std::vector<fs::path>& files, int source_vertices, int target_vertices) {
+    try {
+      read(files, source_vertices, target_vertices);
+    } catch (const std::exception& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string short_file = message({dir / "gt.txt"}, 3, 4);
+  CHECK(short_file.find("gt.txt: 3 entries, but the target target.off has 4 vertices") != std::string::npos);
+  const std::string out_of_range = message({write("far.txt", "0\n5\n1\n")}, 3, 3);
+  CHECK(out_of_range.find("far.txt: entry 2 (target vertex 1): source vertex 5 outside -1..2") !=
+        std::string::npos);
+  CHECK(message({source_vts, write("short.vts", "1\n2\n")}, 4, 3).find("template vertices") !=
+        std::string::npos);
+  CHECK(message({dir / "gt.txt", dir / "gt.txt"}, 3, 3).find("--gt takes one file") != std::string::npos);
+  CHECK(message({write("zero.vts", "0\n1\n2\n")}, 3, 3).find("zero.vts") != std::string::npos);
 }
