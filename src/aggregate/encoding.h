@@ -38,8 +38,17 @@ struct FittedEncoder {
 };
 
 // Fits the codebook on the sampled vertices of the fitting shapes (all shapes if fit is empty),
-// then the PCA on the fitting shapes' codes.
+// then the PCA on the fitting shapes' codes. The same as fit_codebook then fit_projection.
 FittedEncoder fit_encoder(const std::vector<Mat>& locals, const std::vector<int>& fit,
                           const AggregationProtocol& protocol);
+
+// The two fitted stages of fit_encoder on their own, so each can be a cache entry (a PCA sweep
+// refits only the projection). fit_codebook: the k-means codebook (VLAD; empty for pooling).
+std::optional<KMeansModel> fit_codebook(const std::vector<Mat>& locals, const std::vector<int>& fit,
+                                        const AggregationProtocol& protocol);
+// The PCA of the fitting shapes' codes under `unprojected` (an encoder without PCA); empty when
+// protocol.pca_dimensions is 0.
+std::optional<PcaModel> fit_projection(const FittedEncoder& unprojected, const std::vector<Mat>& locals,
+                                       const std::vector<int>& fit);
 
 }  // namespace pr

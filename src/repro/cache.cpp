@@ -136,6 +136,24 @@ std::string cache_key(const std::string& stage, int version, const nlohmann::jso
   return hash.hex_digest();
 }
 
+std::string matrix_content_hash(const Mat& matrix) {
+  Sha256 hash;
+  hash.update("matrix");
+  hash.update_u64(static_cast<std::uint64_t>(matrix.rows()))
+      .update_u64(static_cast<std::uint64_t>(matrix.cols()));
+  // The exact bytes (little-endian doubles, as serialize_matrix writes them on the hosts we target).
+  hash.update(matrix.data(), sizeof(double) * static_cast<std::size_t>(matrix.size()));
+  return hash.hex_digest();
+}
+
+std::string ints_content_hash(const std::vector<int>& values) {
+  Sha256 hash;
+  hash.update("ints");
+  hash.update_u64(values.size());
+  hash.update(values.data(), sizeof(int) * values.size());
+  return hash.hex_digest();
+}
+
 Cache::Cache(std::filesystem::path root, bool enabled) : root_(std::move(root)), enabled_(enabled) {}
 
 std::filesystem::path Cache::entry_path(const std::string& stage, const std::string& key) const {
@@ -233,6 +251,43 @@ std::string Cache::blob(const std::string& stage, const std::string& key,
   return result;
 }
 
+std::optional<nlohmann::json> Cache::load_json(const std::string& stage, const std::string& key) {
+  auto bytes = load_blob(stage, key);
+  if (!bytes) return std::nullopt;
+  try {
+    return nlohmann::json::parse(*bytes);
+  } catch (const nlohmann::json::exception& error) {
+    // Intact blob but not JSON (a payload change without a version bump): recompute it.
+    const fs::path path = entry_path(stage, key);
+    log_warning("cache entry " + path.string() + " is corrupt (" + error.what() + "); recomputing");
+    std::error_code ec;
+    fs::remove(path, ec);
+    std::lock_guard lock(mutex_);
+    CacheStageStats& stats = stats_[stage];
+    --stats.hits;
+    ++stats.misses;
+    ++stats.corrupt;
+    return std::nullopt;
+  }
+}
+
+void Cache::store_json(const std::string& stage, const std::string& key, const nlohmann::json& value) {
+  store_blob(stage, key, value.dump(-1, ' ', false, nlohmann::json::error_handler_t::strict));
+}
+
+nlohmann::json Cache::json(const std::string& stage, const std::string& key,
+                           const std::function<nlohmann::json()>& compute) {
+  if (auto cached = load_json(stage, key)) return std::move(*cached);
+  const auto start = std::chrono::steady_clock::now();
+  nlohmann::json result = compute();
+  const double elapsed = seconds_since(start);
+  store_json(stage, key, result);
+  std::lock_guard lock(mutex_);
+  stats_[stage].compute_seconds += elapsed;
+  ++stats_[stage].computed;
+  return result;
+}
+
 std::map<std::string, CacheStageStats> Cache::stats() const {
   std::lock_guard lock(mutex_);
   return stats_;
@@ -323,6 +378,65 @@ void Cache::clear() {
   }
   std::lock_guard lock(mutex_);
   stats_.clear();
+}
+
+namespace {
+
+void append_part(std::string& out, char tag, const std::string& part) {
+  out += tag;
+  put_u64(out, part.size());
+  out += part;
+}
+
+}  // namespace
+
+PayloadWriter& PayloadWriter::add(const Mat& matrix) {
+  append_part(bytes_, 'M', serialize_matrix(matrix));
+  return *this;
+}
+
+PayloadWriter& PayloadWriter::add(const nlohmann::json& value) {
+  append_part(bytes_, 'J', value.dump(-1, ' ', false, json::error_handler_t::replace));
+  return *this;
+}
+
+PayloadWriter& PayloadWriter::add(const std::vector<int>& values) {
+  std::string part;
+  part.reserve(8 * values.size());
+  for (const int v : values) put_u64(part, static_cast<std::uint64_t>(static_cast<std::int64_t>(v)));
+  append_part(bytes_, 'I', part);
+  return *this;
+}
+
+std::string PayloadReader::part(char tag) {
+  if (at_ + 9 > bytes_.size() || bytes_[at_] != tag)
+    throw std::runtime_error(std::string("payload: expected a part of type '") + tag + "' at byte " +
+                             std::to_string(at_));
+  const std::uint64_t size = get_u64(bytes_.data() + at_ + 1);
+  if (size > bytes_.size() - at_ - 9)
+    throw std::runtime_error("payload: truncated part at byte " + std::to_string(at_));
+  std::string out = bytes_.substr(at_ + 9, size);
+  at_ += 9 + size;
+  return out;
+}
+
+Mat PayloadReader::matrix() { return deserialize_matrix(part('M')); }
+
+nlohmann::json PayloadReader::json() {
+  try {
+    return nlohmann::json::parse(part('J'));
+  } catch (const nlohmann::json::exception& error) {
+    throw std::runtime_error(std::string("payload: bad JSON part: ") + error.what());
+  }
+}
+
+std::vector<int> PayloadReader::ints() {
+  const std::string bytes = part('I');
+  if (bytes.size() % 8 != 0) throw std::runtime_error("payload: integer part is not a multiple of 8 bytes");
+  std::vector<int> values(bytes.size() / 8);
+  for (std::size_t i = 0; i < values.size(); ++i)
+    values[i] = static_cast<int>(static_cast<std::int64_t>(get_u64(bytes.data() + 8 * i)));
+  return values;
 }
 
 std::string serialize_matrix(const Mat& matrix) {

@@ -22,6 +22,11 @@ namespace pr {
 std::string cache_key(const std::string& stage, int version, const nlohmann::json& config,
                       const std::vector<std::string>& upstream = {});
 
+// Content hashes of computed inputs that have no cache key of their own (a descriptor after a
+// table's own transform, a point map): SHA-256 of the exact bytes, so equal inputs share entries.
+std::string matrix_content_hash(const Mat& matrix);
+std::string ints_content_hash(const std::vector<int>& values);
+
 struct CacheStageStats {
   int hits = 0;
   int misses = 0;
@@ -45,6 +50,13 @@ class Cache {
   Mat matrix(const std::string& stage, const std::string& key, const std::function<Mat()>& compute);
   std::string blob(const std::string& stage, const std::string& key,
                    const std::function<std::string()>& compute);
+  // A small structured result: the same as blob() with the JSON text as payload. Finite doubles
+  // round-trip exactly (shortest representation that reads back equal); NaN would become null, so
+  // numeric results that may hold NaN are stored with matrix() instead.
+  std::optional<nlohmann::json> load_json(const std::string& stage, const std::string& key);
+  void store_json(const std::string& stage, const std::string& key, const nlohmann::json& value);
+  nlohmann::json json(const std::string& stage, const std::string& key,
+                      const std::function<nlohmann::json()>& compute);
 
   // Only stages for which `allow(stage)` is true are written from now on; the others still load.
   // A shard run (`--shard i/n`) keeps everything derived from stand-in data out of the cache.
@@ -72,6 +84,33 @@ class Cache {
   std::function<bool(const std::string&)> write_allowed_;
   mutable std::mutex mutex_;
   std::map<std::string, CacheStageStats> stats_;
+};
+
+// A cache payload of several parts in order: matrices (exact doubles, NaN-safe) and JSON values
+// (text, small structured results). Readers take the parts in the order they were written and
+// throw std::runtime_error on a truncated or mistyped payload.
+class PayloadWriter {
+ public:
+  PayloadWriter& add(const Mat& matrix);
+  PayloadWriter& add(const nlohmann::json& value);
+  PayloadWriter& add(const std::vector<int>& values);
+  const std::string& bytes() const { return bytes_; }
+
+ private:
+  std::string bytes_;
+};
+class PayloadReader {
+ public:
+  explicit PayloadReader(const std::string& bytes) : bytes_(bytes) {}
+  Mat matrix();
+  nlohmann::json json();
+  std::vector<int> ints();
+  bool done() const { return at_ == bytes_.size(); }
+
+ private:
+  std::string part(char tag);
+  const std::string& bytes_;
+  std::size_t at_ = 0;
 };
 
 // Matrix <-> bytes (dimensions + little-endian doubles), used by the cache and by tests.
