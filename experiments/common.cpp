@@ -138,16 +138,52 @@ std::vector<std::size_t> spread_indices(std::size_t n, int count) {
   return indices;
 }
 
-double mean_extraction_seconds(ExperimentContext& context, const Manifest& dataset, const DescriptorSpec& spec,
-                               const TimingOptions& timing, const std::string& label) {
+void TimingProvenance::add(const ExtractionTiming& timing) {
+  if (timing.measured_utc.empty()) return;  // a shard's stand-in for a shape it does not own
+  hosts.insert(timing.host);
+  threads.insert(timing.threads);
+  if (earliest.empty() || timing.measured_utc < earliest) earliest = timing.measured_utc;
+  if (latest.empty() || timing.measured_utc > latest) latest = timing.measured_utc;
+  ++(timing.reused ? reused : measured);
+}
+
+double mean_extraction_seconds(ExperimentContext& context, const Manifest& dataset,
+                               const DescriptorSpec& spec, const TimingOptions& timing,
+                               const std::string& label, TimingProvenance* provenance) {
   const auto indices = spread_indices(dataset.shapes.size(), timing.shapes);
   Progress progress("timing " + label + " on " + dataset.name, indices.size(), "extractions");
   double total = 0;
   for (std::size_t index : indices) {
-    total += context.workspace.time_extraction(dataset, index, spec);
+    const ExtractionTiming measurement = context.workspace.extraction_timing(dataset, index, spec);
+    total += measurement.seconds;
+    if (provenance) provenance->add(measurement);
     progress.tick();
   }
   return indices.empty() ? 0.0 : total / static_cast<double>(indices.size());
+}
+
+void add_timing_provenance(ExperimentContext& context, ExperimentOutput& output,
+                           const TimingProvenance& provenance) {
+  const auto joined = [](const auto& items) {
+    std::string text;
+    for (const auto& item : items) text += (text.empty() ? "" : ", ") + fmt::format("{}", item);
+    return text;
+  };
+  if (provenance.hosts.empty()) {
+    output.header_lines.push_back("runtimes: none measured (no dataset available)");
+  } else {
+    output.header_lines.push_back(fmt::format(
+        "runtimes measured on {} with {} worker thread(s), {} to {} (UTC); recorded in the cache and "
+        "reused by later runs, `--retime` measures again; they vary between runs and machines",
+        joined(provenance.hosts), joined(provenance.threads), provenance.earliest, provenance.latest));
+  }
+  context.record.set("timing_provenance", {{"hosts", provenance.hosts},
+                                           {"threads", provenance.threads},
+                                           {"earliest_utc", provenance.earliest},
+                                           {"latest_utc", provenance.latest},
+                                           {"measured_by_this_run", provenance.measured},
+                                           {"reused_from_cache", provenance.reused},
+                                           {"retime", context.workspace.options().retime}});
 }
 
 RobustnessRetrieval robustness_retrieval_from_config(const ConfigNode& config) {
@@ -160,20 +196,47 @@ RobustnessRetrieval robustness_retrieval_from_config(const ConfigNode& config) {
 RobustnessResult frozen_codebook_drop(ExperimentContext& context, const Manifest& dataset, const DescriptorSpec& spec,
                                       const AggregationProtocol& protocol, const Perturbation& perturbation,
                                       RobustnessRetrieval retrieval) {
-  const RetrievalRun clean = run_retrieval(context.workspace, dataset, spec, protocol);
-  const std::vector<Mat> perturbed = context.workspace.perturbed_local_descriptors(dataset, spec, perturbation);
-  const Mat codes = clean.encoder.encode(perturbed);  // frozen: nothing is refitted
-  const Mat distances = retrieval == RobustnessRetrieval::perturbed_set ? cosine_distance_matrix(codes)
-                                                                        : cosine_distance_matrix(codes, clean.codes);
-  const RetrievalScores scores = evaluate_retrieval(distances, dataset.label_indices());
+  Workspace& workspace = context.workspace;
+  const LocalSet clean_set = local_set(workspace, dataset, spec);
+  const RetrievalRun clean = run_retrieval(workspace, dataset, clean_set, protocol);
+  // Keyed by the clean retrieval (encoder + codes) and the perturbed descriptors' identities, so a
+  // rerun neither perturbs nor extracts nor encodes anything.
+  std::vector<std::string> upstream = {
+      retrieval_keys(clean_set.keys, dataset.label_indices(), protocol).retrieval};
+  const std::vector<std::string> perturbed_keys =
+      workspace.perturbed_descriptor_keys(dataset, spec, perturbation);
+  upstream.insert(upstream.end(), perturbed_keys.begin(), perturbed_keys.end());
+  const nlohmann::json config = {
+      {"normalization", to_string(spec.normalization)},
+      {"retrieval",
+       retrieval == RobustnessRetrieval::perturbed_set ? "perturbed_set" : "perturbed_queries_clean_gallery"},
+      {"vertex_counts", [&] {
+         std::vector<int> counts;
+         for (const auto& shape : dataset.shapes) counts.push_back(shape.vertices);
+         return counts;
+       }()}};
+  const std::string key = cache_key("robustness-drop", 1, config, upstream);
+  const Mat values = workspace.cache().matrix("robustness-drop", key, [&] {
+    const std::vector<Mat> perturbed = workspace.perturbed_local_descriptors(dataset, spec, perturbation);
+    const Mat codes = clean.encoder.encode(perturbed);  // frozen: nothing is refitted
+    const Mat distances = retrieval == RobustnessRetrieval::perturbed_set
+                              ? cosine_distance_matrix(codes)
+                              : cosine_distance_matrix(codes, clean.codes);
+    const RetrievalScores scores = evaluate_retrieval(distances, dataset.label_indices());
+    double ratio = 0;
+    for (std::size_t i = 0; i < perturbed.size(); ++i)
+      ratio += static_cast<double>(perturbed[i].rows()) / dataset.shapes[i].vertices;
+    ratio /= static_cast<double>(perturbed.size());
+    Mat packed(4, 1);
+    packed << scores.map, scores.top1, clean.scores.map - scores.map, ratio;
+    return packed;
+  });
   RobustnessResult result;
   result.clean_map = clean.scores.map;
-  result.perturbed_map = scores.map;
-  result.perturbed_top1 = scores.top1;
-  result.drop = clean.scores.map - scores.map;
-  for (std::size_t i = 0; i < perturbed.size(); ++i)
-    result.mean_vertex_ratio += static_cast<double>(perturbed[i].rows()) / dataset.shapes[i].vertices;
-  result.mean_vertex_ratio /= static_cast<double>(perturbed.size());
+  result.perturbed_map = values(0, 0);
+  result.perturbed_top1 = values(1, 0);
+  result.drop = values(2, 0);
+  result.mean_vertex_ratio = values(3, 0);
   return result;
 }
 
@@ -273,6 +336,101 @@ CsasOptions read_csas_options(const ConfigNode& node) {
   if (!(options.lambda > 0)) node.fail("lambda must be > 0");
   if (!(options.train_fraction > 0 && options.train_fraction < 1)) node.fail("train_fraction must lie in (0, 1)");
   return options;
+}
+
+namespace {
+
+constexpr int kCsasStageVersion = 1;            // bump when diagnostics/csas or ridge change their output
+constexpr int kSideClassifierStageVersion = 1;  // bump when diagnostics/side_classifier changes
+
+nlohmann::json ridge_json(const RidgeOptions& ridge) {
+  return {{"max_iterations", ridge.max_iterations},
+          {"relative_tolerance", ridge.relative_tolerance},
+          {"max_refinements", ridge.max_refinements}};
+}
+
+Mat vector_column(const Vec& v) { return Mat(v); }
+Vec column_vector(const Mat& m) { return m.size() == 0 ? Vec() : Vec(m.col(0)); }
+
+}  // namespace
+
+std::string csas_key(const Mat& source, const Mat& target, const std::vector<int>& correspondence,
+                     const CsasOptions& options) {
+  return cache_key(
+      "csas", kCsasStageVersion,
+      {{"lambda", options.lambda},
+       {"train_fraction", options.train_fraction},
+       {"seed", options.seed},
+       {"ridge", ridge_json(options.ridge)}},
+      {matrix_content_hash(source), matrix_content_hash(target), ints_content_hash(correspondence)});
+}
+
+CsasResult cached_csas(Workspace& workspace, const Mat& source, const Mat& target,
+                       const std::vector<int>& correspondence, const CsasOptions& options) {
+  const Mat packed = workspace.cache().matrix("csas", csas_key(source, target, correspondence, options), [&] {
+    const CsasResult r = csas(source, target, correspondence, options);
+    Mat out(8, 1);
+    out << r.direct_cosine, r.csas_r2, r.relative_residual, r.nn_accuracy, r.train_r2, r.train_pairs,
+        r.test_pairs, r.ridge_iterations;
+    return out;
+  });
+  CsasResult r;
+  r.direct_cosine = packed(0, 0);
+  r.csas_r2 = packed(1, 0);
+  r.relative_residual = packed(2, 0);
+  r.nn_accuracy = packed(3, 0);
+  r.train_r2 = packed(4, 0);
+  r.train_pairs = static_cast<int>(packed(5, 0));
+  r.test_pairs = static_cast<int>(packed(6, 0));
+  r.ridge_iterations = static_cast<int>(packed(7, 0));
+  return r;
+}
+
+std::string side_classifier_key(const std::vector<Mat>& descriptors,
+                                const std::vector<std::vector<int>>& labels, const SideOptions& options) {
+  std::vector<std::string> upstream;
+  for (const Mat& d : descriptors) upstream.push_back(matrix_content_hash(d));
+  for (const auto& l : labels) upstream.push_back(ints_content_hash(l));
+  const LogisticOptions& logistic = options.logistic;
+  return cache_key("side-classifier", kSideClassifierStageVersion,
+                   {{"lambda", logistic.lambda},
+                    {"balance_classes", logistic.balance_classes},
+                    {"max_iterations", logistic.max_iterations},
+                    {"gradient_tolerance", logistic.gradient_tolerance},
+                    {"folds", options.folds},
+                    {"seed", options.seed},
+                    {"max_train_rows_per_shape", options.max_train_rows_per_shape},
+                    {"shapes", descriptors.size()}},
+                   upstream);
+}
+
+SideResult cached_side_classifier(Workspace& workspace, const std::vector<Mat>& descriptors,
+                                  const std::vector<std::vector<int>>& labels, const SideOptions& options) {
+  const std::string blob =
+      workspace.cache().blob("side-classifier", side_classifier_key(descriptors, labels, options), [&] {
+        const SideResult r = side_classifier(descriptors, labels, options);
+        Mat summary(4, 1);
+        summary << r.balanced_accuracy_mean, r.balanced_accuracy_std, r.auc_mean, r.auc_std;
+        return PayloadWriter()
+            .add(vector_column(r.balanced_accuracy))
+            .add(vector_column(r.auc))
+            .add(summary)
+            .add(r.fold_of_shape)
+            .add(r.test_vertices)
+            .bytes();
+      });
+  PayloadReader in(blob);
+  SideResult r;
+  r.balanced_accuracy = column_vector(in.matrix());
+  r.auc = column_vector(in.matrix());
+  const Mat summary = in.matrix();
+  r.balanced_accuracy_mean = summary(0, 0);
+  r.balanced_accuracy_std = summary(1, 0);
+  r.auc_mean = summary(2, 0);
+  r.auc_std = summary(3, 0);
+  r.fold_of_shape = in.ints();
+  r.test_vertices = in.ints();
+  return r;
 }
 
 std::string brief_reason(const std::string& message) {

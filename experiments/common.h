@@ -3,10 +3,12 @@
 // use, and small cell builders. Formatting stays in repro/table.
 #include <functional>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
 #include "diagnostics/csas.h"
+#include "diagnostics/side_classifier.h"
 #include "repro/protocols.h"
 #include "repro/record.h"
 
@@ -67,10 +69,25 @@ struct TimingOptions {
 TimingOptions read_timing(const ConfigNode& node);
 // `count` manifest indices spread evenly over n shapes (count <= 0 or >= n: all of them).
 std::vector<std::size_t> spread_indices(std::size_t n, int count);
+// Where and when the runtimes of a table were measured (cached measurements keep their own).
+struct TimingProvenance {
+  std::set<std::string> hosts;
+  std::set<int> threads;
+  std::string earliest, latest;  // ISO 8601 UTC
+  int measured = 0;              // timed by this run
+  int reused = 0;                // read from the cache
+  void add(const ExtractionTiming& timing);
+};
 // Mean wall seconds of a fresh (uncached) extraction per shape over the spread indices; `label`
-// names the method in the progress line.
-double mean_extraction_seconds(ExperimentContext& context, const Manifest& dataset, const DescriptorSpec& spec,
-                               const TimingOptions& timing, const std::string& label);
+// names the method in the progress line. Each shape's measurement is cached with its host and date
+// and reused on later runs (--retime measures again); `provenance` collects them.
+double mean_extraction_seconds(ExperimentContext& context, const Manifest& dataset,
+                               const DescriptorSpec& spec, const TimingOptions& timing,
+                               const std::string& label, TimingProvenance* provenance = nullptr);
+// The timing table's header comment (hosts, threads, dates of the measurements; the same text for a
+// cold run and a warm rerun that reuses them) and the run-record entry `timing_provenance`.
+void add_timing_provenance(ExperimentContext& context, ExperimentOutput& output,
+                           const TimingProvenance& provenance);
 
 // Frozen-codebook robustness (paper, "Robustness protocol"): the encoder (codebook + PCA) fitted on
 // the clean shapes is applied unchanged to the perturbed shapes; drop = clean mAP − perturbed mAP.
@@ -128,6 +145,20 @@ MeanSpread mean_spread(const std::vector<double>& values);
 
 // CSAS settings (`lambda`, `train_fraction`, `seed`; defaults of CsasOptions), validated.
 CsasOptions read_csas_options(const ConfigNode& node);
+
+// --- Cached diagnostics: the same results as the direct calls, as cache entries keyed by the
+// content hashes of their inputs and every option, so a rerun fits nothing. ---
+
+// csas(source, target, correspondence, options) (stage "csas").
+CsasResult cached_csas(Workspace& workspace, const Mat& source, const Mat& target,
+                       const std::vector<int>& correspondence, const CsasOptions& options);
+std::string csas_key(const Mat& source, const Mat& target, const std::vector<int>& correspondence,
+                     const CsasOptions& options);
+// side_classifier(descriptors, labels, options) (stage "side-classifier").
+SideResult cached_side_classifier(Workspace& workspace, const std::vector<Mat>& descriptors,
+                                  const std::vector<std::vector<int>>& labels, const SideOptions& options);
+std::string side_classifier_key(const std::vector<Mat>& descriptors,
+                                const std::vector<std::vector<int>>& labels, const SideOptions& options);
 
 // "not available: needs DINOv2 features (<path>)" → "not available: needs DINOv2 features": the
 // reason a table cell shows; the record keeps the full message with the file it looked for.

@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <mutex>
+#include <optional>
 #include <set>
 
 #include <fmt/format.h>
@@ -12,8 +14,60 @@
 #include "core/log.h"
 #include "core/parallel.h"
 #include "matching/zoomout.h"
+#include "repro/cache.h"
 
 namespace pr::experiments {
+
+namespace {
+constexpr int kFunctionalMapStageVersion = 1;  // bump when src/matching changes a fit or ZoomOut
+constexpr int kMapEvaluationStageVersion = 1;
+}  // namespace
+
+namespace {
+
+// The evaluators of the most recent pairs, shared by the matching tables of one process (they
+// score different maps on the same pairs): its heat-method distances are built once per pair.
+constexpr std::size_t kRecentEvaluators = 24;
+
+std::shared_ptr<const GeodesicErrorEvaluator> shared_evaluator(
+    const std::string& key, const std::function<GeodesicErrorEvaluator()>& make) {
+  static std::mutex mutex;
+  static std::vector<std::pair<std::string, std::shared_ptr<const GeodesicErrorEvaluator>>> recent;
+  {
+    std::lock_guard lock(mutex);
+    for (const auto& [k, evaluator] : recent)
+      if (k == key) return evaluator;
+  }
+  auto made = std::make_shared<const GeodesicErrorEvaluator>(make());
+  std::lock_guard lock(mutex);
+  recent.emplace_back(key, made);
+  if (recent.size() > kRecentEvaluators) recent.erase(recent.begin());
+  return made;
+}
+
+}  // namespace
+
+struct LazyEvaluator::State {
+  std::once_flag once;
+  std::string key;
+  std::function<GeodesicErrorEvaluator()> make;
+  std::shared_ptr<const GeodesicErrorEvaluator> evaluator;
+};
+
+LazyEvaluator::LazyEvaluator(std::string key, std::function<GeodesicErrorEvaluator()> make)
+    : state_(std::make_shared<State>()) {
+  state_->key = std::move(key);
+  state_->make = std::move(make);
+}
+
+const GeodesicErrorEvaluator& LazyEvaluator::get() const {
+  if (!state_) throw std::logic_error("LazyEvaluator: no evaluator was set up");
+  std::call_once(state_->once, [&] {
+    state_->evaluator = state_->key.empty() ? std::make_shared<const GeodesicErrorEvaluator>(state_->make())
+                                            : shared_evaluator(state_->key, state_->make);
+  });
+  return *state_->evaluator;
+}
 
 PairTruth pair_ground_truth(const Manifest& dataset, const ShapePair& pair, int source_vertices, int target_vertices) {
   const ShapeEntry& source = dataset.shapes[pair.source];
@@ -134,15 +188,43 @@ std::vector<PairData> load_pairs(Workspace& workspace, const Manifest& dataset, 
     data.source_spectrum = spectra.at(pairs[i].source);
     data.target_spectrum = spectra.at(pairs[i].target);
     data.truth = pair_ground_truth(dataset, pairs[i], data.source->mesh.num_vertices(), data.target->mesh.num_vertices());
-    data.evaluator = std::make_shared<const GeodesicErrorEvaluator>(data.source->mesh, data.truth.target_to_source,
-                                                                    protocol.evaluation);
+    data.cache = &workspace.cache();
+    data.source_spectrum_key =
+        workspace.spectrum_key(dataset, pairs[i].source, protocol.spectrum, protocol.mass);
+    data.target_spectrum_key =
+        workspace.spectrum_key(dataset, pairs[i].target, protocol.spectrum, protocol.mass);
+    const GeodesicErrorOptions& e = protocol.evaluation;
+    data.evaluation_key = cache_key("map-evaluation", kMapEvaluationStageVersion,
+                                    {{"samples", e.max_samples},
+                                     {"seed", e.seed},
+                                     {"hit_fraction", e.hit_fraction},
+                                     {"mode", to_string(e.mode)}},
+                                    {data.source->hash, ints_content_hash(data.truth.target_to_source)});
+    data.evaluator = LazyEvaluator(
+        data.evaluation_key,
+        [mesh = &data.source->mesh, truth = data.truth.target_to_source, options = protocol.evaluation] {
+          return GeodesicErrorEvaluator(*mesh, truth, options);
+        });
   });
   return loaded;
 }
 
+std::string map_evaluation_key(const PairData& pair, const std::vector<int>& target_to_source) {
+  return cache_key("map-evaluation", kMapEvaluationStageVersion, {},
+                   {pair.evaluation_key, ints_content_hash(target_to_source)});
+}
+
 MapQuality evaluate_map(const PairData& pair, const std::vector<int>& target_to_source) {
-  const GeodesicErrorResult result = pair.evaluator->evaluate(target_to_source);
-  return {result.mean_error, result.hit_rate};
+  const auto evaluate = [&] {
+    const GeodesicErrorResult result = pair.evaluator->evaluate(target_to_source);
+    Mat packed(2, 1);
+    packed << result.mean_error, result.hit_rate;
+    return packed;
+  };
+  const Mat quality =
+      pair.cache ? pair.cache->matrix("map-evaluation", map_evaluation_key(pair, target_to_source), evaluate)
+                 : evaluate();
+  return {quality(0, 0), quality(1, 0)};
 }
 
 Mat matching_descriptor(Workspace& workspace, const Manifest& dataset, std::size_t index, const DescriptorSpec& spec) {
@@ -150,8 +232,39 @@ Mat matching_descriptor(Workspace& workspace, const Manifest& dataset, std::size
                                     spec.family_name + " descriptor of " + dataset.shapes[index].id);
 }
 
-PyfmResult run_pyfm(const PairData& pair, const Mat& source_descriptor, const Mat& target_descriptor,
-                    const FmapProtocol& protocol, int k_fit) {
+MapQuality evaluate_nn_map(const PairData& pair, const Mat& source_descriptor, const Mat& target_descriptor) {
+  if (!pair.cache) return evaluate_map(pair, nn_descriptor_map(source_descriptor, target_descriptor));
+  const std::string key = cache_key(
+      "nn-map-evaluation", kMapEvaluationStageVersion, {},
+      {pair.evaluation_key, matrix_content_hash(source_descriptor), matrix_content_hash(target_descriptor)});
+  const Mat quality = pair.cache->matrix("nn-map-evaluation", key, [&] {
+    const MapQuality q = evaluate_map(pair, nn_descriptor_map(source_descriptor, target_descriptor));
+    Mat packed(2, 1);
+    packed << q.error, q.hit;
+    return packed;
+  });
+  return {quality(0, 0), quality(1, 0)};
+}
+
+std::string functional_map_key(const PairData& pair, const Mat& source_descriptor,
+                               const Mat& target_descriptor, const FmapProtocol& protocol, int k_fit) {
+  nlohmann::json config = to_json(protocol);
+  config.erase("evaluation");  // scoring the map is a separate stage
+  config["fit"]["k"] = k_fit;
+  const FunctionalMapOptions& fit = protocol.fit;
+  config["solver"] = {{"max_iterations", fit.max_iterations},
+                      {"function_tolerance", fit.function_tolerance},
+                      {"gradient_tolerance", fit.gradient_tolerance},
+                      {"lbfgs_rank", fit.lbfgs_rank}};
+  return cache_key("functional-map", kFunctionalMapStageVersion, config,
+                   {pair.source_spectrum_key, pair.target_spectrum_key,
+                    matrix_content_hash(source_descriptor), matrix_content_hash(target_descriptor)});
+}
+
+namespace {
+
+PyfmResult compute_pyfm(const PairData& pair, const Mat& source_descriptor, const Mat& target_descriptor,
+                        const FmapProtocol& protocol, int k_fit) {
   const auto start = std::chrono::steady_clock::now();
   FunctionalMapOptions fit = protocol.fit;
   fit.k_source = fit.k_target = k_fit;
@@ -169,6 +282,37 @@ PyfmResult run_pyfm(const PairData& pair, const Mat& source_descriptor, const Ma
         zoomout(C, *pair.source_spectrum, *pair.target_spectrum, pair.target->mass(protocol.mass), refine).point_map;
   }
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+}  // namespace
+
+PyfmResult run_pyfm(const PairData& pair, const Mat& source_descriptor, const Mat& target_descriptor,
+                    const FmapProtocol& protocol, int k_fit) {
+  if (!pair.cache) return compute_pyfm(pair, source_descriptor, target_descriptor, protocol, k_fit);
+  const std::string key = functional_map_key(pair, source_descriptor, target_descriptor, protocol, k_fit);
+  const std::string blob = pair.cache->blob("functional-map", key, [&] {
+    const PyfmResult fm = compute_pyfm(pair, source_descriptor, target_descriptor, protocol, k_fit);
+    Mat numbers(3, 1);
+    numbers << fm.fit.initial_energy, fm.fit.final_energy, fm.seconds;
+    return PayloadWriter()
+        .add(fm.point_map)
+        .add(numbers)
+        .add(nlohmann::json{
+            {"iterations", fm.fit.iterations}, {"converged", fm.fit.converged}, {"message", fm.fit.message}})
+        .bytes();
+  });
+  PayloadReader in(blob);
+  PyfmResult result;
+  result.point_map = in.ints();
+  const Mat numbers = in.matrix();
+  const nlohmann::json summary = in.json();
+  result.fit.initial_energy = numbers(0, 0);
+  result.fit.final_energy = numbers(1, 0);
+  result.seconds = numbers(2, 0);
+  result.fit.iterations = summary.at("iterations").get<int>();
+  result.fit.converged = summary.at("converged").get<bool>();
+  result.fit.message = summary.at("message").get<std::string>();
   return result;
 }
 

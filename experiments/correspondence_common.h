@@ -7,6 +7,7 @@
 // Direction (METHODS.md §11): in every pair "source" is pyFM's mesh1 and "target" its mesh2; point
 // maps are indexed by TARGET vertex and hold source vertices (pyFM p2p_21), errors are geodesic
 // distances on the source mesh divided by √(source area).
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -50,15 +51,34 @@ nlohmann::json to_json(const FmapProtocol& protocol);
 // Eigenpairs the pipeline needs at fit size k (ConfigError-free check; throws InvalidInputError).
 int required_eigenpairs(const FmapProtocol& protocol, int k_fit);
 
+// A GeodesicErrorEvaluator built on first use: its heat-method distances are needed only when an
+// evaluation is not in the cache. Copies share one evaluator; get() is thread-safe. With a key
+// (the pair's evaluation key), evaluators of the same pair are shared within the process.
+class LazyEvaluator {
+ public:
+  LazyEvaluator() = default;
+  LazyEvaluator(std::string key, std::function<GeodesicErrorEvaluator()> make);
+  const GeodesicErrorEvaluator& get() const;
+  const GeodesicErrorEvaluator* operator->() const { return &get(); }
+
+ private:
+  struct State;
+  std::shared_ptr<State> state_;
+};
+
 // One loaded pair: geometry and spectra from the workspace (cached), ground truth, an evaluator
-// holding the heat-method distances from the sampled ground-truth vertices.
+// holding the heat-method distances from the sampled ground-truth vertices (built lazily), and the
+// keys under which its functional maps and evaluations are cached.
 struct PairData {
   ShapePair pair;
   const ShapeGeometry* source = nullptr;  // owned by the workspace
   const ShapeGeometry* target = nullptr;
   std::shared_ptr<const Spectrum> source_spectrum, target_spectrum;
   PairTruth truth;
-  std::shared_ptr<const GeodesicErrorEvaluator> evaluator;
+  LazyEvaluator evaluator;
+  Cache* cache = nullptr;  // the workspace's (null: nothing is cached)
+  std::string source_spectrum_key, target_spectrum_key;
+  std::string evaluation_key;  // source mesh + ground truth + evaluation options
 };
 // Loads every pair (parallel over pairs; spectra computed once per shape through the cache).
 std::vector<PairData> load_pairs(Workspace& workspace, const Manifest& dataset, const std::vector<ShapePair>& pairs,
@@ -68,7 +88,15 @@ struct MapQuality {
   double error = 0.0;  // mean geodesic error / √area
   double hit = 0.0;    // hit@hit_fraction of the geodesic diameter
 };
+// Cached (stage "map-evaluation", keyed by the pair's evaluation key and the map's content hash).
 MapQuality evaluate_map(const PairData& pair, const std::vector<int>& target_to_source);
+// evaluate_map(pair, nn_descriptor_map(source, target)), cached by the descriptors' content hashes
+// (stage "nn-map-evaluation"), so a rerun does not search nearest neighbours again.
+MapQuality evaluate_nn_map(const PairData& pair, const Mat& source_descriptor, const Mat& target_descriptor);
+// Cache keys of those two stages (tests check what they depend on).
+std::string functional_map_key(const PairData& pair, const Mat& source_descriptor,
+                               const Mat& target_descriptor, const FmapProtocol& protocol, int k_fit);
+std::string map_evaluation_key(const PairData& pair, const std::vector<int>& target_to_source);
 
 // The descriptor a matching table uses for one shape: the raw local descriptor with the spec's
 // per-shape normalisation (none or per_shape; fitted scopes throw InvalidInputError).
@@ -79,7 +107,9 @@ struct PyfmResult {
   FunctionalMapFitSummary fit;
   double seconds = 0.0;        // fit + ZoomOut wall time
 };
-// fit at k_fit (≤ the spectra) + ZoomOut to k_fit + iterations·step.
+// fit at k_fit (≤ the spectra) + ZoomOut to k_fit + iterations·step. Cached (stage
+// "functional-map", keyed by both spectra, the descriptors' content hashes and the protocol), with
+// the seconds measured when it was computed.
 PyfmResult run_pyfm(const PairData& pair, const Mat& source_descriptor, const Mat& target_descriptor,
                     const FmapProtocol& protocol, int k_fit);
 

@@ -92,7 +92,8 @@ ExperimentOutput run_tab_csas_extended(ExperimentContext& context) {
       {
         Progress progress("csas " + method.name + " " + column.name, pairs.size(), "pairs");
         parallel_for(pairs.size(), [&](std::size_t p) {
-          results[p] = csas(descriptors.at(pairs[p].source), descriptors.at(pairs[p].target), correspondences[p], options);
+          results[p] = cached_csas(context.workspace, descriptors.at(pairs[p].source),
+                                   descriptors.at(pairs[p].target), correspondences[p], options);
           progress.tick();
         });
       }

@@ -15,7 +15,7 @@ ExperimentOutput run_tab_efficiency(ExperimentContext& context) {
 
   ExperimentOutput output;
   describe_datasets(context, columns, output);
-  output.header_lines.push_back("runtimes measured on this machine; they vary between runs and machines");
+  TimingProvenance provenance;
   const nlohmann::json published = published_values(context);
 
   Table table;
@@ -36,12 +36,14 @@ ExperimentOutput run_tab_efficiency(ExperimentContext& context) {
     }
     const int count = static_cast<int>(spread_indices(column.manifest->shapes.size(), timing.shapes).size());
     for (const auto& method : methods) {
-      const double mean = mean_extraction_seconds(context, *column.manifest, method.spec, timing, method.name);
+      const double mean =
+          mean_extraction_seconds(context, *column.manifest, method.spec, timing, method.name, &provenance);
       row.cells.push_back(Cell::number(mean, timing.decimals));
       record_value(output, published, column, method.name, {{"seconds_per_shape", mean}, {"shapes_timed", count}});
     }
     table.rows.push_back(row);
   }
+  add_timing_provenance(context, output, provenance);
   output.table = std::move(table);
   return output;
 }

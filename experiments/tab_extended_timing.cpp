@@ -11,7 +11,7 @@ ExperimentOutput run_tab_extended_timing(ExperimentContext& context) {
   const auto methods = read_methods(context, config["methods"]);
   const TimingOptions timing = read_timing(config["timing"]);
   ExperimentOutput output = open_table_run(context, columns);
-  output.header_lines.push_back("runtimes measured on this machine; they vary between runs and machines");
+  TimingProvenance provenance;
   const nlohmann::json published = published_values(context);
 
   Table table = paper_table(context);
@@ -34,7 +34,8 @@ ExperimentOutput run_tab_extended_timing(ExperimentContext& context) {
         row.cells.push_back(Cell::text("n/a"));
         continue;
       }
-      const double seconds = mean_extraction_seconds(context, *column.manifest, method.spec, timing, method.name);
+      const double seconds =
+          mean_extraction_seconds(context, *column.manifest, method.spec, timing, method.name, &provenance);
       row.cells.push_back(Cell::number(seconds, timing.decimals));
       record_value(output, published, column, method.name,
                    {{"seconds_per_shape", seconds},
@@ -43,6 +44,7 @@ ExperimentOutput run_tab_extended_timing(ExperimentContext& context) {
     }
     table.rows.push_back(std::move(row));
   }
+  add_timing_provenance(context, output, provenance);
   output.table = std::move(table);
   return output;
 }

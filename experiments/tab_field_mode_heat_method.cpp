@@ -14,7 +14,7 @@ ExperimentOutput run_tab_field_mode_heat_method(ExperimentContext& context) {
   const auto aggregations = read_aggregations(config["aggregations"]);
   const TimingOptions timing = read_timing(config["timing"]);
   ExperimentOutput output = open_table_run(context, columns);
-  output.header_lines.push_back("runtimes measured on this machine; they vary between runs and machines");
+  TimingProvenance provenance;
   context.record.set("aggregations", to_json(aggregations));
   const nlohmann::json published = published_values(context);
 
@@ -29,7 +29,9 @@ ExperimentOutput run_tab_field_mode_heat_method(ExperimentContext& context) {
     for (const auto& variant : variants) {
       // One extraction serves every aggregation, so the runtime is measured once per variant.
       std::optional<double> seconds;
-      if (column.manifest) seconds = mean_extraction_seconds(context, *column.manifest, variant.spec, timing, variant.key);
+      if (column.manifest)
+        seconds = mean_extraction_seconds(context, *column.manifest, variant.spec, timing, variant.key,
+                                          &provenance);
       for (const auto& aggregation : aggregations) {
         Row row;
         row.rank_group = column.name + "/" + variant.key;
@@ -48,6 +50,7 @@ ExperimentOutput run_tab_field_mode_heat_method(ExperimentContext& context) {
       }
     }
   }
+  add_timing_provenance(context, output, provenance);
   output.table = std::move(table);
   return output;
 }

@@ -58,10 +58,10 @@ std::vector<Mat> concatenate_locals(const std::vector<std::vector<Mat>>& blocks,
   return out;
 }
 
-RetrievalScores shared_codebook_scores(const std::vector<Mat>& locals, const Manifest& dataset,
+// One codebook over the concatenated locals (cached by their content hashes).
+RetrievalScores shared_codebook_scores(Workspace& workspace, std::vector<Mat> locals, const Manifest& dataset,
                                        const AggregationProtocol& protocol) {
-  const FittedEncoder encoder = fit_encoder(locals, {}, protocol);
-  return evaluate_retrieval(cosine_distance_matrix(encoder.encode(locals)), dataset.label_indices());
+  return run_retrieval(workspace, dataset, local_set_of(std::move(locals)), protocol).scores;
 }
 
 }  // namespace
@@ -168,11 +168,14 @@ ExperimentOutput run_tab_followup_design_probes(ExperimentContext& context) {
     // (b) One shared codebook over the concatenated local descriptors.
     std::vector<std::vector<Mat>> blocks;
     for (const auto& m : spectral) blocks.push_back(context.workspace.local_descriptors(dataset, m.spec));
-    const double spectral_map = shared_codebook_scores(concatenate_locals(blocks, scaling), dataset, protocol).map;
+    const double spectral_map =
+        shared_codebook_scores(context.workspace, concatenate_locals(blocks, scaling), dataset, protocol).map;
     std::vector<std::vector<Mat>> with_added;
     for (const auto& m : added) with_added.push_back(context.workspace.local_descriptors(dataset, m.spec));
     with_added.insert(with_added.end(), blocks.begin(), blocks.end());
-    const double with_map = shared_codebook_scores(concatenate_locals(with_added, scaling), dataset, protocol).map;
+    const double with_map =
+        shared_codebook_scores(context.workspace, concatenate_locals(with_added, scaling), dataset, protocol)
+            .map;
     rows[1].cells.push_back(pair_cell(spectral_map, "spectral", with_map, "with " + added.front().name));
     effect.concat_change = with_map - spectral_map;
     record_value(output, published, column, "local_concatenation",

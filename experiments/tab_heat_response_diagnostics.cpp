@@ -38,12 +38,12 @@ ExperimentOutput run_tab_heat_response_diagnostics(ExperimentContext& context) {
         continue;
       }
       const Manifest& dataset = *column.manifest;
-      context.workspace.local_descriptors(dataset, system.spec);  // computes (or loads) and stores the details
+      const std::vector<nlohmann::json> all_details = context.workspace.all_dgm_details(dataset, system.spec);
       double sum_fraction = 0, max_fraction = 0;
       double min_response = std::numeric_limits<double>::infinity();
       double max_response = -std::numeric_limits<double>::infinity();
       for (std::size_t i = 0; i < dataset.shapes.size(); ++i) {
-        const nlohmann::json details = context.workspace.dgm_details(dataset, i, system.spec);
+        const nlohmann::json& details = all_details[i];
         double fraction = 0;
         const auto& stats = details.at("raw_response_stats");
         for (const auto& s : stats) {

@@ -21,7 +21,7 @@ ExperimentOutput run_tab_heat_steps(ExperimentContext& context) {
   const auto aggregations = read_aggregations(config["aggregations"]);
   const TimingOptions timing = read_timing(config["timing"]);
   ExperimentOutput output = open_table_run(context, columns);
-  output.header_lines.push_back("runtimes measured on this machine; they vary between runs and machines");
+  TimingProvenance provenance;
   context.record.set("aggregations", to_json(aggregations));
   const nlohmann::json published = published_values(context);
 
@@ -36,7 +36,8 @@ ExperimentOutput run_tab_heat_steps(ExperimentContext& context) {
     std::vector<std::optional<double>> seconds(variants.size());
     if (column.manifest)
       for (std::size_t v = 0; v < variants.size(); ++v)
-        seconds[v] = mean_extraction_seconds(context, *column.manifest, variants[v].spec, timing, "DGM steps " + variants[v].key);
+        seconds[v] = mean_extraction_seconds(context, *column.manifest, variants[v].spec, timing,
+                                             "DGM steps " + variants[v].key, &provenance);
     if (column.manifest) record_heat_resonance(context, column, [&] {
         std::vector<NamedMethod> methods;
         for (const auto& v : variants) methods.push_back({"steps " + v.key, v.spec});
@@ -62,6 +63,7 @@ ExperimentOutput run_tab_heat_steps(ExperimentContext& context) {
       }
     }
   }
+  add_timing_provenance(context, output, provenance);
   output.table = std::move(table);
   return output;
 }

@@ -7,11 +7,13 @@
 #include <algorithm>
 
 #include "common.h"
+#include "core/parallel.h"
 #include "core/rng.h"
 #include "descriptors/dgm.h"
 #include "diagnostics/ridge.h"
 #include "diagnostics/soft_voronoi.h"
 #include "experiments.h"
+#include "repro/cache.h"
 
 namespace pr::experiments {
 
@@ -74,25 +76,53 @@ ExperimentOutput run_tab_information_compression(ExperimentContext& context) {
     // Per scale: sampled sorted responses and their moments, and the soft-Voronoi means.
     std::vector<std::vector<Mat>> sorted(scales), moments(scales);
     std::vector<double> entropy(scales, 0.0), margin(scales, 0.0);
-    for (const std::size_t index : indices) {
-      const ShapeGeometry& g = context.workspace.geometry(dataset, index);
-      const DgmFields fields = compute_dgm_fields(g.mesh, g.L, g.mass(spec.mass), g.graph, spec.dgm);
-      Rng rng = Rng(seed).split(index);
-      const std::vector<int> order = random_permutation(g.mesh.num_vertices(), rng);
-      const int count = std::min(vertices, g.mesh.num_vertices());
-      for (std::size_t j = 0; j < scales; ++j) {
-        const Mat& phi = fields.fields[j];
-        Mat rows(count, phi.cols());
-        for (int r = 0; r < count; ++r) {
-          Vec values = phi.row(order[static_cast<std::size_t>(r)]).transpose();
-          std::sort(values.data(), values.data() + values.size());
-          rows.row(r) = values.transpose();
+    // Per shape (cached, keyed by the DGM descriptor's key and the sampling): the sampled rows of
+    // each scale, sorted, and the soft-Voronoi mean entropy and margin per scale.
+    std::vector<std::vector<Mat>> shape_rows(indices.size());
+    std::vector<Mat> shape_soft(indices.size());
+    parallel_for(indices.size(), [&](std::size_t s) {
+      const std::size_t index = indices[s];
+      const nlohmann::json sampling_config = {{"vertices", vertices},
+                                              {"seed", seed},
+                                              {"index", index},
+                                              {"temperature", temperature},
+                                              {"normalized_entropy", normalized}};
+      const std::string key = cache_key("compression-samples", 1, sampling_config,
+                                        {context.workspace.descriptor_key(dataset, index, spec)});
+      const std::string blob = context.workspace.cache().blob("compression-samples", key, [&] {
+        const ShapeGeometry& g = context.workspace.geometry(dataset, index);
+        const DgmFields fields = compute_dgm_fields(g.mesh, g.L, g.mass(spec.mass), g.graph, spec.dgm);
+        Rng rng = Rng(seed).split(index);
+        const std::vector<int> order = random_permutation(g.mesh.num_vertices(), rng);
+        const int count = std::min(vertices, g.mesh.num_vertices());
+        PayloadWriter out;
+        Mat soft_means(2, static_cast<Eigen::Index>(scales));
+        for (std::size_t j = 0; j < scales; ++j) {
+          const Mat& phi = fields.fields[j];
+          Mat rows(count, phi.cols());
+          for (int r = 0; r < count; ++r) {
+            Vec values = phi.row(order[static_cast<std::size_t>(r)]).transpose();
+            std::sort(values.data(), values.data() + values.size());
+            rows.row(r) = values.transpose();
+          }
+          out.add(rows);
+          const SoftVoronoiStats soft = soft_voronoi_stats(phi, temperature, normalized);
+          soft_means(0, static_cast<Eigen::Index>(j)) = soft.mean_entropy;
+          soft_means(1, static_cast<Eigen::Index>(j)) = soft.mean_margin;
         }
-        sorted[j].push_back(rows);
-        moments[j].push_back(seed_moments(rows, spec.dgm.moments));  // moments of the same k values
-        const SoftVoronoiStats soft = soft_voronoi_stats(phi, temperature, normalized);
-        entropy[j] += soft.mean_entropy / static_cast<double>(indices.size());
-        margin[j] += soft.mean_margin / static_cast<double>(indices.size());
+        return out.add(soft_means).bytes();
+      });
+      PayloadReader in(blob);
+      for (std::size_t j = 0; j < scales; ++j) shape_rows[s].push_back(in.matrix());
+      shape_soft[s] = in.matrix();
+    });
+    for (std::size_t s = 0; s < indices.size(); ++s) {  // index order: the sums do not depend on threads
+      for (std::size_t j = 0; j < scales; ++j) {
+        sorted[j].push_back(shape_rows[s][j]);
+        moments[j].push_back(
+            seed_moments(shape_rows[s][j], spec.dgm.moments));  // moments of the same k values
+        entropy[j] += shape_soft[s](0, static_cast<Eigen::Index>(j)) / static_cast<double>(indices.size());
+        margin[j] += shape_soft[s](1, static_cast<Eigen::Index>(j)) / static_cast<double>(indices.size());
       }
     }
     for (std::size_t j = 0; j < scales; ++j) {

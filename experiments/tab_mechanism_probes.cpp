@@ -37,9 +37,10 @@ const DatasetColumn* column_of_role(const std::vector<DatasetColumn>& columns, c
   return nullptr;
 }
 
-double encoder_map(const std::vector<Mat>& locals, const Manifest& dataset, const AggregationProtocol& protocol) {
-  const FittedEncoder encoder = fit_encoder(locals, {}, protocol);
-  return evaluate_retrieval(cosine_distance_matrix(encoder.encode(locals)), dataset.label_indices()).map;
+// The retrieval protocol on descriptors computed here (cached by their content hashes).
+double encoder_map(Workspace& workspace, const std::vector<Mat>& locals, const Manifest& dataset,
+                   const AggregationProtocol& protocol) {
+  return run_retrieval(workspace, dataset, local_set_of(locals), protocol).scores.map;
 }
 
 // Meshes as one matrix for the cache: row 0 = (#V, #F, 0), then V, then F (as doubles).
@@ -213,7 +214,7 @@ ExperimentOutput run_tab_mechanism_probes(ExperimentContext& context) {
     for (const DatasetColumn* column : available) {
       const Manifest& dataset = *column->manifest;
       const auto map_of = [&](const DescriptorSpec& spec, const AggregationProtocol& p) {
-        return encoder_map(context.workspace.local_descriptors(dataset, spec), dataset, p);
+        return run_retrieval(context.workspace, dataset, spec, p).scores.map;
       };
       const double clean = run_retrieval(context.workspace, dataset, heat_method, protocol).scores.map;
       const double clean_pooled = map_of(heat_method, pooled);
@@ -309,7 +310,7 @@ ExperimentOutput run_tab_mechanism_probes(ExperimentContext& context) {
           locals[s] = normalize_shape_descriptor(context.workspace.raw_local_descriptor(dataset, shapes[s], spec),
                                                  spec.normalization, "symmetry seed curve");
         });
-        return side_classifier(locals, labels, side_options).balanced_accuracy_mean;
+        return cached_side_classifier(context.workspace, locals, labels, side_options).balanced_accuracy_mean;
       };
       const std::vector<std::pair<std::string, SeedMode>> modes = {{"euclidean_deterministic", SeedMode::euclidean_deterministic},
                                                                     {"euclidean_random", SeedMode::euclidean_random},
@@ -380,10 +381,10 @@ ExperimentOutput run_tab_mechanism_probes(ExperimentContext& context) {
     double largest_correlation = 0;
     for (const DatasetColumn* column : available) {
       const Manifest& dataset = *column->manifest;
-      context.workspace.local_descriptors(dataset, implicit);  // computes (or loads) the stored details
+      const std::vector<nlohmann::json> all_details = context.workspace.all_dgm_details(dataset, implicit);
       double fraction = 0;
       for (std::size_t i = 0; i < dataset.shapes.size(); ++i) {
-        const nlohmann::json details = context.workspace.dgm_details(dataset, i, implicit);
+        const nlohmann::json& details = all_details[i];
         const nlohmann::json& stats = details.at("raw_response_stats");
         double shape_fraction = 0;
         for (const auto& s : stats) shape_fraction += s.at("negative_fraction").get<double>();
@@ -397,16 +398,26 @@ ExperimentOutput run_tab_mechanism_probes(ExperimentContext& context) {
       std::vector<std::vector<double>> correlation(names.size(), std::vector<double>(chosen.size()));
       parallel_for(chosen.size(), [&](std::size_t c) {
         const std::size_t index = chosen[c];
-        const ShapeGeometry& g = context.workspace.geometry(dataset, index);
-        const std::vector<int> seeds = context.workspace.dgm_details(dataset, index, implicit).at("seeds").get<std::vector<int>>();
-        const HeatResponseSolver solver(g.L, g.mass(implicit.mass), implicit.dgm.heat);
-        Vec negative = Vec::Zero(g.mesh.num_vertices());
-        for (int j = 0; j < solver.num_scales(); ++j)
-          negative += (solver.raw_responses(j, seeds).array() < 0).cast<double>().rowwise().sum().matrix();
-        negative /= static_cast<double>(seeds.size()) * solver.num_scales();
-        const VertexQuality quality = vertex_quality(g.mesh);
-        for (std::size_t p = 0; p < names.size(); ++p)
-          correlation[p][c] = pearson_correlation(negative, vertex_quality_column(quality, names[p]));
+        // Cached per shape: keyed by the descriptor whose seeds and heat system it re-solves.
+        const std::string key = cache_key("probe-negative-correlation", 1, {{"proxies", names}},
+                                          {context.workspace.descriptor_key(dataset, index, implicit)});
+        const Mat r = context.workspace.cache().matrix("probe-negative-correlation", key, [&] {
+          const ShapeGeometry& g = context.workspace.geometry(dataset, index);
+          const std::vector<int> seeds =
+              context.workspace.dgm_details(dataset, index, implicit).at("seeds").get<std::vector<int>>();
+          const HeatResponseSolver solver(g.L, g.mass(implicit.mass), implicit.dgm.heat);
+          Vec negative = Vec::Zero(g.mesh.num_vertices());
+          for (int j = 0; j < solver.num_scales(); ++j)
+            negative += (solver.raw_responses(j, seeds).array() < 0).cast<double>().rowwise().sum().matrix();
+          negative /= static_cast<double>(seeds.size()) * solver.num_scales();
+          const VertexQuality quality = vertex_quality(g.mesh);
+          Mat out(static_cast<Eigen::Index>(names.size()), 1);
+          for (std::size_t p = 0; p < names.size(); ++p)
+            out(static_cast<Eigen::Index>(p), 0) =
+                pearson_correlation(negative, vertex_quality_column(quality, names[p]));
+          return out;
+        });
+        for (std::size_t p = 0; p < names.size(); ++p) correlation[p][c] = r(static_cast<Eigen::Index>(p), 0);
       });
       nlohmann::json reproduced = {{"negative_fraction", fraction}, {"correlation_shapes", chosen.size()}};
       std::string shown;
@@ -452,9 +463,14 @@ ExperimentOutput run_tab_mechanism_probes(ExperimentContext& context) {
       vertex_ratio /= static_cast<double>(meshes.size());
       std::set<std::string> clean_topologies;
       for (std::size_t i = 0; i < meshes.size(); ++i) clean_topologies.insert(topology_hash(context.workspace.geometry(dataset, i).mesh));
-      const double implicit_map = encoder_map(mesh_local_descriptors(context.workspace, meshes, implicit, "decimated implicit DGM"), dataset, protocol);
-      const double heat_method_map =
-          encoder_map(mesh_local_descriptors(context.workspace, meshes, heat_method, "decimated heat-method DGM"), dataset, protocol);
+      const double implicit_map =
+          encoder_map(context.workspace,
+                      mesh_local_descriptors(context.workspace, meshes, implicit, "decimated implicit DGM"),
+                      dataset, protocol);
+      const double heat_method_map = encoder_map(
+          context.workspace,
+          mesh_local_descriptors(context.workspace, meshes, heat_method, "decimated heat-method DGM"),
+          dataset, protocol);
       record_value(output, published, *column, "decimated",
                    {{"implicit_dgm", implicit_map}, {"heat_method", heat_method_map},
                     {"topology_hashes", topologies.size()}, {"clean_topology_hashes", clean_topologies.size()},

@@ -59,7 +59,7 @@ ExperimentOutput run_tab_pyfm_bandwidth(ExperimentContext& context) {
     parallel_for(pairs.size(), [&](std::size_t i) {
       source_desc[i] = matching_descriptor(context.workspace, dataset, pairs[i].source, spec);
       target_desc[i] = matching_descriptor(context.workspace, dataset, pairs[i].target, spec);
-      const MapQuality nn = evaluate_map(data[i], nn_descriptor_map(source_desc[i], target_desc[i]));
+      const MapQuality nn = evaluate_nn_map(data[i], source_desc[i], target_desc[i]);
       nn_error[i] = nn.error;
       nn_hit[i] = nn.hit;
     });
@@ -75,10 +75,11 @@ ExperimentOutput run_tab_pyfm_bandwidth(ExperimentContext& context) {
         const PairData& pair = data[i];
         const Mat low_s = spectral_lowpass(*pair.source_spectrum, pair.source->mass(protocol.mass), source_desc[i], k);
         const Mat low_t = spectral_lowpass(*pair.target_spectrum, pair.target->mass(protocol.mass), target_desc[i], k);
-        const MapQuality spectral = evaluate_map(pair, nn_descriptor_map(low_s, low_t));
+        const MapQuality spectral = evaluate_nn_map(pair, low_s, low_t);
         spec_error[i] = spectral.error;
         spec_hit[i] = spectral.hit;
-        spec_csas[i] = csas(low_s, low_t, pair.truth.source_to_target, csas_options).csas_r2;
+        spec_csas[i] =
+            cached_csas(context.workspace, low_s, low_t, pair.truth.source_to_target, csas_options).csas_r2;
         // pyFM receives the descriptors as they are: its descriptor term projects them onto the k
         // modes anyway (A = Φᵀ M D); the commutativity operators use the full functions.
         const PyfmResult fm = run_pyfm(pair, source_desc[i], target_desc[i], protocol, k);

@@ -47,7 +47,7 @@ ExperimentOutput run_tab_pyfm_correspondence(ExperimentContext& context) {
       parallel_for(pairs.size(), [&](std::size_t i) {
         const Mat source = matching_descriptor(context.workspace, dataset, pairs[i].source, method.spec);
         const Mat target = matching_descriptor(context.workspace, dataset, pairs[i].target, method.spec);
-        const MapQuality nn = evaluate_map(data[i], nn_descriptor_map(source, target));
+        const MapQuality nn = evaluate_nn_map(data[i], source, target);
         const PyfmResult fm = run_pyfm(data[i], source, target, protocol, protocol.fit.k_source);
         const MapQuality refined = evaluate_map(data[i], fm.point_map);
         nn_error[i] = nn.error;

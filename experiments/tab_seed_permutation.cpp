@@ -3,6 +3,7 @@
 // to the original order"). Per shape: renumber the vertices, recompute the local descriptor from
 // scratch, align it back, and compare it and its global code with the original ones.
 #include <cmath>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -11,6 +12,7 @@
 #include "core/progress.h"
 #include "core/rng.h"
 #include "experiments.h"
+#include "repro/cache.h"
 
 namespace pr::experiments {
 
@@ -104,40 +106,65 @@ ExperimentOutput run_tab_seed_permutation(ExperimentContext& context) {
       // is fitted once on the original dataset and applied unchanged to the permuted shape, so only
       // the locals differ; plain pooling needs no fit, hence only the checked shapes' descriptors.
       const bool fitted = protocol.kind == AggregationKind::vlad || protocol.pca_dimensions > 0;
-      std::vector<Mat> locals(dataset.shapes.size());
+      const LocalSet set = local_set(context.workspace, dataset, spec);
       FittedEncoder encoder;
       encoder.protocol = protocol;
+      std::vector<std::string> encoder_keys;
       if (fitted) {
-        locals = context.workspace.local_descriptors(dataset, spec);
-        encoder = run_retrieval(context.workspace, dataset, spec, protocol).encoder;
-      } else {
-        parallel_for(indices.size(), [&](std::size_t j) {
-          locals[indices[j]] = normalize_shape_descriptor(context.workspace.raw_local_descriptor(dataset, indices[j], spec),
-                                                        spec.normalization, dataset.name);
-        });
+        encoder = run_retrieval(context.workspace, dataset, set, protocol).encoder;
+        const RetrievalKeys keys = retrieval_keys(set.keys, dataset.label_indices(), protocol);
+        encoder_keys = {keys.codebook, keys.projection};
       }
+      // The reference locals are loaded only if some shape's check is not cached.
+      std::once_flag locals_once;
+      std::vector<Mat> locals(dataset.shapes.size());
+      const auto load_locals = [&] {
+        if (fitted) {
+          locals = set.load();
+        } else {
+          parallel_for(indices.size(), [&](std::size_t j) {
+            locals[indices[j]] =
+                normalize_shape_descriptor(context.workspace.raw_local_descriptor(dataset, indices[j], spec),
+                                           spec.normalization, dataset.name);
+          });
+        }
+      };
       std::vector<ShapeCheck> checks(indices.size());
       {
         Progress progress("permuted DGM " + modes[m] + " " + dataset.name, indices.size(), "shapes");
         parallel_for(indices.size(), [&](std::size_t j) {
           const std::size_t index = indices[j];
-          const ShapeGeometry& original = context.workspace.geometry(dataset, index);
-          // One stream per shape index: the permutation does not depend on which shapes are checked.
-          Rng rng = Rng(static_cast<std::uint64_t>(permutation_seed)).split(index);
-          const std::vector<int> perm = random_permutation(original.mesh.num_vertices(), rng);
-          const ShapeGeometry permuted = make_geometry(renumber_vertices(original.mesh, perm));
-          const Mat permuted_local =
-              normalize_shape_descriptor(compute_local_descriptor(permuted, spec, nullptr), spec.normalization, dataset.name);
-          Mat aligned(permuted_local.rows(), permuted_local.cols());
-          for (std::size_t i = 0; i < perm.size(); ++i)
-            aligned.row(perm[i]) = permuted_local.row(static_cast<Eigen::Index>(i));
-          const Mat& reference = locals[index];
-          const double reference_norm = reference.norm();
-          checks[j].local_relative_l2 = reference_norm > 0 ? (aligned - reference).norm() / reference_norm : (aligned - reference).norm();
-          // The global code of the permuted mesh as a pipeline would compute it (its own vertex
-          // order; pooling and VLAD are sums over vertices, so alignment only changes rounding).
-          const Mat codes = encoder.encode({reference, permuted_local});
-          checks[j].global_cosine = cosine(codes.row(0).transpose(), codes.row(1).transpose());
+          std::vector<std::string> upstream = {set.keys[index]};
+          upstream.insert(upstream.end(), encoder_keys.begin(), encoder_keys.end());
+          const std::string key = cache_key(
+              "permutation-check", 1,
+              {{"permutation_seed", permutation_seed}, {"index", index}, {"aggregation", to_json(protocol)}},
+              upstream);
+          const Mat check = context.workspace.cache().matrix("permutation-check", key, [&] {
+            std::call_once(locals_once, load_locals);
+            const ShapeGeometry& original = context.workspace.geometry(dataset, index);
+            // One stream per shape index: the permutation does not depend on which shapes are checked.
+            Rng rng = Rng(static_cast<std::uint64_t>(permutation_seed)).split(index);
+            const std::vector<int> perm = random_permutation(original.mesh.num_vertices(), rng);
+            const ShapeGeometry permuted = make_geometry(renumber_vertices(original.mesh, perm));
+            const Mat permuted_local = normalize_shape_descriptor(
+                compute_local_descriptor(permuted, spec, nullptr), spec.normalization, dataset.name);
+            Mat aligned(permuted_local.rows(), permuted_local.cols());
+            for (std::size_t i = 0; i < perm.size(); ++i)
+              aligned.row(perm[i]) = permuted_local.row(static_cast<Eigen::Index>(i));
+            const Mat& reference = locals[index];
+            const double reference_norm = reference.norm();
+            Mat result(2, 1);
+            result(1, 0) = reference_norm > 0 ? (aligned - reference).norm() / reference_norm
+                                              : (aligned - reference).norm();
+            // The global code of the permuted mesh as a pipeline would compute it (its own vertex
+            // order; pooling and VLAD are sums over vertices, so alignment only changes rounding).
+            const Mat codes = encoder.encode({reference, permuted_local});
+            result(0, 0) = cosine(codes.row(0).transpose(), codes.row(1).transpose());
+            return result;
+          });
+          checks[j].global_cosine = check(0, 0);
+          checks[j].local_relative_l2 = check(1, 0);
           progress.tick();
         });
       }

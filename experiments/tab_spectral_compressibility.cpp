@@ -13,6 +13,7 @@
 #include "core/progress.h"
 #include "diagnostics/compressibility.h"
 #include "experiments.h"
+#include "repro/cache.h"
 
 namespace pr::experiments {
 
@@ -82,11 +83,42 @@ ExperimentOutput run_tab_spectral_compressibility(ExperimentContext& context) {
         Progress progress("compressibility " + method.name + " " + column.name, chosen.size(), "shapes");
         parallel_for(chosen.size(), [&](std::size_t s) {
           const std::size_t index = chosen[s];
-          const Mat raw = context.workspace.raw_local_descriptor(*column.manifest, index, spec);
-          const Mat descriptor = stage == "raw" ? raw : normalize_shape_descriptor(raw, spec.normalization, method.name);
-          const ShapeGeometry& geometry = context.workspace.geometry(*column.manifest, index);
-          const auto spectrum = context.workspace.spectrum(*column.manifest, index, spectrum_options, mass_type);
-          results[s] = spectral_compressibility(descriptor, *spectrum, geometry.L, geometry.mass(mass_type), ks);
+          // Cached per shape, keyed by the descriptor and the spectrum it is measured against.
+          const std::string key = cache_key(
+              "compressibility", 1,
+              {{"ks", ks}, {"descriptor_stage", stage}, {"normalization", to_string(spec.normalization)}},
+              {context.workspace.descriptor_key(*column.manifest, index, spec),
+               context.workspace.spectrum_key(*column.manifest, index, spectrum_options, mass_type)});
+          const std::string blob = context.workspace.cache().blob("compressibility", key, [&] {
+            const Mat raw = context.workspace.raw_local_descriptor(*column.manifest, index, spec);
+            const Mat descriptor =
+                stage == "raw" ? raw : normalize_shape_descriptor(raw, spec.normalization, method.name);
+            const ShapeGeometry& geometry = context.workspace.geometry(*column.manifest, index);
+            const auto spectrum =
+                context.workspace.spectrum(*column.manifest, index, spectrum_options, mass_type);
+            const CompressibilityResult r =
+                spectral_compressibility(descriptor, *spectrum, geometry.L, geometry.mass(mass_type), ks);
+            Mat roughness(1, 1);
+            roughness(0, 0) = r.roughness;
+            return PayloadWriter()
+                .add(r.ks)
+                .add(Mat(r.energy_fraction))
+                .add(r.channel_energy)
+                .add(roughness)
+                .add(Mat(r.channel_roughness))
+                .add(r.channels)
+                .bytes();
+          });
+          PayloadReader in(blob);
+          CompressibilityResult& r = results[s];
+          r.ks = in.ints();
+          const Mat energy = in.matrix();
+          r.energy_fraction = energy.size() ? Vec(energy.col(0)) : Vec();
+          r.channel_energy = in.matrix();
+          r.roughness = in.matrix()(0, 0);
+          const Mat rough = in.matrix();
+          r.channel_roughness = rough.size() ? Vec(rough.col(0)) : Vec();
+          r.channels = in.ints();
           progress.tick();
         });
       }

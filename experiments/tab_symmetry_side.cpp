@@ -109,7 +109,7 @@ ExperimentOutput run_tab_symmetry_side(ExperimentContext& context) {
       }
       std::vector<Mat> descriptors;
       for (const std::size_t index : chosen) descriptors.push_back(computed.by_shape.at(index));
-      const SideResult result = side_classifier(descriptors, labels, options);
+      const SideResult result = cached_side_classifier(context.workspace, descriptors, labels, options);
       row.cells.push_back(Cell::text(std::to_string(chosen.size())));
       row.cells.push_back(mean_std_cell(result.balanced_accuracy_mean, result.balanced_accuracy_std));
       row.cells.push_back(mean_std_cell(result.auc_mean, result.auc_std));

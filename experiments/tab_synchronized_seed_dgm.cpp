@@ -120,8 +120,10 @@ ExperimentOutput run_tab_synchronized_seed_dgm(ExperimentContext& context) {
           int shared = 0;
           for (const int t : target_seeds) shared += mapped_set.count(t) > 0 ? 1 : 0;
           overlap[i] = static_cast<double>(shared) / static_cast<double>(target_seeds.size());
-          alignment[i] = csas(source, target, pair.truth.source_to_target, csas_options).csas_r2;
-          nn_error[i] = evaluate_map(pair, nn_descriptor_map(source, target)).error;
+          alignment[i] =
+              cached_csas(context.workspace, source, target, pair.truth.source_to_target, csas_options)
+                  .csas_r2;
+          nn_error[i] = evaluate_nn_map(pair, source, target).error;
           const MapQuality refined = evaluate_map(pair, run_pyfm(pair, source, target, protocol, protocol.fit.k_source).point_map);
           fm_error[i] = refined.error;
           fm_hit[i] = refined.hit;

@@ -49,6 +49,7 @@ RunOptions run_options(const GlobalOptions& global) {
   options.workspace.data_root = global.data_root;
   options.workspace.cache_root = global.cache_dir;
   options.workspace.use_cache = !global.no_cache;
+  options.workspace.retime = global.retime;
   options.output_dir = global.output_dir;
   options.experiments_dir = default_experiments_dir();
   options.workspace.shard_index = global.shard_index;

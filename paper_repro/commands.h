@@ -20,6 +20,7 @@ struct GlobalOptions {
   int threads = 0;
   bool quiet = false;
   bool no_cache = false;
+  bool retime = false;  // measure the timing tables' runtimes again instead of reusing the cached ones
   std::string synthetic_size = "default";  // built-in benchmark preset: default | small (tests)
   // --shard i/n on table/figure/all: fill the shared cache with shard i's extractions, keep no outputs.
   int shard_index = 0;

@@ -152,86 +152,169 @@ void open_datasets(ExperimentContext& context, std::vector<DatasetColumn>& colum
 
 namespace {
 
-constexpr int kEncoderStageVersion = 1;
+// Bump when the payload or the arithmetic of a stage changes.
+constexpr int kLocalSetVersion = 1;
+constexpr int kCodebookStageVersion = 1;
+constexpr int kProjectionStageVersion = 1;
+constexpr int kRetrievalStageVersion = 1;
 
-void append_matrix(std::string& out, const Mat& m) {
-  const std::string bytes = serialize_matrix(m);
-  const std::uint64_t size = bytes.size();
-  out.append(reinterpret_cast<const char*>(&size), sizeof(size));
-  out += bytes;
+Vec column_or_empty(const Mat& m) { return m.size() == 0 ? Vec() : Vec(m.col(0)); }
+
+std::string serialize_pca(const PcaModel& pca) {
+  return PayloadWriter().add(Mat(pca.mean)).add(pca.components).add(Mat(pca.variances)).bytes();
 }
 
-Mat take_matrix(const std::string& in, std::size_t& at) {
-  std::uint64_t size = 0;
-  if (at + sizeof(size) > in.size()) throw std::runtime_error("encoder blob truncated");
-  std::memcpy(&size, in.data() + at, sizeof(size));
-  at += sizeof(size);
-  if (at + size > in.size()) throw std::runtime_error("encoder blob truncated");
-  Mat m = deserialize_matrix(in.substr(at, size));
-  at += size;
-  return m;
+PcaModel deserialize_pca(const std::string& blob, bool whiten) {
+  PayloadReader in(blob);
+  PcaModel pca;
+  pca.mean = column_or_empty(in.matrix());
+  pca.components = in.matrix();
+  pca.variances = column_or_empty(in.matrix());
+  pca.whiten = whiten;
+  return pca;
 }
 
-// Fitted codebook + projection as one cache blob: [centroids][pca mean][pca components][pca variances].
-std::string serialize_encoder(const FittedEncoder& e) {
-  std::string out;
-  append_matrix(out, e.codebook ? e.codebook->centroids : Mat());
-  append_matrix(out, e.pca ? Mat(e.pca->mean) : Mat());
-  append_matrix(out, e.pca ? e.pca->components : Mat());
-  append_matrix(out, e.pca ? Mat(e.pca->variances) : Mat());
-  return out;
+// Codes, (map, top1) and the per-query average precisions (NaN for a query without relevant shapes).
+std::string serialize_retrieval(const Mat& codes, const RetrievalScores& scores) {
+  Mat summary(2, 1);
+  summary << scores.map, scores.top1;
+  const Mat precision = Eigen::Map<const Vec>(scores.average_precision.data(),
+                                              static_cast<Eigen::Index>(scores.average_precision.size()));
+  return PayloadWriter().add(codes).add(summary).add(precision).bytes();
 }
 
-FittedEncoder deserialize_encoder(const std::string& blob, const AggregationProtocol& protocol) {
-  FittedEncoder e;
-  e.protocol = protocol;
-  std::size_t at = 0;
-  const Mat centroids = take_matrix(blob, at);
-  const Mat mean = take_matrix(blob, at), components = take_matrix(blob, at), variances = take_matrix(blob, at);
-  if (protocol.kind == AggregationKind::vlad) {
-    e.codebook = KMeansModel{};
-    e.codebook->centroids = centroids;
-  }
-  if (protocol.pca_dimensions > 0) {
-    e.pca = PcaModel{};
-    e.pca->mean = mean.col(0);
-    e.pca->components = components;
-    e.pca->variances = variances.col(0);
-    e.pca->whiten = protocol.pca_whiten;
-  }
-  return e;
+void deserialize_retrieval(const std::string& blob, RetrievalRun& run) {
+  PayloadReader in(blob);
+  run.codes = in.matrix();
+  const Mat summary = in.matrix();
+  const Mat precision = in.matrix();
+  if (summary.size() != 2) throw std::runtime_error("retrieval entry: bad score summary");
+  run.scores.map = summary(0, 0);
+  run.scores.top1 = summary(1, 0);
+  run.scores.average_precision.assign(precision.data(), precision.data() + precision.size());
+}
+
+bool fitted_scope(NormalizationScope scope) {
+  return scope != NormalizationScope::none && scope != NormalizationScope::per_shape;
+}
+
+nlohmann::json kmeans_json(const AggregationProtocol& p) {
+  return {{"clusters", p.kmeans.clusters},
+          {"seed", p.kmeans.seed},
+          {"max_iterations", p.kmeans.max_iterations},
+          {"tolerance", p.kmeans.tolerance},
+          {"restarts", p.kmeans.restarts},
+          {"samples_per_shape", p.samples_per_shape},
+          {"sample_seed", p.sample_seed}};
+}
+
+nlohmann::json code_json(const AggregationProtocol& p) {
+  nlohmann::json j = {{"kind", to_string(p.kind)}};
+  if (p.kind == AggregationKind::vlad)
+    j["vlad"] = {
+        {"signed_sqrt", p.vlad.signed_sqrt}, {"intra_l2", p.vlad.intra_l2}, {"global_l2", p.vlad.global_l2}};
+  return j;
 }
 
 }  // namespace
 
-RetrievalRun run_retrieval(Workspace& workspace, const Manifest& dataset, const DescriptorSpec& spec,
+LocalSet local_set(Workspace& workspace, const Manifest& dataset, const DescriptorSpec& spec,
+                   const std::vector<int>& fit) {
+  const std::vector<std::string> raw = workspace.descriptor_keys(dataset, spec);
+  LocalSet set;
+  const bool fitted = fitted_scope(spec.normalization);
+  const nlohmann::json config = {{"normalization", to_string(spec.normalization)},
+                                 {"fit", fitted ? fit : std::vector<int>{}}};
+  for (const std::string& key : raw) {
+    std::vector<std::string> upstream = {key};
+    if (fitted) upstream.insert(upstream.end(), raw.begin(), raw.end());  // statistics of the fitting shapes
+    set.keys.push_back(cache_key("local-descriptor", kLocalSetVersion, config, upstream));
+  }
+  set.load = [&workspace, &dataset, spec, fit] { return workspace.local_descriptors(dataset, spec, fit); };
+  return set;
+}
+
+LocalSet local_set_of(std::vector<Mat> locals) {
+  LocalSet set;
+  for (const Mat& local : locals) set.keys.push_back(matrix_content_hash(local));
+  auto shared = std::make_shared<std::vector<Mat>>(std::move(locals));
+  set.load = [shared] { return *shared; };
+  return set;
+}
+
+RetrievalKeys retrieval_keys(const std::vector<std::string>& local_keys, const std::vector<int>& labels,
+                             const AggregationProtocol& protocol, const std::vector<int>& fit) {
+  std::vector<std::string> fit_keys;
+  if (fit.empty())
+    fit_keys = local_keys;
+  else
+    for (int i : fit) fit_keys.push_back(local_keys.at(static_cast<std::size_t>(i)));
+  RetrievalKeys keys;
+  std::vector<std::string> code_upstream;  // what a shape's code depends on besides its own descriptor
+  if (protocol.kind == AggregationKind::vlad) {
+    keys.codebook = cache_key("codebook", kCodebookStageVersion,
+                              {{"kmeans", kmeans_json(protocol)}, {"fit", fit}}, fit_keys);
+    code_upstream.push_back(keys.codebook);
+  }
+  if (protocol.pca_dimensions > 0) {
+    std::vector<std::string> upstream = code_upstream;
+    upstream.insert(upstream.end(), fit_keys.begin(), fit_keys.end());
+    keys.projection = cache_key("pca-basis", kProjectionStageVersion,
+                                {{"codes", code_json(protocol)},
+                                 {"dimensions", protocol.pca_dimensions},
+                                 {"whiten", protocol.pca_whiten},
+                                 {"fit", fit}},
+                                upstream);
+    code_upstream.push_back(keys.projection);
+  }
+  std::vector<std::string> upstream = code_upstream;
+  upstream.insert(upstream.end(), local_keys.begin(), local_keys.end());
+  keys.retrieval = cache_key(
+      "retrieval", kRetrievalStageVersion,
+      {{"codes", code_json(protocol)}, {"pca", protocol.pca_dimensions > 0}, {"labels", labels}}, upstream);
+  return keys;
+}
+
+RetrievalRun run_retrieval(Workspace& workspace, const Manifest& dataset, const LocalSet& set,
                            const AggregationProtocol& protocol, const std::vector<int>& fit) {
-  const std::vector<Mat> locals = workspace.local_descriptors(dataset, spec, fit);
+  std::shared_ptr<const std::vector<Mat>> loaded;
+  const auto locals = [&]() -> const std::vector<Mat>& {
+    if (!loaded) {
+      Sha256 identity;
+      for (const std::string& key : set.keys) identity.update(key);
+      loaded = workspace.recent_locals(identity.hex_digest(), set.load);
+    }
+    return *loaded;
+  };
   std::optional<StageTimer> timer;
   if (workspace.record()) timer.emplace(*workspace.record(), "aggregate+retrieval:" + to_string(protocol.kind));
-  // The fitted codebook + projection is a cache entry keyed by the fitting shapes' descriptor keys,
-  // the normalisation and the protocol, so re-runs and other tables with the same fit reuse it.
-  std::vector<std::string> upstream;
-  const std::size_t n = dataset.shapes.size();
-  if (fit.empty())
-    for (std::size_t i = 0; i < n; ++i) upstream.push_back(workspace.descriptor_key(dataset, i, spec));
-  else
-    for (int i : fit) upstream.push_back(workspace.descriptor_key(dataset, static_cast<std::size_t>(i), spec));
-  // Dataset-scope normalisations are fitted on the same shapes, so all shapes' keys matter then.
-  if (!fit.empty() && spec.normalization != NormalizationScope::none && spec.normalization != NormalizationScope::per_shape)
-    for (std::size_t i = 0; i < n; ++i) upstream.push_back(workspace.descriptor_key(dataset, i, spec));
-  const nlohmann::json config = {{"protocol", to_json(protocol)},
-                                 {"normalization", to_string(spec.normalization)},
-                                 {"fit", fit}};
-  const std::string key = cache_key("encoder", kEncoderStageVersion, config, upstream);
+  const std::vector<int> labels = dataset.label_indices();
+  const RetrievalKeys keys = retrieval_keys(set.keys, labels, protocol, fit);
+  Cache& cache = workspace.cache();
   RetrievalRun run;
-  const std::string blob = workspace.cache().blob("encoder", key, [&] {
-    return serialize_encoder(fit_encoder(locals, fit, protocol));
+  run.encoder.protocol = protocol;
+  if (!keys.codebook.empty()) {
+    run.encoder.codebook = KMeansModel{};
+    run.encoder.codebook->centroids = cache.matrix(
+        "codebook", keys.codebook, [&] { return fit_codebook(locals(), fit, protocol)->centroids; });
+  }
+  if (!keys.projection.empty()) {
+    const std::string blob = cache.blob("pca-basis", keys.projection, [&] {
+      return serialize_pca(*fit_projection(run.encoder, locals(), fit));
+    });
+    run.encoder.pca = deserialize_pca(blob, protocol.pca_whiten);
+  }
+  const std::string blob = cache.blob("retrieval", keys.retrieval, [&] {
+    const Mat codes = run.encoder.encode(locals());
+    return serialize_retrieval(codes, evaluate_retrieval(cosine_distance_matrix(codes), labels));
   });
-  run.encoder = deserialize_encoder(blob, protocol);
-  run.codes = run.encoder.encode(locals);
-  run.scores = evaluate_retrieval(cosine_distance_matrix(run.codes), dataset.label_indices());
+  deserialize_retrieval(blob, run);
   return run;
+}
+
+RetrievalRun run_retrieval(Workspace& workspace, const Manifest& dataset, const DescriptorSpec& spec,
+                           const AggregationProtocol& protocol, const std::vector<int>& fit) {
+  return run_retrieval(workspace, dataset, local_set(workspace, dataset, spec, fit), protocol, fit);
 }
 
 nlohmann::json heat_resonance_report(Workspace& workspace, const Manifest& dataset, const DescriptorSpec& spec) {
@@ -310,10 +393,22 @@ nlohmann::json published_values(ExperimentContext& context) {
 const std::vector<CascadeStage>& protocol_cascade() {
   static const std::vector<CascadeStage> stages = {
       {"field", {"field", "heat", "seeds"}, {}, "src/fields", {"descriptor-dgm", "dgm_details"}},
-      {"local descriptor", {"family", "moments"}, {}, "src/descriptors", {"spectrum", "eigenvalues", "descriptor-<family>"}},
+      {"local descriptor",
+       {"family", "moments"},
+       {},
+       "src/descriptors",
+       {"spectrum", "eigenvalues", "descriptor-<family>"}},
       {"normalisation", {"normalization"}, {}, "src/descriptors/normalization.h", {}},
-      {"aggregation", {}, {"kind", "normalization", "pca_dimensions"}, "src/aggregate", {"encoder"}},
-      {"codebook", {}, {"clusters", "seed", "restarts", "samples_per_shape", "sample_seed"}, "src/aggregate/kmeans.h", {"encoder"}},
+      {"aggregation",
+       {},
+       {"kind", "normalization", "pca_dimensions"},
+       "src/aggregate",
+       {"pca-basis", "retrieval"}},
+      {"codebook",
+       {},
+       {"clusters", "seed", "restarts", "samples_per_shape", "sample_seed"},
+       "src/aggregate/kmeans.h",
+       {"codebook"}},
       {"metric", {}, {}, "src/retrieval", {}},
       {"solver interface", {}, {}, "src/matching", {}},
   };

@@ -2,6 +2,7 @@
 // Building blocks shared by the experiment modules: descriptor and aggregation specs from YAML,
 // dataset columns (with the synthetic/absent distinction), and the retrieval protocol
 // local descriptors → encoder fit → global codes → cosine distances → mAP / top-1.
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -46,6 +47,33 @@ struct RetrievalRun {
 };
 RetrievalRun run_retrieval(Workspace& workspace, const Manifest& dataset, const DescriptorSpec& spec,
                            const AggregationProtocol& protocol, const std::vector<int>& fit = {});
+
+// The local descriptors of a dataset's shapes as the retrieval stages see them: one content key per
+// shape (everything that shape's descriptor depends on, normalisation included) and a loader. The
+// codebook, the PCA basis and the codes + scores are cache entries keyed by these keys, so a warm
+// run never loads the descriptors.
+struct LocalSet {
+  std::vector<std::string> keys;
+  std::function<std::vector<Mat>()> load;
+};
+// A spec's normalised descriptors (Workspace::local_descriptors); the keys add the normalisation
+// (and, for the dataset-fitted scopes, every shape's descriptor key and the fitting shapes).
+LocalSet local_set(Workspace& workspace, const Manifest& dataset, const DescriptorSpec& spec,
+                   const std::vector<int>& fit = {});
+// Descriptors computed by a table itself: keyed by their content hashes.
+LocalSet local_set_of(std::vector<Mat> locals);
+// The retrieval protocol on any such set: codebook (stage "codebook"), projection ("pca-basis") and
+// codes + scores ("retrieval") are cached separately, so a PCA sweep refits only the projection.
+RetrievalRun run_retrieval(Workspace& workspace, const Manifest& dataset, const LocalSet& locals,
+                           const AggregationProtocol& protocol, const std::vector<int>& fit = {});
+// Cache keys of those three stages (tests check what they depend on).
+struct RetrievalKeys {
+  std::string codebook;    // empty for pooling
+  std::string projection;  // empty without PCA
+  std::string retrieval;
+};
+RetrievalKeys retrieval_keys(const std::vector<std::string>& local_keys, const std::vector<int>& labels,
+                             const AggregationProtocol& protocol, const std::vector<int>& fit = {});
 
 // METHODS.md §12: for each DGM scale t, the distance of 1/t to the nearest generalised eigenvalue
 // of (L, M) over the dataset's shapes (min / median / max, absolute and relative to 1/t). The

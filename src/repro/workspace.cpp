@@ -1,7 +1,11 @@
 #include "repro/workspace.h"
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <array>
 #include <chrono>
+#include <ctime>
 #include <optional>
 
 #include "core/errors.h"
@@ -21,6 +25,8 @@ namespace {
 
 constexpr int kSpectrumStageVersion = 1;
 constexpr int kPerturbedMeshStageVersion = 1;  // bump when src/perturb changes its output
+constexpr int kExtractionTimingStageVersion = 1;
+constexpr std::size_t kRecentLocalsBytes = std::size_t{512} << 20;  // keeps peak memory well under 2 GiB
 
 // A mesh as one matrix for the cache: row 0 = (#V, #F, 0), then the vertices, then the faces
 // (indices are exact in a double).
@@ -42,7 +48,7 @@ TriMesh unpack_mesh(const Mat& packed) {
   return mesh;
 }
 
-std::string spectrum_key(const ShapeGeometry& g, const SpectrumOptions& o, MassType mass) {
+std::string shape_spectrum_key(const ShapeGeometry& g, const SpectrumOptions& o, MassType mass) {
   const nlohmann::json config = {{"count", o.count}, {"shift", o.shift}, {"tolerance", o.tolerance},
                                  {"mass", mass == MassType::voronoi ? "voronoi" : "barycentric"}};
   return cache_key("spectrum", kSpectrumStageVersion, config, {g.hash});
@@ -65,6 +71,20 @@ Spectrum unpack_spectrum(const Mat& packed) {
 
 double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+std::string host_name() {
+  std::array<char, 256> host{};
+  return ::gethostname(host.data(), host.size() - 1) == 0 ? std::string(host.data()) : "unknown";
+}
+
+std::string utc_now() {
+  const std::time_t now = std::time(nullptr);
+  std::tm utc{};
+  gmtime_r(&now, &utc);
+  std::array<char, 32> text{};
+  std::strftime(text.data(), text.size(), "%Y-%m-%dT%H:%M:%SZ", &utc);
+  return text.data();
 }
 
 bool is_external_lift(const DescriptorSpec& spec) {
@@ -259,7 +279,7 @@ const ShapeGeometry& Workspace::geometry(const Manifest& dataset, std::size_t in
 std::shared_ptr<const Spectrum> Workspace::spectrum(const Manifest& dataset, std::size_t index,
                                                     const SpectrumOptions& options, MassType mass) {
   const ShapeGeometry& g = geometry(dataset, index);
-  const Mat packed = cache_.matrix("spectrum", spectrum_key(g, options, mass),
+  const Mat packed = cache_.matrix("spectrum", shape_spectrum_key(g, options, mass),
                                    [&] { return pack_spectrum(compute_shape_spectrum(g, options, mass)); });
   return std::make_shared<const Spectrum>(unpack_spectrum(packed));
 }
@@ -267,7 +287,8 @@ std::shared_ptr<const Spectrum> Workspace::spectrum(const Manifest& dataset, std
 Vec Workspace::eigenvalues(const Manifest& dataset, std::size_t index, const SpectrumOptions& options,
                            MassType mass) {
   const ShapeGeometry& g = geometry(dataset, index);
-  const std::string key = cache_key("eigenvalues", kSpectrumStageVersion, {{"of", spectrum_key(g, options, mass)}});
+  const std::string key =
+      cache_key("eigenvalues", kSpectrumStageVersion, {{"of", shape_spectrum_key(g, options, mass)}});
   const Mat values = cache_.matrix("eigenvalues", key, [&] {
     return Mat(this->spectrum(dataset, index, options, mass)->values);
   });
@@ -291,6 +312,17 @@ Mat Workspace::compute_raw(const ShapeGeometry& g, const Spectrum* spectrum, con
     *details = {{"seeds", result.seeds}, {"scales", result.scales}, {"raw_response_stats", stats}};
   }
   return result.moments;
+}
+
+std::vector<std::string> Workspace::descriptor_keys(const Manifest& dataset, const DescriptorSpec& spec) {
+  std::vector<std::string> keys(dataset.shapes.size());
+  parallel_for(keys.size(), [&](std::size_t i) { keys[i] = descriptor_key(dataset, i, spec); });
+  return keys;
+}
+
+std::string Workspace::spectrum_key(const Manifest& dataset, std::size_t index,
+                                    const SpectrumOptions& options, MassType mass) {
+  return shape_spectrum_key(geometry(dataset, index), options, mass);
 }
 
 std::string Workspace::descriptor_key(const Manifest& dataset, std::size_t index, const DescriptorSpec& spec) {
@@ -353,11 +385,26 @@ nlohmann::json Workspace::dgm_details(const Manifest& dataset, std::size_t index
   const ShapeGeometry& g = geometry(dataset, index);
   const std::string key = raw_descriptor_key(g, spec);
   if (auto blob = cache_.load_blob("dgm_details", key)) return nlohmann::json::parse(*blob);
+  // A missing descriptor is computed (and cached) with its details in one go.
+  if (!cache_.load_matrix("descriptor-" + to_string(spec.family), key)) {
+    raw_local_descriptor(dataset, index, spec);
+    if (auto blob = cache_.load_blob("dgm_details", key)) return nlohmann::json::parse(*blob);
+  }
   nlohmann::json details;
   std::shared_ptr<const Spectrum> spectrum;
   if (spec.needs_spectrum()) spectrum = this->spectrum(dataset, index, spec.spectrum, spec.mass);
   compute_raw(g, spectrum.get(), spec, &details);
   cache_.store_blob("dgm_details", key, details.dump());
+  return details;
+}
+
+std::vector<nlohmann::json> Workspace::all_dgm_details(const Manifest& dataset, const DescriptorSpec& spec) {
+  std::vector<nlohmann::json> details(dataset.shapes.size());
+  Progress progress("DGM details " + dataset.name, details.size(), "shapes");
+  parallel_for(details.size(), [&](std::size_t i) {
+    details[i] = dgm_details(dataset, i, spec);
+    progress.tick();
+  });
   return details;
 }
 
@@ -420,15 +467,64 @@ std::vector<Mat> Workspace::local_descriptors(const Manifest& dataset, const Des
   return locals;
 }
 
+std::string Workspace::perturbed_mesh_key(const ShapeGeometry& clean,
+                                          const Perturbation& perturbation) const {
+  const nlohmann::json config = {{"kind", to_string(perturbation.kind)},
+                                 {"severity", perturbation.severity},
+                                 {"seed", perturbation.seed}};
+  return cache_key("perturbed-mesh", kPerturbedMeshStageVersion, config, {clean.hash});
+}
+
+std::vector<std::string> Workspace::perturbed_descriptor_keys(const Manifest& dataset,
+                                                              const DescriptorSpec& spec,
+                                                              const Perturbation& perturbation) {
+  std::vector<std::string> keys(dataset.shapes.size());
+  parallel_for(keys.size(), [&](std::size_t i) {
+    const ShapeGeometry& clean = geometry(dataset, i);
+    const std::string mesh = perturbation.severity == identity_severity(perturbation.kind)
+                                 ? clean.hash
+                                 : perturbed_mesh_key(clean, perturbation);
+    keys[i] = cache_key("descriptor-" + to_string(spec.family), descriptor_stage_version(spec.family),
+                        spec.raw_key_json(), {mesh});
+  });
+  return keys;
+}
+
+std::shared_ptr<const std::vector<Mat>> Workspace::recent_locals(
+    const std::string& key, const std::function<std::vector<Mat>()>& load) {
+  {
+    std::lock_guard lock(recent_mutex_);
+    for (auto it = recent_.begin(); it != recent_.end(); ++it)
+      if (it->first == key) {
+        auto hit = *it;
+        recent_.erase(it);
+        recent_.push_back(hit);
+        return hit.second;
+      }
+  }
+  auto loaded = std::make_shared<const std::vector<Mat>>(load());
+  const auto bytes_of = [](const std::vector<Mat>& locals) {
+    std::size_t bytes = 0;
+    for (const Mat& m : locals) bytes += sizeof(double) * static_cast<std::size_t>(m.size());
+    return bytes;
+  };
+  std::lock_guard lock(recent_mutex_);
+  recent_.emplace_back(key, loaded);
+  std::size_t total = 0;
+  for (const auto& [k, locals] : recent_) total += bytes_of(*locals);
+  while (recent_.size() > 1 && total > kRecentLocalsBytes) {  // least recently used first
+    total -= bytes_of(*recent_.front().second);
+    recent_.erase(recent_.begin());
+  }
+  return loaded;
+}
+
 TriMesh Workspace::perturbed_mesh(const Manifest& dataset, std::size_t index, const Perturbation& perturbation) {
   const ShapeGeometry& clean = geometry(dataset, index);
   // The identity severity is the clean shape itself, bit for bit (no re-normalisation round-off),
   // so a frozen encoder reproduces the clean scores exactly.
   if (perturbation.severity == identity_severity(perturbation.kind)) return clean.mesh;
-  const nlohmann::json config = {{"kind", to_string(perturbation.kind)},
-                                 {"severity", perturbation.severity},
-                                 {"seed", perturbation.seed}};
-  const std::string key = cache_key("perturbed-mesh", kPerturbedMeshStageVersion, config, {clean.hash});
+  const std::string key = perturbed_mesh_key(clean, perturbation);
   const Mat packed = cache_.matrix("perturbed-mesh", key, [&] {
     // Each shape gets its own seed stream, so a shape's perturbation does not depend on the others.
     Perturbation own = perturbation;
@@ -500,6 +596,46 @@ double Workspace::time_extraction(const Manifest& dataset, std::size_t index, co
     if (!details.is_null()) cache_.store_blob("dgm_details", key, details.dump());
   }
   return seconds;
+}
+
+ExtractionTiming Workspace::extraction_timing(const Manifest& dataset, std::size_t index,
+                                              const DescriptorSpec& spec) {
+  const std::string stage = "extraction-timing";
+  // What time_extraction measures is fixed by the descriptor it computes: the descriptor key
+  // (mesh hash + canonical spec + descriptor version) identifies the measurement.
+  const std::string key = cache_key(stage, kExtractionTimingStageVersion,
+                                    {{"measures", "operators + spectrum (spectral families) + descriptor"}},
+                                    {descriptor_key(dataset, index, spec)});
+  const auto parse = [](const nlohmann::json& j, bool reused) {
+    ExtractionTiming timing;
+    timing.seconds = j.at("seconds").get<double>();
+    timing.host = j.at("host").get<std::string>();
+    timing.measured_utc = j.at("measured_utc").get<std::string>();
+    timing.threads = j.at("threads").get<int>();
+    timing.reused = reused;
+    return timing;
+  };
+  bool measured = false;
+  const auto measure = [&]() -> nlohmann::json {
+    measured = true;
+    const double seconds = time_extraction(dataset, index, spec);
+    return {{"seconds", seconds},
+            {"host", host_name()},
+            {"measured_utc", utc_now()},
+            {"threads", thread_count()}};
+  };
+  // A shard times only its own shapes; it neither waits for nor writes the others' timings.
+  if (!owns(index)) {
+    if (auto hit = cache_.load_json(stage, key)) return parse(*hit, true);
+    return ExtractionTiming{};
+  }
+  if (options_.retime) {
+    const nlohmann::json fresh = measure();
+    cache_.store_json(stage, key, fresh);
+    return parse(fresh, false);
+  }
+  const nlohmann::json entry = cache_.json(stage, key, measure);
+  return parse(entry, !measured);
 }
 
 }  // namespace pr

@@ -3,6 +3,7 @@
 // synthetic benchmark), per-shape geometry and operators (memoised), and cached spectra and local
 // descriptors. Experiments ask it for descriptors; the cache makes repeats free.
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -46,6 +47,18 @@ struct WorkspaceOptions {
   // only extraction stages are written to the cache. See Workspace::owns.
   int shard_index = 0;
   int shard_count = 1;
+  // --retime: measure extraction times again (and replace the cached measurements) instead of
+  // reusing the timings recorded in the cache.
+  bool retime = false;
+};
+
+// One cached extraction-time measurement (Workspace::extraction_timing).
+struct ExtractionTiming {
+  double seconds = 0;
+  std::string host;          // where it was measured
+  std::string measured_utc;  // when, ISO 8601
+  int threads = 0;           // worker threads of the measuring process
+  bool reused = false;       // read from the cache (false: measured by this call)
 };
 
 class Workspace {
@@ -83,14 +96,27 @@ class Workspace {
   Mat raw_local_descriptor(const Manifest& dataset, std::size_t index, const DescriptorSpec& spec);
   // Cache key of a shape's raw local descriptor (upstream key of fitted models such as codebooks).
   std::string descriptor_key(const Manifest& dataset, std::size_t index, const DescriptorSpec& spec);
+  // descriptor_key of every shape (parallel): identifies the descriptors without loading them.
+  std::vector<std::string> descriptor_keys(const Manifest& dataset, const DescriptorSpec& spec);
+  // Cache key of a shape's spectrum (upstream key of functional maps).
+  std::string spectrum_key(const Manifest& dataset, std::size_t index, const SpectrumOptions& options,
+                           MassType mass);
   // DGM side outputs (seeds, raw response statistics per scale) of the cached computation.
   nlohmann::json dgm_details(const Manifest& dataset, std::size_t index, const DescriptorSpec& spec);
+  // dgm_details of every shape (parallel over shapes; missing ones computed with their descriptor).
+  std::vector<nlohmann::json> all_dgm_details(const Manifest& dataset, const DescriptorSpec& spec);
 
   // Local descriptors of every shape, normalised as the spec says (dataset scope: z-score
   // statistics pooled over `fit_indices`, all shapes if empty). Computed in parallel over shapes
   // with a progress line.
   std::vector<Mat> local_descriptors(const Manifest& dataset, const DescriptorSpec& spec,
                                      const std::vector<int>& fit_indices = {});
+
+  // The local-descriptor set `key` (e.g. a hash of its shapes' keys), loaded once and kept in
+  // memory while it is among the most recently used (bounded by bytes), so repeated fits over the
+  // same descriptors (codebook seeds, a PCA sweep) read and verify the disk cache once.
+  std::shared_ptr<const std::vector<Mat>> recent_locals(const std::string& key,
+                                                        const std::function<std::vector<Mat>()>& load);
 
   // --- Perturbed shapes (robustness tables) ---
   // The mesh of shape `index` after apply_perturbation, centred and scaled to unit area like any
@@ -101,13 +127,23 @@ class Workspace {
   // clean fit: InvalidInputError). Parallel over shapes; operators are built only on a cache miss.
   std::vector<Mat> perturbed_local_descriptors(const Manifest& dataset, const DescriptorSpec& spec,
                                                const Perturbation& perturbation);
+  // Content identity of each shape's raw perturbed descriptor without building the perturbed mesh:
+  // the descriptor stage keyed by the perturbed-mesh entry's key (the clean mesh hash at the
+  // identity severity, i.e. the clean descriptor's key).
+  std::vector<std::string> perturbed_descriptor_keys(const Manifest& dataset, const DescriptorSpec& spec,
+                                                     const Perturbation& perturbation);
 
   // Computes one shape's descriptor from scratch (no cache), including the spectrum for spectral
   // families; returns seconds. Used by tab:efficiency and `paper_repro bench`.
   double time_extraction(const Manifest& dataset, std::size_t index, const DescriptorSpec& spec);
+  // The timing tables' measurement: time_extraction's seconds, cached (stage "extraction-timing",
+  // keyed by the descriptor key) with the host, date and thread count it was measured with, and
+  // reused unless the workspace was opened with retime.
+  ExtractionTiming extraction_timing(const Manifest& dataset, std::size_t index, const DescriptorSpec& spec);
 
  private:
   std::string raw_descriptor_key(const ShapeGeometry& g, const DescriptorSpec& spec) const;
+  std::string perturbed_mesh_key(const ShapeGeometry& clean, const Perturbation& perturbation) const;
   Mat compute_raw(const ShapeGeometry& g, const Spectrum* spectrum, const DescriptorSpec& spec,
                   nlohmann::json* details) const;
   // Shard mode: fills the non-owned shapes of a batch (empty matrices) with cached entries where
@@ -125,6 +161,8 @@ class Workspace {
   std::map<std::string, SyntheticSummary> synthetic_summaries_;
   std::map<std::string, std::shared_ptr<const ShapeGeometry>> geometry_;  // key: dataset/index
   std::map<std::string, std::mutex> geometry_locks_;
+  std::mutex recent_mutex_;
+  std::vector<std::pair<std::string, std::shared_ptr<const std::vector<Mat>>>> recent_;  // most recent last
 };
 
 // The per-shape local normalisations (none, per_shape: z-score + signed log) applied to one shape's
