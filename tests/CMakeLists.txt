@@ -30,6 +30,7 @@ pr_add_test(experiments_correspondence LIBS pr_experiments pr_matching)
 pr_add_test(experiments_contract LIBS pr_experiments pr_diagnostics)
 pr_add_test(experiments_probes LIBS pr_experiments pr_diagnostics)
 pr_add_test(experiments_foundation LIBS pr_experiments)
+pr_add_test(experiments_cache LIBS pr_experiments pr_matching pr_diagnostics)
 pr_add_test(lift LIBS pr_lift pr_mesh)
 # The release's source archive (scripts/source-archive.sh); needs git and the built CLI.
 if(TARGET paper_repro)
