@@ -5,7 +5,8 @@
 #   - .tex header comments (lines starting with %: commit, config hash, timing provenance),
 #   - runtime cells: .tex columns headed "sec./shape" and the runtime quotes of tab:negative-insights,
 #   - run-record fields that are not results (only `values` is compared) and the runtime values
-#     inside it (seconds_per_shape, *_seconds*, and what tab:negative-insights derives from them).
+#     inside it (seconds_per_shape, *_seconds*, and what tab:negative-insights derives from them),
+#   - the --cache-dir part of paths to the built-in benchmark in messages.
 # Figures' PDF/PNG files are not compared (their record's `values` are).
 #
 #   scripts/compare-results.sh results-cold results-warm        # exit 0: equal, 1: differences
@@ -37,6 +38,12 @@ import sys
 first, second, exact = pathlib.Path(sys.argv[1]), pathlib.Path(sys.argv[2]), sys.argv[3] == "1"
 RUNTIME_KEY = re.compile(r"(^seconds_per_shape$|seconds|^fastest_approximation$)")
 RUNTIME_TEXT = re.compile(r"\d+(\.\d+)?(e-?\d+)? s\b")  # "0.123 s per shape against 0.456 s"
+FASTER = re.compile(r"\((not )?faster\)")               # tab:negative-insights' verdict on those runtimes
+CACHE_PATH = re.compile(r"[^\s(]*/synthetic/[0-9a-f]+/")   # the built-in benchmark inside a --cache-dir
+
+
+def unruntimed(text):
+    return CACHE_PATH.sub("<cache>/synthetic/<options>/", FASTER.sub("(<runtime>)", RUNTIME_TEXT.sub("<runtime> s", text)))
 
 
 def tex_body(path):
@@ -55,7 +62,7 @@ def tex_body(path):
                     tail = " \\\\" if i == last else ""
                     cells[i] = " <runtime>" + tail
             line = "&".join(cells)
-        out.append(RUNTIME_TEXT.sub("<runtime> s", line))
+        out.append(unruntimed(line))
     return out
 
 
@@ -65,7 +72,7 @@ def masked(value, key=""):
     if isinstance(value, list):
         return [masked(v, key) for v in value]
     if isinstance(value, str):
-        return RUNTIME_TEXT.sub("<runtime> s", value)
+        return unruntimed(value)
     return value
 
 
@@ -74,8 +81,7 @@ def negative_insights_values(values):
     row = values.get("rows", {}).get("approximations")
     if isinstance(row, dict):
         row["agrees_with_paper"] = "<runtime>"
-        row["observation"] = re.sub(r"\(faster\)|\(not faster\)", "(<runtime>)", row.get("observation", ""))
-        row["observation"] = re.sub(r"^\S+ takes", "<method> takes", row["observation"])
+        row["observation"] = re.sub(r"^\S+ takes", "<method> takes", row.get("observation", ""))
     return values
 
 
