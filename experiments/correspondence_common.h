@@ -85,6 +85,7 @@ class LazyEvaluator {
   LazyEvaluator(std::string key, std::function<GeodesicErrorEvaluator()> make);
   const GeodesicErrorEvaluator& get() const;
   const GeodesicErrorEvaluator* operator->() const { return &get(); }
+  explicit operator bool() const { return state_ != nullptr; }  // false: no ground truth to score against
 
  private:
   struct State;

@@ -177,8 +177,11 @@ MatchResult match_prepared_meshes(const PreparedMesh& source, const PreparedMesh
     if (with_ground_truth == 0)
       throw DatasetError(
           "ground truth: no target vertex kept by validation has a source vertex kept by validation");
-    pair.evaluator = std::make_shared<const GeodesicErrorEvaluator>(
-        pair.source->mesh, pair.truth.target_to_source, protocol.evaluation);
+    // No key: this pair's evaluator is not shared with other pairs of the process.
+    pair.evaluator = LazyEvaluator("", [mesh = &pair.source->mesh, truth = pair.truth.target_to_source,
+                                        options = protocol.evaluation] {
+      return GeodesicErrorEvaluator(*mesh, truth, options);
+    });
   }
   const PyfmResult fm =
       run_pyfm(pair, descriptors[0], descriptors[1], protocol, settings.k, on_zoomout_iteration);
