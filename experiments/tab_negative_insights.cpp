@@ -108,11 +108,13 @@ Observation approximations(const ConfigNode& node, const nlohmann::json& retriev
 // Row 2: DGM mAP against the number of implicit heat steps (tab:heat-steps, one aggregation block).
 Observation multistep(const ConfigNode& node, const nlohmann::json& values, const std::vector<std::string>& roles) {
   const std::string aggregation = node["aggregation"].as_string();
+  // The paper's claim is two claims, each on its own dataset: one step best on one, non-monotonic on the other.
+  const std::string one_step_best_on = node["one_step_best_on"].as_string();
+  const std::string nonmonotonic_on = node["nonmonotonic_on"].as_string();
   Observation o;
   std::vector<std::string> parts;
-  bool one_step_best_first = false, nonmonotonic = false;
-  for (std::size_t r = 0; r < roles.size(); ++r) {
-    const std::string& role = roles[r];
+  bool one_step_best = false, nonmonotonic = false;
+  for (const std::string& role : roles) {
     if (!values.contains(role)) continue;
     std::vector<std::pair<std::string, double>> curve;  // steps label → mAP, in record order
     for (const auto& [row, entry] : values[role].items()) {
@@ -129,8 +131,8 @@ Observation multistep(const ConfigNode& node, const nlohmann::json& values, cons
       decreasing = decreasing && curve[i].second <= curve[i - 1].second;
     }
     const bool this_nonmonotonic = !increasing && !decreasing;
-    if (r == 0) one_step_best_first = best == curve.begin();
-    nonmonotonic = nonmonotonic || this_nonmonotonic;
+    if (role == one_step_best_on) one_step_best = best == curve.begin();
+    if (role == nonmonotonic_on) nonmonotonic = this_nonmonotonic;
     std::string series;
     for (std::size_t i = 0; i < curve.size(); ++i)
       series += fmt::format("{}{} step{} {}", i ? ", " : "", curve[i].first, curve[i].first == "1" ? "" : "s", format_number(curve[i].second));
@@ -143,7 +145,7 @@ Observation multistep(const ConfigNode& node, const nlohmann::json& values, cons
     return o;
   }
   o.text = fmt::format("{} mAP: ", aggregation) + join(parts) + ".";
-  o.agrees = one_step_best_first || nonmonotonic;  // paper: one step best on FAUST-Reg, TOSCA non-monotonic
+  o.agrees = one_step_best && nonmonotonic;
   return o;
 }
 

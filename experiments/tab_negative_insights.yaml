@@ -37,6 +37,10 @@ rows:
     question: Does a more faithful or smoother heat evolution always help DGM?
     source: [tab:heat-steps]
     aggregation: vlad                                         # the fair VLAD block of tab:heat-steps
+    # The paper's claim (Sec. multistep): one step is best on FAUST-Reg AND TOSCA is non-monotonic;
+    # the row agrees only when both hold, each on its own column (a missing column does not agree).
+    one_step_best_on: faust_reg
+    nonmonotonic_on: tosca
     lesson: DGM benefits from finite-time contrast, not from the smoothest heat field available.
   linear_whitening:
     question: Can a simple learned linear substitute beat hand normalization?

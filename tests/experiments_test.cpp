@@ -570,6 +570,17 @@ TEST_CASE("tab:negative-insights writes its observations from the source tables'
   // Every number quoted is the source record's, to the printed precision.
   for (const std::string step : {"1", "2", "4", "8"})
     CHECK(multistep.find(three_decimals(reproduced(steps, "faust_reg", "vlad / " + step, {"map"}))) != std::string::npos);
+  // The multistep row agrees only when both claims hold, each on its own column: one step best on
+  // faust_reg and a non-monotonic curve on tosca.
+  std::map<std::string, std::vector<double>> curves;
+  for (const std::string role : {"faust_reg", "tosca"})
+    for (const std::string step : {"1", "2", "4", "8"}) curves[role].push_back(reproduced(steps, role, "vlad / " + step, {"map"}));
+  const auto& faust = curves["faust_reg"];
+  const auto& tosca = curves["tosca"];
+  const bool one_step_best = std::max_element(faust.begin(), faust.end()) == faust.begin();
+  const bool rises = std::adjacent_find(tosca.begin(), tosca.end(), std::less<>()) != tosca.end();
+  const bool falls = std::adjacent_find(tosca.begin(), tosca.end(), std::greater<>()) != tosca.end();
+  CHECK(values["rows"]["multistep"]["agrees_with_paper"].get<bool>() == (one_step_best && rises && falls));
   const double with_linear = reproduced(linear, "tosca", "DGM-Linear", {"VLAD", "map"});
   const double with_nonlinear = reproduced(linear, "tosca", "DGM-NL", {"VLAD", "map"});
   CHECK(whitening.find("tosca VLAD: DGM-Linear " + three_decimals(with_linear) + " vs DGM-NL " + three_decimals(with_nonlinear) +

@@ -283,7 +283,7 @@ TEST_CASE("cache: blob and matrix round trips are bitwise exact") {
   CHECK(stats.at("spectrum").hits == 1);
   CHECK(stats.at("meshes").hits == 1);
   CHECK(stats.at("meshes").misses == 1);
-  CHECK_THROWS_AS(deserialize_matrix(serialize_matrix(m).substr(0, 20)), std::runtime_error);
+  CHECK_THROWS_AS(deserialize_matrix(serialize_matrix(m).substr(0, 20)), pr::CacheCorruptionError);
   CHECK_THROWS_AS(cache.store_blob("../escape", key, bytes), InvalidInputError);
 }
 

@@ -44,4 +44,17 @@ class NumericalError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Stored bytes that do not decode (a truncated or corrupted cache entry or serialized model): callers
+// that can recompute treat it as a miss.
+class CacheCorruptionError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// An external program the run needs is missing or failed (Xvfb, gnuplot, latexmk, an OpenGL context).
+class ExternalToolError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 }  // namespace pr

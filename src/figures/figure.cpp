@@ -58,7 +58,7 @@ using SurfacePtr = std::unique_ptr<cairo_surface_t, SurfaceDeleter>;
 using ContextPtr = std::unique_ptr<cairo_t, ContextDeleter>;
 
 void check_status(cairo_status_t status, const std::string& what) {
-  if (status != CAIRO_STATUS_SUCCESS) throw std::runtime_error(what + ": cairo: " + cairo_status_to_string(status));
+  if (status != CAIRO_STATUS_SUCCESS) throw ExternalToolError(what + ": cairo: " + cairo_status_to_string(status));
 }
 
 SurfacePtr image_surface(const Image& image) {
@@ -269,7 +269,7 @@ void run_gnuplot(const fs::path& base, const std::string& body, int width, int h
   posix_spawn_file_actions_destroy(&actions);
   if (spawn_error != 0) {
     cleanup();
-    throw std::runtime_error("plots need gnuplot (apt-get install gnuplot-nox): " + std::string(std::strerror(spawn_error)));
+    throw ExternalToolError("plots need gnuplot (apt-get install gnuplot-nox): " + std::string(std::strerror(spawn_error)));
   }
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
@@ -285,10 +285,10 @@ void run_gnuplot(const fs::path& base, const std::string& body, int width, int h
   if (!exited_ok || !outputs_ok) {
     cleanup();
     if (WIFEXITED(status) && WEXITSTATUS(status) == 127)
-      throw std::runtime_error("plots need gnuplot (apt-get install gnuplot-nox)");
+      throw ExternalToolError("plots need gnuplot (apt-get install gnuplot-nox)");
     for (char& c : errors)
       if (c == '\n') c = ' ';
-    throw std::runtime_error(base.string() + ": gnuplot failed (status " + std::to_string(status) + "): " + errors);
+    throw ExternalToolError(base.string() + ": gnuplot failed (status " + std::to_string(status) + "): " + errors);
   }
   if (!errors.empty()) log_warning(base.string() + ": gnuplot: " + errors.substr(0, errors.find('\n')));
   fs::rename(pdf_temp, pdf);

@@ -63,7 +63,7 @@ struct PlotSpec {
 };
 
 // Lines with points, one per series, and a legend. Writes base.pdf, base.png and base.csv
-// (columns series,x,y). Throws InvalidInputError on mismatched x/y, std::runtime_error (with
+// (columns series,x,y). Throws InvalidInputError on mismatched x/y, ExternalToolError (with
 // gnuplot's stderr) when gnuplot fails or is missing.
 void write_line_plot(const std::filesystem::path& base, const PlotSpec& spec);
 // Several line plots on one page (gnuplot multiplot), row by row in `columns` columns; each

@@ -126,15 +126,15 @@ std::string read_small_file(const std::string& path) {
 int start_xvfb() {
   const std::filesystem::path xvfb = find_in_path("Xvfb");
   if (xvfb.empty())
-    throw std::runtime_error("figure rendering needs Xvfb (apt-get install xvfb) or a DISPLAY");
+    throw ExternalToolError("figure rendering needs Xvfb (apt-get install xvfb) or a DISPLAY");
   int pipe_fds[2];
-  if (::pipe(pipe_fds) != 0) throw std::runtime_error(std::string("Xvfb: pipe failed: ") + std::strerror(errno));
+  if (::pipe(pipe_fds) != 0) throw ExternalToolError(std::string("Xvfb: pipe failed: ") + std::strerror(errno));
   char log_path[] = "/tmp/pr_xvfb_XXXXXX";
   const int log_fd = ::mkstemp(log_path);
   const bool on_main_thread = ::getpid() == static_cast<pid_t>(::syscall(SYS_gettid));
   const pid_t parent = ::getpid();
   const pid_t pid = ::fork();
-  if (pid < 0) throw std::runtime_error(std::string("Xvfb: fork failed: ") + std::strerror(errno));
+  if (pid < 0) throw ExternalToolError(std::string("Xvfb: fork failed: ") + std::strerror(errno));
   if (pid == 0) {
     // Child. PDEATHSIG stops the server even if the parent crashes; it fires when the forking
     // *thread* ends, so only use it when that thread is the main thread.
@@ -177,7 +177,7 @@ int start_xvfb() {
     ::kill(pid, SIGTERM);
     int status = 0;
     ::waitpid(pid, &status, 0);
-    throw std::runtime_error("Xvfb (" + xvfb.string() + ") did not start: " + (log.empty() ? "no output" : log));
+    throw ExternalToolError("Xvfb (" + xvfb.string() + ") did not start: " + (log.empty() ? "no output" : log));
   }
   g_xvfb_pid = pid;
   return std::stoi(reply);
@@ -304,7 +304,7 @@ Image render_scalar_field(const TriMesh& mesh, const Vec& values, const RenderOp
       window = std::move(candidate);
   }
   if (!window)
-    throw std::runtime_error(std::string("render: Open3D could not create an OpenGL window on DISPLAY=") +
+    throw ExternalToolError(std::string("render: Open3D could not create an OpenGL window on DISPLAY=") +
                              (std::getenv("DISPLAY") ? std::getenv("DISPLAY") : "") +
                              " (needs GLX; under Xvfb Mesa's llvmpipe provides it)");
   vis::Visualizer& visualizer = *window;
@@ -344,7 +344,7 @@ Image render_scalar_field(const TriMesh& mesh, const Vec& values, const RenderOp
   const std::shared_ptr<open3d::geometry::Image> buffer = visualizer.CaptureScreenFloatBuffer(true);
   if (!buffer || buffer->width_ != options.width || buffer->height_ != options.height ||
       buffer->num_of_channels_ != 3 || buffer->bytes_per_channel_ != 4)
-    throw std::runtime_error("render: Open3D returned a framebuffer of unexpected size or format");
+    throw ExternalToolError("render: Open3D returned a framebuffer of unexpected size or format");
 
   Image image;
   image.width = options.width;

@@ -61,14 +61,14 @@ Eigen::MatrixX3d field_colors(const Vec& values, const RenderOptions& options);
 
 // Renders `mesh` coloured by `values` (one value per vertex) with smooth shading, seen along
 // options.view_direction through an orthographic camera fitted to the mesh's projected extent.
-// Throws InvalidInputError on mismatched sizes or non-finite values, std::runtime_error when no
+// Throws InvalidInputError on mismatched sizes or non-finite values, ExternalToolError when no
 // display can be had or Open3D fails to create its window.
 Image render_scalar_field(const TriMesh& mesh, const Vec& values, const RenderOptions& options);
 
 // Makes an X display available to this process: keeps a set DISPLAY, otherwise starts
 // `Xvfb -displayfd` (which picks a free display number and reports when it accepts connections),
 // sets DISPLAY, and stops the server at exit. Idempotent and thread-safe; render_scalar_field
-// calls it. Throws std::runtime_error if Xvfb is missing and DISPLAY is unset.
+// calls it. Throws ExternalToolError if Xvfb is missing and DISPLAY is unset.
 void ensure_display();
 
 }  // namespace pr

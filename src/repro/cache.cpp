@@ -207,7 +207,7 @@ std::optional<Mat> Cache::load_matrix(const std::string& stage, const std::strin
   if (!bytes) return std::nullopt;
   try {
     return deserialize_matrix(*bytes);
-  } catch (const std::runtime_error& error) {
+  } catch (const CacheCorruptionError& error) {
     // Intact blob but not a matrix (e.g. a stage that changed its payload without a version bump).
     const fs::path path = entry_path(stage, key);
     log_warning("cache entry " + path.string() + " is corrupt (" + error.what() + "); recomputing");
@@ -410,11 +410,11 @@ PayloadWriter& PayloadWriter::add(const std::vector<int>& values) {
 
 std::string PayloadReader::part(char tag) {
   if (at_ + 9 > bytes_.size() || bytes_[at_] != tag)
-    throw std::runtime_error(std::string("payload: expected a part of type '") + tag + "' at byte " +
+    throw CacheCorruptionError(std::string("payload: expected a part of type '") + tag + "' at byte " +
                              std::to_string(at_));
   const std::uint64_t size = get_u64(bytes_.data() + at_ + 1);
   if (size > bytes_.size() - at_ - 9)
-    throw std::runtime_error("payload: truncated part at byte " + std::to_string(at_));
+    throw CacheCorruptionError("payload: truncated part at byte " + std::to_string(at_));
   std::string out = bytes_.substr(at_ + 9, size);
   at_ += 9 + size;
   return out;
@@ -426,13 +426,13 @@ nlohmann::json PayloadReader::json() {
   try {
     return nlohmann::json::parse(part('J'));
   } catch (const nlohmann::json::exception& error) {
-    throw std::runtime_error(std::string("payload: bad JSON part: ") + error.what());
+    throw CacheCorruptionError(std::string("payload: bad JSON part: ") + error.what());
   }
 }
 
 std::vector<int> PayloadReader::ints() {
   const std::string bytes = part('I');
-  if (bytes.size() % 8 != 0) throw std::runtime_error("payload: integer part is not a multiple of 8 bytes");
+  if (bytes.size() % 8 != 0) throw CacheCorruptionError("payload: integer part is not a multiple of 8 bytes");
   std::vector<int> values(bytes.size() / 8);
   for (std::size_t i = 0; i < values.size(); ++i)
     values[i] = static_cast<int>(static_cast<std::int64_t>(get_u64(bytes.data() + 8 * i)));
@@ -454,12 +454,12 @@ std::string serialize_matrix(const Mat& matrix) {
 }
 
 Mat deserialize_matrix(const std::string& bytes) {
-  if (bytes.size() < 16) throw std::runtime_error("matrix payload shorter than its 16-byte header");
+  if (bytes.size() < 16) throw CacheCorruptionError("matrix payload shorter than its 16-byte header");
   const std::uint64_t rows = get_u64(bytes.data());
   const std::uint64_t cols = get_u64(bytes.data() + 8);
   const std::uint64_t available = (bytes.size() - 16) / 8;
   if ((bytes.size() - 16) % 8 != 0 || (cols != 0 && rows > available / cols) || rows * cols != available) {
-    throw std::runtime_error("matrix payload of " + std::to_string(bytes.size()) + " bytes does not hold " +
+    throw CacheCorruptionError("matrix payload of " + std::to_string(bytes.size()) + " bytes does not hold " +
                              std::to_string(rows) + "x" + std::to_string(cols) + " doubles");
   }
   Mat matrix(static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(cols));

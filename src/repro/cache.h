@@ -88,7 +88,7 @@ class Cache {
 
 // A cache payload of several parts in order: matrices (exact doubles, NaN-safe) and JSON values
 // (text, small structured results). Readers take the parts in the order they were written and
-// throw std::runtime_error on a truncated or mistyped payload.
+// throw CacheCorruptionError on a truncated or mistyped payload.
 class PayloadWriter {
  public:
   PayloadWriter& add(const Mat& matrix);
@@ -115,6 +115,6 @@ class PayloadReader {
 
 // Matrix <-> bytes (dimensions + little-endian doubles), used by the cache and by tests.
 std::string serialize_matrix(const Mat& matrix);
-Mat deserialize_matrix(const std::string& bytes);  // throws std::runtime_error on malformed input
+Mat deserialize_matrix(const std::string& bytes);  // throws CacheCorruptionError on malformed input
 
 }  // namespace pr

@@ -217,7 +217,7 @@ void deserialize_retrieval(const std::string& blob, RetrievalRun& run) {
   run.codes = in.matrix();
   const Mat summary = in.matrix();
   const Mat precision = in.matrix();
-  if (summary.size() != 2) throw std::runtime_error("retrieval entry: bad score summary");
+  if (summary.size() != 2) throw CacheCorruptionError("retrieval entry: bad score summary");
   run.scores.map = summary(0, 0);
   run.scores.top1 = summary(1, 0);
   run.scores.average_precision.assign(precision.data(), precision.data() + precision.size());

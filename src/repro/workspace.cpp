@@ -43,7 +43,7 @@ TriMesh unpack_mesh(const Mat& packed) {
   TriMesh mesh;
   const auto vertices = static_cast<Eigen::Index>(packed(0, 0));
   const auto faces = static_cast<Eigen::Index>(packed(0, 1));
-  if (packed.rows() != 1 + vertices + faces) throw std::runtime_error("packed mesh has the wrong size");
+  if (packed.rows() != 1 + vertices + faces) throw CacheCorruptionError("packed mesh has the wrong size");
   mesh.V = packed.middleRows(1, vertices);
   mesh.F = packed.bottomRows(faces).cast<int>();
   return mesh;
