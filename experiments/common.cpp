@@ -210,7 +210,7 @@ RobustnessResult frozen_codebook_drop(ExperimentContext& context, const Manifest
   // Other than `own`, the perturbed descriptors are extracted raw and normalised here (clean_shape:
   // with the statistics of the clean shape; skipped: not at all).
   const bool own = normalization == PerturbedNormalization::own || spec.normalization == NormalizationScope::none;
-  if (normalization == PerturbedNormalization::clean_shape && spec.normalization != NormalizationScope::per_shape)
+  if (!own && normalization == PerturbedNormalization::clean_shape && spec.normalization != NormalizationScope::per_shape)
     throw InvalidInputError("perturbed_normalization clean_shape needs a per_shape normalisation, not " +
                             to_string(spec.normalization));
   DescriptorSpec perturbed_spec = spec;
@@ -237,7 +237,7 @@ RobustnessResult frozen_codebook_drop(ExperimentContext& context, const Manifest
   const std::string key = cache_key("robustness-drop", 1, config, upstream);
   const Mat values = workspace.cache().matrix("robustness-drop", key, [&] {
     std::vector<Mat> perturbed = workspace.perturbed_local_descriptors(dataset, perturbed_spec, perturbation);
-    if (normalization == PerturbedNormalization::clean_shape && !own)
+    if (!own && normalization == PerturbedNormalization::clean_shape)
       for (std::size_t i = 0; i < perturbed.size(); ++i) {
         const FeatureStandardizer clean_statistics =
             FeatureStandardizer::fit(workspace.raw_local_descriptor(dataset, i, spec));
