@@ -4,14 +4,16 @@
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
-#include <ctime>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "core/errors.h"
+#include "core/parallel.h"
 #include "core/rng.h"
 #include "mesh/geometry.h"
 #include "mesh/io.h"
@@ -383,4 +385,112 @@ TEST_CASE("limit_blas_threads pins OpenBLAS to one thread") {
   } else {
     MESSAGE("BLAS is not OpenBLAS; nothing to pin");
   }
+}
+
+TEST_CASE("one symbolic analysis serves every matrix of its pattern, bit for bit, also concurrently") {
+  const TriMesh mesh = pr::read_mesh(pr::test::cgal_mesh("elephant.off"));
+  const SparseMatrix L = pr::cotan_stiffness(mesh);
+  const Vec mass = pr::lumped_mass(mesh);
+  const Mat B = random_block(mesh.num_vertices(), 24, 11);
+  for (const auto& [kind, sign] : {std::pair{pr::FactorizationKind::cholmod_supernodal, 1.0},
+                                   std::pair{pr::FactorizationKind::cholmod_ldlt, -1.0}}) {
+    CAPTURE(pr::to_string(kind));
+    std::vector<SparseMatrix> matrices;
+    for (const double t : {0.01, 0.03, 0.07, 0.15}) {
+      SparseMatrix A = diagonal(mass.array() + 1e-8) + (sign * t) * L;
+      A.makeCompressed();
+      matrices.push_back(A);
+    }
+    const pr::SymbolicAnalysis analysis(matrices.front(), kind);
+    CHECK(analysis.kind() == kind);
+    CHECK(analysis.rows() == mesh.num_vertices());
+    CHECK(analysis.factor_nonzeros() >=
+          static_cast<double>(L.nonZeros() + L.rows()) / 2);  // at least tril(A)
+    std::vector<Mat> shared(matrices.size());
+    pr::parallel_for(matrices.size(), [&](std::size_t j) {
+      shared[j] = pr::SparseFactorization(analysis, matrices[j]).solve(B);
+    });
+    for (std::size_t j = 0; j < matrices.size(); ++j) {
+      CAPTURE(j);
+      const Mat own = pr::SparseFactorization(matrices[j], kind).solve(B);
+      CHECK((shared[j] - own).cwiseAbs().maxCoeff() == 0.0);
+      CHECK(pr::symmetric_backward_error(matrices[j], shared[j], B) < 1e-14);
+    }
+    // A matrix of another pattern is refused instead of being factorised on the wrong structure.
+    SparseMatrix other = matrices.front();
+    other.insert(0, mesh.num_vertices() - 1) = 1e-3;
+    other.insert(mesh.num_vertices() - 1, 0) = 1e-3;
+    other.makeCompressed();
+    CHECK_THROWS_AS(pr::SparseFactorization(analysis, other), pr::InvalidInputError);
+  }
+  CHECK_THROWS_AS(pr::SymbolicAnalysis(diagonal(mass), pr::FactorizationKind::umfpack_lu),
+                  pr::InvalidInputError);
+}
+
+TEST_CASE("LDLT pivots give the inertia of M - tL + eps I (Sylvester's law)") {
+  // The negative pivots of A = M_ε − tL count the eigenvalues μ of L φ = μ M_ε φ with t μ > 1.
+  const TriMesh mesh = pr::test::icosphere(2);
+  const SparseMatrix L = pr::cotan_stiffness(mesh);
+  const Vec mass = pr::lumped_mass(mesh).array() + 1e-8;
+  const Eigen::GeneralizedSelfAdjointEigenSolver<Mat> pencil(Mat(L), Mat(mass.asDiagonal()));
+  for (const double t : {0.02, 0.1, 0.3}) {
+    CAPTURE(t);
+    const SparseMatrix A = diagonal(mass) - t * L;
+    const auto expected = (pencil.eigenvalues().array() * t > 1.0).count();
+    REQUIRE(expected > 0);
+    REQUIRE(expected < mesh.num_vertices());
+    for (const auto kind : {pr::FactorizationKind::cholmod_ldlt, pr::FactorizationKind::eigen_ldlt}) {
+      CAPTURE(pr::to_string(kind));
+      const Vec pivots = pr::SparseFactorization(A, kind).ldlt_pivots();
+      REQUIRE(pivots.size() == mesh.num_vertices());
+      CHECK((pivots.array() < 0.0).count() == expected);
+    }
+  }
+  CHECK(pr::SparseFactorization(diagonal(mass), pr::FactorizationKind::umfpack_lu).ldlt_pivots().size() == 0);
+}
+
+TEST_CASE("symmetric_backward_error: zero for exact solutions, the Rigal-Gaches ratio otherwise") {
+  // A = [[2, 1], [1, 3]], ‖A‖∞ = 4; X = 1, so A X = (3, 4) in every column.
+  SparseMatrix A(2, 2);
+  A.insert(0, 0) = 2.0;
+  A.insert(1, 0) = 1.0;
+  A.insert(0, 1) = 1.0;
+  A.insert(1, 1) = 3.0;
+  A.makeCompressed();
+  const Mat X = Mat::Ones(2, 13);
+  Mat B = Mat::Zero(2, 13);
+  B.row(0).setConstant(3.0);
+  B.row(1).setConstant(4.0);
+  B(1, 1) = 3.0;
+  B(1, 4) = 2.0;
+  B(1, 12) = 4.5;
+  // Column 1: ‖b − Ax‖∞ / (‖A‖∞‖x‖∞ + ‖b‖∞) = 1 / (4 + 3); column 4: 2 / (4 + 3); column 12 (past a
+  // block of eight and one of four): 0.5 / (4 + 4.5).
+  CHECK(pr::symmetric_backward_error(A, X, B) == doctest::Approx(2.0 / 7.0).epsilon(1e-15));
+  CHECK(pr::symmetric_backward_error(A, X.rightCols(1), B.rightCols(1)) ==
+        doctest::Approx(0.5 / 8.5).epsilon(1e-15));
+  CHECK(pr::symmetric_backward_error(A, X.rightCols(8), B.rightCols(8)) ==
+        doctest::Approx(0.5 / 8.5).epsilon(1e-15));
+  CHECK(pr::symmetric_backward_error(A, X.leftCols(4), B.leftCols(4)) ==
+        doctest::Approx(1.0 / 7.0).epsilon(1e-15));
+  CHECK(pr::symmetric_backward_error(A, X.leftCols(1), B.leftCols(1)) == 0.0);
+  // Against the dense formula on a real system and a perturbed solution.
+  const TriMesh mesh = pr::test::icosphere(2);
+  SparseMatrix M = diagonal(pr::lumped_mass(mesh)) - 0.05 * pr::cotan_stiffness(mesh);
+  M.makeCompressed();
+  const Mat rhs = random_block(mesh.num_vertices(), 6, 9);
+  const Mat solution = pr::SparseFactorization(M, pr::FactorizationKind::umfpack_lu).solve(rhs) +
+                       1e-6 * random_block(mesh.num_vertices(), 6, 10);
+  const Mat dense = Mat(M);
+  double expected = 0.0;
+  for (Eigen::Index c = 0; c < rhs.cols(); ++c)
+    expected = std::max(
+        expected, (rhs.col(c) - dense * solution.col(c)).cwiseAbs().maxCoeff() /
+                      (dense.cwiseAbs().rowwise().sum().maxCoeff() * solution.col(c).cwiseAbs().maxCoeff() +
+                       rhs.col(c).cwiseAbs().maxCoeff()));
+  CHECK(pr::symmetric_backward_error(M, solution, rhs) == doctest::Approx(expected).epsilon(1e-12));
+  Mat bad = X;
+  bad(1, 0) = std::numeric_limits<double>::quiet_NaN();
+  CHECK(pr::symmetric_backward_error(A, bad, B) == std::numeric_limits<double>::infinity());
+  CHECK_THROWS_AS(pr::symmetric_backward_error(A, Mat::Ones(3, 5), B), pr::InvalidInputError);
 }
