@@ -28,9 +28,12 @@ dgm:
     # the paper's own tab:heat-response-diagnostics (mean negative fraction 0.47, responses ~1e4),
     # so the paper experiments use it. tab:heat-response-diagnostics reports both.
     system: paper
-    # The indefinite system cannot use Cholesky: UMFPACK LU with partial pivoting.
-    # (spd_factorization: cholmod_supernodal is used when system = as_written.)
-    indefinite_factorization: umfpack_lu
+    # The indefinite system cannot use Cholesky but is symmetric: CHOLMOD simplicial LDL^T without
+    # pivoting (the pattern analysed once for the four scales), every block solve checked; a scale
+    # falls back to UMFPACK LU when a pivot is near zero or a backward error exceeds 1e-12 (run
+    # records: heat_solves.<dataset>.lu_fallbacks). umfpack_lu is the alternative; both give the same
+    # descriptor to round-off. (spd_factorization: cholmod_supernodal is used when system = as_written.)
+    indefinite_factorization: cholmod_ldlt
     steps: 1                          # one implicit step; tab:heat-steps varies it
   # Paper: m_t(x) = [mean, variance, skew, kurtosis, min, max]; population moments, excess kurtosis.
   moments: [mean, variance, skewness, kurtosis, min, max]

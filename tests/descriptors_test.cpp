@@ -2,11 +2,14 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
-#include <ctime>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
+#include <string>
+#include <utility>
 #include <vector>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
 #include "core/errors.h"
@@ -134,6 +137,72 @@ TEST_CASE("compute_dgm assembles Algorithm 1 scale-major from its parts") {
   for (const int s : dgm.seeds) CHECK(dgm.moments(s, 2) == 0.0);
   // Larger scales diffuse further: the mean distance-like field changes with t.
   CHECK((dgm.moments.col(0) - dgm.moments.col(9)).norm() > 1e-3);
+}
+
+TEST_CASE("DGM on the paper system: the checked LDLT path equals the UMFPACK path to 1e-9") {
+  std::vector<std::pair<std::string, TriMesh>> meshes = {{"icosphere(3)", test::icosphere(3)},
+                                                         {"grid 30x20", test::grid(30, 20)}};
+  for (const char* file : {"bull.off", "cow.off", "elk.off"})
+    meshes.emplace_back(file, read_mesh(test::cgal_mesh(file)));
+  for (auto& [name, mesh] : meshes) {
+    CAPTURE(name);
+    center_and_normalize_area(mesh);
+    DgmOptions ldlt;
+    ldlt.heat.system = HeatSystem::paper;
+    REQUIRE(ldlt.heat.indefinite_factorization == FactorizationKind::cholmod_ldlt);  // the default
+    DgmOptions lu = ldlt;
+    lu.heat.indefinite_factorization = FactorizationKind::umfpack_lu;
+    const DgmResult a = dgm_of(mesh, ldlt), b = dgm_of(mesh, lu);
+    REQUIRE(a.heat_solves.size() == 4);
+    for (const HeatSolveReport& solve : a.heat_solves) {
+      CHECK(solve.factorization == FactorizationKind::cholmod_ldlt);
+      CHECK_FALSE(solve.lu_fallback);
+    }
+    CHECK(a.seeds == b.seeds);
+    for (Eigen::Index c = 0; c < a.moments.cols(); ++c) {
+      CAPTURE(c);
+      CHECK((a.moments.col(c) - b.moments.col(c)).cwiseAbs().maxCoeff() <=
+            1e-9 * b.moments.col(c).cwiseAbs().maxCoeff());
+    }
+  }
+}
+
+TEST_CASE("DGM at a near-resonant scale: that scale falls back to LU and its report says so") {
+  TriMesh mesh = test::icosphere(2);
+  center_and_normalize_area(mesh);
+  const SparseMatrix L = cotan_stiffness(mesh);
+  const Vec mass = lumped_mass(mesh);
+  DgmOptions options;
+  options.heat.system = HeatSystem::paper;
+  options.seed_count = 8;
+  const Eigen::GeneralizedSelfAdjointEigenSolver<Mat> pencil(
+      Mat(L), Mat((mass.array() + options.heat.epsilon).matrix().asDiagonal()));
+  options.heat.scales = {0.03, (1.0 + 1e-13) / pencil.eigenvalues()(12), 0.15};
+  DgmOptions lu = options;
+  lu.heat.indefinite_factorization = FactorizationKind::umfpack_lu;
+  const EdgeGraph graph = edge_graph(mesh);
+  const DgmResult dgm = compute_dgm(mesh, L, mass, graph, options);
+  const DgmFields fields = compute_dgm_fields(mesh, L, mass, graph, options);
+  const DgmResult reference = compute_dgm(mesh, L, mass, graph, lu);
+  REQUIRE(dgm.heat_solves.size() == 3);
+  REQUIRE(fields.heat_solves.size() == 3);
+  for (const std::size_t j : {0, 2}) {
+    CHECK_FALSE(dgm.heat_solves[j].lu_fallback);
+    CHECK(dgm.heat_solves[j].factorization == FactorizationKind::cholmod_ldlt);
+  }
+  CHECK(dgm.heat_solves[1].lu_fallback);
+  CHECK(fields.heat_solves[1].lu_fallback);
+  CHECK(dgm.heat_solves[1].factorization == FactorizationKind::umfpack_lu);
+  CHECK(dgm.heat_solves[1].fallback_reason.find("near-zero pivot") != std::string::npos);
+  // The resonant scale's channels are UMFPACK's, bit for bit.
+  const Eigen::Index channels = static_cast<Eigen::Index>(options.moments.size());
+  CHECK((dgm.moments.middleCols(channels, channels) - reference.moments.middleCols(channels, channels))
+            .cwiseAbs()
+            .maxCoeff() == 0.0);
+  // Distance fields solve no heat system and report none.
+  DgmOptions geodesic = options;
+  geodesic.field = DgmField::graph_geodesic;
+  CHECK(compute_dgm(mesh, L, mass, graph, geodesic).heat_solves.empty());
 }
 
 TEST_CASE("compute_dgm does not depend on the thread count") {

@@ -1,11 +1,13 @@
 // Seeds (paper, "Seed Selection"), implicit heat responses (Eq. 1) and the Varadhan transform (Eq. 2).
 #include <doctest/doctest.h>
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numeric>
 #include <set>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -242,6 +244,117 @@ TEST_CASE("multistep responses: steps = 1 is Eq. 1, steps = 2 applies A⁻¹M on
   bad.scales = {-0.1};
   CHECK_THROWS_AS(HeatResponseSolver(L, mass, bad), InvalidInputError);
   CHECK_THROWS_AS(HeatResponseSolver(L, Vec::Ones(3), one_step), InvalidInputError);
+}
+
+TEST_CASE("paper system: checked LDLT gives UMFPACK's responses to 1e-9 without a fallback") {
+  for (const char* file : {"elephant.off", "homer.off"}) {
+    CAPTURE(file);
+    TriMesh mesh = read_mesh(test::cgal_mesh(file));
+    center_and_normalize_area(mesh);
+    const SparseMatrix L = cotan_stiffness(mesh);
+    const Vec mass = lumped_mass(mesh);
+    const std::vector<int> seeds =
+        farthest_point_seeds(mesh, edge_graph(mesh), 24, SeedMode::euclidean_deterministic);
+    HeatResponseOptions ldlt;
+    ldlt.system = HeatSystem::paper;
+    HeatResponseOptions lu = ldlt;
+    lu.indefinite_factorization = FactorizationKind::umfpack_lu;
+    const HeatSystems ldlt_systems(L, mass, ldlt);
+    const HeatResponseSolver ldlt_solver(L, mass, ldlt), lu_solver(L, mass, lu);
+    for (int j = 0; j < ldlt_systems.num_scales(); ++j) {
+      CAPTURE(j);
+      HeatSolveReport report, kept_report, lu_report;
+      const Mat u = ldlt_systems.raw_responses(j, seeds, &report);
+      const Mat kept = ldlt_solver.raw_responses(j, seeds, &kept_report);
+      const Mat reference = lu_solver.raw_responses(j, seeds, &lu_report);
+      CHECK(report.factorization == FactorizationKind::cholmod_ldlt);
+      CHECK_FALSE(report.lu_fallback);
+      CHECK(report.fallback_reason.empty());
+      CHECK(report.backward_error < 1e-14);
+      CHECK(report.smallest_pivot > ldlt.pivot_tolerance);
+      CHECK(lu_report.factorization == FactorizationKind::umfpack_lu);
+      CHECK(lu_report.smallest_pivot == -1.0);
+      CHECK((kept - u).cwiseAbs().maxCoeff() == 0.0);  // kept factors = factor-per-call, bit for bit
+      for (Eigen::Index c = 0; c < u.cols(); ++c)
+        CHECK((u.col(c) - reference.col(c)).cwiseAbs().maxCoeff() <=
+              1e-9 * reference.col(c).cwiseAbs().maxCoeff());
+    }
+  }
+}
+
+TEST_CASE("near-resonant paper system: the LDLT pivot check falls back to UMFPACK LU") {
+  // t = 1/μ_k (1 + 1e-13) for an eigenvalue μ_k of L φ = μ (M + εI) φ: M + εI − tL is nearly
+  // singular, so LDLᵀ's last pivot is near zero and the scale must be solved by LU.
+  TriMesh mesh = test::icosphere(2);
+  center_and_normalize_area(mesh);
+  const SparseMatrix L = cotan_stiffness(mesh);
+  const Vec mass = lumped_mass(mesh);
+  HeatResponseOptions options;
+  options.system = HeatSystem::paper;
+  const Eigen::GeneralizedSelfAdjointEigenSolver<Mat> pencil(
+      Mat(L), Mat((mass.array() + options.epsilon).matrix().asDiagonal()));
+  const double mu = pencil.eigenvalues()(12);  // inside the spectrum the DGM scales reach
+  options.scales = {0.05, (1.0 + 1e-13) / mu};
+  HeatResponseOptions lu = options;
+  lu.indefinite_factorization = FactorizationKind::umfpack_lu;
+  const std::vector<int> seeds = {0, 40, 99, 150};
+  const HeatSystems systems(L, mass, options), lu_systems(L, mass, lu);
+  HeatSolveReport safe, resonant;
+  systems.raw_responses(0, seeds, &safe);
+  const Mat u = systems.raw_responses(1, seeds, &resonant);
+  CHECK_FALSE(safe.lu_fallback);
+  CHECK(safe.factorization == FactorizationKind::cholmod_ldlt);
+  CHECK(resonant.lu_fallback);
+  CHECK(resonant.factorization == FactorizationKind::umfpack_lu);
+  CHECK(resonant.smallest_pivot <= options.pivot_tolerance);
+  CHECK(resonant.fallback_reason.find("near-zero pivot") != std::string::npos);
+  CHECK((u - lu_systems.raw_responses(1, seeds)).cwiseAbs().maxCoeff() == 0.0);  // LU's answer, bit for bit
+  // The kept-factor solver takes the same decision.
+  HeatSolveReport kept;
+  HeatResponseSolver(L, mass, options).raw_responses(1, seeds, &kept);
+  CHECK(kept.lu_fallback);
+}
+
+TEST_CASE("paper system: a block solve over the backward-error tolerance falls back to LU") {
+  TriMesh mesh = test::icosphere(2);
+  center_and_normalize_area(mesh);
+  const SparseMatrix L = cotan_stiffness(mesh);
+  const Vec mass = lumped_mass(mesh);
+  HeatResponseOptions strict;
+  strict.system = HeatSystem::paper;
+  strict.scales = {0.03};
+  strict.steps = 2;
+  strict.backward_error_tolerance = 1e-300;  // every LDLᵀ solve with any round-off fails the check
+  HeatResponseOptions lu = strict;
+  lu.indefinite_factorization = FactorizationKind::umfpack_lu;
+  const std::vector<int> seeds = {3, 77};
+  HeatSolveReport report;
+  const Mat u = HeatSystems(L, mass, strict).raw_responses(0, seeds, &report);
+  CHECK(report.lu_fallback);
+  CHECK(report.factorization == FactorizationKind::umfpack_lu);
+  CHECK(report.smallest_pivot > strict.pivot_tolerance);  // the pivots were fine: the solve check fired
+  CHECK(report.fallback_reason.find("backward error") != std::string::npos);
+  CHECK((u - HeatSystems(L, mass, lu).raw_responses(0, seeds)).cwiseAbs().maxCoeff() == 0.0);
+}
+
+TEST_CASE("HeatSystems assembles M ± tL + εI on one pattern, the same arithmetic as the sum") {
+  const TriMesh mesh = test::icosphere(2);
+  const SparseMatrix L = cotan_stiffness(mesh);
+  const Vec mass = lumped_mass(mesh);
+  for (const HeatSystem system : {HeatSystem::as_written, HeatSystem::paper}) {
+    HeatResponseOptions options;
+    options.system = system;
+    const HeatSystems systems(L, mass, options);
+    const double sign = system == HeatSystem::as_written ? 1.0 : -1.0;
+    for (int j = 0; j < systems.num_scales(); ++j) {
+      const SparseMatrix A = systems.matrix(j);
+      const SparseMatrix expected =
+          system_matrix(L, mass, options.scales[static_cast<std::size_t>(j)], options.epsilon, sign);
+      CHECK(A.nonZeros() == systems.matrix(0).nonZeros());
+      CHECK(SparseMatrix(A - expected).cwiseAbs().sum() == 0.0);
+    }
+    CHECK_THROWS_AS(systems.matrix(4), InvalidInputError);
+  }
 }
 
 TEST_CASE("quantile_linear matches numpy's default percentile") {

@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "core/errors.h"
 #include "core/parallel.h"
@@ -81,7 +84,7 @@ class SeedFieldSource {
  public:
   SeedFieldSource(const TriMesh& mesh, const SparseMatrix& L, const Vec& mass, const EdgeGraph& graph,
                   const DgmOptions& options, const Vec* eigenvalues, const char* caller)
-      : L_(L), mass_(mass), options_(options) {
+      : options_(options) {
     const std::string name = caller;
     if (options.moments.empty()) throw InvalidInputError(name + ": no moment channels requested");
     if (options.heat.scales.empty()) throw InvalidInputError(name + ": no diffusion scales given");
@@ -120,23 +123,27 @@ class SeedFieldSource {
       distances_ = distances_.cwiseMax(0.0);  // log(1 + d/t) needs d ≥ 0
     }
     if (options.field != DgmField::implicit_heat) distance_stats_ = raw_response_stats(distances_);
+    // Implicit heat: the systems of all scales share one pattern, analysed once here.
+    if (options.field == DgmField::implicit_heat) {
+      HeatResponseOptions heat = options.heat;
+      heat.scales = scales_;
+      systems_.emplace(L, mass, std::move(heat));
+      seed_rhs_ = systems_->seed_rhs(seeds_);  // the same right-hand sides at every scale
+    }
   }
 
   const std::vector<int>& seeds() const { return seeds_; }
   const std::vector<double>& scales() const { return scales_; }
 
-  // φ at scale j, #V×|seeds|; `stats` gets the raw statistics. Thread-safe across different j: each
-  // scale factorises its own solver (freed on return).
-  Mat field(std::size_t j, RawResponseStats& stats) const {
+  // φ at scale j, #V×|seeds|; `stats` gets the raw statistics and `solve` how the systems were
+  // solved (implicit_heat). Thread-safe across different j: each scale factorises on the shared
+  // analysis into its own factor (freed on return: one factor in memory per worker).
+  Mat field(std::size_t j, RawResponseStats& stats, HeatSolveReport& solve) const {
     Mat fields;
     if (options_.field == DgmField::implicit_heat) {
-      HeatResponseOptions single_scale = options_.heat;
-      single_scale.scales = {scales_[j]};
-      const HeatResponseSolver solver(L_, mass_, single_scale);
-      fields = solver.raw_responses(0, seeds_);
+      fields = systems_->solve(static_cast<int>(j), seed_rhs_, &solve);
       if (options_.noise_sigma > 0) add_column_noise(fields, noise_stream_ + 1000003ULL * (j + 1));
-      stats = raw_response_stats(fields);
-      varadhan_transform(fields);  // Eq. 2
+      varadhan_transform(fields, &stats);  // Eq. 2, and the raw statistics of its input
     } else {
       fields = log_distance_field(distances_, scales_[j]);  // φ = normalised log(1 + d/t)
       stats = distance_stats_;
@@ -156,9 +163,9 @@ class SeedFieldSource {
     }
   }
 
-  const SparseMatrix& L_;
-  const Vec& mass_;
   const DgmOptions& options_;
+  std::optional<HeatSystems> systems_;
+  Mat seed_rhs_;
   std::vector<double> scales_;
   std::vector<int> seeds_;
   std::uint64_t noise_stream_ = 0;
@@ -181,11 +188,11 @@ DgmResult compute_dgm_impl(const TriMesh& mesh, const SparseMatrix& L, const Vec
   const Eigen::Index tensor_offset = channels * num_scales;
   result.moments.resize(mesh.num_vertices(), tensor_offset + (options.tensor_branch ? kTensorChannels * num_scales : 0));
   result.raw_stats.resize(static_cast<std::size_t>(num_scales));
-  // Steps 3–5 per scale: factorise once, block-solve all seeds, transform, take moments. Each scale
-  // has its own solver (freed when done: one factor in memory per worker, still in cache for the
-  // solve) and writes only its own column block and stats slot.
+  std::vector<HeatSolveReport> solves(static_cast<std::size_t>(num_scales));
+  // Steps 3–5 per scale: factorise on the shared analysis, block-solve all seeds, transform, take
+  // moments. Each scale writes only its own column block and slots.
   parallel_for(static_cast<std::size_t>(num_scales), [&](std::size_t j) {
-    const Mat fields = source.field(j, result.raw_stats[j]);
+    const Mat fields = source.field(j, result.raw_stats[j], solves[j]);
     // Step 6 (concatenation), scale-major: [m_{t0}(mean..max), m_{t1}(...), ...].
     result.moments.middleCols(static_cast<Eigen::Index>(j) * channels, channels) =
         seed_moments(fields, options.moments);
@@ -194,6 +201,7 @@ DgmResult compute_dgm_impl(const TriMesh& mesh, const SparseMatrix& L, const Vec
           seed_covariance_invariants(fields, seed_positions, options.tensor_temperature);
     }
   });
+  if (options.field == DgmField::implicit_heat) result.heat_solves = std::move(solves);
   return result;
 }
 
@@ -205,7 +213,10 @@ DgmFields compute_dgm_fields_impl(const TriMesh& mesh, const SparseMatrix& L, co
   result.scales = source.scales();
   result.fields.resize(result.scales.size());
   result.raw_stats.resize(result.scales.size());
-  parallel_for(result.scales.size(), [&](std::size_t j) { result.fields[j] = source.field(j, result.raw_stats[j]); });
+  std::vector<HeatSolveReport> solves(result.scales.size());
+  parallel_for(result.scales.size(),
+               [&](std::size_t j) { result.fields[j] = source.field(j, result.raw_stats[j], solves[j]); });
+  if (options.field == DgmField::implicit_heat) result.heat_solves = std::move(solves);
   return result;
 }
 

@@ -66,6 +66,9 @@ struct DgmResult {
   // distance matrix (the same for every scale).
   std::vector<RawResponseStats> raw_stats;
   std::vector<double> scales;  // the scales actually used (fixed or adaptive)
+  // implicit_heat: how each scale's Eq. 1 systems were solved (factorisation, LU fallback, backward
+  // error); empty for the distance fields.
+  std::vector<HeatSolveReport> heat_solves;
 };
 
 // |moments|·|scales| + (tensor_branch ? kTensorChannels·|scales| : 0).
@@ -92,6 +95,7 @@ struct DgmFields {
   std::vector<double> scales;               // as DgmResult::scales (fixed or adaptive)
   std::vector<Mat> fields;                  // one #V×|seeds| matrix per scale: fields[j](x, s) = φ_{seeds[s], scales[j]}(x)
   std::vector<RawResponseStats> raw_stats;  // as DgmResult::raw_stats
+  std::vector<HeatSolveReport> heat_solves;  // as DgmResult::heat_solves
 };
 
 DgmFields compute_dgm_fields(const TriMesh& mesh, const SparseMatrix& L, const Vec& mass, const EdgeGraph& graph,
