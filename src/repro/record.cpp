@@ -233,6 +233,13 @@ void RunRecord::add_stage_time(const std::string& stage, double seconds) {
   stage_seconds_[stage] += seconds;
 }
 
+void RunRecord::add_count(const std::string& group, const std::string& key, const std::string& field,
+                          std::int64_t n) {
+  std::lock_guard lock(mutex_);
+  json& count = data_[group][key][field];
+  count = (count.is_number_integer() ? count.get<std::int64_t>() : 0) + n;
+}
+
 nlohmann::json RunRecord::to_json() const {
   json out;
   {

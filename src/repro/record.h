@@ -1,6 +1,7 @@
 #pragma once
 // The run record: a JSON file beside every table/figure saying how each number was made.
 #include <chrono>
+#include <cstdint>
 #include <map>
 #include <mutex>
 #include <string>
@@ -28,6 +29,8 @@ class RunRecord {
   void set(const std::string& key, nlohmann::json value);  // top-level field
   nlohmann::json& at(const std::string& key);
   void add_stage_time(const std::string& stage, double seconds);  // accumulates, thread-safe
+  // data_[group][key][field] += n (thread-safe), e.g. heat_solves.<dataset>.lu_fallbacks.
+  void add_count(const std::string& group, const std::string& key, const std::string& field, std::int64_t n);
   nlohmann::json to_json() const;                          // includes environment_report()
   std::string dump() const;                                // pretty, stable key order
 

@@ -288,10 +288,42 @@ Mat Workspace::compute_raw(const ShapeGeometry& g, const Spectrum* spectrum, con
     nlohmann::json stats = nlohmann::json::array();
     for (const RawResponseStats& s : result.raw_stats)
       stats.push_back({{"negative_fraction", s.negative_fraction}, {"min", s.min}, {"max", s.max}});
-    *details = {{"seeds", result.seeds}, {"scales", result.scales}, {"raw_response_stats", stats}};
+    nlohmann::json solves = nlohmann::json::array();  // implicit_heat: one per scale
+    for (const HeatSolveReport& s : result.heat_solves)
+      solves.push_back({{"factorization", to_string(s.factorization)},
+                        {"lu_fallback", s.lu_fallback},
+                        {"fallback_reason", s.fallback_reason},
+                        {"backward_error", s.backward_error},
+                        {"smallest_pivot", s.smallest_pivot}});
+    *details = {{"seeds", result.seeds},
+                {"scales", result.scales},
+                {"raw_response_stats", stats},
+                {"heat_solves", solves}};
   }
   return result.moments;
 }
+
+namespace {
+
+// Run record: per dataset, the DGM shapes used, their Eq. 1 scale solves and how many of those the
+// LDLᵀ check sent to UMFPACK LU (from the stored details when the descriptor came from the cache).
+void count_heat_solves(RunRecord* record, const std::string& dataset, const nlohmann::json& details) {
+  if (record == nullptr) return;
+  if (!details.is_object() || !details.contains("heat_solves")) {  // a cache entry without them
+    record->add_count("heat_solves", dataset, "shapes_without_details", 1);
+    return;
+  }
+  std::int64_t fallbacks = 0;
+  for (const nlohmann::json& solve : details["heat_solves"])
+    fallbacks += solve.value("lu_fallback", false) ? 1 : 0;
+  if (details["heat_solves"].empty()) return;  // distance fields: no heat system
+  record->add_count("heat_solves", dataset, "shapes", 1);
+  record->add_count("heat_solves", dataset, "scale_solves",
+                    static_cast<std::int64_t>(details["heat_solves"].size()));
+  record->add_count("heat_solves", dataset, "lu_fallbacks", fallbacks);
+}
+
+}  // namespace
 
 std::string Workspace::descriptor_key(const Manifest& dataset, std::size_t index, const DescriptorSpec& spec) {
   if (is_external_lift(spec))  // fitted models downstream refresh when a feature file changes
@@ -345,6 +377,11 @@ Mat Workspace::raw_local_descriptor(const Manifest& dataset, std::size_t index, 
     return compute_raw(g, spectrum.get(), spec, &details);
   });
   if (!details.is_null()) cache_.store_blob("dgm_details", key, details.dump());
+  if (spec.family == DescriptorFamily::dgm && record_) {
+    if (details.is_null())
+      if (auto blob = cache_.load_blob("dgm_details", key)) details = nlohmann::json::parse(*blob);
+    count_heat_solves(record_, dataset.name, details);
+  }
   return raw;
 }
 
