@@ -1,19 +1,36 @@
-// paper_repro bench: times the hot stages on one mesh against their bare lower bounds, in one run,
-// and reports ratios (absolute seconds vary between machines; ratios measured together do not).
-//   DGM (complete descriptor: seeds, 4 factorisations, block solves, Eq. 2, moments) vs the bare
-//   bound: 4 factorisations + 4 × 24-column block solves of the same systems with the same
-//   factorisation; for both heat systems of METHODS.md §12.
+// paper_repro bench: times the hot stages on one mesh against bare lower bounds (or baselines)
+// measured in the same run, and reports ratios (absolute seconds vary between machines; ratios
+// measured together do not). Besides the human table it prints one machine-readable line per stage,
+//   stage=<name> median_s=<x> bound_s=<y> ratio=<x/y> peak_rss_mb=<m>
+// (bound_s and ratio are nan for a stage without a reference), so scripts can collect the ratios.
+//   DGM (complete descriptor: seeds, analysis, 4 factorisations, checked block solves, Eq. 2,
+//   moments) for both heat systems of METHODS.md §12 against the bare bound of its factorisation,
+//   written straight on CHOLMOD's C API: analyse the shared pattern once, then 4 × (numeric
+//   factorisation + one 24-column block solve); the LDLᵀ bound against the SPD (supernodal) one,
+//   and UMFPACK LU (4 × (LU + block solve), the indefinite system's fallback) against the LDLᵀ bound.
 //   HKS / WKS / SI-HKS (48-eigenpair spectrum + signature) vs the bare 48-eigenpair eigensolve.
-//   The tab:extended-timing methods (GMSD-HKS/WKS, HKS-Cheb, HKS-Pade, HKS-MR proxy), configured as
-//   in experiments/descriptors.yaml, vs the eigen-based HKS of the same file, and DGM likewise.
-//   Matching: functional-map fit + ZoomOut between the mesh and a stretched, shuffled copy, vs the
-//   bare eigensolve.
+//   Matching: functional-map fit + ZoomOut between the mesh and a stretched, shuffled copy; ZoomOut
+//   and its nearest-neighbour searches against the brute-force scan; fits at k = 64 and 128.
+//   The tab:extended-timing methods, configured as in experiments/descriptors.yaml, vs that file's HKS.
+#include <cholmod.h>
 #include <fmt/core.h>
+#include <sys/resource.h>
+#include <time.h>
 
+#include <Eigen/UmfPackSupport>
+#include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
+#include <OpenMesh/Tools/Subdivider/Uniform/LoopT.hh>
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstring>
+#include <fstream>
 #include <functional>
 #include <iostream>
+#include <limits>
+#include <optional>
+#include <set>
+#include <sstream>
 
 #include <nlohmann/json.hpp>
 
@@ -36,49 +53,294 @@
 #include "repro/record.h"
 #include "repro/registry.h"
 #include "repro/workspace.h"
+#include "retrieval/nearest.h"
 
 namespace pr::cli {
 namespace {
 
-double median_seconds(int repeats, const std::function<void()>& body) {
-  body();  // warm-up: page faults, first-touch allocations
-  std::vector<double> times;
-  for (int r = 0; r < repeats; ++r) {
-    const auto start = std::chrono::steady_clock::now();
-    body();
-    times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-  }
-  std::sort(times.begin(), times.end());
-  return times[times.size() / 2];
+constexpr double kNotAvailable = std::numeric_limits<double>::quiet_NaN();
+
+// Wall-clock and process CPU seconds of one stage. On a shared machine the wall time includes the
+// time other processes held the cores; the CPU time (all threads) does not.
+struct Timing {
+  double wall = kNotAvailable;
+  double cpu = kNotAvailable;
+};
+
+double process_cpu_seconds() {
+  timespec now{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &now);
+  return static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec);
 }
 
-// The bare lower bound of the DGM field stage: assemble, factorise and block-solve each scale,
-// with the same parallelism over scales as compute_dgm (so the ratio compares like with like).
-void bare_field_stage(const ShapeGeometry& g, const DgmOptions& options, const std::vector<int>& seeds) {
-  const int n = g.mesh.num_vertices();
-  const double sign = options.heat.system == HeatSystem::as_written ? 1.0 : -1.0;
-  const FactorizationKind kind = options.heat.system == HeatSystem::as_written
-                                     ? options.heat.spd_factorization
-                                     : options.heat.indefinite_factorization;
-  SparseMatrix identity(n, n);
-  identity.setIdentity();
+// Medians (each on its own) over `repeats` runs after one warm-up run.
+Timing median_seconds(int repeats, const std::function<void()>& body) {
+  body();  // warm-up: page faults, first-touch allocations
+  std::vector<double> wall, cpu;
+  for (int r = 0; r < repeats; ++r) {
+    const auto start = std::chrono::steady_clock::now();
+    const double cpu_start = process_cpu_seconds();
+    body();
+    cpu.push_back(process_cpu_seconds() - cpu_start);
+    wall.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  }
+  std::sort(wall.begin(), wall.end());
+  std::sort(cpu.begin(), cpu.end());
+  return {wall[wall.size() / 2], cpu[cpu.size() / 2]};
+}
+
+// Peak resident memory per stage: Linux resets the VmHWM counter on `echo 5 > /proc/self/clear_refs`.
+// Without that (other kernels, restricted /proc) the peak is the process's so far (getrusage).
+class PeakMemory {
+ public:
+  void reset() {
+    std::ofstream clear("/proc/self/clear_refs");
+    resettable_ = static_cast<bool>(clear << "5") && static_cast<bool>(clear.flush());
+  }
+  double megabytes() const {
+    std::ifstream status("/proc/self/status");
+    for (std::string line; std::getline(status, line);)
+      if (line.rfind("VmHWM:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;  // kB
+    rusage usage{};
+    getrusage(RUSAGE_SELF, &usage);
+    return static_cast<double>(usage.ru_maxrss) / 1024.0;
+  }
+  bool resettable() const { return resettable_; }
+
+ private:
+  bool resettable_ = false;
+};
+
+struct StageLine {
+  std::string name;
+  Timing median, bound;
+  double peak_mb = 0;
+};
+
+// The human table (printed as stages finish), the machine lines (printed together at the end) and
+// the JSON report.
+class BenchReport {
+ public:
+  explicit BenchReport(nlohmann::json& json) : json_(json) {}
+  void start_stage() { memory_.reset(); }
+  // A stage of `median` seconds against `bound` seconds of `bound_label` (nan: no reference).
+  void stage(const std::string& name, const std::string& label, Timing median,
+             const std::string& bound_label = "", Timing bound = {}, const std::string& note = "") {
+    const StageLine line{name, median, bound, memory_.megabytes()};
+    lines_.push_back(line);
+    std::string text = fmt::format("  {:<52} {:8.4f} s (CPU {:7.4f} s)", label, median.wall, median.cpu);
+    if (!std::isnan(bound.wall))
+      text += fmt::format("   ratio / {} = {:.2f} (CPU {:.2f})", bound_label, median.wall / bound.wall,
+                          median.cpu / bound.cpu);
+    text += fmt::format("   peak {:.0f} MB", line.peak_mb);
+    if (!note.empty()) text += "   " + note;
+    std::cout << text << "\n";
+    nlohmann::json entry = {{"seconds", median.wall},
+                            {"cpu_seconds", median.cpu},
+                            {"label", label},
+                            {"peak_rss_mb", line.peak_mb}};
+    if (!std::isnan(bound.wall))
+      entry.update({{"bound", bound_label},
+                    {"bound_seconds", bound.wall},
+                    {"bound_cpu_seconds", bound.cpu},
+                    {"ratio", median.wall / bound.wall},
+                    {"cpu_ratio", median.cpu / bound.cpu}});
+    json_["stages"][name] = entry;
+  }
+  void print_machine_lines() const {
+    std::cout << "machine-readable (wall medians; cpu_ = process CPU seconds, all threads; peak_rss_mb: "
+              << (memory_.resettable() ? "per stage" : "process peak so far") << "):\n";
+    for (const StageLine& line : lines_)
+      std::cout << fmt::format(
+          "stage={} median_s={:.6g} bound_s={:.6g} ratio={:.4g} cpu_median_s={:.6g} cpu_bound_s={:.6g} "
+          "cpu_ratio={:.4g} "
+          "peak_rss_mb={:.1f}\n",
+          line.name, line.median.wall, line.bound.wall, line.median.wall / line.bound.wall, line.median.cpu,
+          line.bound.cpu, line.median.cpu / line.bound.cpu, line.peak_mb);
+  }
+
+ private:
+  nlohmann::json& json_;
+  PeakMemory memory_;
+  std::vector<StageLine> lines_;
+};
+
+// `levels` rounds of Loop subdivision (OpenMesh's LoopT): ×4 faces per round, for the scale runs.
+TriMesh loop_subdivide(const TriMesh& mesh, int levels) {
+  struct DoubleTraits : public OpenMesh::DefaultTraits {
+    using Point = OpenMesh::Vec3d;
+    using Normal = OpenMesh::Vec3d;
+  };
+  using OmMesh = OpenMesh::TriMesh_ArrayKernelT<DoubleTraits>;
+  OmMesh om;
+  std::vector<OmMesh::VertexHandle> handles(static_cast<std::size_t>(mesh.num_vertices()));
+  for (int v = 0; v < mesh.num_vertices(); ++v)
+    handles[static_cast<std::size_t>(v)] =
+        om.add_vertex(OmMesh::Point(mesh.V(v, 0), mesh.V(v, 1), mesh.V(v, 2)));
+  for (int f = 0; f < mesh.num_faces(); ++f) {
+    const auto face = om.add_face(handles[static_cast<std::size_t>(mesh.F(f, 0))],
+                                  handles[static_cast<std::size_t>(mesh.F(f, 1))],
+                                  handles[static_cast<std::size_t>(mesh.F(f, 2))]);
+    if (!face.is_valid())
+      throw MeshError("bench --subdivide",
+                      "OpenMesh refused face " + std::to_string(f) + " (non-manifold input)");
+  }
+  OpenMesh::Subdivider::Uniform::LoopT<OmMesh, double> loop;
+  const bool subdivided = loop.attach(om) && loop(static_cast<std::size_t>(levels));
+  loop.detach();
+  if (!subdivided) throw MeshError("bench --subdivide", "OpenMesh Loop subdivision failed");
+  TriMesh out;
+  out.V.resize(static_cast<Eigen::Index>(om.n_vertices()), 3);
+  for (const auto vh : om.vertices()) {
+    const auto& p = om.point(vh);
+    out.V.row(vh.idx()) << p[0], p[1], p[2];
+  }
+  out.F.resize(static_cast<Eigen::Index>(om.n_faces()), 3);
+  for (const auto fh : om.faces()) {
+    int c = 0;
+    for (const auto vh : om.fv_range(fh)) out.F(fh.idx(), c++) = vh.idx();
+  }
+  return out;
+}
+
+// The Eq. 1 matrices of every DGM scale, assembled outside the timed bounds.
+std::vector<SparseMatrix> heat_matrices(const ShapeGeometry& g, const DgmOptions& options) {
+  std::vector<SparseMatrix> matrices;
+  const HeatSystems systems(g.L, g.mass(MassType::barycentric), options.heat);
+  for (int j = 0; j < systems.num_scales(); ++j) matrices.push_back(systems.matrix(j));
+  return matrices;
+}
+
+Mat seed_rhs(int n, const std::vector<int>& seeds) {
   Mat rhs = Mat::Zero(n, static_cast<Eigen::Index>(seeds.size()));
   for (std::size_t i = 0; i < seeds.size(); ++i) rhs(seeds[i], static_cast<Eigen::Index>(i)) = 1.0;
-  const SparseMatrix M = SparseMatrix(g.mass(MassType::barycentric).asDiagonal());
-  parallel_for(options.heat.scales.size(), [&](std::size_t j) {
-    const double t = options.heat.scales[j];
-    const SparseMatrix A = M + (sign * t) * g.L + options.heat.epsilon * identity;
-    const SparseFactorization factor(A, kind);
-    const Mat u = factor.solve(rhs);
-    if (!u.allFinite()) throw NumericalError("bench: non-finite solve");
+  return rhs;
+}
+
+cholmod_sparse cholmod_lower_view(const SparseMatrix& A) {
+  cholmod_sparse view;
+  std::memset(&view, 0, sizeof view);
+  view.nrow = view.ncol = static_cast<std::size_t>(A.rows());
+  view.nzmax = static_cast<std::size_t>(A.nonZeros());
+  view.p = const_cast<int*>(A.outerIndexPtr());
+  view.i = const_cast<int*>(A.innerIndexPtr());
+  view.x = const_cast<double*>(A.valuePtr());
+  view.stype = -1;
+  view.itype = CHOLMOD_INT;
+  view.xtype = CHOLMOD_REAL;
+  view.dtype = CHOLMOD_DOUBLE;
+  view.sorted = view.packed = 1;
+  return view;
+}
+
+void start_common(cholmod_common& common, bool supernodal) {
+  cholmod_start(&common);
+  common.nmethods = 1;
+  common.method[0].ordering = CHOLMOD_AMD;
+  common.print = 0;
+  common.supernodal = supernodal ? CHOLMOD_SUPERNODAL : CHOLMOD_SIMPLICIAL;
+  common.final_asis = 1;
+  common.final_ll = 0;
+}
+
+// The bare bound of DGM's Eq. 1 stage on CHOLMOD's C API: analyse the shared pattern once, then
+// per scale — in parallel over scales, as compute_dgm — copy the symbolic factor, factorise and
+// solve all seeds as one block. supernodal: LLᵀ (SPD); else simplicial LDLᵀ.
+void cholmod_bound(const std::vector<SparseMatrix>& matrices, const Mat& rhs, bool supernodal) {
+  cholmod_common common;
+  start_common(common, supernodal);
+  cholmod_sparse pattern = cholmod_lower_view(matrices.front());
+  cholmod_factor* symbolic = cholmod_analyze(&pattern, &common);
+  if (symbolic == nullptr) throw NumericalError("bench: cholmod_analyze failed");
+  parallel_for(matrices.size(), [&](std::size_t j) {
+    cholmod_common local;
+    start_common(local, supernodal);
+    cholmod_factor* factor = cholmod_copy_factor(symbolic, &local);
+    cholmod_sparse A = cholmod_lower_view(matrices[j]);
+    cholmod_factorize(&A, factor, &local);
+    cholmod_dense b;
+    std::memset(&b, 0, sizeof b);
+    b.nrow = static_cast<std::size_t>(rhs.rows());
+    b.ncol = static_cast<std::size_t>(rhs.cols());
+    b.nzmax = b.nrow * b.ncol;
+    b.d = b.nrow;
+    b.x = const_cast<double*>(rhs.data());
+    b.xtype = CHOLMOD_REAL;
+    b.dtype = CHOLMOD_DOUBLE;
+    cholmod_dense* x = cholmod_solve(CHOLMOD_A, factor, &b, &local);
+    const bool ok = local.status == CHOLMOD_OK && x != nullptr;
+    cholmod_free_dense(&x, &local);
+    cholmod_free_factor(&factor, &local);
+    cholmod_finish(&local);
+    if (!ok) throw NumericalError("bench: CHOLMOD bound factorisation failed");
+  });
+  cholmod_free_factor(&symbolic, &common);
+  cholmod_finish(&common);
+}
+
+// UMFPACK LU (its own analysis per matrix) + block solve, in parallel over scales.
+void umfpack_bound(const std::vector<SparseMatrix>& matrices, const Mat& rhs) {
+  parallel_for(matrices.size(), [&](std::size_t j) {
+    Eigen::UmfPackLU<SparseMatrix> lu(matrices[j]);
+    const Mat x = lu.solve(rhs);
+    if (lu.info() != Eigen::Success || !x.allFinite()) throw NumericalError("bench: UMFPACK bound failed");
   });
 }
 
-// Matching stage (tab:pyfm-correspondence and friends): fit_functional_map at k = 35 (pyFM notebook
-// weights, 24 WKS columns) + ZoomOut 35 → 80 between the bench mesh and a stretched copy with
-// shuffled vertex order, against the bare 48-eigenpair eigensolve of the same mesh. The 80-eigenpair
-// spectra and descriptors are built outside the timed region.
-nlohmann::json bench_matching(const ShapeGeometry& g, double t_eig, int repeats) {
+// DGM for both heat systems against their bounds.
+void bench_dgm(const ShapeGeometry& g, int repeats, BenchReport& report, nlohmann::json& json) {
+  DgmOptions as_written, paper;
+  paper.heat.system = HeatSystem::paper;
+  const std::vector<int> seeds = farthest_point_seeds(g.mesh, g.graph, as_written.seed_count,
+                                                      as_written.seed_mode, as_written.random_seed);
+  const Mat rhs = seed_rhs(g.mesh.num_vertices(), seeds);
+  const std::vector<SparseMatrix> spd = heat_matrices(g, as_written), indefinite = heat_matrices(g, paper);
+  const auto time_dgm = [&](const DgmOptions& options, std::vector<HeatSolveReport>& solves) {
+    return median_seconds(repeats, [&] {
+      const DgmResult r = compute_dgm(g.mesh, g.L, g.mass(MassType::barycentric), g.graph, options);
+      if (r.moments.rows() != g.mesh.num_vertices()) throw std::logic_error("bad DGM");
+      solves = r.heat_solves;
+    });
+  };
+  report.start_stage();
+  const Timing spd_bound = median_seconds(repeats, [&] { cholmod_bound(spd, rhs, true); });
+  report.stage("spd_bound", "SPD bound (analyse + 4 x (supernodal LL' + 24-col solve))", spd_bound);
+  report.start_stage();
+  std::vector<HeatSolveReport> spd_solves;
+  const Timing t_spd = time_dgm(as_written, spd_solves);
+  report.stage("dgm_as_written", "DGM complete, system=as_written (supernodal)", t_spd, "SPD bound",
+               spd_bound);
+  report.start_stage();
+  const Timing ldlt_bound = median_seconds(repeats, [&] { cholmod_bound(indefinite, rhs, false); });
+  report.stage("ldlt_bound", "LDL' bound (analyse + 4 x (simplicial LDL' + 24-col solve))", ldlt_bound,
+               "SPD bound", spd_bound);
+  report.start_stage();
+  std::vector<HeatSolveReport> paper_solves;
+  const Timing t_paper = time_dgm(paper, paper_solves);
+  int fallbacks = 0;
+  double worst_error = 0;
+  for (const HeatSolveReport& s : paper_solves) {
+    fallbacks += s.lu_fallback ? 1 : 0;
+    worst_error = std::max(worst_error, s.backward_error);
+  }
+  report.stage("dgm_paper", "DGM complete, system=paper (checked LDL')", t_paper, "LDL' bound", ldlt_bound,
+               fmt::format("(LU fallbacks {}/{}, max backward error {:.1e})", fallbacks, paper_solves.size(),
+                           worst_error));
+  report.start_stage();
+  const Timing lu_bound = median_seconds(repeats, [&] { umfpack_bound(indefinite, rhs); });
+  report.stage("umfpack_bound", "LU bound (4 x (UMFPACK LU + 24-col solve))", lu_bound, "LDL' bound",
+               ldlt_bound);
+  json["dgm"] = {
+      {"lu_fallbacks", fallbacks}, {"scales", paper_solves.size()}, {"max_backward_error", worst_error}};
+}
+
+// Matching (tab:pyfm-correspondence and friends) between the bench mesh and a stretched copy with
+// shuffled vertex order: fit_functional_map at k = 35 (pyFM notebook weights, 24 WKS columns) +
+// ZoomOut 35 → 80 against the bare 48-eigenpair eigensolve; ZoomOut 20 → 80 and its exact
+// nearest-neighbour searches against the brute-force scan; fits at k = 64 and 128 (the largest the
+// tables use). Spectra and descriptors are built outside the timed regions.
+void bench_matching(const ShapeGeometry& g, Timing t_eig, int repeats, BenchReport& report,
+                    nlohmann::json& json) {
   TriMesh stretched = g.mesh;
   stretched.V.col(0) *= 1.1;
   center_and_normalize_area(stretched);
@@ -93,11 +355,13 @@ nlohmann::json bench_matching(const ShapeGeometry& g, double t_eig, int repeats)
   for (Eigen::Index f = 0; f < shuffled.F.rows(); ++f)
     for (int c = 0; c < 3; ++c) shuffled.F(f, c) = new_index[static_cast<std::size_t>(stretched.F(f, c))];
   const ShapeGeometry target = make_geometry(shuffled);
+  const Vec& source_mass = g.mass(MassType::barycentric);
+  const Vec& target_mass = target.mass(MassType::barycentric);
 
   SpectrumOptions basis;
   basis.count = 80;
-  const Spectrum source_spectrum = compute_spectrum(g.L, g.mass(MassType::barycentric), basis);
-  const Spectrum target_spectrum = compute_spectrum(target.L, target.mass(MassType::barycentric), basis);
+  const Spectrum source_spectrum = compute_spectrum(g.L, source_mass, basis);
+  const Spectrum target_spectrum = compute_spectrum(target.L, target_mass, basis);
   const Mat source_wks = wks(source_spectrum), target_wks = wks(target_spectrum);
   FunctionalMapOptions fit;
   fit.k_source = fit.k_target = 35;
@@ -107,112 +371,193 @@ nlohmann::json bench_matching(const ShapeGeometry& g, double t_eig, int repeats)
   ZoomOutOptions refine;
   refine.k_final = 80;
   std::vector<int> point_map;
-  const double t_match = median_seconds(repeats, [&] {
-    const Mat C = fit_functional_map(source_spectrum, g.mass(MassType::barycentric), source_wks, target_spectrum,
-                                     target.mass(MassType::barycentric), target_wks, fit);
-    point_map = zoomout(C, source_spectrum, target_spectrum, target.mass(MassType::barycentric), refine).point_map;
+  Mat C35;
+  report.start_stage();
+  const Timing t_match = median_seconds(repeats, [&] {
+    C35 = fit_functional_map(source_spectrum, source_mass, source_wks, target_spectrum, target_mass,
+                             target_wks, fit);
+    point_map = zoomout(C35, source_spectrum, target_spectrum, target_mass, refine).point_map;
   });
   // Ground truth: target vertex i is source vertex order[i].
   std::size_t exact = 0;
   for (std::size_t i = 0; i < order.size(); ++i) exact += point_map[i] == order[i] ? 1 : 0;
   const double exact_fraction = static_cast<double>(exact) / static_cast<double>(order.size());
-  std::cout << fmt::format("  {:<44} {:8.4f} s   ratio / eigensolve = {:.2f}   (exact vertex hits {:.3f})\n",
-                           "fmap fit k=35 + ZoomOut 35->80 (WKS)", t_match, t_match / t_eig, exact_fraction);
-  return {{"seconds", t_match}, {"ratio_to_eigensolve", t_match / t_eig}, {"exact_vertex_fraction", exact_fraction},
-          {"fit_k", 35}, {"zoomout_k_final", 80}, {"target", "stretched x1.1, vertex order shuffled"}};
+  report.stage("matching", "fmap fit k=35 + ZoomOut 35->80 (WKS)", t_match, "eigensolve", t_eig,
+               fmt::format("(exact vertex hits {:.3f})", exact_fraction));
+  json["matching"] = {{"exact_vertex_fraction", exact_fraction},
+                      {"fit_k", 35},
+                      {"zoomout_k_final", 80},
+                      {"target", "stretched x1.1, vertex order shuffled"}};
+
+  // ZoomOut 20 → 80 with the pruned exact search, against the same sequence with the brute-force scan.
+  ZoomOutOptions from20;
+  from20.k_init = 20;
+  from20.k_final = 80;
+  Mat refined;
+  report.start_stage();
+  const Timing t_zoomout = median_seconds(
+      repeats, [&] { refined = zoomout(C35, source_spectrum, target_spectrum, target_mass, from20).C; });
+  Mat brute;
+  const Timing t_brute = median_seconds(repeats, [&] {
+    brute = C35.topLeftCorner(20, 20);
+    while (brute.rows() < 80) {
+      const Mat embedded = source_spectrum.vectors.leftCols(brute.cols()) * brute.transpose();
+      const std::vector<int> p2p =
+          brute_force_nearest_rows(target_spectrum.vectors.leftCols(brute.rows()), embedded);
+      const int k = static_cast<int>(brute.rows()) + 1;
+      brute = fmap_from_point_map(p2p, source_spectrum, target_spectrum, target_mass, k, k);
+    }
+  });
+  const double difference = (brute - refined).cwiseAbs().maxCoeff();
+  report.stage("zoomout_20_80", "ZoomOut 20->80 (pruned exact NN)", t_zoomout, "brute-force NN", t_brute,
+               fmt::format("(max |C_pruned - C_brute| = {:.1e})", difference));
+  if (difference > 1e-9)
+    throw NumericalError("bench: pruned and brute-force ZoomOut disagree by " + std::to_string(difference));
+  for (const int k : {20, 50, 80}) {
+    const Mat embedded = source_spectrum.vectors.leftCols(k) * refined.topLeftCorner(k, k).transpose();
+    const Mat points = target_spectrum.vectors.leftCols(k);
+    NearestRowsStats stats;
+    report.start_stage();
+    const Timing t_pruned = median_seconds(repeats, [&] { exact_nearest_rows(points, embedded, &stats); });
+    const Timing t_scan = median_seconds(repeats, [&] { brute_force_nearest_rows(points, embedded); });
+    report.stage("nearest_k" + std::to_string(k), fmt::format("exact nearest rows, k={} (pruned)", k),
+                 t_pruned, "brute force", t_scan,
+                 fmt::format("({} clusters, {:.3f} of the pairs scored)", stats.clusters,
+                             static_cast<double>(stats.evaluated_pairs) /
+                                 static_cast<double>(stats.brute_force_pairs)));
+  }
+
+  // The largest fits the tables use: k = 64 and 128 with 24 WKS columns (130-eigenpair spectra).
+  SpectrumOptions wide;
+  wide.count = 130;
+  const Spectrum source_wide = compute_spectrum(g.L, source_mass, wide);
+  const Spectrum target_wide = compute_spectrum(target.L, target_mass, wide);
+  WksOptions wks24;
+  wks24.num_energies = 24;
+  const Mat source_wks24 = wks(source_wide, wks24), target_wks24 = wks(target_wide, wks24);
+  for (const int k : {64, 128}) {
+    FunctionalMapOptions large = fit;
+    large.k_source = large.k_target = k;
+    FunctionalMapFitSummary summary;
+    report.start_stage();
+    const Timing seconds = median_seconds(repeats, [&] {
+      fit_functional_map(source_wide, source_mass, source_wks24, target_wide, target_mass, target_wks24,
+                         large, &summary);
+    });
+    report.stage("fmap_fit_k" + std::to_string(k), fmt::format("fmap fit k={} (24 WKS columns)", k), seconds,
+                 "eigensolve", t_eig, fmt::format("({} iterations)", summary.iterations));
+  }
+}
+
+bool wanted(const std::set<std::string>& stages, const std::string& group) {
+  return stages.empty() || stages.count(group) > 0;
 }
 
 }  // namespace
 
-int bench_command(const GlobalOptions& global, const BenchOptions& options) {
+int bench_command(const GlobalOptions& /*global: threads and quiet are set process-wide*/,
+                  const BenchOptions& options) {
+  const std::set<std::string> known = {"operators", "dgm", "spectral", "matching", "extended"};
+  const std::set<std::string> stages(options.stages.begin(), options.stages.end());
+  for (const std::string& s : stages)
+    if (known.count(s) == 0)
+      throw InvalidInputError("bench --stages: unknown stage group '" + s +
+                              "' (expected operators, dgm, spectral, matching, extended)");
+  if (options.subdivide < 0 || options.subdivide > 4)
+    throw InvalidInputError("bench --subdivide " + std::to_string(options.subdivide) + ": expected 0..4");
   TriMesh mesh;
   std::string source;
   if (!options.mesh.empty()) {
     mesh = load_mesh(options.mesh);
-    center_and_normalize_area(mesh);
     source = options.mesh;
   } else {
     // FAUST's vertex count, on the synthetic humanoid (the paper's tab:efficiency reference).
     mesh = synthetic_benchmark_mesh(6890);
     source = "synthetic humanoid template";
   }
+  if (options.subdivide > 0) {
+    mesh = loop_subdivide(mesh, options.subdivide);
+    source += fmt::format(", {} round(s) of Loop subdivision", options.subdivide);
+  }
+  center_and_normalize_area(mesh);
   const int repeats = std::max(1, options.repeats);
-  nlohmann::json report = {{"mesh", source}, {"vertices", mesh.num_vertices()}, {"faces", mesh.num_faces()},
-                           {"repeats", repeats}, {"threads", global.threads}};
+  nlohmann::json report_json = {{"mesh", source},
+                                {"vertices", mesh.num_vertices()},
+                                {"faces", mesh.num_faces()},
+                                {"repeats", repeats},
+                                {"threads", thread_count()}};
   std::cout << fmt::format("bench: {} ({} vertices, {} faces), median of {} runs, {} threads\n", source,
                            mesh.num_vertices(), mesh.num_faces(), repeats, thread_count());
+  BenchReport report(report_json);
 
   ShapeGeometry g;
-  const double t_operators = median_seconds(repeats, [&] { g = make_geometry(mesh); });
-  std::cout << fmt::format("  {:<44} {:8.4f} s\n", "operators (cotan L, lumped M, edge graph)", t_operators);
-  report["operators_seconds"] = t_operators;
+  report.start_stage();
+  const Timing t_operators = median_seconds(repeats, [&] { g = make_geometry(mesh); });
+  if (wanted(stages, "operators"))
+    report.stage("operators", "operators (cotan L, lumped M, edge graph)", t_operators);
 
-  for (HeatSystem system : {HeatSystem::as_written, HeatSystem::paper}) {
-    DgmOptions dgm;
-    dgm.heat.system = system;
-    const std::vector<int> seeds = farthest_point_seeds(g.mesh, g.graph, dgm.seed_count, dgm.seed_mode, dgm.random_seed);
-    const double t_dgm = median_seconds(repeats, [&] {
-      const DgmResult r = compute_dgm(g.mesh, g.L, g.mass(MassType::barycentric), g.graph, dgm);
-      if (r.moments.rows() != g.mesh.num_vertices()) throw std::logic_error("bad DGM");
-    });
-    const double t_bound = median_seconds(repeats, [&] { bare_field_stage(g, dgm, seeds); });
-    const std::string name = to_string(system);
-    const std::string factor = to_string(system == HeatSystem::as_written ? dgm.heat.spd_factorization
-                                                                           : dgm.heat.indefinite_factorization);
-    std::cout << fmt::format("  {:<44} {:8.4f} s\n", "DGM complete, system=" + name, t_dgm);
-    std::cout << fmt::format("  {:<44} {:8.4f} s   ratio DGM/bound = {:.2f}\n",
-                             "bare bound (4 x " + factor + " + 96 solves)", t_bound, t_dgm / t_bound);
-    report["dgm"][name] = {{"dgm_seconds", t_dgm}, {"bound_seconds", t_bound}, {"ratio", t_dgm / t_bound},
-                           {"factorization", factor}};
-  }
+  if (wanted(stages, "dgm")) bench_dgm(g, repeats, report, report_json);
 
   SpectrumOptions spectrum_options;
-  Spectrum spectrum;
-  const double t_eig = median_seconds(repeats, [&] {
-    spectrum = compute_spectrum(g.L, g.mass(MassType::barycentric), spectrum_options);
-  });
-  std::cout << fmt::format("  {:<44} {:8.4f} s\n", "bare eigensolve (48 eigenpairs)", t_eig);
-  report["eigensolve_seconds"] = t_eig;
-  report["matching"] = bench_matching(g, t_eig, repeats);
-  const std::vector<std::pair<std::string, std::function<Mat(const Spectrum&)>>> signatures = {
-      {"HKS", [](const Spectrum& s) { return hks(s); }},
-      {"WKS", [](const Spectrum& s) { return wks(s); }},
-      {"SI-HKS", [](const Spectrum& s) { return sihks(s); }}};
-  for (const auto& [name, signature] : signatures) {
-    const double t_full = median_seconds(repeats, [&] {
+  Timing t_eig;
+  if (wanted(stages, "spectral") || wanted(stages, "matching")) {
+    report.start_stage();
+    t_eig = median_seconds(repeats, [&] {
       const Spectrum s = compute_spectrum(g.L, g.mass(MassType::barycentric), spectrum_options);
-      const Mat d = signature(s);
-      if (d.rows() != g.mesh.num_vertices()) throw std::logic_error("bad signature");
+      if (s.values.size() != spectrum_options.count) throw std::logic_error("bad spectrum");
     });
-    std::cout << fmt::format("  {:<44} {:8.4f} s   ratio / eigensolve = {:.2f}\n", name + " (spectrum + signature)",
-                             t_full, t_full / t_eig);
-    report["spectral"][name] = {{"seconds", t_full}, {"ratio", t_full / t_eig}};
+    report.stage("eigensolve", "bare eigensolve (48 eigenpairs)", t_eig);
   }
-  // The extraction of every tab:extended-timing method exactly as the tables configure it, against
-  // the eigen-based HKS (spectrum + signature) of the same descriptors.yaml, from the built operators.
-  const std::filesystem::path library_path = default_experiments_dir() / "descriptors.yaml";
-  const ConfigNode library = ConfigNode::load_file(library_path);
-  const auto time_named = [&](const std::string& name) {
-    const DescriptorSpec spec = parse_descriptor_spec(library[name]);
-    return median_seconds(repeats, [&] {
-      const Mat d = compute_local_descriptor(g, spec, nullptr);
-      if (d.rows() != g.mesh.num_vertices()) throw std::logic_error("bad descriptor " + name);
-    });
-  };
-  const double t_hks = time_named("hks");
-  std::cout << fmt::format("  {:<44} {:8.4f} s\n", "HKS as configured (descriptors.yaml: hks)", t_hks);
-  report["extended"]["hks"] = {{"seconds", t_hks}, {"ratio_to_hks", 1.0}};
-  for (const auto& [label, name] : std::vector<std::pair<std::string, std::string>>{
-           {"DGM", "dgm"}, {"GMSD-HKS", "gmsd_hks"}, {"GMSD-WKS", "gmsd_wks"}, {"HKS-Cheb", "hks_cheb"},
-           {"HKS-Pade", "hks_pade"}, {"HKS-MR proxy", "hks_mr"}}) {
-    const double seconds = time_named(name);
-    std::cout << fmt::format("  {:<44} {:8.4f} s   ratio / HKS = {:.2f}\n", label + " (descriptors.yaml: " + name + ")",
-                             seconds, seconds / t_hks);
-    report["extended"][name] = {{"seconds", seconds}, {"ratio_to_hks", seconds / t_hks}};
+  if (wanted(stages, "spectral")) {
+    const std::vector<std::pair<std::string, std::function<Mat(const Spectrum&)>>> signatures = {
+        {"HKS", [](const Spectrum& s) { return hks(s); }},
+        {"WKS", [](const Spectrum& s) { return wks(s); }},
+        {"SI-HKS", [](const Spectrum& s) { return sihks(s); }}};
+    for (const auto& [name, signature] : signatures) {
+      report.start_stage();
+      const Timing t_full = median_seconds(repeats, [&] {
+        const Spectrum s = compute_spectrum(g.L, g.mass(MassType::barycentric), spectrum_options);
+        const Mat d = signature(s);
+        if (d.rows() != g.mesh.num_vertices()) throw std::logic_error("bad signature");
+      });
+      std::string stage_name = name;
+      std::transform(stage_name.begin(), stage_name.end(), stage_name.begin(),
+                     [](char c) { return c == '-' ? '_' : static_cast<char>(std::tolower(c)); });
+      report.stage(stage_name, name + " (spectrum + signature)", t_full, "eigensolve", t_eig);
+    }
   }
-  report["descriptor_library"] = library_path.string();
-  report["environment"] = environment_report();
-  if (!options.json.empty()) write_file_atomic(options.json, report.dump(2));
+  if (wanted(stages, "matching")) bench_matching(g, t_eig, repeats, report, report_json);
+
+  if (wanted(stages, "extended")) {
+    // Every tab:extended-timing method exactly as the tables configure it, against the eigen-based
+    // HKS (spectrum + signature) of the same descriptors.yaml, from the built operators.
+    const std::filesystem::path library_path = default_experiments_dir() / "descriptors.yaml";
+    const ConfigNode library = ConfigNode::load_file(library_path);
+    const auto time_named = [&](const std::string& name) {
+      const DescriptorSpec spec = parse_descriptor_spec(library[name]);
+      report.start_stage();
+      return median_seconds(repeats, [&] {
+        const Mat d = compute_local_descriptor(g, spec, nullptr);
+        if (d.rows() != g.mesh.num_vertices()) throw std::logic_error("bad descriptor " + name);
+      });
+    };
+    const Timing t_hks = time_named("hks");
+    report.stage("configured_hks", "HKS as configured (descriptors.yaml: hks)", t_hks);
+    for (const auto& [label, name] :
+         std::vector<std::pair<std::string, std::string>>{{"DGM", "dgm"},
+                                                          {"GMSD-HKS", "gmsd_hks"},
+                                                          {"GMSD-WKS", "gmsd_wks"},
+                                                          {"HKS-Cheb", "hks_cheb"},
+                                                          {"HKS-Pade", "hks_pade"},
+                                                          {"HKS-MR proxy", "hks_mr"}}) {
+      const Timing seconds = time_named(name);
+      report.stage("configured_" + name, label + " (descriptors.yaml: " + name + ")", seconds, "HKS", t_hks);
+    }
+    report_json["descriptor_library"] = library_path.string();
+  }
+  report.print_machine_lines();
+  report_json["environment"] = environment_report();
+  if (!options.json.empty()) write_file_atomic(options.json, report_json.dump(2));
   return 0;
 }
 

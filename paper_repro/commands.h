@@ -31,6 +31,8 @@ std::pair<int, int> parse_shard(const std::string& text);
 
 struct BenchOptions {
   std::string mesh;
+  int subdivide = 0;                // rounds of Loop subdivision of the mesh first (scale runs)
+  std::vector<std::string> stages;  // stage groups to run (empty: all)
   int repeats = 5;
   std::string json;
 };

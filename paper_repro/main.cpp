@@ -131,6 +131,11 @@ int main(int argc, char** argv) {
   pr::cli::BenchOptions bench_options;
   auto* bench = app.add_subcommand("bench", "time the hot stages against their bare lower bounds");
   bench->add_option("--mesh", bench_options.mesh, "mesh to time (default: a 6,890-vertex synthetic humanoid)");
+  bench->add_option("--subdivide", bench_options.subdivide,
+                    "rounds of Loop subdivision (OpenMesh) of the mesh first, x4 faces each (scale runs)");
+  std::string bench_stages;
+  bench->add_option("--stages", bench_stages,
+                    "stage groups to run: operators,dgm,spectral,matching,extended (default all)");
   bench->add_option("--repeats", bench_options.repeats, "timed repetitions per stage (median reported)");
   bench->add_option("--json", bench_options.json, "also write the measurements to this JSON file");
 
@@ -165,7 +170,10 @@ int main(int argc, char** argv) {
       verify_options.datasets = split_list(verify_datasets);
       return pr::cli::verify_command(global, verify_options);
     }
-    if (*bench) return pr::cli::bench_command(global, bench_options);
+    if (*bench) {
+      bench_options.stages = split_list(bench_stages);
+      return pr::cli::bench_command(global, bench_options);
+    }
     if (*paper) {
       paper_options.datasets = split_list(paper_datasets);
       return pr::cli::paper_command(global, paper_options);

@@ -3,10 +3,7 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
-#include <chrono>
-#include <ctime>
 #include <cmath>
-#include <filesystem>
 #include <limits>
 #include <map>
 #include <numeric>
@@ -20,11 +17,10 @@
 #include "descriptors/spectral.h"
 #include "matching/evaluation.h"
 #include "matching/functional_map.h"
-#include "retrieval/nearest.h"
 #include "matching/zoomout.h"
-#include "mesh/io.h"
 #include "operators/laplacian.h"
 #include "operators/spectrum.h"
+#include "retrieval/nearest.h"
 #include "test_meshes.h"
 
 namespace {
@@ -507,93 +503,4 @@ TEST_CASE("spectral_lowpass is the M-orthogonal projection onto the first k eige
   CHECK((spectral_lowpass(shape.spectrum, shape.mass, low, 8) - low).cwiseAbs().maxCoeff() < 1e-10);
   CHECK((low - desc).norm() > 1e-6 * desc.norm());  // HKS is not band-limited to 8 modes
   CHECK_THROWS_AS(spectral_lowpass(shape.spectrum, shape.mass, desc, 21), InvalidInputError);
-}
-
-// Timing of the largest fit the paper's tables use (k = 128, 24 descriptor columns; --no-skip).
-TEST_CASE("timing: fit at k = 128 with 24 WKS columns" * doctest::skip()) {
-  const TriMesh mesh = load_mesh(test::cgal_mesh("homer.off"));
-  TriMesh deformed = mesh;
-  deformed.V.col(0) *= 1.1;
-  const Shape source = make_shape(mesh, 130);
-  const Shape target = make_shape(deformed, 130);
-  WksOptions wks_options;
-  wks_options.num_energies = 24;
-  const Mat desc_s = wks(source.spectrum, wks_options), desc_t = wks(target.spectrum, wks_options);
-  for (const int k : {64, 128}) {
-    FunctionalMapOptions options;
-    options.k_source = options.k_target = k;
-    options.w_laplacian = 1e-2;
-    options.w_dcomm = 1e-1;
-    FunctionalMapFitSummary summary;
-    const auto t0 = std::chrono::steady_clock::now();
-    fit_functional_map(source.spectrum, source.mass, desc_s, target.spectrum, target.mass, desc_t, options, &summary);
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    MESSAGE("k=", k, ": ", seconds, " s, ", summary.iterations, " iterations, energy ", summary.initial_energy, " → ",
-            summary.final_energy, ": ", summary.message);
-  }
-}
-
-// Timing on a ~5k-vertex pair (run with --no-skip): fit at k = 35 then ZoomOut 20 → 80.
-TEST_CASE("timing: homer vs stretched permuted homer" * doctest::skip()) {
-  const std::filesystem::path path = test::cgal_mesh("homer.off");
-  REQUIRE(std::filesystem::exists(path));
-  const TriMesh mesh = load_mesh(path);
-  TriMesh deformed = mesh;
-  deformed.V.col(0) *= 1.1;
-  const std::vector<int> perm = shuffled(mesh.num_vertices(), 41);
-  auto t0 = std::chrono::steady_clock::now();
-  const Shape source = make_shape(mesh, 90);
-  const Shape target = make_shape(test::permuted_mesh(deformed, perm), 90);
-  WksOptions wks_options;
-  wks_options.num_energies = 100;
-  const Mat desc_s = wks(source.spectrum, wks_options), desc_t = wks(target.spectrum, wks_options);
-  auto t1 = std::chrono::steady_clock::now();
-  FunctionalMapOptions options;
-  const Mat C = fit_functional_map(source.spectrum, source.mass, desc_s, target.spectrum, target.mass, desc_t, options);
-  auto t2 = std::chrono::steady_clock::now();
-  const std::clock_t cpu_zoomout_start = std::clock();
-  const std::vector<int> initial = point_map_from_fmap(C.topLeftCorner(20, 20), source.spectrum, target.spectrum);
-  ZoomOutOptions zo;
-  zo.k_init = 20;
-  zo.k_final = 80;
-  const ZoomOutResult refined = zoomout(C, source.spectrum, target.spectrum, target.mass, zo);
-  auto t3 = std::chrono::steady_clock::now();
-  const std::clock_t cpu_zoomout_end = std::clock();
-  MESSAGE("ZoomOut 20→80 (pruned NN): ", static_cast<double>(cpu_zoomout_end - cpu_zoomout_start) / CLOCKS_PER_SEC,
-          " CPU s");
-  // The same ZoomOut sequence with the brute-force scan, for the speed-up of the pruned search.
-  Mat C_brute = C.topLeftCorner(20, 20);
-  while (C_brute.rows() < 80) {
-    const Mat embedded = source.spectrum.vectors.leftCols(C_brute.cols()) * C_brute.transpose();
-    const std::vector<int> p2p = brute_force_nearest_rows(target.spectrum.vectors.leftCols(C_brute.rows()), embedded);
-    const int k = static_cast<int>(C_brute.rows()) + 1;
-    C_brute = fmap_from_point_map(p2p, source.spectrum, target.spectrum, target.mass, k, k);
-  }
-  auto t3b = std::chrono::steady_clock::now();
-  MESSAGE("ZoomOut 20→80 (brute-force NN): ", static_cast<double>(std::clock() - cpu_zoomout_end) / CLOCKS_PER_SEC,
-          " CPU s");
-  CHECK((C_brute - refined.C).cwiseAbs().maxCoeff() < 1e-9);
-  MESSAGE("ZoomOut 20→80 with the brute-force scan: ", std::chrono::duration<double>(t3b - t3).count(), " s");
-  for (const int k : {20, 50, 80}) {
-    NearestRowsStats stats;
-    const Mat embedded = source.spectrum.vectors.leftCols(k) * refined.C.topLeftCorner(k, k).transpose();
-    // Process CPU seconds (std::clock sums all threads): wall time on a shared machine is noise.
-    const std::clock_t n0 = std::clock();
-    exact_nearest_rows(target.spectrum.vectors.leftCols(k), embedded, &stats);
-    const std::clock_t n1 = std::clock();
-    brute_force_nearest_rows(target.spectrum.vectors.leftCols(k), embedded);
-    const std::clock_t n2 = std::clock();
-    MESSAGE("k=", k, ": pruned ", static_cast<double>(n1 - n0) / CLOCKS_PER_SEC, " CPU s (", stats.clusters,
-            " clusters, ", static_cast<double>(stats.evaluated_pairs) / static_cast<double>(stats.brute_force_pairs),
-            " of the pairs scored), brute force ", static_cast<double>(n2 - n1) / CLOCKS_PER_SEC, " CPU s");
-  }
-  const GeodesicErrorEvaluator evaluator(source.mesh, perm);
-  const GeodesicErrorResult before = evaluator.evaluate(initial);
-  const GeodesicErrorResult after = evaluator.evaluate(refined.point_map);
-  auto t4 = std::chrono::steady_clock::now();
-  auto secs = [](auto a, auto b) { return std::chrono::duration<double>(b - a).count(); };
-  MESSAGE("#V ", mesh.num_vertices(), ", threads ", thread_count(), ": spectra+WKS ", secs(t0, t1), " s, fit k=35 ",
-          secs(t1, t2), " s, ZoomOut 20→80 ", secs(t2, t3), " s, evaluation ", secs(t3, t4), " s; err ",
-          before.mean_error, " → ", after.mean_error, ", hit ", before.hit_rate, " → ", after.hit_rate);
-  CHECK(after.mean_error <= before.mean_error);
 }
