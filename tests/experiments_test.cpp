@@ -17,16 +17,17 @@
 #include "core/parallel.h"
 #include "core/rng.h"
 #include "core/sha256.h"
-#include "experiments.h"
 #include "data/manifest.h"
+#include "experiments.h"
+#include "experiments_support.h"
 #include "mesh/geometry.h"
 #include "mesh/io.h"
 #include "repro/config.h"
 #include "repro/methods.h"
 #include "repro/protocols.h"
+#include "repro/record.h"
 #include "repro/registry.h"
 #include "repro/workspace.h"
-#include "experiments_support.h"
 #include "test_meshes.h"
 
 namespace fs = std::filesystem;
@@ -80,6 +81,38 @@ TEST_CASE("workspace: descriptors are cached, a corrupt entry is recomputed to t
   const std::vector<Mat> cached = warm.local_descriptors(warm.dataset("ellipsoids"), spec);
   CHECK(warm.cache().stats().at("descriptor-dgm").hits == 6);
   for (std::size_t i = 0; i < first.size(); ++i) CHECK(first[i] == cached[i]);
+}
+
+TEST_CASE(
+    "workspace: the run record counts each dataset's DGM scale solves and LU fallbacks, also from the "
+    "cache") {
+  const fs::path root = scratch("heat-solves");
+  write_ellipsoid_dataset(root / "data");
+  WorkspaceOptions options;
+  options.data_root = root / "data";
+  options.cache_root = root / "cache";
+  const DescriptorSpec checked = spec_from_yaml("family: dgm\nseeds: {count: 8}\nheat: {system: paper}\n");
+  // A backward-error threshold no solve with round-off meets: every scale must fall back to LU.
+  const DescriptorSpec strict = spec_from_yaml(
+      "family: dgm\nseeds: {count: 8}\nheat: {system: paper, backward_error_tolerance: 1e-300}\n");
+  CHECK(strict.raw_key_json() != checked.raw_key_json());     // the threshold decides the factorisation
+  CHECK(checked.raw_key_json()["heat"].count("check") == 0);  // defaults keep the default key
+  CHECK_THROWS_AS(spec_from_yaml("family: dgm\nheat: {backward_error_tolerance: 0}\n"), ConfigError);
+  const auto counts = [&](const DescriptorSpec& spec) {
+    RunRecord record("tab:test", "table");
+    Workspace workspace(options, &record);
+    workspace.local_descriptors(workspace.dataset("ellipsoids"), spec);
+    return record.to_json()["heat_solves"]["ellipsoids"];
+  };
+  for (int pass = 0; pass < 2; ++pass) {  // computed, then read from the cache with its details
+    CAPTURE(pass);
+    const nlohmann::json normal = counts(checked), fallen = counts(strict);
+    CHECK(normal["shapes"] == 6);
+    CHECK(normal["scale_solves"] == 24);
+    CHECK(normal["lu_fallbacks"] == 0);
+    CHECK(fallen["shapes"] == 6);
+    CHECK(fallen["lu_fallbacks"] == 24);
+  }
 }
 
 TEST_CASE("workspace: a manifest whose mesh changed is an error naming the file") {

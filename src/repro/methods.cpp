@@ -113,6 +113,12 @@ DescriptorSpec parse_descriptor_spec(const ConfigNode& node) {
         o.heat.spd_factorization = factorization_from_string(h["spd_factorization"].as_string());
       if (h.has("indefinite_factorization"))
         o.heat.indefinite_factorization = factorization_from_string(h["indefinite_factorization"].as_string());
+      // The LDLᵀ/LLᵀ check's thresholds (HeatResponseOptions): above them a scale is solved by LU.
+      o.heat.pivot_tolerance = h.get_double("pivot_tolerance", o.heat.pivot_tolerance);
+      o.heat.backward_error_tolerance =
+          h.get_double("backward_error_tolerance", o.heat.backward_error_tolerance);
+      if (!(o.heat.pivot_tolerance >= 0)) h.fail("pivot_tolerance must be >= 0");
+      if (!(o.heat.backward_error_tolerance > 0)) h.fail("backward_error_tolerance must be positive");
       if (o.heat.scales.empty()) h.fail("scales must not be empty");
       for (double t : o.heat.scales)
         if (!(t > 0)) h.fail("scales must be positive");
@@ -249,6 +255,13 @@ nlohmann::json DescriptorSpec::raw_key_json() const {
       // The factorisation changes round-off only; it is recorded but part of the key for honesty.
       j["heat"]["factorization"] = o.heat.system == HeatSystem::as_written ? to_string(o.heat.spd_factorization)
                                                                            : to_string(o.heat.indefinite_factorization);
+      // The check's thresholds decide which factorisation a scale used; keyed only when not the
+      // defaults, so the default keys do not change.
+      const HeatResponseOptions defaults;
+      if (o.heat.pivot_tolerance != defaults.pivot_tolerance ||
+          o.heat.backward_error_tolerance != defaults.backward_error_tolerance)
+        j["heat"]["check"] = {{"pivot_tolerance", o.heat.pivot_tolerance},
+                              {"backward_error_tolerance", o.heat.backward_error_tolerance}};
       j["moments"] = moments;
       j["field"] = to_string(o.field);
       if (o.field == DgmField::heat_method_geodesic) j["heat_method_mode"] = to_string(o.heat_method_mode);
