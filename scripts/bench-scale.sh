@@ -24,12 +24,16 @@ out=$(mktemp)
 trap 'rm -f "$out"' EXIT
 for level in $levels; do
   "$cli" "${global[@]}" bench "${mesh[@]}" --subdivide "$level" --stages operators,dgm,spectral \
-    --repeats "$repeats" | tee /dev/stderr |
-    awk '/^bench: / { for (i = 1; i <= NF; ++i) if ($i ~ /^\(/) { n = substr($i, 2); break } }
+    --repeats "$repeats" |
+    awk '{ print > "/dev/stderr" }  # the full report, as it comes
+         /^bench: / { for (i = 1; i <= NF; ++i) if ($i ~ /^\(/) { n = substr($i, 2); break } }
          /^stage=/ { print n, $0 }' >> "$out"
 done
-echo "scale exponents p (seconds ~ n^p) against the smallest mesh:"
-awk '{ n = $1; split($2, s, "="); name = s[2]; split($3, m, "="); t = m[2]
-       if (!(name in n0)) { n0[name] = n; t0[name] = t; order[++count] = name; next }
-       line[name] = line[name] sprintf("  %d->%d vertices: p = %.2f (%.4g s -> %.4g s)", n0[name], n, log(t / t0[name]) / log(n / n0[name]), t0[name], t) }
+echo "scale exponents p (seconds ~ n^p) against the smallest mesh, from wall and from process CPU medians"
+echo "(on a shared machine the wall time includes other processes' time; the CPU time does not):"
+awk '{ n = $1; name = ""; t = ""; c = ""
+       for (i = 2; i <= NF; ++i) { split($i, kv, "="); if (kv[1] == "stage") name = kv[2]; if (kv[1] == "median_s") t = kv[2]; if (kv[1] == "cpu_median_s") c = kv[2] }
+       if (!(name in n0)) { n0[name] = n; t0[name] = t; c0[name] = c; order[++count] = name; next }
+       line[name] = line[name] sprintf("  %d->%d vertices: p_wall = %.2f (%.4g s -> %.4g s), p_cpu = %.2f (%.4g s -> %.4g s)", n0[name], n,
+                                       log(t / t0[name]) / log(n / n0[name]), t0[name], t, log(c / c0[name]) / log(n / n0[name]), c0[name], c) }
      END { for (i = 1; i <= count; ++i) if (order[i] in line) printf "  %-16s%s\n", order[i], line[order[i]] }' "$out"
