@@ -155,6 +155,10 @@ class Workspace {
   std::string perturbed_mesh_key(const ShapeGeometry& clean, const Perturbation& perturbation) const;
   Mat compute_raw(const ShapeGeometry& g, const Spectrum* spectrum, const DescriptorSpec& spec,
                   nlohmann::json* details) const;
+  // The cached raw descriptor; a DGM one adds its heat solves to the run record under
+  // `heat_solves_dataset` (nullptr for a mesh outside any dataset: not counted).
+  Mat cached_raw_descriptor(const ShapeGeometry& g, const DescriptorSpec& spec,
+                            const std::string* heat_solves_dataset);
   // Shard mode: fills the non-owned shapes of a batch (empty matrices) with cached entries where
   // they exist (`cached(i)`), else with stand-ins: an owned shape's rows, cycled to the shape's
   // vertex count. Stand-ins are never cached. A batch with no owned shape computes shape 0.
