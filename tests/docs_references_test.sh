@@ -5,7 +5,7 @@
 # are not part of the repository and sections that were renamed.
 # Usage: tests/docs_references_test.sh <repository root>
 # Not references: paths the program writes (after --md / --md-summary, or joined onto a variable
-# or a path expression: `$dir/x.md`, `out / "x.md"`).
+# or a path expression: `$dir/x.md`, `out / "x.md"`; anything under `results/`, the default --out).
 #        tests/docs_references_test.sh --self-test <scratch dir>   (the checker fails when it should)
 set -euo pipefail
 if [[ ${1:-} == --self-test ]]; then
@@ -15,7 +15,7 @@ if [[ ${1:-} == --self-test ]]; then
   printf '# Guide\n\nSee [the top](guide.md#guide).\n\n## Sign of L\n\n## Sign of L\n' > "$scratch/good/docs/guide.md"
   cat > "$scratch/good/src/a.h" <<'END'
 // See docs/guide.md#sign-of-l and docs/guide.md#sign-of-l-1 (a repeated heading).
-// Not references: paper_repro verify --md results/verify.md; slurp(out / "summary.md"); $dir/x.md
+// Not references: paper_repro verify --md results/verify.md; slurp(out / "summary.md"); $dir/x.md; expect_file results/paper.md
 END
   printf 'See [the guide](docs/guide.md#guide).\n' > "$scratch/good/README.md"
   "$self" "$scratch/good" > /dev/null || { echo "FAIL: self-test: a correct tree was rejected" >&2; exit 1; }
@@ -78,6 +78,7 @@ perl -CSD -Mutf8 -e '
         my $before = substr($line, 0, $-[1]);
         next if $before =~ /--md(?:-summary)?\s+["\x27]?$/;  # an output file of verify
         next if $before =~ m{/\s*"$};                         # a path expression: out / "x.md"
+        next if $target =~ m{^results/};                      # under the default --out folder
         ++$checked;
         my @candidates = ($target, dirname($file) . "/" . $target);
         my ($found) = grep { -f $_ } @candidates;
