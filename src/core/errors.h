@@ -38,6 +38,20 @@ class DatasetError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A usable dataset that lacks an input a table needs (no shape has ground truth, no side labels):
+// the table shows that column as "n/a: <reason>" instead of failing (repro/registry.h).
+class NotApplicableError : public DatasetError {
+ public:
+  using DatasetError::DatasetError;
+};
+
+// The disk refused a write ("<file>: no space left on device"): nothing later in the run can
+// succeed, so callers that go on after a failed table (paper_repro all) stop instead.
+class StorageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 // A numerical failure (factorisation breakdown, eigensolver not converged).
 class NumericalError : public std::runtime_error {
  public:

@@ -27,6 +27,11 @@ void log_warning(const std::string& line) {
   std::fprintf(stderr, "warning: %s\n", line.c_str());
 }
 
+void log_error(const std::string& line) {
+  std::lock_guard lock(g_stderr_mutex);
+  std::fprintf(stderr, "paper_repro: error: %s\n", line.c_str());
+}
+
 Progress::Progress(std::string stage, std::size_t total, std::string unit)
     : stage_(std::move(stage)), unit_(std::move(unit)), total_(total),
       start_(std::chrono::steady_clock::now()), last_print_(start_) {}

@@ -3,16 +3,17 @@
 // and the two dataset views with their manifests. CGAL lives in synthetic_mesher.cpp.
 #include "data/synthetic.h"
 
+#include <unistd.h>
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <map>
 #include <numeric>
 #include <sstream>
-#include <unistd.h>
 
 #include "core/errors.h"
 #include "core/fs.h"
@@ -1179,15 +1180,33 @@ std::filesystem::path ensure_synthetic_view(const std::filesystem::path& root, c
   const std::filesystem::path staging =
       root / fmt_staging_name(view);
   std::filesystem::remove_all(staging);
-  std::filesystem::create_directories(staging / "meshes");
-  std::filesystem::create_directories(staging / "gt");
-  std::filesystem::create_directories(staging / "side");
-  if (options.write_posed_templates && view == "synth_tosca") std::filesystem::create_directories(staging / "posed");
   const auto start = std::chrono::steady_clock::now();
-  if (view == "synth_faust_reg") generate_faust(staging, options, result);
-  else generate_tosca(staging, options, result);
-  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  write_file_atomic(staging / ".complete", hash + "\n" + summary_line(result) + "\n");  // marks the folder complete
+  try {
+    std::filesystem::create_directories(staging / "meshes");
+    std::filesystem::create_directories(staging / "gt");
+    std::filesystem::create_directories(staging / "side");
+    if (options.write_posed_templates && view == "synth_tosca")
+      std::filesystem::create_directories(staging / "posed");
+    if (view == "synth_faust_reg")
+      generate_faust(staging, options, result);
+    else
+      generate_tosca(staging, options, result);
+    result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    write_file_atomic(staging / ".complete",
+                      hash + "\n" + summary_line(result) + "\n");  // marks the folder complete
+  } catch (const std::filesystem::filesystem_error& error) {
+    // A failed generation (e.g. a full disk) leaves no partial folder behind for anyone to find.
+    std::error_code ignored;
+    std::filesystem::remove_all(staging, ignored);
+    if (error.code().value() == ENOSPC || error.code().value() == EDQUOT)
+      throw StorageError(error.path1().string() + ": no space left on device (" + error.code().message() +
+                         ")");
+    throw;
+  } catch (...) {
+    std::error_code ignored;
+    std::filesystem::remove_all(staging, ignored);
+    throw;
+  }
   std::error_code error;
   std::filesystem::rename(staging, folder, error);
   if (error) {
