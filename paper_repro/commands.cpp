@@ -53,6 +53,7 @@ RunOptions run_options(const GlobalOptions& global) {
   options.experiments_dir = default_experiments_dir();
   options.workspace.shard_index = global.shard_index;
   options.workspace.shard_count = global.shard_count;
+  options.workspace.skip_bad = global.skip_bad;
   // A shard's tables may rest on stand-in descriptors: they go to a private folder, removed after.
   if (global.shard_count > 1)
     options.output_dir = global.cache_dir / "shard-outputs" /
@@ -66,6 +67,8 @@ void run_in_shard(const std::string& label, const RunOptions& options, Workspace
   try {
     run_experiment(label, options, workspace);
   } catch (const InvalidInputError&) {
+    throw;
+  } catch (const StorageError&) {
     throw;
   } catch (const std::exception& e) {
     log_info("[shard] " + label + " stopped early on stand-in data (" + e.what() + "); the final run computes the rest");
@@ -121,7 +124,8 @@ int run_labels(const std::vector<std::string>& labels, const GlobalOptions& glob
     return finish_shard(global, options, workspace);
   }
   for (const auto& label : labels) print_result(run_experiment(label, options, workspace));
-  return 0;
+  // A table written with a failed column is still a failed command.
+  return column_failures_in_this_process().empty() ? 0 : 1;
 }
 
 int run_all(const GlobalOptions& global, const std::vector<std::string>& datasets) {
@@ -146,14 +150,19 @@ int run_all(const GlobalOptions& global, const std::vector<std::string>& dataset
     try {
       print_result(run_experiment(entry.label, options, workspace));
       ++ran;
+    } catch (const StorageError&) {
+      throw;  // a full disk fails every later table too: one error line, not one per table
     } catch (const std::exception& e) {
       std::fprintf(stderr, "paper_repro: error: %s: %s\n", entry.label.c_str(), e.what());
       ++failures;
     }
   }
   if (workspace.sharded()) return finish_shard(global, options, workspace);
-  std::cout << fmt::format("all: {} ran, {} failed\n", ran, failures);
-  return failures == 0 ? 0 : 1;
+  const std::size_t failed_columns = column_failures_in_this_process().size();
+  std::cout << fmt::format("all: {} ran, {} failed", ran, failures);
+  if (failed_columns > 0) std::cout << fmt::format(", {} failed column(s) in written tables", failed_columns);
+  std::cout << "\n";
+  return failures == 0 && failed_columns == 0 ? 0 : 1;
 }
 
 int verify_command(const GlobalOptions& global, const VerifyOptions& verify) {

@@ -24,6 +24,7 @@ struct GlobalOptions {
   // --shard i/n on table/figure/all: fill the shared cache with shard i's extractions, keep no outputs.
   int shard_index = 0;
   int shard_count = 1;
+  bool skip_bad = false;  // --skip-bad: leave out a prepared dataset's unusable shapes (each reported)
 };
 
 // "i/n" → (i, n); InvalidInputError unless 0 <= i < n.

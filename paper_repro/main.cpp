@@ -63,6 +63,9 @@ int main(int argc, char** argv) {
   app.add_option("--threads", global.threads, "worker threads (0 = all cores; results do not depend on it)");
   app.add_flag("--quiet,-q", global.quiet, "no progress lines");
   app.add_flag("--no-cache", global.no_cache, "recompute everything, write nothing to the cache");
+  app.add_flag("--skip-bad", global.skip_bad,
+               "run on a prepared dataset's usable shapes when its manifest lists missing, mismatched or "
+               "non-file entries (each is still reported); without it such a dataset is refused");
   app.add_option("--synthetic-size", global.synthetic_size, "built-in benchmark size: default, or small (for tests)")
       ->check(CLI::IsMember({"default", "small"}));
 

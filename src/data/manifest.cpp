@@ -13,6 +13,7 @@
 
 #include "core/errors.h"
 #include "core/fs.h"
+#include "core/parallel.h"
 #include "core/sha256.h"
 #include "mesh/io.h"
 
@@ -202,6 +203,64 @@ void write_manifest(const std::filesystem::path& manifest_path, const Manifest& 
   text += out.c_str();
   text += "\n";
   write_file_atomic(manifest_path, text);
+}
+
+std::vector<ManifestProblem> check_manifest_files(const Manifest& manifest) {
+  namespace fs = std::filesystem;
+  const fs::path manifest_path = manifest.folder / "manifest.yaml";
+  std::vector<std::string> found(manifest.shapes.size());
+  parallel_for(manifest.shapes.size(), [&](std::size_t i) {
+    const ShapeEntry& shape = manifest.shapes[i];
+    const std::string where =
+        " (shapes[" + std::to_string(i) + "] '" + shape.id + "' of " + manifest_path.string() + ")";
+    const auto regular_file = [&](const fs::path& path, const std::string& what) {
+      std::error_code ec;
+      const fs::file_status status = fs::status(path, ec);
+      if (!fs::exists(status))
+        found[i] = path.string() + ": " + what + " missing" + where;
+      else if (fs::is_directory(status))
+        found[i] = path.string() + ": " + what + " is a directory, not a file" + where;
+      else if (!fs::is_regular_file(status))
+        found[i] = path.string() + ": " + what + " is not a regular file" + where;
+      return found[i].empty();
+    };
+    const fs::path mesh = manifest.mesh_path(shape);
+    if (!regular_file(mesh, "mesh")) return;
+    std::string actual;
+    try {
+      actual = sha256_file(mesh);
+    } catch (const DatasetError& error) {
+      found[i] = error.what() + where;
+      return;
+    }
+    if (actual != shape.sha256) {
+      found[i] = mesh.string() + ": checksum mismatch: manifest says " + shape.sha256 + ", file has " +
+                 actual + where;
+      return;
+    }
+    if (!shape.correspondence_file.empty() &&
+        !regular_file(manifest.folder / shape.correspondence_file, "correspondence file"))
+      return;
+    if (!shape.side_file.empty()) regular_file(manifest.folder / shape.side_file, "side file");
+  });
+  std::vector<ManifestProblem> problems;
+  for (std::size_t i = 0; i < found.size(); ++i)
+    if (!found[i].empty()) problems.push_back({i, found[i]});
+  return problems;
+}
+
+void drop_shapes(Manifest& manifest, const std::vector<ManifestProblem>& problems) {
+  std::vector<bool> drop(manifest.shapes.size(), false);
+  for (const ManifestProblem& problem : problems) {
+    if (problem.index >= drop.size() || drop[problem.index]) continue;
+    drop[problem.index] = true;
+    manifest.skipped.push_back("shapes[" + std::to_string(problem.index) + "] '" +
+                               manifest.shapes[problem.index].id + "': " + problem.message);
+  }
+  std::vector<ShapeEntry> kept;
+  for (std::size_t i = 0; i < manifest.shapes.size(); ++i)
+    if (!drop[i]) kept.push_back(std::move(manifest.shapes[i]));
+  manifest.shapes = std::move(kept);
 }
 
 TriMesh load_shape(const Manifest& manifest, std::size_t index) {

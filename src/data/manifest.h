@@ -38,6 +38,8 @@ struct Manifest {
   std::string generator;           // program + version + options that produced the files
   std::vector<ShapeEntry> shapes;
   std::filesystem::path folder;    // set by read_manifest; not written
+  // Shapes left out by drop_shapes (`--skip-bad`): "shapes[i] '<id>': <problem>"; not written.
+  std::vector<std::string> skipped;
 
   std::filesystem::path mesh_path(const ShapeEntry& shape) const { return folder / shape.file; }
   // Integer labels 0..C-1, numbered by sorted unique label string.
@@ -49,6 +51,20 @@ struct Manifest {
 // ("<path>: shapes[3]: missing key 'sha256'").
 Manifest read_manifest(const std::filesystem::path& manifest_path);
 void write_manifest(const std::filesystem::path& manifest_path, const Manifest& manifest);  // atomic
+
+// One unusable entry found by check_manifest_files: its index and the one-line reason, which names
+// the file ("<file>: missing (shapes[3] 'cat0' of <manifest>)").
+struct ManifestProblem {
+  std::size_t index = 0;
+  std::string message;
+};
+// Checks every entry's files before anything is computed on the dataset: the mesh exists, is a
+// regular file and matches its sha256; a listed correspondence or side file exists and is a
+// regular file. Returns every problem (in manifest order), not only the first. Parallel over shapes.
+std::vector<ManifestProblem> check_manifest_files(const Manifest& manifest);
+// Removes the listed entries (`--skip-bad`), keeping the others in order; each removal is noted in
+// manifest.skipped.
+void drop_shapes(Manifest& manifest, const std::vector<ManifestProblem>& problems);
 
 // Loads shape i (validated, see mesh/validate.h). Verifies the file's checksum first and throws
 // DatasetError("<file>: checksum mismatch: manifest says ..., file has ...").

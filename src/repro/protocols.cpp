@@ -145,8 +145,28 @@ std::vector<DatasetColumn> read_dataset_columns(ExperimentContext& context, cons
 
 void open_datasets(ExperimentContext& context, std::vector<DatasetColumn>& columns) {
   for (auto& column : columns) {
-    column.unavailable = context.workspace.unavailable_reason(column.name);
-    if (column.unavailable.empty()) column.manifest = &context.workspace.dataset(column.name);
+    ExperimentContext::OpenedColumn opened{column.role, column.name, column.display, {}};
+    column.manifest = nullptr;
+    if (const auto failed = context.failed_columns.find(column.name);
+        failed != context.failed_columns.end()) {
+      // In an earlier attempt (registry.h).
+      column.unavailable = (failed->second.not_applicable ? "n/a: " : "failed: ") + failed->second.reason;
+    } else {
+      column.unavailable = context.workspace.unavailable_reason(column.name);
+      if (column.unavailable.empty()) {
+        try {
+          column.manifest = &context.workspace.dataset(column.name);
+          opened.folder = column.manifest->folder;
+        } catch (const DatasetError& error) {
+          // Present but unusable (e.g. a manifest listing missing files): this column fails, the others run.
+          context.failed_columns[column.name] = {error.what(), false};
+          column.unavailable = "failed: " + std::string(error.what());
+        }
+      }
+    }
+    auto& seen = context.opened_columns;
+    if (std::none_of(seen.begin(), seen.end(), [&](const auto& c) { return c.name == column.name; }))
+      seen.push_back(std::move(opened));
   }
 }
 
@@ -283,6 +303,11 @@ void describe_datasets(ExperimentContext& context, const std::vector<DatasetColu
       d["shapes"] = m.shapes.size();
       d["classes"] = m.num_classes();
       d["manifest_sha256"] = sha256_file(m.folder / "manifest.yaml");
+      if (!m.skipped.empty()) {
+        d["skipped_shapes"] = m.skipped;  // --skip-bad
+        output.header_lines.push_back(column.name + ": " + std::to_string(m.skipped.size()) +
+                                      " unusable shapes left out by --skip-bad (listed in the run record)");
+      }
       d["generator"] = m.generator;
       if (const auto summary = context.workspace.synthetic_summary(column.name))
         d["synthetic_summary"] = {{"shapes", summary->shapes},

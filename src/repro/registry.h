@@ -4,6 +4,7 @@
 // label into a .tex table (or PDF/PNG figure) plus a .json run record.
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -41,6 +42,22 @@ struct ExperimentContext {
   // runs it with its own config, the same datasets and output folder, unless it already ran in this
   // process with the same options; its outputs are written as if the user had run it.
   std::function<nlohmann::json(const std::string& label)> dependency_values;
+  // One failing column does not lose a table: the runner re-runs the experiment with the columns
+  // that failed (by dataset name) in this map, and open_datasets shows each of them as an
+  // unavailable column whose reason is "failed: ..." (or "n/a: ..." for a NotApplicableError: the
+  // dataset lacks what the table needs, which is no failure). open_datasets also adds a dataset
+  // whose manifest it cannot open here.
+  struct ColumnFailure {
+    std::string reason;
+    bool not_applicable = false;
+  };
+  std::map<std::string, ColumnFailure> failed_columns;
+  // The dataset columns open_datasets saw, so the runner can tell which one an error came from.
+  struct OpenedColumn {
+    std::string role, name, display;
+    std::filesystem::path folder;  // empty when unavailable
+  };
+  std::vector<OpenedColumn> opened_columns;
 };
 
 struct ExperimentOutput {
@@ -77,15 +94,27 @@ struct RunResult {
   std::filesystem::path json;
   std::vector<std::filesystem::path> files;
   double seconds = 0;
+  // Columns whose computation failed ("<name>: <reason>"): the table was written with the others,
+  // the failed cells saying why, and the command exits non-zero.
+  std::vector<std::string> failed_columns;
 };
 
 // Runs one experiment end to end; outputs are written atomically under output_dir/tables or
 // output_dir/figures. `workspace` may be shared across runs (paper_repro all).
+// A failure that names one dataset column (its name or a file in its folder; never a config error
+// or a full disk) fails only that column: the experiment runs again without it, the table is
+// written with the others and "failed: <reason>" in that column's cells, one error line names the
+// column, and RunResult::failed_columns lists it. When no column is left, the error is thrown.
+// A NotApplicableError naming a column makes it "n/a: <reason>" the same way, without failing.
 RunResult run_experiment(const std::string& label, const RunOptions& options, Workspace& workspace);
 
 // Whether `label` already ran in this process with these options (e.g. as another table's
 // dependency), so `paper_repro all` need not run it again.
 bool ran_in_this_process(const std::string& label, const RunOptions& options, const Workspace& workspace);
+
+// Every "<label>: <dataset>: <reason>" column failure of this process (dependencies included), for
+// the exit code of the command that ran them.
+std::vector<std::string> column_failures_in_this_process();
 
 // Default location of the experiment configs: $PAPER_REPRO_EXPERIMENTS, else the source tree's
 // experiments/ folder recorded at build time.

@@ -210,6 +210,11 @@ const Manifest& Workspace::dataset(const std::string& name) {
   }
   const std::string reason = unavailable_reason(name);
   if (!reason.empty()) throw DatasetError(reason);
+  {
+    std::lock_guard lock(mutex_);
+    if (auto refused = refused_datasets_.find(name); refused != refused_datasets_.end())
+      throw DatasetError(refused->second);  // its problems were reported when it was first opened
+  }
   std::filesystem::path manifest_path;
   if (is_synthetic_name(name)) {
     const auto start = std::chrono::steady_clock::now();
@@ -222,6 +227,28 @@ const Manifest& Workspace::dataset(const std::string& name) {
     manifest_path = options_.data_root / name / "manifest.yaml";
   }
   auto manifest = std::make_unique<Manifest>(read_manifest(manifest_path));
+  if (!is_synthetic_name(name)) {
+    // Nothing is computed on a dataset until every listed file is usable (or --skip-bad drops them).
+    const std::vector<ManifestProblem> problems = check_manifest_files(*manifest);
+    for (const ManifestProblem& problem : problems) {
+      if (options_.skip_bad)
+        log_warning("--skip-bad: leaving out " + problem.message);
+      else
+        log_error(problem.message);
+    }
+    if (!problems.empty() && !options_.skip_bad) {
+      const std::string refusal =
+          manifest_path.string() + ": " + std::to_string(problems.size()) + " of " +
+          std::to_string(manifest->shapes.size()) +
+          " shapes are unusable (each reported above); fix them, or pass --skip-bad to run on "
+          "the other " +
+          std::to_string(manifest->shapes.size() - problems.size());
+      std::lock_guard lock(mutex_);
+      refused_datasets_[name] = refusal;
+      throw DatasetError(refusal);
+    }
+    drop_shapes(*manifest, problems);
+  }
   std::lock_guard lock(mutex_);
   auto [it, inserted] = datasets_.emplace(name, std::move(manifest));
   return *it->second;

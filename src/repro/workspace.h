@@ -46,6 +46,9 @@ struct WorkspaceOptions {
   // only extraction stages are written to the cache. See Workspace::owns.
   int shard_index = 0;
   int shard_count = 1;
+  // `--skip-bad`: run on the usable shapes of a prepared dataset whose manifest lists missing,
+  // mismatched or non-file entries (each reported), instead of refusing the dataset.
+  bool skip_bad = false;
 };
 
 class Workspace {
@@ -69,6 +72,8 @@ class Workspace {
   // Why a dataset cannot be used ("" if it can): e.g. "not prepared: run `paper_repro data prepare kids --raw <dir>`".
   std::string unavailable_reason(const std::string& name) const;
   // The dataset's manifest (synthetic views are generated on first use). DatasetError if missing.
+  // A prepared dataset's entries are checked first (check_manifest_files): every problem is one
+  // error line, then DatasetError refuses the dataset unless options().skip_bad drops those shapes.
   const Manifest& dataset(const std::string& name);
   // Generation summary of a synthetic view opened by dataset() (shapes, vertices, edge distortion).
   std::optional<SyntheticSummary> synthetic_summary(const std::string& name) const;
@@ -122,6 +127,8 @@ class Workspace {
   RunRecord* record_;
   mutable std::mutex mutex_;
   std::map<std::string, std::unique_ptr<Manifest>> datasets_;
+  std::map<std::string, std::string>
+      refused_datasets_;  // name → why its manifest was refused (reported once)
   std::map<std::string, SyntheticSummary> synthetic_summaries_;
   std::map<std::string, std::shared_ptr<const ShapeGeometry>> geometry_;  // key: dataset/index
   std::map<std::string, std::mutex> geometry_locks_;
