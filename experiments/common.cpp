@@ -228,10 +228,13 @@ void pad_with_not_available(Row& row, const Table& table) {
   while (row.cells.size() < table.columns.size()) row.cells.push_back(Cell::text("n/a"));
 }
 
-std::vector<ShapePair> same_label_pairs(const Manifest& dataset, int count) {
+namespace {
+
+std::vector<ShapePair> pairs_among(const Manifest& dataset, int count,
+                                   const std::vector<std::size_t>& eligible) {
   if (count < 1) throw InvalidInputError("same_label_pairs: count must be ≥ 1");
   std::map<std::string, std::vector<std::size_t>> members;  // sorted labels
-  for (std::size_t i = 0; i < dataset.shapes.size(); ++i) members[dataset.shapes[i].label].push_back(i);
+  for (std::size_t i : eligible) members[dataset.shapes[i].label].push_back(i);
   std::vector<const std::vector<std::size_t>*> labels;
   for (const auto& [label, shapes] : members)
     if (shapes.size() >= 2) labels.push_back(&shapes);
@@ -252,6 +255,76 @@ std::vector<ShapePair> same_label_pairs(const Manifest& dataset, int count) {
     pairs.push_back(pair);
   }
   return pairs;
+}
+
+}  // namespace
+
+std::vector<ShapePair> same_label_pairs(const Manifest& dataset, int count) {
+  std::vector<std::size_t> all(dataset.shapes.size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+  return pairs_among(dataset, count, all);
+}
+
+bool has_ground_truth(const Manifest& dataset, std::size_t index) {
+  const ShapeEntry& shape = dataset.shapes.at(index);
+  return !shape.correspondence_file.empty() ||
+         (!dataset.reference_id.empty() && shape.id == dataset.reference_id);
+}
+
+std::vector<std::size_t> shapes_with_ground_truth(const Manifest& dataset) {
+  std::vector<std::size_t> shapes;
+  for (std::size_t i = 0; i < dataset.shapes.size(); ++i)
+    if (has_ground_truth(dataset, i)) shapes.push_back(i);
+  return shapes;
+}
+
+std::vector<ShapePair> ground_truth_pairs(const Manifest& dataset, int count) {
+  const std::vector<std::size_t> eligible = shapes_with_ground_truth(dataset);
+  try {
+    return pairs_among(dataset, count, eligible);
+  } catch (const DatasetError&) {
+    throw NotApplicableError(
+        fmt::format("{}: no ground truth to evaluate on: {} of {} shapes have a correspondence "
+                    "file (gt/) and no label has two of them",
+                    dataset.name, eligible.size(), dataset.shapes.size()));
+  }
+}
+
+double mapped_fraction(const std::vector<int>& map) {
+  if (map.empty()) return 0.0;
+  std::size_t mapped = 0;
+  for (int v : map) mapped += v >= 0 ? 1 : 0;
+  return static_cast<double>(mapped) / static_cast<double>(map.size());
+}
+
+void report_ground_truth(ExperimentContext& context, Table& table, const Manifest& dataset,
+                         const std::vector<double>& vertices_with_image,
+                         const std::vector<double>& seeds_moved) {
+  const std::size_t with = shapes_with_ground_truth(dataset).size(), total = dataset.shapes.size();
+  const double vertices = mean_spread(vertices_with_image).mean;
+  nlohmann::json entry = {
+      {"shapes_with_ground_truth", with},
+      {"shapes", total},
+      {"pairs", vertices_with_image.size()},
+      {"evaluated_vertex_fraction", vertices},
+      {"rule",
+       "pairs among shapes with ground truth; only vertices with a ground-truth image are "
+       "evaluated; seeds without an image move to the nearest vertex with one"}};
+  bool partial = with < total || vertices < 1.0;
+  if (!seeds_moved.empty()) {
+    entry["seeds_moved_fraction"] = mean_spread(seeds_moved).mean;
+    partial = partial || mean_spread(seeds_moved).mean > 0.0;
+  }
+  context.record.at("ground_truth")[dataset.name] = entry;
+  if (!partial) return;
+  std::string note = fmt::format(
+      "{}: partial ground truth: {} of {} shapes have it (pairs drawn among them); {:.1f}% of "
+      "the vertices have a ground-truth image, and only those are evaluated",
+      dataset.name, with, total, 100.0 * vertices);
+  if (!seeds_moved.empty())
+    note += fmt::format("; {:.1f}% of the seeds had none and were moved to the nearest vertex with one",
+                        100.0 * mean_spread(seeds_moved).mean);
+  table.notes.push_back(note);
 }
 
 MeanSpread mean_spread(const std::vector<double>& values) {

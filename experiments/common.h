@@ -119,6 +119,26 @@ struct ShapePair {
 // pairs gives those it has (with a warning; the tables record the count).
 std::vector<ShapePair> same_label_pairs(const Manifest& dataset, int count);
 
+// --- Partial ground truth (one rule for every table that uses it) ---
+// A shape has ground truth when the manifest lists a correspondence file for it (or it is the
+// reference shape, which maps to itself). Pairs are drawn only among such shapes; within a pair,
+// evaluation points (and CSAS rows) are the vertices that have a ground-truth image, and
+// tab:synchronized-seed-dgm moves a source seed without an image to the nearest vertex that has
+// one. The shares used are recorded under `ground_truth` and, when any is below 100 %, in a table
+// note. A dataset where no label has two shapes with ground truth is "n/a" (NotApplicableError).
+bool has_ground_truth(const Manifest& dataset, std::size_t index);
+std::vector<std::size_t> shapes_with_ground_truth(const Manifest& dataset);
+// same_label_pairs over the shapes with ground truth only (identical to it when all have it).
+std::vector<ShapePair> ground_truth_pairs(const Manifest& dataset, int count);
+// The shares of the rule above for one dataset column: shapes with ground truth, and the mean over
+// pairs of the fraction of evaluated vertices that have an image (`vertices_with_image`, one value
+// per pair); `seeds_moved` (optional, one per pair) is the fraction of seeds moved.
+void report_ground_truth(ExperimentContext& context, Table& table, const Manifest& dataset,
+                         const std::vector<double>& vertices_with_image,
+                         const std::vector<double>& seeds_moved = {});
+// The fraction of entries of a per-vertex map that are >= 0 (have an image).
+double mapped_fraction(const std::vector<int>& map);
+
 // Mean and population standard deviation (ddof 0) over shapes or pairs; NaN for none.
 struct MeanSpread {
   double mean = 0.0;

@@ -136,17 +136,103 @@ struct SideRule {
   double margin_edges = 0.75;
 };
 
-// Side labels of one shape (−1/0/+1) and whether they came from the dataset's side/ file.
-inline std::pair<std::vector<int>, bool> shape_side_labels(Workspace& workspace, const Manifest& dataset,
-                                                           std::size_t index, const SideRule& rule,
-                                                           MassType mass_type) {
-  const ShapeEntry& shape = dataset.shapes[index];
-  if (!shape.side_file.empty()) return {read_vertex_ints(dataset.folder / shape.side_file, shape.vertices), true};
+// `side_fallback:` {axis, margin_edges}, or the scalar `none` (no fallback: a dataset without side/
+// files has no side labels).
+inline std::optional<SideRule> read_side_rule(const ConfigNode& node) {
+  if (node.is_scalar()) {
+    if (node.as_string() != "none") node.fail("expected a mapping {axis, margin_edges} or none");
+    return std::nullopt;
+  }
+  SideRule rule;
+  rule.axis = static_cast<int>(node.get_int("axis", rule.axis));
+  rule.margin_edges = node.get_double("margin_edges", rule.margin_edges);
+  node.reject_unknown();
+  if (rule.axis < 0 || rule.axis > 2) node.fail("axis must be 0, 1 or 2");
+  if (!(rule.margin_edges >= 0)) node.fail("margin_edges must be >= 0");
+  return rule;
+}
+
+// Coordinate-rule side labels of one shape (−1/0/+1).
+inline std::vector<int> coordinate_side_labels(Workspace& workspace, const Manifest& dataset,
+                                               std::size_t index, const SideRule& rule, MassType mass_type) {
   const ShapeGeometry& geometry = workspace.geometry(dataset, index);
   const Vec& mass = geometry.mass(mass_type);
   const Vec coordinate = geometry.mesh.V.col(rule.axis);
   const Vec centred = coordinate.array() - mass.dot(coordinate) / mass.sum();
-  return {side_labels_from_coordinate(centred, rule.margin_edges * mean_edge_length(geometry.mesh)), false};
+  return side_labels_from_coordinate(centred, rule.margin_edges * mean_edge_length(geometry.mesh));
+}
+
+// Where side labels come from, on any dataset (the one rule of tab:symmetry-side and
+// tab:mechanism-probes): the dataset's side/ files, and then only the shapes that have one (up to
+// `count`, spread evenly over them; labels from two sources are never mixed). When no shape has a
+// side file, the table's `side_fallback` coordinate rule labels every shape; with `side_fallback:
+// none`, or fewer than two labelled shapes, there are none and `unavailable` says why ("n/a").
+struct SideLabels {
+  std::vector<std::size_t> shapes;       // manifest indices, ascending
+  std::vector<std::vector<int>> labels;  // per shape, −1/0/+1 per vertex
+  std::string source;                    // "side_files" or "coordinate_rule"
+  std::size_t shapes_with_side_files = 0;
+  std::size_t dataset_shapes = 0;
+  std::string unavailable;  // empty when there are labels
+  bool available() const { return unavailable.empty(); }
+  // Shares for the run record, and a table note when only some shapes have side files ("" if none).
+  nlohmann::json to_json(const std::optional<SideRule>& fallback) const {
+    nlohmann::json j = {{"source", source.empty() ? "none" : source},
+                        {"shapes_used", shapes.size()},
+                        {"shapes_with_side_files", shapes_with_side_files},
+                        {"dataset_shapes", dataset_shapes},
+                        {"from_side_files", source == "side_files" ? shapes.size() : 0},
+                        {"from_coordinate_rule", source == "coordinate_rule" ? shapes.size() : 0}};
+    if (fallback) j["fallback_rule"] = {{"axis", fallback->axis}, {"margin_edges", fallback->margin_edges}};
+    if (!available()) j["unavailable"] = unavailable;
+    return j;
+  }
+  std::string note(const std::string& dataset_name) const {
+    if (!available() || source != "side_files" || shapes_with_side_files == dataset_shapes) return "";
+    return dataset_name + ": side labels from side/ files, which " + std::to_string(shapes_with_side_files) +
+           " of " + std::to_string(dataset_shapes) + " shapes have; only those " +
+           std::to_string(shapes.size()) + " shapes are used";
+  }
+};
+
+inline SideLabels side_labels(Workspace& workspace, const Manifest& dataset, int count,
+                              const std::optional<SideRule>& fallback, MassType mass_type) {
+  SideLabels result;
+  result.dataset_shapes = dataset.shapes.size();
+  std::vector<std::size_t> with_files;
+  for (std::size_t i = 0; i < dataset.shapes.size(); ++i)
+    if (!dataset.shapes[i].side_file.empty()) with_files.push_back(i);
+  result.shapes_with_side_files = with_files.size();
+  std::vector<std::size_t> candidates;
+  if (!with_files.empty()) {
+    result.source = "side_files";
+    candidates = with_files;
+  } else if (fallback) {
+    result.source = "coordinate_rule";
+    for (std::size_t i = 0; i < dataset.shapes.size(); ++i) candidates.push_back(i);
+  } else {
+    result.unavailable =
+        dataset.name + ": no side labels: no shape has a side/ file and the table sets side_fallback: none";
+    return result;
+  }
+  for (const std::size_t k : spread_indices(candidates.size(), count)) result.shapes.push_back(candidates[k]);
+  if (result.shapes.size() < 2) {
+    const std::size_t labelled = result.shapes.size();
+    result.shapes.clear();
+    result.unavailable = dataset.name + ": the side classifier needs side labels on at least 2 shapes, " +
+                         std::to_string(labelled) + " " +
+                         (result.source == "side_files" ? "has a side/ file" : "available");
+    return result;
+  }
+  result.labels.resize(result.shapes.size());
+  parallel_for(result.shapes.size(), [&](std::size_t k) {
+    const std::size_t index = result.shapes[k];
+    const ShapeEntry& shape = dataset.shapes[index];
+    result.labels[k] = result.source == "side_files"
+                           ? read_vertex_ints(dataset.folder / shape.side_file, shape.vertices)
+                           : coordinate_side_labels(workspace, dataset, index, *fallback, mass_type);
+  });
+  return result;
 }
 
 // A table row's descriptors of `shapes`, or the text and reason to print instead: "n/a" when the

@@ -18,11 +18,20 @@ namespace pr::experiments {
 PairTruth pair_ground_truth(const Manifest& dataset, const ShapePair& pair, int source_vertices, int target_vertices) {
   const ShapeEntry& source = dataset.shapes[pair.source];
   const ShapeEntry& target = dataset.shapes[pair.target];
-  for (const ShapeEntry* shape : {&source, &target})
-    if (shape->correspondence_file.empty())
-      throw DatasetError(dataset.name + ": shape " + shape->id + " has no correspondence file (gt/)");
-  const std::vector<int> source_ref = read_vertex_ints(dataset.folder / source.correspondence_file, source_vertices);
-  const std::vector<int> target_ref = read_vertex_ints(dataset.folder / target.correspondence_file, target_vertices);
+  // Shape → reference vertex; the reference shape without a file maps to itself (has_ground_truth).
+  const auto reference_of = [&](const ShapeEntry& shape, int vertices) {
+    if (shape.correspondence_file.empty() && !dataset.reference_id.empty() &&
+        shape.id == dataset.reference_id) {
+      std::vector<int> identity(static_cast<std::size_t>(vertices));
+      for (int v = 0; v < vertices; ++v) identity[static_cast<std::size_t>(v)] = v;
+      return identity;
+    }
+    if (shape.correspondence_file.empty())
+      throw DatasetError(dataset.name + ": shape " + shape.id + " has no correspondence file (gt/)");
+    return read_vertex_ints(dataset.folder / shape.correspondence_file, vertices);
+  };
+  const std::vector<int> source_ref = reference_of(source, source_vertices);
+  const std::vector<int> target_ref = reference_of(target, target_vertices);
   // Reference vertex → lowest vertex of each shape that maps to it.
   std::map<int, int> source_of_reference, target_of_reference;
   for (int s = 0; s < source_vertices; ++s)

@@ -57,14 +57,15 @@ ExperimentOutput run_tab_csas_extended(ExperimentContext& context) {
     std::vector<std::vector<int>> correspondences;
     std::vector<std::size_t> shapes;
     if (column.manifest) {
-      pairs = same_label_pairs(*column.manifest, pair_count);
-      if (pairs.empty())
-        throw DatasetError(column.manifest->name + ": no two shapes share a label, so there is no same-subject pair");
+      pairs = ground_truth_pairs(*column.manifest, pair_count);
+      std::vector<double> evaluated;  // source vertices with a ground-truth image, per pair
       for (const ShapePair& pair : pairs) {
         correspondences.push_back(contract::pair_correspondence(*column.manifest, pair.source, pair.target));
+        evaluated.push_back(mapped_fraction(correspondences.back()));
         shapes.push_back(pair.source);
         shapes.push_back(pair.target);
       }
+      report_ground_truth(context, table, *column.manifest, evaluated);
       nlohmann::json listed = nlohmann::json::array();
       for (const ShapePair& pair : pairs)
         listed.push_back({column.manifest->shapes[pair.source].id, column.manifest->shapes[pair.target].id});

@@ -21,6 +21,14 @@
 # (shape vertex -> reference vertex), composed source -> reference -> target; identity on the
 # shared FAUST-Reg topology and on the built-in synth_faust_reg.
 #
+# Partial ground truth (one rule for every table that uses it, experiments/common.h): pairs are
+# drawn only among the shapes that have a correspondence file (gt/) or are the reference shape, and
+# within a pair only the vertices that have a ground-truth image count (CSAS fit and held-out rows
+# are source vertices with an image on the target).
+# The shares used are in the run record (ground_truth.<dataset>: shapes_with_ground_truth, shapes,
+# evaluated_vertex_fraction) and, when any is below 100 %, in a table note. A dataset where no label
+# has two shapes with ground truth prints "n/a: <reason>" in its cells (not a failure).
+#
 #   paper_repro table tab:csas-extended
 #   paper_repro table tab:csas-extended --datasets faust_reg
 

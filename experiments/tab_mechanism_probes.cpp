@@ -11,6 +11,7 @@
 #include <set>
 
 #include "common.h"
+#include "contract_common.h"
 #include "core/errors.h"
 #include "core/log.h"
 #include "core/parallel.h"
@@ -110,17 +111,6 @@ std::vector<Mat> mesh_local_descriptors(Workspace& workspace, const std::vector<
   return locals;
 }
 
-// The per-shape side labels of the manifest's side files (−1 / 0 / +1 per vertex).
-std::vector<std::vector<int>> read_side_labels(const Manifest& dataset, const std::vector<std::size_t>& shapes) {
-  std::vector<std::vector<int>> labels;
-  for (std::size_t index : shapes) {
-    const ShapeEntry& shape = dataset.shapes[index];
-    if (shape.side_file.empty()) throw DatasetError(dataset.name + ": shape " + shape.id + " has no side_file");
-    labels.push_back(read_vertex_ints(dataset.folder / shape.side_file, shape.vertices));
-  }
-  return labels;
-}
-
 }  // namespace
 
 ExperimentOutput run_tab_mechanism_probes(ExperimentContext& context) {
@@ -166,6 +156,9 @@ ExperimentOutput run_tab_mechanism_probes(ExperimentContext& context) {
   side_options.max_train_rows_per_shape = static_cast<int>(symmetry.get_int("max_train_rows_per_shape", 500));
   side_options.folds = static_cast<int>(symmetry.get_int("folds", 0));
   const double seed_frame_effect = symmetry.get_double("seed_frame_effect", 0.05);
+  // The side-label rule of tab:symmetry-side (contract_common.h); absent = no fallback.
+  const std::optional<contract::SideRule> side_fallback =
+      symmetry.has("side_fallback") ? contract::read_side_rule(symmetry["side_fallback"]) : std::nullopt;
   symmetry.reject_unknown();
 
   const ConfigNode negative = config["negative_heat"];
@@ -285,6 +278,8 @@ ExperimentOutput run_tab_mechanism_probes(ExperimentContext& context) {
                              "functional maps; CSAS diagnoses this interface independently of retrieval accuracy."
                            : "DGM is not among the least aligned descriptors here, so the coordinate-comparability reading is not supported.";
       output.values[csas_role]["cross_shape_alignment"] = {{"dataset", csas_role}, {"reproduced", recorded}, {"source", csas_label}};
+    } catch (const StorageError&) {
+      throw;  // a full disk ends the run, not just this row
     } catch (const std::exception& error) {
       log_warning(std::string("tab:mechanism-probes: cross-shape alignment row: ") + error.what());
       result = "not available: " + csas_label + " could not be run (" + std::string(error.what()) + ").";
@@ -297,12 +292,22 @@ ExperimentOutput run_tab_mechanism_probes(ExperimentContext& context) {
   // --- 3. Symmetry seed curve: side balanced accuracy vs k and seed mode ---
   {
     const DatasetColumn* column = column_of_role(columns, symmetry_role);
+    std::optional<contract::SideLabels> sides;
+    if (column) {
+      sides = contract::side_labels(context.workspace, *column->manifest, side_shapes, side_fallback,
+                                    MassType::barycentric);
+      context.record.set("side_labels_" + column->role, sides->to_json(side_fallback));
+      if (const std::string note = sides->note(column->name); !note.empty()) table.notes.push_back(note);
+    }
     if (!column) {
       add_row("Symmetry seed curve", "n/a: dataset '" + symmetry_role + "' unavailable", "n/a");
+    } else if (!sides->available()) {
+      add_row("Symmetry seed curve", "n/a: " + sides->unavailable, "n/a");
+      output.values[column->role]["symmetry_seed_curve"] = {{"unavailable", sides->unavailable}};
     } else {
       const Manifest& dataset = *column->manifest;
-      const std::vector<std::size_t> shapes = spread_indices(dataset.shapes.size(), side_shapes);
-      const auto labels = read_side_labels(dataset, shapes);
+      const std::vector<std::size_t> shapes = sides->shapes;
+      const auto& labels = sides->labels;
       const auto side_accuracy = [&](const DescriptorSpec& spec) {
         std::vector<Mat> locals(shapes.size());
         parallel_for(shapes.size(), [&](std::size_t s) {

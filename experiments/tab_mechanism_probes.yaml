@@ -11,8 +11,8 @@
 #                             dependency); "not available" when that table cannot run.
 #   Symmetry seed curve       left/right side balanced accuracy (diagnostics/side_classifier.h, linear
 #                             logistic, leave-one-shape-out) of the per-shape-normalised DGM local
-#                             descriptor for k seeds in three seed modes, on the side labels of the
-#                             FAUST view's side/ files.
+#                             descriptor for k seeds in three seed modes, on the FAUST view's side
+#                             labels (tab:symmetry-side's rule: side/ files, else side_fallback).
 #   Negative heat values      the fraction of raw Eq. 1 responses (vertex x seed x scale) that are < 0,
 #                             over the dataset, and the Pearson correlation of each vertex's negative
 #                             fraction with mesh-quality proxies (diagnostics/mesh_quality.h).
@@ -59,7 +59,7 @@ cross_shape_alignment:
   metric: csas_r2          # the record key of the linear CSAS R^2 in tab:csas-extended's rows
 
 symmetry:
-  role: faust_reg          # the view with side labels (synthetic: side/<id>.txt from the generator)
+  role: faust_reg          # the view whose side labels are used (synthetic: side/<id>.txt from the generator)
   method: {descriptor: dgm}
   seed_counts: [4, 8, 16, 24, 48]
   random_seeds: [13, 14, 15, 16, 17]   # euclidean_random: five repeats, mean reported
@@ -68,6 +68,14 @@ symmetry:
   max_train_rows_per_shape: 500   # training rows sampled per shape (bounds the logistic fits)
   # Interpretation threshold: a largest across-mode spread at fixed k above this is a seed-frame effect.
   seed_frame_effect: 0.05
+  # Side labels follow tab:symmetry-side's rule (experiments/contract_common.h): the view's side/
+  # files, only the shapes that have one (up to `shapes`, spread over them; a note says k of n when
+  # some lack one); when no shape has one (real FAUST-Reg), this coordinate rule -- the same as
+  # tab:symmetry-side's side_fallback, so both tables label real data alike; `none` turns it off and
+  # the row then reads "n/a: <dataset>: no side labels ...".
+  side_fallback:
+    axis: 0
+    margin_edges: 0.75
 
 negative_heat:
   method: {descriptor: dgm}  # the paper's Eq. 1 system (system: paper in descriptors.yaml)

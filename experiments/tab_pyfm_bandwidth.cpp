@@ -52,8 +52,11 @@ ExperimentOutput run_tab_pyfm_bandwidth(ExperimentContext& context) {
       continue;
     }
     const Manifest& dataset = *column.manifest;
-    const std::vector<ShapePair> pairs = same_label_pairs(dataset, pair_count);
+    const std::vector<ShapePair> pairs = ground_truth_pairs(dataset, pair_count);
     const std::vector<PairData> data = load_pairs(context.workspace, dataset, pairs, protocol);
+    std::vector<double> evaluated;  // target vertices with a ground-truth image, per pair
+    for (const PairData& pair : data) evaluated.push_back(mapped_fraction(pair.truth.target_to_source));
+    report_ground_truth(context, table, dataset, evaluated);
     std::vector<Mat> source_desc(pairs.size()), target_desc(pairs.size());
     std::vector<double> nn_error(pairs.size()), nn_hit(pairs.size());
     parallel_for(pairs.size(), [&](std::size_t i) {

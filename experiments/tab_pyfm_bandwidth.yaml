@@ -13,6 +13,14 @@
 # (pyFM notebook weights, METHODS.md §9). Direction conventions: see tab_pyfm_correspondence.yaml
 # (p2p indexed by target vertex, pyFM p2p_21; errors on the source mesh / sqrt(source area)).
 #
+# Partial ground truth (one rule for every table that uses it, experiments/common.h): pairs are
+# drawn only among the shapes that have a correspondence file (gt/) or are the reference shape, and
+# within a pair only the vertices that have a ground-truth image count (errors and hits over the
+# target vertices with an image, CSAS rows over the source vertices with one).
+# The shares used are in the run record (ground_truth.<dataset>: shapes_with_ground_truth, shapes,
+# evaluated_vertex_fraction) and, when any is below 100 %, in a table note. A dataset where no label
+# has two shapes with ground truth prints "n/a: <reason>" in its cells (not a failure).
+#
 #   paper_repro table tab:pyfm-bandwidth
 
 caption: >-

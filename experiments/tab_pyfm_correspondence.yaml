@@ -13,6 +13,14 @@
 # Phi_1 C^T). The NN baseline uses the same direction: each target vertex takes the source vertex
 # with the nearest descriptor. Errors are geodesic distances on the SOURCE mesh.
 #
+# Partial ground truth (one rule for every table that uses it, experiments/common.h): pairs are
+# drawn only among the shapes that have a correspondence file (gt/) or are the reference shape, and
+# within a pair only the vertices that have a ground-truth image count (geodesic errors and hits are
+# taken over the target vertices with an image).
+# The shares used are in the run record (ground_truth.<dataset>: shapes_with_ground_truth, shapes,
+# evaluated_vertex_fraction) and, when any is below 100 %, in a table note. A dataset where no label
+# has two shapes with ground truth prints "n/a: <reason>" in its cells (not a failure).
+#
 #   paper_repro table tab:pyfm-correspondence
 #   paper_repro table tab:pyfm-correspondence --datasets faust_reg
 

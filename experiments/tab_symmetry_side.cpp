@@ -2,8 +2,9 @@
 // sign of each vertex from its local descriptor, trained on the other shapes (leave-one-shape-out by
 // default) and scored per held-out shape; vertices near the median plane are dropped. Mean ± std of
 // balanced accuracy and ROC-AUC over the shapes.
-#include <string>
 #include <fmt/format.h>
+#include <optional>
+#include <string>
 
 #include "common.h"
 #include "contract_common.h"
@@ -32,16 +33,6 @@ SideOptions read_side_options(const ConfigNode& node) {
   return options;
 }
 
-contract::SideRule read_side_rule(const ConfigNode& node) {
-  contract::SideRule rule;
-  rule.axis = static_cast<int>(node.get_int("axis", rule.axis));
-  rule.margin_edges = node.get_double("margin_edges", rule.margin_edges);
-  node.reject_unknown();
-  if (rule.axis < 0 || rule.axis > 2) node.fail("axis must be 0, 1 or 2");
-  if (!(rule.margin_edges >= 0)) node.fail("margin_edges must be >= 0");
-  return rule;
-}
-
 Cell mean_std_cell(double mean, double std) {
   Cell cell = Cell::number(mean);
   cell.parts[0].spread = std;
@@ -56,7 +47,7 @@ ExperimentOutput run_tab_symmetry_side(ExperimentContext& context) {
   const std::vector<contract::ContractMethod> methods = contract::read_contract_methods(context, config["methods"]);
   const int shape_count = static_cast<int>(config.get_int("shapes", 20));
   const SideOptions options = read_side_options(config["classifier"]);
-  const contract::SideRule rule = read_side_rule(config["side_fallback"]);
+  const std::optional<contract::SideRule> fallback = contract::read_side_rule(config["side_fallback"]);
   ExperimentOutput output = open_table_run(context, columns);
   const nlohmann::json published = published_values(context);
   context.record.set("classifier", {{"lambda", options.logistic.lambda},
@@ -76,20 +67,15 @@ ExperimentOutput run_tab_symmetry_side(ExperimentContext& context) {
   for (const auto& column : columns) {
     std::vector<std::size_t> chosen;
     std::vector<std::vector<int>> labels;
+    std::string no_labels;  // why this dataset has no side labels (contract::side_labels), "" if it has
     if (column.manifest) {
-      chosen = spread_indices(column.manifest->shapes.size(), shape_count);
-      if (chosen.size() < 2) throw DatasetError(column.manifest->name + ": the side classifier needs at least 2 shapes");
-      int from_files = 0;
-      for (const std::size_t index : chosen) {
-        auto [shape_labels, from_file] =
-            contract::shape_side_labels(context.workspace, *column.manifest, index, rule, MassType::barycentric);
-        labels.push_back(std::move(shape_labels));
-        from_files += from_file ? 1 : 0;
-      }
-      context.record.set("side_labels_" + column.role,
-                         {{"from_side_files", from_files},
-                          {"from_coordinate_rule", static_cast<int>(chosen.size()) - from_files},
-                          {"rule", {{"axis", rule.axis}, {"margin_edges", rule.margin_edges}}}});
+      contract::SideLabels sides = contract::side_labels(context.workspace, *column.manifest, shape_count,
+                                                         fallback, MassType::barycentric);
+      context.record.set("side_labels_" + column.role, sides.to_json(fallback));
+      if (const std::string note = sides.note(column.name); !note.empty()) table.notes.push_back(note);
+      no_labels = sides.unavailable;
+      chosen = std::move(sides.shapes);
+      labels = std::move(sides.labels);
     }
     for (const auto& method : methods) {
       Row row;
@@ -102,6 +88,10 @@ ExperimentOutput run_tab_symmetry_side(ExperimentContext& context) {
           record_value(output, published, column, method.name, {{"available", false}, {"text", text}, {"reason", reason}});
         table.rows.push_back(std::move(row));
       };
+      if (!no_labels.empty()) {
+        unavailable_row("n/a: no side labels", no_labels);
+        continue;
+      }
       const contract::RowDescriptors computed = contract::row_descriptors(context.workspace, column, method, chosen);
       if (!computed.available()) {
         unavailable_row(computed.unavailable_text, computed.reason);

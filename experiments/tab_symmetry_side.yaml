@@ -10,8 +10,14 @@
 # shapes and scored on each held-out shape (leave-one-shape-out), vertices near the median plane
 # (side label 0) dropped from training and scoring; the std is the population std over shapes.
 #
-# Side labels: the dataset's side/ files when present (the built-in benchmark writes them from the
-# rest-pose lateral coordinate, |x| <= 0.75 mean edge -> 0); otherwise `side_fallback`.
+# Side labels, one rule for every dataset (shared with tab:mechanism-probes,
+# experiments/contract_common.h): the dataset's side/ files (the built-in benchmark writes them from
+# the rest-pose lateral coordinate, |x| <= 0.75 mean edge -> 0), and then only the shapes that have
+# one -- up to `shapes`, spread evenly over them; a table note says "k of n shapes" when some lack
+# one, and labels of two sources are never mixed. When no shape has a side file (real FAUST-Reg),
+# `side_fallback` labels every shape. With `side_fallback: none`, or fewer than two labelled shapes,
+# the dataset's rows print "n/a: no side labels" and the run record says why
+# (side_labels_<role>: source, shapes_used, shapes_with_side_files, dataset_shapes).
 #
 #   paper_repro table tab:symmetry-side
 #   paper_repro table tab:symmetry-side --datasets faust_reg
@@ -50,8 +56,9 @@ classifier:
   # (FAUST-Reg) bounds the 20 fits to seconds; 19 x 2000 rows >> the <= 25 parameters.
   max_train_rows_per_shape: 2000
 
-# For datasets without side/ files: the mass-centred coordinate along `axis` (FAUST-Reg's lateral
-# axis is x) with |c| <= margin_edges x mean edge length labelled 0 (the benchmark's own margin).
+# For datasets where no shape has a side/ file: the mass-centred coordinate along `axis`
+# (FAUST-Reg's lateral axis is x) with |c| <= margin_edges x mean edge length labelled 0 (the
+# benchmark's own margin). `side_fallback: none` turns it off. tab:mechanism-probes uses the same.
 side_fallback:
   axis: 0
   margin_edges: 0.75

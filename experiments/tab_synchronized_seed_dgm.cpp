@@ -3,7 +3,9 @@
 // DGM with independently sampled target seeds vs the source's seeds copied to the target through
 // the ground truth, scored by seed overlap, CSAS, descriptor NN and pyFM + ZoomOut.
 #include <algorithm>
+#include <limits>
 #include <set>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -42,6 +44,29 @@ Mat dgm_with_seeds(Workspace& workspace, const Manifest& dataset, std::size_t in
     return compute_dgm(g.mesh, g.L, g.mass(spec.mass), g.graph, options).moments;
   });
   return normalize_shape_descriptor(raw, spec.normalization, "synchronised DGM of " + dataset.shapes[index].id);
+}
+
+// The partial-ground-truth rule for seeds (common.h): a source seed without a ground-truth image
+// on the target moves to the nearest source vertex (Euclidean, lowest index on ties) that has one;
+// a seed that lands on another seed is dropped. Returns the seeds and how many moved.
+std::pair<std::vector<int>, int> seeds_with_image(const TriMesh& source, const std::vector<int>& seeds,
+                                                  const std::vector<int>& source_to_target) {
+  std::vector<int> kept;
+  int moved = 0;
+  for (const int s : seeds) {
+    int seed = s;
+    if (source_to_target[static_cast<std::size_t>(s)] < 0) {
+      ++moved;
+      double best = std::numeric_limits<double>::infinity();
+      for (int v = 0; v < source.num_vertices(); ++v)
+        if (source_to_target[static_cast<std::size_t>(v)] >= 0) {
+          const double d = (source.V.row(v) - source.V.row(s)).squaredNorm();
+          if (d < best) best = d, seed = v;
+        }
+    }
+    if (std::find(kept.begin(), kept.end(), seed) == kept.end()) kept.push_back(seed);
+  }
+  return {kept, moved};
 }
 
 }  // namespace
@@ -85,27 +110,36 @@ ExperimentOutput run_tab_synchronized_seed_dgm(ExperimentContext& context) {
       continue;
     }
     const Manifest& dataset = *column.manifest;
-    const std::vector<ShapePair> pairs = same_label_pairs(dataset, pair_count);
+    const std::vector<ShapePair> pairs = ground_truth_pairs(dataset, pair_count);
     const std::vector<PairData> data = load_pairs(context.workspace, dataset, pairs, protocol);
+    std::vector<double> evaluated, moved_share;  // per pair: target vertices with an image; seeds moved
+    for (const PairData& pair : data) evaluated.push_back(mapped_fraction(pair.truth.target_to_source));
     for (const NamedMethod& frame : frames) {
       for (const std::string& policy : policies) {
         const bool synchronized = policy == "synchronized";
         std::vector<double> overlap(pairs.size()), alignment(pairs.size()), nn_error(pairs.size()),
             fm_error(pairs.size()), fm_hit(pairs.size());
+        std::vector<double> moved(pairs.size(), 0.0);
         parallel_for(pairs.size(), [&](std::size_t i) {
           const PairData& pair = data[i];
           // Descriptor first: computing it caches the seeds that seeds_of reads.
-          const Mat source = matching_descriptor(context.workspace, dataset, pairs[i].source, frame.spec);
-          const std::vector<int> source_seeds = seeds_of(context.workspace, dataset, pairs[i].source, frame.spec);
-          // The source's seeds carried to the target by the ground truth.
-          std::vector<int> mapped;
-          for (const int s : source_seeds) {
-            const int t = pair.truth.source_to_target[static_cast<std::size_t>(s)];
-            if (t < 0)
-              throw DatasetError(fmt::format("{}: seed {} of {} has no ground-truth image on {}", dataset.name, s,
-                                             dataset.shapes[pairs[i].source].id, dataset.shapes[pairs[i].target].id));
-            mapped.push_back(t);
+          Mat source = matching_descriptor(context.workspace, dataset, pairs[i].source, frame.spec);
+          std::vector<int> source_seeds = seeds_of(context.workspace, dataset, pairs[i].source, frame.spec);
+          if (synchronized) {
+            // Seeds restricted to vertices with an image; the source is recomputed on them if any moved.
+            auto [kept, count] =
+                seeds_with_image(pair.source->mesh, source_seeds, pair.truth.source_to_target);
+            moved[i] = static_cast<double>(count) / static_cast<double>(source_seeds.size());
+            if (count > 0) {
+              source_seeds = std::move(kept);
+              source = dgm_with_seeds(context.workspace, dataset, pairs[i].source, frame.spec, source_seeds);
+            }
           }
+          // The source's seeds carried to the target by the ground truth (those that have an image).
+          std::vector<int> mapped;
+          for (const int s : source_seeds)
+            if (const int t = pair.truth.source_to_target[static_cast<std::size_t>(s)]; t >= 0)
+              mapped.push_back(t);
           Mat target;
           std::vector<int> target_seeds;
           if (synchronized) {
@@ -126,6 +160,7 @@ ExperimentOutput run_tab_synchronized_seed_dgm(ExperimentContext& context) {
           fm_error[i] = refined.error;
           fm_hit[i] = refined.hit;
         });
+        if (synchronized) moved_share.insert(moved_share.end(), moved.begin(), moved.end());
         const MeanSpread a = mean_spread(overlap), b = mean_spread(alignment), c = mean_spread(nn_error),
                          d = mean_spread(fm_error), e = mean_spread(fm_hit);
         Row row;
@@ -141,6 +176,7 @@ ExperimentOutput run_tab_synchronized_seed_dgm(ExperimentContext& context) {
                       {"pairs", pairs.size()}});
       }
     }
+    report_ground_truth(context, table, dataset, evaluated, moved_share);
     table.notes.push_back(fmt::format("{}: {} same-subject pairs; pyFM = fit at k = {} + ZoomOut to {}", column.name,
                                       pairs.size(), protocol.fit.k_source, required_eigenpairs(protocol, protocol.fit.k_source)));
   }

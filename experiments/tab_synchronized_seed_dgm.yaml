@@ -10,6 +10,19 @@
 # (the paper: "at 128 functional-map modes"), the pipeline of tab:pyfm-bandwidth's k = 128 row.
 # Direction conventions: see tab_pyfm_correspondence.yaml (p2p indexed by target vertex).
 #
+# Partial ground truth (one rule for every table that uses it, experiments/common.h): pairs are
+# drawn only among the shapes that have a correspondence file (gt/) or are the reference shape, and
+# within a pair only the vertices that have a ground-truth image count (errors and hits over target
+# vertices with an image, CSAS rows over source vertices with one).
+# Seeds: in the synchronized policy a source seed with no ground-truth image on the target moves to
+# the nearest source vertex (Euclidean, lowest index on ties) that has one, and the source DGM is
+# recomputed on the moved seeds, so both shapes use the same seed frame; independent seeds need no
+# ground truth (overlap counts the images of the source seeds that have one).
+# The shares used are in the run record (ground_truth.<dataset>: shapes_with_ground_truth, shapes,
+# evaluated_vertex_fraction, seeds_moved_fraction) and, when any is below 100 %, in a table note. A
+# dataset where no label has two shapes with ground truth prints "n/a: <reason>" in its cells (not a
+# failure).
+#
 #   paper_repro table tab:synchronized-seed-dgm
 
 caption: >-
