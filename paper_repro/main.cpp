@@ -72,6 +72,9 @@ int main(int argc, char** argv) {
   app.add_flag("--retime", global.retime,
                "measure the runtime cells again (default: reuse the timings recorded in the cache, with "
                "their host and date)");
+  app.add_flag("--skip-bad", global.skip_bad,
+               "run on a prepared dataset's usable shapes when its manifest lists missing, mismatched or "
+               "non-file entries (each is still reported); without it such a dataset is refused");
   app.add_option("--synthetic-size", global.synthetic_size, "built-in benchmark size: default, or small (for tests)")
       ->check(CLI::IsMember({"default", "small"}));
 
