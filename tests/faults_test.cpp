@@ -650,6 +650,10 @@ TEST_CASE(
     file.write(&byte, 1);
   }
 
+  // The table's later stages (codebook, projection, codes + scores) are cached too, so a plain rerun
+  // would never open the flipped entries: remove those, and the rerun must read both.
+  for (const std::string stage : {"codebook", "pca-basis", "retrieval"}) fs::remove_all(dir / "cache" / "entries" / stage);
+
   // Not --quiet: the warnings are what is checked.
   const Outcome second =
       run("--synthetic-size small --threads 1 --data-root " + (dir / "data").string() + " --cache-dir " +
