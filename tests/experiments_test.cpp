@@ -125,8 +125,13 @@ TEST_CASE("workspace: a manifest whose mesh changed is an error naming the file"
   }
   WorkspaceOptions options{root / "data", root / "cache", true, {}};
   Workspace workspace(options);
-  const Manifest& dataset = workspace.dataset("ellipsoids");
-  CHECK_THROWS_WITH_AS(workspace.geometry(dataset, 2), doctest::Contains("shape_2.off"), DatasetError);
+  // The manifest is checked before anything is computed on it (the file is named on the log line).
+  CHECK_THROWS_WITH_AS(workspace.dataset("ellipsoids"), doctest::Contains("1 of 6 shapes are unusable"), DatasetError);
+  options.skip_bad = true;
+  Workspace skipping(options);
+  const Manifest& rest = skipping.dataset("ellipsoids");
+  CHECK(rest.shapes.size() == 5);
+  for (const ShapeEntry& shape : rest.shapes) CHECK(shape.id != "shape_2");
   CHECK(workspace.unavailable_reason("kids").find("data prepare kids") != std::string::npos);
   CHECK_THROWS_AS(workspace.dataset("kids"), DatasetError);
 }
