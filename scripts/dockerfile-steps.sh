@@ -7,6 +7,8 @@
 #            first stage's WORKDIR, which stands for the checkout (image-only clean-up of apt lists
 #            is skipped). The runtime stage's package installation is then a no-op on a host that
 #            has the build's packages, and still proves the derived list installs.
+#            With PR_SUITE_ALREADY_RAN=1 (set by .ci/run right after the README's test command) the
+#            test-suite step is skipped rather than run a second time on the same build tree.
 #   ARG      exported with its default unless the environment sets it (as --build-arg would).
 #   COPY     each source must exist: in the checkout, or with --from=<stage> under the source folder.
 #   FROM, ENV, WORKDIR (other than for a RUN), ENTRYPOINT, CMD: no host effect; ENTRYPOINT's
@@ -65,7 +67,12 @@ while IFS= read -r line; do
       command=${command// && rm -rf \/var\/lib\/apt\/lists\/\*/}
       steps=$((steps + 1))
       echo "dockerfile-steps: stage $stage, step $steps: $command" >&2
-      bash -c "$command" ;;
+      if [[ ${PR_SUITE_ALREADY_RAN:-0} == 1 && $command == *"ctest --test-dir build"* ]]; then
+        # CI has just run the same suite on the same build tree (the README's test command).
+        echo "dockerfile-steps: stage $stage, step $steps: skipped, the suite already ran on this build (PR_SUITE_ALREADY_RAN=1)" >&2
+      else
+        bash -c "$command"
+      fi ;;
     ENTRYPOINT)
       program=$(sed -n 's/^ENTRYPOINT \["\([^"]*\)".*/\1/p' <<< "$line")
       [[ -n $program ]] || die "ENTRYPOINT must be an exec form [\"program\", ...]: $line"
