@@ -209,17 +209,34 @@ std::optional<Mat> Cache::load_matrix(const std::string& stage, const std::strin
     return deserialize_matrix(*bytes);
   } catch (const CacheCorruptionError& error) {
     // Intact blob but not a matrix (e.g. a stage that changed its payload without a version bump).
-    const fs::path path = entry_path(stage, key);
-    log_warning("cache entry " + path.string() + " is corrupt (" + error.what() + "); recomputing");
-    std::error_code ec;
-    fs::remove(path, ec);
-    std::lock_guard lock(mutex_);
-    CacheStageStats& stats = stats_[stage];
-    --stats.hits;
-    ++stats.misses;
-    ++stats.corrupt;
+    discard_undecodable(stage, key, error.what());
     return std::nullopt;
   }
+}
+
+void Cache::discard_undecodable(const std::string& stage, const std::string& key, const std::string& reason) {
+  const fs::path path = entry_path(stage, key);
+  log_warning("cache entry " + path.string() + " is corrupt (" + reason + "); recomputing");
+  std::error_code ec;
+  fs::remove(path, ec);
+  std::lock_guard lock(mutex_);
+  CacheStageStats& stats = stats_[stage];
+  --stats.hits;
+  ++stats.misses;
+  ++stats.corrupt;
+}
+
+template <typename Value>
+Value Cache::compute_and_store(const std::string& stage, const std::function<Value()>& compute,
+                               const std::function<void(const Value&)>& store) {
+  const auto start = std::chrono::steady_clock::now();
+  Value result = compute();
+  const double elapsed = seconds_since(start);
+  store(result);
+  std::lock_guard lock(mutex_);
+  stats_[stage].compute_seconds += elapsed;
+  ++stats_[stage].computed;
+  return result;
 }
 
 void Cache::store_matrix(const std::string& stage, const std::string& key, const Mat& matrix) {
@@ -228,27 +245,14 @@ void Cache::store_matrix(const std::string& stage, const std::string& key, const
 
 Mat Cache::matrix(const std::string& stage, const std::string& key, const std::function<Mat()>& compute) {
   if (auto cached = load_matrix(stage, key)) return std::move(*cached);
-  const auto start = std::chrono::steady_clock::now();
-  Mat result = compute();
-  const double elapsed = seconds_since(start);
-  store_matrix(stage, key, result);
-  std::lock_guard lock(mutex_);
-  stats_[stage].compute_seconds += elapsed;
-  ++stats_[stage].computed;
-  return result;
+  return compute_and_store<Mat>(stage, compute, [&](const Mat& value) { store_matrix(stage, key, value); });
 }
 
 std::string Cache::blob(const std::string& stage, const std::string& key,
                         const std::function<std::string()>& compute) {
   if (auto cached = load_blob(stage, key)) return std::move(*cached);
-  const auto start = std::chrono::steady_clock::now();
-  std::string result = compute();
-  const double elapsed = seconds_since(start);
-  store_blob(stage, key, result);
-  std::lock_guard lock(mutex_);
-  stats_[stage].compute_seconds += elapsed;
-  ++stats_[stage].computed;
-  return result;
+  return compute_and_store<std::string>(stage, compute,
+                                        [&](const std::string& value) { store_blob(stage, key, value); });
 }
 
 std::optional<nlohmann::json> Cache::load_json(const std::string& stage, const std::string& key) {
@@ -258,15 +262,7 @@ std::optional<nlohmann::json> Cache::load_json(const std::string& stage, const s
     return nlohmann::json::parse(*bytes);
   } catch (const nlohmann::json::exception& error) {
     // Intact blob but not JSON (a payload change without a version bump): recompute it.
-    const fs::path path = entry_path(stage, key);
-    log_warning("cache entry " + path.string() + " is corrupt (" + error.what() + "); recomputing");
-    std::error_code ec;
-    fs::remove(path, ec);
-    std::lock_guard lock(mutex_);
-    CacheStageStats& stats = stats_[stage];
-    --stats.hits;
-    ++stats.misses;
-    ++stats.corrupt;
+    discard_undecodable(stage, key, error.what());
     return std::nullopt;
   }
 }
@@ -278,14 +274,8 @@ void Cache::store_json(const std::string& stage, const std::string& key, const n
 nlohmann::json Cache::json(const std::string& stage, const std::string& key,
                            const std::function<nlohmann::json()>& compute) {
   if (auto cached = load_json(stage, key)) return std::move(*cached);
-  const auto start = std::chrono::steady_clock::now();
-  nlohmann::json result = compute();
-  const double elapsed = seconds_since(start);
-  store_json(stage, key, result);
-  std::lock_guard lock(mutex_);
-  stats_[stage].compute_seconds += elapsed;
-  ++stats_[stage].computed;
-  return result;
+  return compute_and_store<nlohmann::json>(stage, compute,
+                                           [&](const nlohmann::json& value) { store_json(stage, key, value); });
 }
 
 std::map<std::string, CacheStageStats> Cache::stats() const {

@@ -79,6 +79,12 @@ class Cache {
 
  private:
   std::filesystem::path entry_path(const std::string& stage, const std::string& key) const;
+  // An intact blob that does not decode as its stage's type: warned, removed, counted as a miss.
+  void discard_undecodable(const std::string& stage, const std::string& key, const std::string& reason);
+  // Times `compute`, stores its result with `store` and counts it as computed.
+  template <typename Value>
+  Value compute_and_store(const std::string& stage, const std::function<Value()>& compute,
+                          const std::function<void(const Value&)>& store);
   std::filesystem::path root_;
   bool enabled_;
   std::function<bool(const std::string&)> write_allowed_;
