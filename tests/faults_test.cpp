@@ -727,21 +727,31 @@ TEST_CASE(
   const std::vector<std::string> arguments = {
       "--synthetic-size", "small", "--quiet",    "--data-root", (dir / "data").string(), "--cache-dir",
       cache.string(),     "--out", out.string(), "figure",      "fig:native-fair"};
-  std::mt19937 random(static_cast<unsigned>(std::chrono::steady_clock::now().time_since_epoch().count()));
+  // Random kill points (the seed is printed; PR_FAULT_SEED=N replays it), placed by the run's progress in
+  // cache entries rather than by wall time, so a fast or a loaded machine kills at the same stage.
+  const char* replay = std::getenv("PR_FAULT_SEED");
+  const auto seed = replay ? static_cast<unsigned>(std::stoul(replay))
+                           : static_cast<unsigned>(std::chrono::steady_clock::now().time_since_epoch().count());
+  std::mt19937 random(seed);
   // First kill: mid-extraction of the first table, after a random number of cache entries.
   const std::size_t entries = static_cast<std::size_t>(std::uniform_int_distribution<int>(5, 30)(random));
   REQUIRE(kill_when(arguments, [&] { return count_entries(cache) >= entries; }));
   CHECK_FALSE(fs::exists(out / "tables" / "tab_native.tex"));
-  // Second kill: a random moment (0-2 s) after the resumed run wrote its first table.
-  const auto delay = std::chrono::milliseconds(std::uniform_int_distribution<int>(0, 2000)(random));
-  std::optional<std::chrono::steady_clock::time_point> first_table;
+  // Second kill: once the resumed run has written its first table and then made between 10 % and
+  // 60 % of the entries the second table still needs.
+  const double fraction = std::uniform_real_distribution<double>(0.1, 0.6)(random);
+  std::optional<std::size_t> at_first_table, kill_at;
   const bool killed_twice = kill_when(arguments, [&] {
-    if (!first_table && fs::exists(out / "tables" / "tab_native.tex"))
-      first_table = std::chrono::steady_clock::now();
-    return first_table && std::chrono::steady_clock::now() - *first_table >= delay;
+    if (!at_first_table && fs::exists(out / "tables" / "tab_native.tex")) {
+      at_first_table = count_entries(cache);
+      const std::size_t remaining = all_entries > *at_first_table ? all_entries - *at_first_table : 0;
+      kill_at = *at_first_table + std::max<std::size_t>(1, static_cast<std::size_t>(fraction * remaining));
+    }
+    return kill_at && count_entries(cache) >= *kill_at;
   });
-  MESSAGE("killed after ", entries, " cache entries, then ", delay.count(), " ms after the first table (",
-          count_entries(cache), " of ", all_entries, " entries)");
+  MESSAGE("seed ", seed, ": killed after ", entries, " cache entries, then at ", kill_at.value_or(0),
+          " entries (first table at ", at_first_table.value_or(0), "; ", count_entries(cache), " of ",
+          all_entries, " entries)");
   REQUIRE(killed_twice);
 
   const Outcome resumed = run(kSmall + data + "--cache-dir " + cache.string() + " --out " + out.string() +
@@ -755,5 +765,6 @@ TEST_CASE(
   }
   const Outcome verify = run("--cache-dir " + cache.string() + " cache verify");
   CHECK_MESSAGE(verify.exit_code == 0, verify.output);
-  CHECK(verify.output.find(std::to_string(all_entries) + " entries ok, 0 corrupt") != std::string::npos);
+  CHECK_MESSAGE(verify.output.find(std::to_string(all_entries) + " entries ok, 0 corrupt") != std::string::npos,
+                verify.output);
 }

@@ -457,9 +457,11 @@ Mat Workspace::cached_raw_descriptor(const ShapeGeometry& g, const DescriptorSpe
   Mat raw = cache_.matrix("descriptor-" + to_string(spec.family), key, [&] {
     std::shared_ptr<const Spectrum> spectrum;
     if (spec.needs_spectrum()) spectrum = this->spectrum(g, spec.spectrum, spec.mass);
-    return compute_raw(g, spectrum.get(), spec, &details);
+    Mat computed = compute_raw(g, spectrum.get(), spec, &details);
+    // Details before the descriptor: a run killed in between must not leave a descriptor without them.
+    if (!details.is_null()) cache_.store_blob("dgm_details", key, details.dump());
+    return computed;
   });
-  if (!details.is_null()) cache_.store_blob("dgm_details", key, details.dump());
   if (spec.family == DescriptorFamily::dgm && record_ && heat_solves_dataset) {
     if (details.is_null())
       if (auto blob = cache_.load_blob("dgm_details", key)) details = nlohmann::json::parse(*blob);
@@ -681,8 +683,8 @@ double Workspace::time_extraction(const Manifest& dataset, std::size_t index, co
   const std::string key = raw_descriptor_key(g, spec);
   const std::string stage = "descriptor-" + to_string(spec.family);
   if (!cache_.load_matrix(stage, key)) {
+    if (!details.is_null()) cache_.store_blob("dgm_details", key, details.dump());  // details first, as above
     cache_.store_matrix(stage, key, descriptor);
-    if (!details.is_null()) cache_.store_blob("dgm_details", key, details.dump());
   }
   return seconds;
 }
