@@ -57,8 +57,9 @@ pr_fuzz_library(pr_fuzz_mesh SOURCES ${PR_FUZZ_MESH_SOURCES} LIBS Eigen3::Eigen 
 foreach(format off ply obj)
   pr_fuzz_harness(mesh_${format} LIBS pr_fuzz_mesh REPLAY_LIBS pr_mesh DEFINES PR_FUZZ_MESH_EXTENSION=".${format}")
 endforeach()
+include(${PROJECT_SOURCE_DIR}/src/data/prepare.cmake)
 pr_fuzz_library(pr_fuzz_data
-  SOURCES ${PROJECT_SOURCE_DIR}/src/data/manifest.cpp ${PROJECT_SOURCE_DIR}/src/data/prepare.cpp
+  SOURCES ${PROJECT_SOURCE_DIR}/src/data/manifest.cpp ${PR_PREPARE_SOURCES}
   LIBS pr_fuzz_mesh yaml-cpp PkgConfig::MATIO DEFINES PR_VERSION_STRING="${PROJECT_VERSION}")
 foreach(target tosca_ascii tosca_mat vts manifest)
   pr_fuzz_harness(${target} LIBS pr_fuzz_data REPLAY_LIBS pr_data)

@@ -1,0 +1,67 @@
+// Recipe: any folder of meshes, labels from a regex on the file stem (prepare.h, import_dataset).
+#include <algorithm>
+#include <map>
+#include <regex>
+
+#include "core/errors.h"
+#include "data/prepare/internal.h"
+
+namespace pr {
+namespace fs = std::filesystem;
+using namespace prepare_detail;
+
+fs::path import_dataset(const std::string& name, const fs::path& dir, const std::string& label_regex,
+                        const PrepareOptions& options) {
+  static const std::regex valid_name(R"([A-Za-z0-9][A-Za-z0-9_.-]*)");
+  if (!std::regex_match(name, valid_name) || name == "raw")
+    throw InvalidInputError("dataset name '" + name + "': expected letters, digits, '_', '-' or '.' (not 'raw')");
+  std::regex label_pattern;
+  try {
+    label_pattern = std::regex(label_regex);
+  } catch (const std::regex_error& e) {
+    throw InvalidInputError("label regex '" + label_regex + "': " + e.what());
+  }
+  require_directory(dir, "a folder of .off/.ply/.obj meshes");
+  const fs::path dataset_dir = options.data_root / name;
+  const fs::path output_dir = fs::weakly_canonical(dataset_dir);
+
+  std::vector<RawShape> raws;
+  std::map<std::string, fs::path> seen_ids;
+  for (const fs::path& path : files_under(dir)) {
+    const std::string ext = lowercase_extension(path);
+    if (ext != ".off" && ext != ".ply" && ext != ".obj") continue;
+    // Never re-import our own output when the output folder lies inside the input folder.
+    const fs::path canonical = fs::weakly_canonical(path);
+    const auto [mismatch, unused] = std::mismatch(output_dir.begin(), output_dir.end(), canonical.begin(), canonical.end());
+    if (mismatch == output_dir.end()) continue;
+
+    const std::string stem = path.stem().string();
+    std::smatch match;
+    if (!std::regex_search(stem, match, label_pattern))
+      throw DatasetError(path.string() + ": file stem '" + stem + "' does not match label regex '" + label_regex + "'");
+    const std::string label = match.size() > 1 ? match[1].str() : match[0].str();
+    if (label.empty())
+      throw DatasetError(path.string() + ": label regex '" + label_regex + "' gives an empty label for '" + stem + "'");
+    RawShape raw;
+    std::string id = fs::relative(path, dir).replace_extension().generic_string();
+    std::replace(id.begin(), id.end(), '/', '_');
+    const auto [previous, inserted] = seen_ids.emplace(id, path);
+    if (!inserted)
+      throw DatasetError(path.string() + ": shape id '" + id + "' also used by " + previous->second.string());
+    raw.id = id;
+    raw.label = label;
+    raw.source = path;
+    raws.push_back(std::move(raw));
+  }
+  if (raws.empty()) throw DatasetError(dir.string() + ": no .off/.ply/.obj files found");
+
+  Manifest manifest;
+  manifest.name = name;
+  manifest.description = "imported from " + dir.string() + ", labels from regex '" + label_regex +
+                         "' on the file stem; no ground-truth correspondence";
+  manifest.label_kind = "class";
+  manifest.generator = generator_string("import_dataset --label-regex '" + label_regex + "'");
+  return run_preparation(std::move(manifest), raws, options, GroundTruth::none);
+}
+
+}  // namespace pr
