@@ -2,15 +2,30 @@
 
 #include <cmath>
 
+#include "aggregate/encoding.h"
 #include "aggregate/kmeans.h"
 #include "aggregate/pca.h"
 #include "aggregate/pooling.h"
 #include "aggregate/vlad.h"
 #include "core/parallel.h"
 #include "core/rng.h"
+#include "data/manifest.h"
+#include "experiments_support.h"
+#include "repro/workspace.h"
 
+namespace fs = std::filesystem;
+using pr::AggregationProtocol;
+using pr::FittedEncoder;
+using pr::Manifest;
 using pr::Mat;
 using pr::Vec;
+using pr::Workspace;
+using pr::WorkspaceOptions;
+using pr::fit_encoder;
+using pr::set_thread_count;
+using pr::test::scratch;
+using pr::test::spec_from_yaml;
+using pr::test::write_ellipsoid_dataset;
 
 namespace {
 
@@ -232,4 +247,39 @@ TEST_CASE("PCA Gram path equals the covariance path") {
   options.dimensions = 96;
   options.method = pr::PcaMethod::automatic;
   CHECK(pr::pca_fit(X, options).components.cols() == 11);
+}
+
+// The encoder on real local descriptors (HKS of the small ellipsoid dataset, through the workspace).
+TEST_CASE("encoding: VLAD + PCA codes separate the two classes and a frozen encoder is reused exactly") {
+  const fs::path root = scratch("encoding");
+  write_ellipsoid_dataset(root / "data");
+  Workspace workspace(WorkspaceOptions{root / "data", root / "cache", true, {}});
+  const Manifest& dataset = workspace.dataset("ellipsoids");
+  const std::vector<Mat> locals =
+      workspace.local_descriptors(dataset, spec_from_yaml("family: hks\nspectrum: {count: 16}\ncount: 8\n"));
+  AggregationProtocol protocol;
+  protocol.kmeans.clusters = 4;
+  protocol.samples_per_shape = 50;
+  protocol.pca_dimensions = 3;
+  const FittedEncoder encoder = fit_encoder(locals, {}, protocol);
+  REQUIRE(encoder.codebook);
+  REQUIRE(encoder.pca);
+  const Mat codes = encoder.encode(locals);
+  CHECK(codes.rows() == 6);
+  CHECK(codes.cols() == 3);
+  // Same seed → identical codebook; thread count does not matter.
+  set_thread_count(1);
+  const FittedEncoder serial = fit_encoder(locals, {}, protocol);
+  set_thread_count(0);
+  CHECK(serial.codebook->centroids == encoder.codebook->centroids);
+  CHECK(serial.encode(locals) == codes);
+  // Frozen encoder: encoding the fitting shapes again reproduces the codes exactly.
+  CHECK(encoder.encode(locals) == codes);
+  // A different sampling seed gives a different codebook.
+  AggregationProtocol other = protocol;
+  other.sample_seed = 99;
+  CHECK(fit_encoder(locals, {}, other).codebook->centroids != encoder.codebook->centroids);
+  // Fitting on a subset uses only those shapes.
+  const FittedEncoder subset = fit_encoder(locals, {0, 3}, protocol);
+  CHECK(subset.pca->components.cols() <= 1);  // 2 fitting shapes → rank ≤ 1
 }

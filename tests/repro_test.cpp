@@ -1,4 +1,4 @@
-// Table writer, content-addressed cache, literate configs and run records (src/repro).
+// Table writer, content-addressed cache, workspace, literate configs and run records (src/repro).
 #include <doctest/doctest.h>
 #include <unistd.h>
 
@@ -14,17 +14,24 @@
 
 #include "core/errors.h"
 #include "core/fs.h"
+#include "data/manifest.h"
+#include "experiments_support.h"
 #include "repro/build_info.h"
 #include "repro/cache.h"
 #include "repro/config.h"
 #include "repro/explain.h"
+#include "repro/methods.h"
 #include "repro/paper.h"
 #include "repro/record.h"
 #include "repro/table.h"
 #include "repro/verify.h"
+#include "repro/workspace.h"
 
 namespace fs = std::filesystem;
 using namespace pr;
+using pr::test::scratch;
+using pr::test::spec_from_yaml;
+using pr::test::write_ellipsoid_dataset;
 
 namespace {
 
@@ -380,6 +387,128 @@ TEST_CASE("cache: matrix() computes once, then hits, also from a new Cache on th
   reopened.clear();
   CHECK(reopened.usage().empty());
   CHECK(fs::exists(dir.path / "unrelated" / "keep.txt"));
+}
+
+// ---- workspace (src/repro/workspace.*) on a small prepared dataset ----------------------------
+
+TEST_CASE("workspace: descriptors are cached, a corrupt entry is recomputed to the same values") {
+  const fs::path root = scratch("workspace");
+  const Manifest written = write_ellipsoid_dataset(root / "data");
+  WorkspaceOptions options;
+  options.data_root = root / "data";
+  options.cache_root = root / "cache";
+  const DescriptorSpec spec = spec_from_yaml("family: dgm\nseeds: {count: 8}\nnormalization: per_shape\n");
+  std::vector<Mat> first;
+  {
+    Workspace workspace(options);
+    first = workspace.local_descriptors(workspace.dataset("ellipsoids"), spec);
+    CHECK(workspace.cache().stats().at("descriptor-dgm").misses == 6);
+  }
+  // Corrupt every stored descriptor entry by flipping one byte.
+  int corrupted = 0;
+  for (const auto& entry : fs::recursive_directory_iterator(root / "cache"))
+    if (entry.is_regular_file() && entry.path().string().find("descriptor") != std::string::npos) {
+      std::fstream f(entry.path(), std::ios::in | std::ios::out | std::ios::binary);
+      f.seekp(40);
+      f.put('\x7f');
+      ++corrupted;
+    }
+  CHECK(corrupted == 6);
+  Workspace workspace(options);
+  const std::vector<Mat> again = workspace.local_descriptors(workspace.dataset("ellipsoids"), spec);
+  CHECK(workspace.cache().stats().at("descriptor-dgm").corrupt == 6);
+  for (std::size_t i = 0; i < first.size(); ++i) CHECK(first[i] == again[i]);
+  Workspace warm(options);
+  const std::vector<Mat> cached = warm.local_descriptors(warm.dataset("ellipsoids"), spec);
+  CHECK(warm.cache().stats().at("descriptor-dgm").hits == 6);
+  for (std::size_t i = 0; i < first.size(); ++i) CHECK(first[i] == cached[i]);
+}
+
+TEST_CASE(
+    "workspace: the run record counts each dataset's DGM scale solves and LU fallbacks, also from the "
+    "cache") {
+  const fs::path root = scratch("heat-solves");
+  write_ellipsoid_dataset(root / "data");
+  WorkspaceOptions options;
+  options.data_root = root / "data";
+  options.cache_root = root / "cache";
+  const DescriptorSpec checked = spec_from_yaml("family: dgm\nseeds: {count: 8}\nheat: {system: paper}\n");
+  // A backward-error threshold no solve with round-off meets: every scale must fall back to LU.
+  const DescriptorSpec strict = spec_from_yaml(
+      "family: dgm\nseeds: {count: 8}\nheat: {system: paper, backward_error_tolerance: 1e-300}\n");
+  CHECK(strict.raw_key_json() != checked.raw_key_json());     // the threshold decides the factorisation
+  CHECK(checked.raw_key_json()["heat"].count("check") == 0);  // defaults keep the default key
+  CHECK_THROWS_AS(spec_from_yaml("family: dgm\nheat: {backward_error_tolerance: 0}\n"), ConfigError);
+  const auto counts = [&](const DescriptorSpec& spec) {
+    RunRecord record("tab:test", "table");
+    Workspace workspace(options, &record);
+    workspace.local_descriptors(workspace.dataset("ellipsoids"), spec);
+    return record.to_json()["heat_solves"]["ellipsoids"];
+  };
+  for (int pass = 0; pass < 2; ++pass) {  // computed, then read from the cache with its details
+    CAPTURE(pass);
+    const nlohmann::json normal = counts(checked), fallen = counts(strict);
+    CHECK(normal["shapes"] == 6);
+    CHECK(normal["scale_solves"] == 24);
+    CHECK(normal["lu_fallbacks"] == 0);
+    CHECK(fallen["shapes"] == 6);
+    CHECK(fallen["lu_fallbacks"] == 24);
+  }
+}
+
+TEST_CASE("workspace: a manifest whose mesh changed is an error naming the file") {
+  const fs::path root = scratch("checksum");
+  write_ellipsoid_dataset(root / "data");
+  {
+    std::ofstream tamper(root / "data" / "ellipsoids" / "meshes" / "shape_2.off", std::ios::app);
+    tamper << "\n";
+  }
+  WorkspaceOptions options{root / "data", root / "cache", true, {}};
+  Workspace workspace(options);
+  // The manifest is checked before anything is computed on it (the file is named on the log line).
+  CHECK_THROWS_WITH_AS(workspace.dataset("ellipsoids"), doctest::Contains("1 of 6 shapes are unusable"), DatasetError);
+  options.skip_bad = true;
+  Workspace skipping(options);
+  const Manifest& rest = skipping.dataset("ellipsoids");
+  CHECK(rest.shapes.size() == 5);
+  for (const ShapeEntry& shape : rest.shapes) CHECK(shape.id != "shape_2");
+  CHECK(workspace.unavailable_reason("kids").find("data prepare kids") != std::string::npos);
+  CHECK_THROWS_AS(workspace.dataset("kids"), DatasetError);
+}
+
+TEST_CASE("workspace: a timed extraction leaves the same descriptor in the cache as the cached path") {
+  const fs::path root = scratch("timed-extraction");
+  write_ellipsoid_dataset(root / "data");
+  WorkspaceOptions options{root / "data", root / "timed-cache", true, {}};
+  const DescriptorSpec spec = spec_from_yaml("family: dgm\nseeds: {count: 8}\n");
+  Mat timed;
+  {
+    Workspace workspace(options);
+    const Manifest& dataset = workspace.dataset("ellipsoids");
+    CHECK(workspace.time_extraction(dataset, 1, spec) > 0.0);
+    timed = workspace.raw_local_descriptor(dataset, 1, spec);
+    CHECK(workspace.cache().stats().at("descriptor-dgm").hits >= 1);
+  }
+  WorkspaceOptions fresh{root / "data", root / "fresh-cache", true, {}};
+  Workspace workspace(fresh);
+  CHECK(workspace.raw_local_descriptor(workspace.dataset("ellipsoids"), 1, spec) == timed);
+}
+
+TEST_CASE("workspace: a DGM moment subset is the matching columns of the all-moments descriptor, bit for bit") {
+  const fs::path root = scratch("moment-subset");
+  write_ellipsoid_dataset(root / "data");
+  WorkspaceOptions options{root / "data", root / "cache", true, {}};
+  Workspace workspace(options);
+  const Manifest& dataset = workspace.dataset("ellipsoids");
+  for (const std::string tensor : {"false", "true"}) {
+    CAPTURE(tensor);
+    const DescriptorSpec subset = spec_from_yaml("family: dgm\nseeds: {count: 8}\nmoments: [kurtosis, mean]\n"
+                                                 "tensor_branch: " + tensor + "\n");
+    const Mat derived = workspace.raw_local_descriptor(dataset, 2, subset);
+    const Mat direct = compute_local_descriptor(workspace.geometry(dataset, 2), subset);
+    CHECK(derived.cols() == (tensor == "true" ? 8 + 12 : 8));
+    CHECK(derived == direct);
+  }
 }
 
 namespace {
