@@ -22,6 +22,7 @@
 #include <sstream>
 #include <string>
 
+#include "cli_support.h"
 #include "mesh/io.h"
 #include "test_meshes.h"
 
@@ -29,29 +30,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Outcome {
-  int exit_code = -1;
-  std::string output;  // stdout + stderr
-};
-
-Outcome run(const std::string& arguments) {
-  const std::string command = std::string(PR_CLI_PATH) + " " + arguments + " 2>&1";
-  Outcome outcome;
-  FILE* pipe = popen(command.c_str(), "r");
-  REQUIRE(pipe != nullptr);
-  std::array<char, 4096> buffer{};
-  while (fgets(buffer.data(), buffer.size(), pipe)) outcome.output += buffer.data();
-  const int status = pclose(pipe);
-  outcome.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return outcome;
-}
-
-std::string slurp(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using pr::test::Outcome;
+using pr::test::run;
+using pr::test::slurp;
 
 fs::path scratch(const std::string& name) {
   const fs::path dir = fs::path(PR_BINARY_DIR) / "test-scratch" / name;

@@ -27,6 +27,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cli_support.h"
 #include "core/sha256.h"
 #include "data/manifest.h"
 #include "repro/cache.h"
@@ -35,30 +36,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Outcome {
-  int exit_code = -1;
-  std::string output;  // stdout + stderr
-};
-
-// `environment` is prepended to the command line ("NAME=value ").
-Outcome run(const std::string& arguments, const std::string& environment = "") {
-  const std::string command = environment + std::string(PR_CLI_PATH) + " " + arguments + " 2>&1";
-  Outcome outcome;
-  FILE* pipe = popen(command.c_str(), "r");
-  REQUIRE(pipe != nullptr);
-  std::array<char, 4096> buffer{};
-  while (fgets(buffer.data(), buffer.size(), pipe)) outcome.output += buffer.data();
-  const int status = pclose(pipe);
-  outcome.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return outcome;
-}
-
-std::string slurp(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using pr::test::Outcome;
+using pr::test::run;
+using pr::test::slurp;
 
 nlohmann::json read_json(const fs::path& path) { return nlohmann::json::parse(slurp(path)); }
 
