@@ -207,3 +207,16 @@ TEST_CASE("noise with mesh normals uses the area-weighted vertex normals") {
             .norm()
             .maxCoeff() < 1e-12);
 }
+
+TEST_CASE("apply_perturbations applies the steps in order, identity steps leave the mesh unchanged") {
+  const TriMesh mesh = pr::test::icosphere(3);
+  const Perturbation jitter{PerturbationKind::noise, 1e-3, 5}, halve{PerturbationKind::decimation, 0.5, 5};
+  const TriMesh composite = pr::apply_perturbations(mesh, {jitter, halve});
+  CHECK(same_mesh(composite, pr::apply_perturbation(pr::apply_perturbation(mesh, jitter), halve)));
+  CHECK_FALSE(same_mesh(composite, pr::apply_perturbation(mesh, halve)));  // the jitter changed the collapses
+  CHECK(same_mesh(pr::apply_perturbations(mesh, {Perturbation{PerturbationKind::noise, 0.0, 5}, halve}),
+                  pr::apply_perturbation(mesh, halve)));
+  CHECK(same_mesh(pr::apply_perturbations(mesh, {}), mesh));
+  CHECK_THROWS_AS(pr::apply_perturbations(mesh, {jitter, Perturbation{PerturbationKind::decimation, 1.5, 5}}),
+                  pr::InvalidInputError);
+}

@@ -100,6 +100,13 @@ Eigen::MatrixX3d area_weighted_vertex_normals(const TriMesh& mesh) {
   return normals;
 }
 
+TriMesh apply_perturbations(const TriMesh& mesh, const std::vector<Perturbation>& steps,
+                            const PerturbationOptions& options) {
+  TriMesh out = mesh;
+  for (const Perturbation& step : steps) out = apply_perturbation(out, step, options);
+  return out;
+}
+
 TriMesh apply_perturbation(const TriMesh& mesh, const Perturbation& perturbation, const PerturbationOptions& options) {
   check_severity(perturbation);
   if (perturbation.severity == identity_severity(perturbation.kind)) return mesh;

@@ -36,6 +36,7 @@
 // pr::Rng, so results depend only on (mesh, perturbation) and never on the thread count.
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -84,6 +85,11 @@ struct PerturbationOptions {
 // range (NaN, negative, > 1 for partial/decimation, infinite), MeshError if the result is degenerate.
 TriMesh apply_perturbation(const TriMesh& mesh, const Perturbation& perturbation,
                            const PerturbationOptions& options = {});
+// A composite perturbation: the steps applied in order, each to the previous result (e.g. a tiny
+// noise jitter before a decimation, so the collapse order differs between shapes). Identity steps
+// leave the mesh unchanged; each step is validated as above.
+TriMesh apply_perturbations(const TriMesh& mesh, const std::vector<Perturbation>& steps,
+                            const PerturbationOptions& options = {});
 
 // ---- Building blocks (used by apply_perturbation; exposed for tests and diagnostics) ----
 
