@@ -22,6 +22,7 @@
 #include "repro/record.h"
 #include "repro/table.h"
 #include "repro/verify.h"
+#include "test_meshes.h"
 
 namespace fs = std::filesystem;
 using namespace pr;
@@ -285,6 +286,33 @@ TEST_CASE("cache: blob and matrix round trips are bitwise exact") {
   CHECK(stats.at("meshes").misses == 1);
   CHECK_THROWS_AS(deserialize_matrix(serialize_matrix(m).substr(0, 20)), pr::CacheCorruptionError);
   CHECK_THROWS_AS(cache.store_blob("../escape", key, bytes), InvalidInputError);
+}
+
+TEST_CASE("cache: meshes round-trip exactly, and a stored matrix of the wrong size is recomputed") {
+  TempDir dir;
+  Cache cache(dir.path);
+  const TriMesh mesh = pr::test::icosphere(1);
+  const TriMesh back = unpack_mesh(pack_mesh(mesh));
+  CHECK(back.V == mesh.V);
+  CHECK(back.F == mesh.F);
+  Mat short_by_one = pack_mesh(mesh).topRows(1 + mesh.num_vertices() + mesh.num_faces() - 1);
+  CHECK_THROWS_AS(unpack_mesh(short_by_one), pr::CacheCorruptionError);
+  CHECK_THROWS_AS(unpack_mesh(Mat(0, 3)), pr::CacheCorruptionError);
+  CHECK_THROWS_AS(unpack_mesh(Mat::Constant(2, 3, -1.0)), pr::CacheCorruptionError);
+
+  const std::string key = cache_key("perturbed-mesh", 1, {{"case", "size check"}});
+  int computed = 0;
+  const auto compute = [&] {
+    ++computed;
+    return mesh;
+  };
+  CHECK(cache.mesh("perturbed-mesh", key, compute).F == mesh.F);
+  CHECK(cache.mesh("perturbed-mesh", key, compute).V == mesh.V);
+  CHECK(computed == 1);
+  cache.store_matrix("perturbed-mesh", key, short_by_one);  // e.g. a payload written by an older layout
+  CHECK(cache.mesh("perturbed-mesh", key, compute).F == mesh.F);
+  CHECK(computed == 2);
+  CHECK(cache.stats().at("perturbed-mesh").corrupt == 1);
 }
 
 TEST_CASE("cache: corrupt or truncated entries are detected, removed and counted") {

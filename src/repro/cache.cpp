@@ -278,6 +278,41 @@ nlohmann::json Cache::json(const std::string& stage, const std::string& key,
                                            [&](const nlohmann::json& value) { store_json(stage, key, value); });
 }
 
+TriMesh Cache::mesh(const std::string& stage, const std::string& key,
+                    const std::function<TriMesh()>& compute) {
+  if (auto cached = load_matrix(stage, key)) {
+    try {
+      return unpack_mesh(*cached);
+    } catch (const CacheCorruptionError& error) {
+      discard_undecodable(stage, key, error.what());
+    }
+  }
+  return unpack_mesh(compute_and_store<Mat>(
+      stage, [&] { return pack_mesh(compute()); },
+      [&](const Mat& value) { store_matrix(stage, key, value); }));
+}
+
+Mat pack_mesh(const TriMesh& mesh) {
+  Mat packed(1 + mesh.num_vertices() + mesh.num_faces(), 3);
+  packed.row(0) << mesh.num_vertices(), mesh.num_faces(), 0;
+  packed.middleRows(1, mesh.num_vertices()) = mesh.V;
+  packed.bottomRows(mesh.num_faces()) = mesh.F.cast<double>();
+  return packed;
+}
+
+TriMesh unpack_mesh(const Mat& packed) {
+  if (packed.rows() < 1 || packed.cols() != 3)
+    throw CacheCorruptionError("packed mesh is not a (1 + #V + #F) x 3 matrix");
+  const double vertices = packed(0, 0), faces = packed(0, 1);
+  if (!(vertices >= 0 && faces >= 0) || vertices != std::floor(vertices) || faces != std::floor(faces) ||
+      static_cast<double>(packed.rows()) != 1 + vertices + faces)
+    throw CacheCorruptionError("packed mesh has the wrong size");
+  TriMesh mesh;
+  mesh.V = packed.middleRows(1, static_cast<Eigen::Index>(vertices));
+  mesh.F = packed.bottomRows(static_cast<Eigen::Index>(faces)).cast<int>();
+  return mesh;
+}
+
 std::map<std::string, CacheStageStats> Cache::stats() const {
   std::lock_guard lock(mutex_);
   return stats_;

@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/types.h"
+#include "mesh/trimesh.h"
 
 namespace pr {
 
@@ -57,6 +58,8 @@ class Cache {
   void store_json(const std::string& stage, const std::string& key, const nlohmann::json& value);
   nlohmann::json json(const std::string& stage, const std::string& key,
                       const std::function<nlohmann::json()>& compute);
+  // A mesh (pack_mesh's matrix): a stored matrix of the wrong size is discarded and recomputed.
+  TriMesh mesh(const std::string& stage, const std::string& key, const std::function<TriMesh()>& compute);
 
   // Only stages for which `allow(stage)` is true are written from now on; the others still load.
   // A shard run (`--shard i/n`) keeps everything derived from stand-in data out of the cache.
@@ -118,6 +121,11 @@ class PayloadReader {
   const std::string& bytes_;
   std::size_t at_ = 0;
 };
+
+// A mesh as one matrix: row 0 = (#V, #F, 0), then the vertices, then the faces (indices are exact in
+// a double). unpack_mesh throws CacheCorruptionError when the sizes do not match the matrix.
+Mat pack_mesh(const TriMesh& mesh);
+TriMesh unpack_mesh(const Mat& packed);
 
 // Matrix <-> bytes (dimensions + little-endian doubles), used by the cache and by tests.
 std::string serialize_matrix(const Mat& matrix);

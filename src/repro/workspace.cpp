@@ -29,26 +29,6 @@ constexpr int kPerturbedMeshStageVersion = 1;  // bump when src/perturb changes 
 constexpr int kExtractionTimingStageVersion = 1;
 constexpr std::size_t kRecentLocalsBytes = std::size_t{512} << 20;  // keeps peak memory well under 2 GiB
 
-// A mesh as one matrix for the cache: row 0 = (#V, #F, 0), then the vertices, then the faces
-// (indices are exact in a double).
-Mat pack_mesh(const TriMesh& mesh) {
-  Mat packed(1 + mesh.num_vertices() + mesh.num_faces(), 3);
-  packed.row(0) << mesh.num_vertices(), mesh.num_faces(), 0;
-  packed.middleRows(1, mesh.num_vertices()) = mesh.V;
-  packed.bottomRows(mesh.num_faces()) = mesh.F.cast<double>();
-  return packed;
-}
-
-TriMesh unpack_mesh(const Mat& packed) {
-  TriMesh mesh;
-  const auto vertices = static_cast<Eigen::Index>(packed(0, 0));
-  const auto faces = static_cast<Eigen::Index>(packed(0, 1));
-  if (packed.rows() != 1 + vertices + faces) throw CacheCorruptionError("packed mesh has the wrong size");
-  mesh.V = packed.middleRows(1, vertices);
-  mesh.F = packed.bottomRows(faces).cast<int>();
-  return mesh;
-}
-
 std::string shape_spectrum_key(const ShapeGeometry& g, const SpectrumOptions& o, MassType mass) {
   const nlohmann::json config = {{"count", o.count}, {"shift", o.shift}, {"tolerance", o.tolerance},
                                  {"mass", mass == MassType::voronoi ? "voronoi" : "barycentric"}};
@@ -616,15 +596,14 @@ TriMesh Workspace::perturbed_mesh(const Manifest& dataset, std::size_t index, co
   // so a frozen encoder reproduces the clean scores exactly.
   if (perturbation.severity == identity_severity(perturbation.kind)) return clean.mesh;
   const std::string key = perturbed_mesh_key(clean, perturbation);
-  const Mat packed = cache_.matrix("perturbed-mesh", key, [&] {
+  return cache_.mesh("perturbed-mesh", key, [&] {
     // Each shape gets its own seed stream, so a shape's perturbation does not depend on the others.
     Perturbation own = perturbation;
     own.seed = Rng(perturbation.seed).split(index).next_u64();
     TriMesh mesh = apply_perturbation(clean.mesh, own);
     if (perturbation.rescale_to_unit_area) center_and_normalize_area(mesh);
-    return pack_mesh(mesh);
+    return mesh;
   });
-  return unpack_mesh(packed);
 }
 
 std::vector<Mat> Workspace::perturbed_local_descriptors(const Manifest& dataset, const DescriptorSpec& spec,
