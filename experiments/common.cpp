@@ -531,9 +531,4 @@ SideResult cached_side_classifier(Workspace& workspace, const std::vector<Mat>& 
   return r;
 }
 
-std::string brief_reason(const std::string& message) {
-  const auto paren = message.find(" (");
-  return paren == std::string::npos ? message : message.substr(0, paren);
-}
-
 }  // namespace pr::experiments

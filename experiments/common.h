@@ -11,6 +11,7 @@
 #include "diagnostics/side_classifier.h"
 #include "repro/protocols.h"
 #include "repro/record.h"
+#include "repro/record_view.h"
 
 namespace pr::experiments {
 
@@ -189,8 +190,6 @@ SideResult cached_side_classifier(Workspace& workspace, const std::vector<Mat>& 
 std::string side_classifier_key(const std::vector<Mat>& descriptors,
                                 const std::vector<std::vector<int>>& labels, const SideOptions& options);
 
-// "not available: needs DINOv2 features (<path>)" → "not available: needs DINOv2 features": the
-// reason a table cell shows; the record keeps the full message with the file it looked for.
-std::string brief_reason(const std::string& message);
+// brief_reason (the short reason a cell shows) is repro/record_view.h's.
 
 }  // namespace pr::experiments

@@ -13,35 +13,6 @@ namespace pr::experiments {
 
 namespace {
 
-// The reproduced value at values[role][row].reproduced.<path...>, or nullopt (dataset absent,
-// "not available" text, row missing).
-std::optional<double> number_at(const nlohmann::json& values, const std::string& role, const std::string& row,
-                                const std::vector<std::string>& path) {
-  if (!values.contains(role) || !values[role].contains(row)) return std::nullopt;
-  const nlohmann::json* node = &values[role][row];
-  if (!node->contains("reproduced")) return std::nullopt;
-  node = &(*node)["reproduced"];
-  for (const auto& key : path) {
-    if (!node->is_object() || !node->contains(key)) return std::nullopt;
-    node = &(*node)[key];
-  }
-  if (!node->is_number()) return std::nullopt;
-  return node->get<double>();
-}
-
-std::string text_at(const nlohmann::json& values, const std::string& role, const std::string& row) {
-  if (!values.contains(role) || !values[role].contains(row)) return "";
-  const nlohmann::json& reproduced = values[role][row].value("reproduced", nlohmann::json());
-  // The brief reason: a quoted file path would not break inside the table's paragraph column.
-  if (reproduced.is_string()) return brief_reason(reproduced.get<std::string>());
-  if (reproduced.is_object())
-    for (const auto& [key, child] : reproduced.items())
-      if (child.is_string() && child.get<std::string>().rfind("not available", 0) == 0)
-        return brief_reason(child.get<std::string>());
-  return "";
-}
-
-
 std::string join(const std::vector<std::string>& parts) {
   std::string joined;
   for (std::size_t i = 0; i < parts.size(); ++i) joined += (i ? "; " : "") + parts[i];
@@ -55,8 +26,8 @@ struct Observation {
 };
 
 // Row 1: approximations vs eigensolver HKS (time) and vs the matched-retrieval references (mAP).
-Observation approximations(const ConfigNode& node, const nlohmann::json& retrieval, const nlohmann::json& timing,
-                           const nlohmann::json& exact_timing, const std::vector<std::string>& roles) {
+Observation approximations(const ConfigNode& node, const RecordView& retrieval, const RecordView& timing,
+                           const RecordView& exact_timing, const std::vector<std::string>& roles) {
   const auto approx = node["approximations"].as_strings();
   const auto references = node["references"].as_strings();
   const std::string exact = node["exact"].as_string();
@@ -67,9 +38,11 @@ Observation approximations(const ConfigNode& node, const nlohmann::json& retriev
     double best_approx = -1, best_reference = -1;
     std::string best_approx_name, best_reference_name;
     for (const auto& name : approx)
-      if (auto m = number_at(retrieval, role, name, {"map"}); m && *m > best_approx) best_approx = *m, best_approx_name = name;
+      if (auto m = retrieval.retrieval(role, name); m && m->map > best_approx)
+        best_approx = m->map, best_approx_name = name;
     for (const auto& name : references)
-      if (auto m = number_at(retrieval, role, name, {"map"}); m && *m > best_reference) best_reference = *m, best_reference_name = name;
+      if (auto m = retrieval.retrieval(role, name); m && m->map > best_reference)
+        best_reference = m->map, best_reference_name = name;
     if (best_approx < 0 || best_reference < 0) continue;
     all_below = all_below && best_approx < best_reference;
     o.numbers[role] = {{"best_approximation", best_approx_name}, {"best_approximation_map", best_approx},
@@ -80,18 +53,21 @@ Observation approximations(const ConfigNode& node, const nlohmann::json& retriev
   // Timing: the fastest approximation against exact HKS, on the first dataset with both.
   std::string timing_text;
   for (const auto& role : roles) {
-    const auto exact_seconds = number_at(exact_timing, role, exact, {"seconds_per_shape"});
+    const std::optional<TimingCell> exact_cell = exact_timing.timing(role, exact);
     double fastest = std::numeric_limits<double>::infinity();
     std::string fastest_name;
     for (const auto& name : approx)
-      if (auto s = number_at(timing, role, name, {"seconds_per_shape"}); s && *s < fastest) fastest = *s, fastest_name = name;
-    if (!exact_seconds || fastest_name.empty()) continue;
-    any_faster = fastest < *exact_seconds;
+      if (auto t = timing.timing(role, name); t && t->seconds_per_shape < fastest)
+        fastest = t->seconds_per_shape, fastest_name = name;
+    if (!exact_cell || fastest_name.empty()) continue;
+    const double exact_seconds = exact_cell->seconds_per_shape;
+    any_faster = fastest < exact_seconds;
     o.numbers[role]["fastest_approximation"] = fastest_name;
     o.numbers[role]["fastest_seconds"] = fastest;
-    o.numbers[role]["exact_seconds"] = *exact_seconds;
-    timing_text = fmt::format("{} takes {:.3f} s per shape against {:.3f} s for eigensolver {} ({})", fastest_name, fastest,
-                              *exact_seconds, exact, any_faster ? "faster" : "not faster");
+    o.numbers[role]["exact_seconds"] = exact_seconds;
+    timing_text =
+        fmt::format("{} takes {:.3f} s per shape against {:.3f} s for eigensolver {} ({})", fastest_name,
+                    fastest, exact_seconds, exact, any_faster ? "faster" : "not faster");
     break;
   }
   if (parts.empty()) {
@@ -106,7 +82,8 @@ Observation approximations(const ConfigNode& node, const nlohmann::json& retriev
 }
 
 // Row 2: DGM mAP against the number of implicit heat steps (tab:heat-steps, one aggregation block).
-Observation multistep(const ConfigNode& node, const nlohmann::json& values, const std::vector<std::string>& roles) {
+Observation multistep(const ConfigNode& node, const RecordView& values,
+                      const std::vector<std::string>& roles) {
   const std::string aggregation = node["aggregation"].as_string();
   // The paper's claim is two claims, each on its own dataset: one step best on one, non-monotonic on the other.
   const std::string one_step_best_on = node["one_step_best_on"].as_string();
@@ -115,12 +92,11 @@ Observation multistep(const ConfigNode& node, const nlohmann::json& values, cons
   std::vector<std::string> parts;
   bool one_step_best = false, nonmonotonic = false;
   for (const std::string& role : roles) {
-    if (!values.contains(role)) continue;
     std::vector<std::pair<std::string, double>> curve;  // steps label → mAP, in record order
-    for (const auto& [row, entry] : values[role].items()) {
+    for (const std::string& row : values.rows(role)) {
       const std::string prefix = aggregation + " / ";
       if (row.rfind(prefix, 0) != 0) continue;
-      if (auto m = number_at(values, role, row, {"map"})) curve.emplace_back(row.substr(prefix.size()), *m);
+      if (auto m = values.retrieval(role, row)) curve.emplace_back(row.substr(prefix.size()), m->map);
     }
     if (curve.size() < 2) continue;
     std::sort(curve.begin(), curve.end(), [](const auto& a, const auto& b) { return std::stod(a.first) < std::stod(b.first); });
@@ -150,7 +126,8 @@ Observation multistep(const ConfigNode& node, const nlohmann::json& values, cons
 }
 
 // Row 3: linear whitening against the hand normalisation under each aggregation (tab:dgm-linear).
-Observation linear_whitening(const ConfigNode& node, const nlohmann::json& values, const std::vector<std::string>& roles) {
+Observation linear_whitening(const ConfigNode& node, const RecordView& values,
+                             const std::vector<std::string>& roles) {
   const std::string linear = node["linear"].as_string();
   const std::string nonlinear = node["nonlinear"].as_string();
   Observation o;
@@ -158,22 +135,23 @@ Observation linear_whitening(const ConfigNode& node, const nlohmann::json& value
   bool vlad_helps = true, pooled_helps = false;
   int compared = 0;
   for (const auto& role : roles) {
-    if (!values.contains(role) || !values[role].contains(linear)) continue;
-    const nlohmann::json& reproduced = values[role][linear].value("reproduced", nlohmann::json());
-    if (!reproduced.is_object()) continue;
-    for (const auto& [aggregation, scores] : reproduced.items()) {
-      const auto with_linear = number_at(values, role, linear, {aggregation, "map"});
-      const auto with_nonlinear = number_at(values, role, nonlinear, {aggregation, "map"});
-      if (!with_linear || !with_nonlinear) continue;
-      const bool helps = *with_linear > *with_nonlinear;
+    const nlohmann::json* reproduced = values.reproduced(role, linear);
+    if (reproduced == nullptr || !reproduced->is_object()) continue;
+    for (const auto& [aggregation, scores] : reproduced->items()) {
+      const auto linear_cell = values.retrieval(role, linear, aggregation);
+      const auto nonlinear_cell = values.retrieval(role, nonlinear, aggregation);
+      if (!linear_cell || !nonlinear_cell) continue;
+      const double with_linear = linear_cell->map, with_nonlinear = nonlinear_cell->map;
+      const bool helps = with_linear > with_nonlinear;
       std::string lowered = aggregation;
       std::transform(lowered.begin(), lowered.end(), lowered.begin(), [](unsigned char c) { return std::tolower(c); });
       if (lowered == "vlad") vlad_helps = vlad_helps && helps;
       else pooled_helps = pooled_helps || helps;
       ++compared;
-      parts.push_back(fmt::format("{} {}: {} {} vs {} {} ({})", role, aggregation, linear, format_number(*with_linear), nonlinear,
-                                  format_number(*with_nonlinear), helps ? "improves" : "does not improve"));
-      o.numbers[role][aggregation] = {{"linear", *with_linear}, {"nonlinear", *with_nonlinear}};
+      parts.push_back(fmt::format("{} {}: {} {} vs {} {} ({})", role, aggregation, linear,
+                                  format_number(with_linear), nonlinear, format_number(with_nonlinear),
+                                  helps ? "improves" : "does not improve"));
+      o.numbers[role][aggregation] = {{"linear", with_linear}, {"nonlinear", with_nonlinear}};
     }
   }
   if (compared == 0) {
@@ -185,9 +163,9 @@ Observation linear_whitening(const ConfigNode& node, const nlohmann::json& value
   return o;
 }
 
-
 // Row 4: lifted view features against the geometry descriptors in retrieval (tab:foundation-probe).
-Observation foundation(const ConfigNode& node, const nlohmann::json& values, const std::vector<std::string>& roles) {
+Observation foundation(const ConfigNode& node, const RecordView& values,
+                       const std::vector<std::string>& roles) {
   const auto lifted = node["lifted"].as_strings();
   const auto geometry = node["geometry"].as_strings();
   Observation o;
@@ -195,24 +173,26 @@ Observation foundation(const ConfigNode& node, const nlohmann::json& values, con
   bool lifts_below = true;
   int compared = 0;
   for (const auto& role : roles) {
-    if (!values.contains(role)) continue;
+    if (!values.has(role)) continue;
     double weakest_geometry = std::numeric_limits<double>::infinity();
     std::string weakest_name;
     for (const auto& name : geometry)
-      if (auto m = number_at(values, role, name, {"map"}); m && *m < weakest_geometry) weakest_geometry = *m, weakest_name = name;
+      if (auto m = values.retrieval(role, name); m && m->map < weakest_geometry)
+        weakest_geometry = m->map, weakest_name = name;
     if (weakest_name.empty()) continue;
     std::string geometry_text;
     for (const auto& name : geometry)
-      if (auto m = number_at(values, role, name, {"map"})) geometry_text += (geometry_text.empty() ? "" : ", ") + name + " " + format_number(*m);
+      if (auto m = values.retrieval(role, name))
+        geometry_text += (geometry_text.empty() ? "" : ", ") + name + " " + format_number(m->map);
     for (const auto& name : lifted) {
-      if (auto m = number_at(values, role, name, {"map"})) {
-        const bool below = *m < weakest_geometry;
+      if (auto m = values.retrieval(role, name)) {
+        const bool below = m->map < weakest_geometry;
         lifts_below = lifts_below && below;
         ++compared;
-        o.numbers[role][name] = *m;
-        parts.push_back(fmt::format("{} {}: mAP {} ({} every geometry descriptor)", role, name, format_number(*m),
-                                    below ? "below" : "not below"));
-      } else if (const std::string why = text_at(values, role, name); !why.empty()) {
+        o.numbers[role][name] = m->map;
+        parts.push_back(fmt::format("{} {}: mAP {} ({} every geometry descriptor)", role, name,
+                                    format_number(m->map), below ? "below" : "not below"));
+      } else if (const std::string why = values.unavailable_reason(role, name); !why.empty()) {
         o.numbers[role][name] = why;
         parts.push_back(fmt::format("{} {}: {}", role, name, why));
       }
@@ -229,33 +209,36 @@ Observation foundation(const ConfigNode& node, const nlohmann::json& values, con
 }
 
 // Row 5: nearest-neighbour correspondence against functional-map refinement (tab:pyfm-correspondence).
-Observation solver(const ConfigNode& node, const nlohmann::json& values, const std::vector<std::string>& roles) {
+Observation solver(const ConfigNode& node, const RecordView& values, const std::vector<std::string>& roles) {
   const std::string descriptor = node["descriptor"].as_string();
   Observation o;
   std::vector<std::string> parts;
   bool best_nn = true, worst_fm = true;
   int compared = 0;
   for (const auto& role : roles) {
-    if (!values.contains(role) || !values[role].contains(descriptor)) continue;
-    const auto nn = number_at(values, role, descriptor, {"nn_error"});
-    const auto fm = number_at(values, role, descriptor, {"pyfm_error"});
-    if (!nn || !fm) continue;
+    const std::optional<CorrespondenceCell> cell = values.correspondence(role, descriptor);
+    if (!cell) continue;
+    const double nn = cell->nn_error, fm = cell->pyfm_error;
     int nn_rank = 1, fm_rank = 1, methods = 1;
-    for (const auto& [row, entry] : values[role].items()) {
+    for (const std::string& row : values.rows(role)) {
       if (row == descriptor) continue;
-      const auto other_nn = number_at(values, role, row, {"nn_error"});
-      const auto other_fm = number_at(values, role, row, {"pyfm_error"});
-      if (!other_nn || !other_fm) continue;
+      const std::optional<CorrespondenceCell> other = values.correspondence(role, row);
+      if (!other) continue;
       ++methods;
-      nn_rank += *other_nn < *nn;
-      fm_rank += *other_fm < *fm;
+      nn_rank += other->nn_error < nn;
+      fm_rank += other->pyfm_error < fm;
     }
     ++compared;
     best_nn = best_nn && nn_rank == 1;
     worst_fm = worst_fm && fm_rank == methods;
-    o.numbers[role] = {{"nn_error", *nn}, {"pyfm_error", *fm}, {"nn_rank", nn_rank}, {"pyfm_rank", fm_rank}, {"methods", methods}};
-    parts.push_back(fmt::format("{} {}: NN geodesic error {} (rank {} of {}), after functional maps + ZoomOut {} (rank {} of {})",
-                                role, descriptor, format_number(*nn), nn_rank, methods, format_number(*fm), fm_rank, methods));
+    o.numbers[role] = {{"nn_error", nn},
+                       {"pyfm_error", fm},
+                       {"nn_rank", nn_rank},
+                       {"pyfm_rank", fm_rank},
+                       {"methods", methods}};
+    parts.push_back(fmt::format(
+        "{} {}: NN geodesic error {} (rank {} of {}), after functional maps + ZoomOut {} (rank {} of {})",
+        role, descriptor, format_number(nn), nn_rank, methods, format_number(fm), fm_rank, methods));
   }
   if (compared == 0) {
     o.text = "not available: tab:pyfm-correspondence produced no values";
@@ -264,6 +247,22 @@ Observation solver(const ConfigNode& node, const nlohmann::json& values, const s
   o.text = join(parts) + ".";
   o.agrees = best_nn && worst_fm;  // paper: best NN correspondence, worst after refinement
   return o;
+}
+
+// The observation of row `key` from the records of its `source` tables, in the order listed.
+Observation observe(const std::string& key, const ConfigNode& row, const std::vector<RecordView>& sources,
+                    const std::vector<std::string>& roles) {
+  if (key == "approximations") {
+    if (sources.size() != 3)
+      row["source"].fail("needs [retrieval table, approximation timing table, HKS timing table]");
+    return approximations(row, sources[0], sources[1], sources[2], roles);
+  }
+  if (sources.empty()) row["source"].fail("needs a source table");
+  if (key == "multistep") return multistep(row, sources[0], roles);
+  if (key == "linear_whitening") return linear_whitening(row, sources[0], roles);
+  if (key == "foundation") return foundation(row, sources[0], roles);
+  if (key == "solver") return solver(row, sources[0], roles);
+  row.fail("unknown row (approximations, multistep, linear_whitening, foundation, solver)");
 }
 
 }  // namespace
@@ -284,23 +283,9 @@ ExperimentOutput run_tab_negative_insights(ExperimentContext& context) {
   for (const std::string& key : rows.keys()) {
     const ConfigNode row = rows[key];
     const std::vector<std::string> sources = row["source"].as_strings();
-    std::vector<nlohmann::json> source_values;
-    for (const auto& label : sources) source_values.push_back(context.dependency_values(label));
-    Observation observation;
-    if (key == "approximations") {
-      if (source_values.size() != 3) row["source"].fail("needs [retrieval table, approximation timing table, HKS timing table]");
-      observation = approximations(row, source_values[0], source_values[1], source_values[2], roles);
-    } else if (key == "multistep") {
-      observation = multistep(row, source_values.at(0), roles);
-    } else if (key == "linear_whitening") {
-      observation = linear_whitening(row, source_values.at(0), roles);
-    } else if (key == "foundation") {
-      observation = foundation(row, source_values.at(0), roles);
-    } else if (key == "solver") {
-      observation = solver(row, source_values.at(0), roles);
-    } else {
-      row.fail("unknown row (approximations, multistep, linear_whitening, foundation, solver)");
-    }
+    std::vector<RecordView> sources_read;
+    for (const auto& label : sources) sources_read.emplace_back(context.dependency_values(label));
+    const Observation observation = observe(key, row, sources_read, roles);
     row.allow({"question", "lesson"});
     row.reject_unknown();
     output.values["rows"][key] = {{"question", row["question"].as_string()},
