@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <set>
@@ -529,6 +530,48 @@ SideResult cached_side_classifier(Workspace& workspace, const std::vector<Mat>& 
   r.fold_of_shape = in.ints();
   r.test_vertices = in.ints();
   return r;
+}
+
+namespace {
+
+// `text` with each {name} replaced by fill(name).
+std::string fill_placeholders(const std::string& text,
+                              const std::function<std::string(const std::string&)>& fill) {
+  std::string out;
+  std::size_t at = 0;
+  for (std::size_t open; (open = text.find('{', at)) != std::string::npos;) {
+    const std::size_t close = text.find('}', open);
+    if (close == std::string::npos) break;  // an unclosed brace is text
+    out += text.substr(at, open - at) + fill(text.substr(open + 1, close - open - 1));
+    at = close + 1;
+  }
+  return out + text.substr(at);
+}
+
+}  // namespace
+
+std::string Interpretation::say(bool holds, const std::map<std::string, std::string>& fields) const {
+  return fill_placeholders(holds ? supported : contrary,
+                           [&](const std::string& name) { return fields.at(name); });
+}
+
+Interpretation read_interpretation(const ConfigNode& node, const std::vector<std::string>& fields) {
+  const auto sentence = [&](const std::string& key) {
+    const ConfigNode child = node[key];
+    const std::string text = child.as_string();
+    fill_placeholders(text, [&](const std::string& name) {
+      if (std::find(fields.begin(), fields.end(), name) == fields.end()) {
+        std::string known;
+        for (const std::string& field : fields) known += (known.empty() ? "{" : ", {") + field + "}";
+        child.fail("unknown placeholder {" + name + "} (known: " + (known.empty() ? "none" : known) + ")");
+      }
+      return std::string();
+    });
+    return text;
+  };
+  Interpretation interpretation{sentence("supported"), sentence("contrary")};
+  node.reject_unknown();
+  return interpretation;
 }
 
 }  // namespace pr::experiments

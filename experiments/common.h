@@ -2,6 +2,7 @@
 // Helpers shared by experiment modules: the methods × datasets retrieval grid that several tables
 // use, and small cell builders. Formatting stays in repro/table.
 #include <functional>
+#include <map>
 #include <optional>
 #include <set>
 #include <string>
@@ -191,5 +192,17 @@ std::string side_classifier_key(const std::vector<Mat>& descriptors,
                                 const std::vector<std::vector<int>>& labels, const SideOptions& options);
 
 // brief_reason (the short reason a cell shows) is repro/record_view.h's.
+
+// The interpretation sentences of one probe row (probe tables' configs): `supported`, the paper's
+// reading, and `contrary`, the reading when the computed effects do not support it. Both may quote
+// computed text through {name} placeholders.
+struct Interpretation {
+  std::string supported;
+  std::string contrary;
+  // The sentence `holds` selects, each {name} replaced by fields.at(name).
+  std::string say(bool holds, const std::map<std::string, std::string>& fields) const;
+};
+// Reads {supported, contrary}; a placeholder other than `fields` is a config error naming the key.
+Interpretation read_interpretation(const ConfigNode& node, const std::vector<std::string>& fields);
 
 }  // namespace pr::experiments

@@ -11,8 +11,8 @@
 #   3. Late distance fusion: each method keeps its own VLAD + PCA encoder; its cosine distance matrix
 #      is divided by its off-diagonal median and summed (retrieval/metrics.h fuse_distances). Base:
 #      the spectral methods, weight 1 each; then + w * DGM over the weight grid. Cell: base; best w.
-# The interpretation column keeps the paper's wording only where the computed effects support it and
-# quotes the recorded differences.
+# The interpretation column keeps the paper's wording (`interpretations`, below) only where the
+# computed effects support it and quotes the recorded differences.
 #
 #   paper_repro table tab:followup-design-probes
 #   paper_repro table tab:followup-design-probes --datasets faust_reg,tosca
@@ -72,6 +72,25 @@ fusion:
 
 # Interpretation threshold for "small gains only" in the noise row (mAP difference).
 small_gain: 0.03
+
+# The interpretation column, per probe: `supported` is the paper's reading, printed when the
+# computed effects support it on every available dataset; `contrary` is printed otherwise.
+# {effect} is replaced by the recorded differences (signed, per dataset) the sentence cites,
+# {auxiliary} by the fusion's auxiliary method name.
+interpretations:
+  raw_response_noise:
+    # supported: the best-sigma gain is below small_gain on every dataset
+    supported: Small gains only ({effect}); random noise is not the main source of useful roughness.
+    contrary: Noise helps noticeably here ({effect}); random roughness carries part of the useful signal.
+  local_concatenation:
+    # supported: adding DGM to the stack lowers the shared-codebook mAP on every dataset
+    supported: Naive local concatenation lets weaker high-dimensional channels dilute the shared codebook ({effect}).
+    contrary: Concatenation does not uniformly hurt the shared codebook here ({effect}).
+  late_fusion:
+    # supported: the best DGM weight improves on the base ensemble on every dataset
+    supported: >-
+      {auxiliary} is more useful as weak auxiliary evidence than as an equal local codebook input ({effect}).
+    contrary: Fusion with {auxiliary} does not improve the base ensemble here ({effect}).
 
 # Published values (paper, Table tab:followup-design-probes).
 published:
