@@ -32,7 +32,7 @@ ExperimentOutput run_tab_field_time(ExperimentContext& context) {
         nlohmann::json reproduced = {{"map", run.scores.map}, {"top1", run.scores.top1}};
         // The scales actually used (adaptive ones differ per shape): those of the first shape.
         reproduced["scales_first_shape"] =
-            context.workspace.dgm_details(*column.manifest, 0, variant.spec).value("scales", nlohmann::json::array());
+            context.workspace.dgm_details(*column.manifest, 0, variant.spec).scales;
         record_value(output, published, column, variant.key, reproduced);
       }
       table.rows.push_back(std::move(row));

@@ -38,20 +38,15 @@ ExperimentOutput run_tab_heat_response_diagnostics(ExperimentContext& context) {
         continue;
       }
       const Manifest& dataset = *column.manifest;
-      const std::vector<nlohmann::json> all_details = context.workspace.all_dgm_details(dataset, system.spec);
       double sum_fraction = 0, max_fraction = 0;
       double min_response = std::numeric_limits<double>::infinity();
       double max_response = -std::numeric_limits<double>::infinity();
-      for (std::size_t i = 0; i < dataset.shapes.size(); ++i) {
-        const nlohmann::json& details = all_details[i];
-        double fraction = 0;
-        const auto& stats = details.at("raw_response_stats");
-        for (const auto& s : stats) {
-          fraction += s.at("negative_fraction").get<double>();
-          min_response = std::min(min_response, s.at("min").get<double>());
-          max_response = std::max(max_response, s.at("max").get<double>());
+      for (const DgmDetails& details : context.workspace.all_dgm_details(dataset, system.spec)) {
+        for (const RawResponseStats& s : details.raw_stats) {
+          min_response = std::min(min_response, s.min);
+          max_response = std::max(max_response, s.max);
         }
-        fraction /= static_cast<double>(stats.size());
+        const double fraction = mean_negative_fraction(details);
         sum_fraction += fraction;
         max_fraction = std::max(max_fraction, fraction);
       }

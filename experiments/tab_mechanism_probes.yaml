@@ -20,6 +20,10 @@
 #                             of its vertices: distinct topology hashes (face list only) and implicit
 #                             vs heat-method DGM-VLAD mAP, codebook fitted on the decimated set.
 #
+# Each probe's `interpretation` holds the Interpretation column's two sentences: `supported`, the
+# paper's reading, printed when the computed numbers support it (the test is named beside it), and
+# `contrary`, printed otherwise. {name} placeholders are filled with computed text.
+#
 #   paper_repro table tab:mechanism-probes
 #   paper_repro table tab:mechanism-probes --datasets faust_reg,tosca
 
@@ -52,11 +56,28 @@ noisy_heat_method:
   # list; this grid contains both and one value between. One full heat-method DGM pass per sigma.
   sigmas: [0.01, 0.05, 0.2]
   seed: 13
+  # supported: on every dataset the best-sigma gain is below the implicit-DGM gap (implicit mAP minus
+  # the clean heat-method mAP); {comparison}: "<dataset>: gain <g> vs implicit-DGM gap <d>; ...".
+  interpretation:
+    supported: >-
+      Small perturbations can improve precise distance fields, but the gain is much smaller than the
+      gap to implicit DGM ({comparison}).  Useful roughness is therefore structured, not arbitrary noise.
+    contrary: >-
+      Noise gains are not small against the implicit-DGM gap here ({comparison}), so this probe does
+      not separate structured from arbitrary roughness.
 
 cross_shape_alignment:
   table: tab:csas-extended
   role: faust_reg
   metric: csas_r2          # the record key of the linear CSAS R^2 in tab:csas-extended's rows
+  # supported: DGM ranks in the less aligned half of the ordering (no placeholders).
+  interpretation:
+    supported: >-
+      DGM can be locally discriminative while violating the coordinate-comparability assumption used
+      by functional maps; CSAS diagnoses this interface independently of retrieval accuracy.
+    contrary: >-
+      DGM is not among the least aligned descriptors here, so the coordinate-comparability reading is
+      not supported.
 
 symmetry:
   role: faust_reg          # the view whose side labels are used (synthetic: side/<id>.txt from the generator)
@@ -76,11 +97,25 @@ symmetry:
   side_fallback:
     axis: 0
     margin_edges: 0.75
+  # supported: the largest across-mode spread at one k exceeds seed_frame_effect; {spreads}: "the seed
+  # mode moves it by up to <a> at fixed k, k by up to <b> within a mode".
+  interpretation:
+    supported: >-
+      Symmetry information is a controllable design axis governed by the seed frame, not simply by the
+      number of seeds ({spreads}).
+    contrary: The seed frame barely changes side information here ({spreads}).
 
 negative_heat:
   method: {descriptor: dgm}  # the paper's Eq. 1 system (system: paper in descriptors.yaml)
   correlation_shapes: 8      # shapes (spread evenly) whose vertexwise negative fraction is correlated
   near_zero: 0.2             # |r| below this reads as "near zero" in the interpretation
+  # supported: the largest mean |r| over the proxies and datasets is below near_zero; {largest}:
+  # "largest |r| = <r>".
+  interpretation:
+    supported: >-
+      The sign pattern is not just a local bad-triangle artifact ({largest}).  The practical ``heat''
+      response is a signed cotangent-resolvent signal.
+    contrary: The sign pattern follows mesh quality in part ({largest}), so bad triangles contribute to it.
 
 decimation:
   role: faust_reg
@@ -89,6 +124,14 @@ decimation:
   # perturbation), applied before decimation so the collapse order differs between shapes.
   jitter: 1.0e-4
   seed: 13
+  # supported: implicit DGM-VLAD beats heat-method VLAD on the decimated set (no placeholders).
+  interpretation:
+    supported: >-
+      The implicit-field advantage is not explained solely by the original shared FAUST tessellation,
+      although benchmark homogeneity still affects the magnitude of the effect.
+    contrary: >-
+      After re-tessellation the implicit field no longer beats the heat-method field, so the shared
+      tessellation may explain the implicit-field advantage.
 
 # Published values (paper, Table tab:mechanism-probes and the main text).
 published:

@@ -23,7 +23,7 @@ namespace {
 constexpr int kSynchronizedStageVersion = 1;
 
 std::vector<int> seeds_of(Workspace& workspace, const Manifest& dataset, std::size_t index, const DescriptorSpec& spec) {
-  return workspace.dgm_details(dataset, index, spec).at("seeds").get<std::vector<int>>();
+  return workspace.dgm_details(dataset, index, spec).seeds;
 }
 
 // DGM of one shape with the given seeds, normalised like the spec; cached by mesh, spec and seeds.

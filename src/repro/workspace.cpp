@@ -325,22 +325,7 @@ Mat Workspace::compute_raw(const ShapeGeometry& g, const Spectrum* spectrum, con
   if (spec.family != DescriptorFamily::dgm) return compute_local_descriptor(g, spec, spectrum);
   const DgmResult result = spectrum ? compute_dgm(g.mesh, g.L, g.mass(spec.mass), g.graph, spec.dgm, spectrum->values)
                                     : compute_dgm(g.mesh, g.L, g.mass(spec.mass), g.graph, spec.dgm);
-  if (details) {
-    nlohmann::json stats = nlohmann::json::array();
-    for (const RawResponseStats& s : result.raw_stats)
-      stats.push_back({{"negative_fraction", s.negative_fraction}, {"min", s.min}, {"max", s.max}});
-    nlohmann::json solves = nlohmann::json::array();  // implicit_heat: one per scale
-    for (const HeatSolveReport& s : result.heat_solves)
-      solves.push_back({{"factorization", to_string(s.factorization)},
-                        {"lu_fallback", s.lu_fallback},
-                        {"fallback_reason", s.fallback_reason},
-                        {"backward_error", s.backward_error},
-                        {"smallest_pivot", s.smallest_pivot}});
-    *details = {{"seeds", result.seeds},
-                {"scales", result.scales},
-                {"raw_response_stats", stats},
-                {"heat_solves", solves}};
-  }
+  if (details) *details = dgm_details_of(result);  // the blob format of DgmDetails' to_json
   return result.moments;
 }
 
@@ -450,26 +435,27 @@ Mat Workspace::cached_raw_descriptor(const ShapeGeometry& g, const DescriptorSpe
   return raw;
 }
 
-nlohmann::json Workspace::dgm_details(const Manifest& dataset, std::size_t index, const DescriptorSpec& spec) {
+DgmDetails Workspace::dgm_details(const Manifest& dataset, std::size_t index, const DescriptorSpec& spec) {
   if (is_moment_subset(spec)) return dgm_details(dataset, index, with_all_moments(spec));  // same fields
   const ShapeGeometry& g = geometry(dataset, index);
   const std::string key = raw_descriptor_key(g, spec);
-  if (auto blob = cache_.load_blob("dgm_details", key)) return nlohmann::json::parse(*blob);
+  if (auto blob = cache_.load_blob("dgm_details", key)) return nlohmann::json::parse(*blob).get<DgmDetails>();
   // A missing descriptor is computed (and cached) with its details in one go.
   if (!cache_.load_matrix("descriptor-" + to_string(spec.family), key)) {
     raw_local_descriptor(dataset, index, spec);
-    if (auto blob = cache_.load_blob("dgm_details", key)) return nlohmann::json::parse(*blob);
+    if (auto blob = cache_.load_blob("dgm_details", key))
+      return nlohmann::json::parse(*blob).get<DgmDetails>();
   }
   nlohmann::json details;
   std::shared_ptr<const Spectrum> spectrum;
   if (spec.needs_spectrum()) spectrum = this->spectrum(dataset, index, spec.spectrum, spec.mass);
   compute_raw(g, spectrum.get(), spec, &details);
   cache_.store_blob("dgm_details", key, details.dump());
-  return details;
+  return details.get<DgmDetails>();
 }
 
-std::vector<nlohmann::json> Workspace::all_dgm_details(const Manifest& dataset, const DescriptorSpec& spec) {
-  std::vector<nlohmann::json> details(dataset.shapes.size());
+std::vector<DgmDetails> Workspace::all_dgm_details(const Manifest& dataset, const DescriptorSpec& spec) {
+  std::vector<DgmDetails> details(dataset.shapes.size());
   Progress progress("DGM details " + dataset.name, details.size(), "shapes");
   parallel_for(details.size(), [&](std::size_t i) {
     details[i] = dgm_details(dataset, i, spec);

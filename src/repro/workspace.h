@@ -21,6 +21,7 @@
 #include "operators/spectrum.h"
 #include "perturb/perturb.h"
 #include "repro/cache.h"
+#include "repro/dgm_details.h"
 #include "repro/methods.h"
 
 namespace pr {
@@ -106,10 +107,10 @@ class Workspace {
   // Cache key of a shape's spectrum (upstream key of functional maps).
   std::string spectrum_key(const Manifest& dataset, std::size_t index, const SpectrumOptions& options,
                            MassType mass);
-  // DGM side outputs (seeds, raw response statistics per scale) of the cached computation.
-  nlohmann::json dgm_details(const Manifest& dataset, std::size_t index, const DescriptorSpec& spec);
+  // DGM side outputs (seeds, scales, raw response statistics and solves per scale) of the cached computation.
+  DgmDetails dgm_details(const Manifest& dataset, std::size_t index, const DescriptorSpec& spec);
   // dgm_details of every shape (parallel over shapes; missing ones computed with their descriptor).
-  std::vector<nlohmann::json> all_dgm_details(const Manifest& dataset, const DescriptorSpec& spec);
+  std::vector<DgmDetails> all_dgm_details(const Manifest& dataset, const DescriptorSpec& spec);
 
   // Local descriptors of every shape, normalised as the spec says (dataset scope: z-score
   // statistics pooled over `fit_indices`, all shapes if empty). Computed in parallel over shapes
