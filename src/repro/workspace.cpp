@@ -29,26 +29,6 @@ constexpr int kPerturbedMeshStageVersion = 1;  // bump when src/perturb changes 
 constexpr int kExtractionTimingStageVersion = 1;
 constexpr std::size_t kRecentLocalsBytes = std::size_t{512} << 20;  // keeps peak memory well under 2 GiB
 
-// A mesh as one matrix for the cache: row 0 = (#V, #F, 0), then the vertices, then the faces
-// (indices are exact in a double).
-Mat pack_mesh(const TriMesh& mesh) {
-  Mat packed(1 + mesh.num_vertices() + mesh.num_faces(), 3);
-  packed.row(0) << mesh.num_vertices(), mesh.num_faces(), 0;
-  packed.middleRows(1, mesh.num_vertices()) = mesh.V;
-  packed.bottomRows(mesh.num_faces()) = mesh.F.cast<double>();
-  return packed;
-}
-
-TriMesh unpack_mesh(const Mat& packed) {
-  TriMesh mesh;
-  const auto vertices = static_cast<Eigen::Index>(packed(0, 0));
-  const auto faces = static_cast<Eigen::Index>(packed(0, 1));
-  if (packed.rows() != 1 + vertices + faces) throw CacheCorruptionError("packed mesh has the wrong size");
-  mesh.V = packed.middleRows(1, vertices);
-  mesh.F = packed.bottomRows(faces).cast<int>();
-  return mesh;
-}
-
 std::string shape_spectrum_key(const ShapeGeometry& g, const SpectrumOptions& o, MassType mass) {
   const nlohmann::json config = {{"count", o.count}, {"shift", o.shift}, {"tolerance", o.tolerance},
                                  {"mass", mass == MassType::voronoi ? "voronoi" : "barycentric"}};
@@ -345,22 +325,7 @@ Mat Workspace::compute_raw(const ShapeGeometry& g, const Spectrum* spectrum, con
   if (spec.family != DescriptorFamily::dgm) return compute_local_descriptor(g, spec, spectrum);
   const DgmResult result = spectrum ? compute_dgm(g.mesh, g.L, g.mass(spec.mass), g.graph, spec.dgm, spectrum->values)
                                     : compute_dgm(g.mesh, g.L, g.mass(spec.mass), g.graph, spec.dgm);
-  if (details) {
-    nlohmann::json stats = nlohmann::json::array();
-    for (const RawResponseStats& s : result.raw_stats)
-      stats.push_back({{"negative_fraction", s.negative_fraction}, {"min", s.min}, {"max", s.max}});
-    nlohmann::json solves = nlohmann::json::array();  // implicit_heat: one per scale
-    for (const HeatSolveReport& s : result.heat_solves)
-      solves.push_back({{"factorization", to_string(s.factorization)},
-                        {"lu_fallback", s.lu_fallback},
-                        {"fallback_reason", s.fallback_reason},
-                        {"backward_error", s.backward_error},
-                        {"smallest_pivot", s.smallest_pivot}});
-    *details = {{"seeds", result.seeds},
-                {"scales", result.scales},
-                {"raw_response_stats", stats},
-                {"heat_solves", solves}};
-  }
+  if (details) *details = dgm_details_of(result);  // the blob format of DgmDetails' to_json
   return result.moments;
 }
 
@@ -470,26 +435,27 @@ Mat Workspace::cached_raw_descriptor(const ShapeGeometry& g, const DescriptorSpe
   return raw;
 }
 
-nlohmann::json Workspace::dgm_details(const Manifest& dataset, std::size_t index, const DescriptorSpec& spec) {
+DgmDetails Workspace::dgm_details(const Manifest& dataset, std::size_t index, const DescriptorSpec& spec) {
   if (is_moment_subset(spec)) return dgm_details(dataset, index, with_all_moments(spec));  // same fields
   const ShapeGeometry& g = geometry(dataset, index);
   const std::string key = raw_descriptor_key(g, spec);
-  if (auto blob = cache_.load_blob("dgm_details", key)) return nlohmann::json::parse(*blob);
+  if (auto blob = cache_.load_blob("dgm_details", key)) return nlohmann::json::parse(*blob).get<DgmDetails>();
   // A missing descriptor is computed (and cached) with its details in one go.
   if (!cache_.load_matrix("descriptor-" + to_string(spec.family), key)) {
     raw_local_descriptor(dataset, index, spec);
-    if (auto blob = cache_.load_blob("dgm_details", key)) return nlohmann::json::parse(*blob);
+    if (auto blob = cache_.load_blob("dgm_details", key))
+      return nlohmann::json::parse(*blob).get<DgmDetails>();
   }
   nlohmann::json details;
   std::shared_ptr<const Spectrum> spectrum;
   if (spec.needs_spectrum()) spectrum = this->spectrum(dataset, index, spec.spectrum, spec.mass);
   compute_raw(g, spectrum.get(), spec, &details);
   cache_.store_blob("dgm_details", key, details.dump());
-  return details;
+  return details.get<DgmDetails>();
 }
 
-std::vector<nlohmann::json> Workspace::all_dgm_details(const Manifest& dataset, const DescriptorSpec& spec) {
-  std::vector<nlohmann::json> details(dataset.shapes.size());
+std::vector<DgmDetails> Workspace::all_dgm_details(const Manifest& dataset, const DescriptorSpec& spec) {
+  std::vector<DgmDetails> details(dataset.shapes.size());
   Progress progress("DGM details " + dataset.name, details.size(), "shapes");
   parallel_for(details.size(), [&](std::size_t i) {
     details[i] = dgm_details(dataset, i, spec);
@@ -616,15 +582,14 @@ TriMesh Workspace::perturbed_mesh(const Manifest& dataset, std::size_t index, co
   // so a frozen encoder reproduces the clean scores exactly.
   if (perturbation.severity == identity_severity(perturbation.kind)) return clean.mesh;
   const std::string key = perturbed_mesh_key(clean, perturbation);
-  const Mat packed = cache_.matrix("perturbed-mesh", key, [&] {
+  return cache_.mesh("perturbed-mesh", key, [&] {
     // Each shape gets its own seed stream, so a shape's perturbation does not depend on the others.
     Perturbation own = perturbation;
     own.seed = Rng(perturbation.seed).split(index).next_u64();
     TriMesh mesh = apply_perturbation(clean.mesh, own);
     if (perturbation.rescale_to_unit_area) center_and_normalize_area(mesh);
-    return pack_mesh(mesh);
+    return mesh;
   });
-  return unpack_mesh(packed);
 }
 
 std::vector<Mat> Workspace::perturbed_local_descriptors(const Manifest& dataset, const DescriptorSpec& spec,
