@@ -1,5 +1,7 @@
 #include "descriptors/moments.h"
 
+#include <algorithm>
+
 #include "core/errors.h"
 
 namespace pr {
@@ -26,13 +28,28 @@ Moment moment_from_string(const std::string& name) {
 Mat seed_moments(const Mat& fields, const std::vector<Moment>& moments) {
   if (fields.cols() == 0) throw InvalidInputError("seed_moments: no seed fields (0 columns)");
   const double k = static_cast<double>(fields.cols());
-  // Population central moments over the seed axis (ddof 0, as scipy.stats).
-  const Vec mean = fields.rowwise().sum() / k;
-  const Mat centered = fields.colwise() - mean;
-  const Eigen::ArrayXXd squared = centered.array().square();
-  const Eigen::ArrayXd m2 = squared.rowwise().sum() / k;
-  const Eigen::ArrayXd m3 = (squared * centered.array()).rowwise().sum() / k;
-  const Eigen::ArrayXd m4 = squared.square().rowwise().sum() / k;
+  const Eigen::Index n = fields.rows();
+  // Population central moments over the seed axis (ddof 0, as scipy.stats), in blocks of rows so the
+  // temporaries stay in cache. A block length that is a multiple of every SIMD packet size keeps
+  // Eigen's split of each reduction into packet rows and scalar tail rows — and with it every sum's
+  // order — exactly as for the whole matrix at once: the results are the same bits.
+  constexpr Eigen::Index kBlockRows = 256;
+  Vec mean(n), lowest(n), highest(n);
+  Eigen::ArrayXd m2(n), m3(n), m4(n);
+  Mat centered;
+  Eigen::ArrayXXd squared;
+  for (Eigen::Index r0 = 0; r0 < n; r0 += kBlockRows) {
+    const Eigen::Index rows = std::min(kBlockRows, n - r0);
+    const auto block = fields.middleRows(r0, rows);
+    mean.segment(r0, rows) = block.rowwise().sum() / k;
+    centered = block.colwise() - mean.segment(r0, rows);
+    squared = centered.array().square();
+    m2.segment(r0, rows) = squared.rowwise().sum() / k;
+    m3.segment(r0, rows) = (squared * centered.array()).rowwise().sum() / k;
+    m4.segment(r0, rows) = squared.square().rowwise().sum() / k;
+    lowest.segment(r0, rows) = block.rowwise().minCoeff();
+    highest.segment(r0, rows) = block.rowwise().maxCoeff();
+  }
   // Constant samples: skewness and kurtosis are 0 instead of scipy's NaN.
   const Eigen::Array<bool, Eigen::Dynamic, 1> constant = m2 < 1e-24;
   const Eigen::ArrayXd safe_m2 = constant.select(Eigen::ArrayXd::Ones(m2.size()), m2);
@@ -49,8 +66,8 @@ Mat seed_moments(const Mat& fields, const std::vector<Moment>& moments) {
       case Moment::kurtosis:
         column = constant.select(0.0, m4 / safe_m2.square() - 3.0).matrix();
         break;
-      case Moment::min: column = fields.rowwise().minCoeff(); break;
-      case Moment::max: column = fields.rowwise().maxCoeff(); break;
+      case Moment::min: column = lowest; break;
+      case Moment::max: column = highest; break;
     }
   }
   return out;
