@@ -404,6 +404,33 @@ TEST_CASE("varadhan transform (Eq. 2): min 0, q95 1, decreasing in the response"
   CHECK(small(2, 0) == doctest::Approx(2.0 / q95).epsilon(1e-9));
 }
 
+TEST_CASE(
+    "varadhan transform: q95 on long columns (histogram selection) is the full selection's, bit for bit") {
+  // Columns long enough for the binned selection, with ties at the 95th percentile and clipped entries
+  // that do not fill the top 5 %; the reference is Eq. 2 written out with quantile_linear.
+  Rng rng(11);
+  const Eigen::Index n = 5001;
+  Mat u(n, 4);
+  for (Eigen::Index i = 0; i < u.size(); ++i) u.data()[i] = std::exp(rng.uniform(-25.0, 0.0));
+  for (Eigen::Index i = 0; i < n; i += 3) u(i, 1) = 0.25;           // a third of the column tied
+  for (Eigen::Index i = 0; i < 150; ++i) u(i, 2) = -rng.uniform();  // 3 % clipped
+  for (Eigen::Index i = 0; i < n; ++i)
+    u(i, 3) = 1.0 + 1e-9 * static_cast<double>(i % 7);  // 7 distinct values
+  Mat expected = u;
+  for (Eigen::Index c = 0; c < u.cols(); ++c) {
+    const double denominator = u.col(c).maxCoeff() + 1e-12;
+    for (Eigen::Index i = 0; i < n; ++i)
+      expected(i, c) = u(i, c) > 0.0 ? -std::log(u(i, c) / denominator + 1e-12) : -std::log(0.0 + 1e-12);
+    expected.col(c).array() -= expected.col(c).minCoeff();
+    expected.col(c) /= quantile_linear(expected.col(c), 0.95) + 1e-12;
+  }
+  varadhan_transform(u);
+  for (Eigen::Index c = 0; c < u.cols(); ++c) {
+    CAPTURE(c);
+    CHECK((u.col(c) - expected.col(c)).cwiseAbs().maxCoeff() == 0.0);
+  }
+}
+
 TEST_CASE("raw_response_stats and name conversions") {
   const Mat u{{1.0, -2.0}, {0.5, 3.0}, {-0.1, 0.0}};
   const RawResponseStats stats = raw_response_stats(u);

@@ -285,6 +285,43 @@ double quantile_in_place(std::vector<double>& sorted, double q) {
   return t >= 0.5 ? b - diff * (1.0 - t) : a + diff * t;
 }
 
+// quantile_in_place of values in [0, upper] without reordering them: a histogram pass finds the bins
+// holding the two order statistics, and only those bins' values are selected among. The bin index is
+// monotone in the value, so every value of a lower bin ranks below every value of a higher one and the
+// order statistics — hence the result, bit for bit — are those of a full selection.
+double quantile_of_bounded(const double* values, std::size_t n, double upper, double q,
+                           std::vector<double>& scratch, std::vector<std::size_t>& counts) {
+  constexpr std::size_t kBins = 1024;
+  const double to_bin = static_cast<double>(kBins) / upper;
+  if (n < 2 * kBins || !(upper > 0.0) || !std::isfinite(to_bin)) {
+    scratch.assign(values, values + n);
+    return quantile_in_place(scratch, q);
+  }
+  const auto bin_of = [&](double v) { return std::min(kBins - 1, static_cast<std::size_t>(v * to_bin)); };
+  counts.assign(kBins, 0);
+  for (std::size_t i = 0; i < n; ++i) ++counts[bin_of(values[i])];
+  const double h = static_cast<double>(n - 1) * q;
+  const std::size_t lo = static_cast<std::size_t>(std::floor(h));
+  const std::size_t hi = std::min(lo + 1, n - 1);  // the next order statistic (lo itself at the top)
+  std::size_t below = 0, first = 0;
+  while (below + counts[first] <= lo) below += counts[first++];
+  std::size_t last = first, through = below + counts[first];
+  while (through <= hi) through += counts[++last];
+  scratch.clear();
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t bin = bin_of(values[i]);
+    if (bin >= first && bin <= last) scratch.push_back(values[i]);
+  }
+  const auto at = scratch.begin() + static_cast<std::ptrdiff_t>(lo - below);
+  std::nth_element(scratch.begin(), at, scratch.end());
+  const double a = *at;
+  if (lo + 1 >= n) return a;
+  const double b = *std::min_element(at + 1, scratch.end());
+  const double t = h - static_cast<double>(lo);
+  const double diff = b - a;  // numpy's _lerp, as quantile_in_place
+  return t >= 0.5 ? b - diff * (1.0 - t) : a + diff * t;
+}
+
 }  // namespace
 
 double quantile_linear(const Vec& values, double q) {
@@ -305,6 +342,7 @@ void varadhan_transform(Mat& responses, RawResponseStats* raw_stats) {
   Eigen::Index negatives = 0;
   double raw_min = responses(0, 0), raw_max = responses(0, 0);
   std::vector<double> scratch;
+  std::vector<std::size_t> bin_counts;
   for (Eigen::Index c = 0; c < responses.cols(); ++c) {
     double* u = responses.col(c).data();
     double column_max = u[0];
@@ -324,20 +362,17 @@ void varadhan_transform(Mat& responses, RawResponseStats* raw_stats) {
       psi_max = std::max(psi_max, u[i]);
     }
     const double shifted_max = psi_max - psi_min;  // rounding is monotone: the max of the shifted values
-    std::size_t at_max = 0;
-    for (Eigen::Index i = 0; i < n; ++i) {
-      u[i] -= psi_min;
-      at_max += u[i] == shifted_max ? 1 : 0;
-    }
+    // Vectorised (Eigen) passes: subtraction and division are exact, so these are the scalar loop's bits.
+    Eigen::Map<Eigen::ArrayXd> column(u, n);
+    column -= psi_min;
+    const std::size_t at_max = static_cast<std::size_t>((column == shifted_max).count());
     // Clipped responses (u ≤ 0) all map to the largest ψ: when they fill the top 5 %, both order
     // statistics are that value and the interpolation returns it exactly, with no selection.
     double q95 = shifted_max;
     if (lo + at_max < static_cast<std::size_t>(n)) {
-      scratch.assign(u, u + n);
-      q95 = quantile_in_place(scratch, 0.95);
+      q95 = quantile_of_bounded(u, static_cast<std::size_t>(n), shifted_max, 0.95, scratch, bin_counts);
     }
-    const double scale = q95 + 1e-12;
-    for (Eigen::Index i = 0; i < n; ++i) u[i] /= scale;
+    column /= q95 + 1e-12;
   }
   if (raw_stats) {
     raw_stats->negative_fraction = static_cast<double>(negatives) / static_cast<double>(responses.size());
