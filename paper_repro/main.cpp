@@ -2,6 +2,8 @@
 #include <CLI/CLI.hpp>
 #include <fmt/core.h>
 
+#include <malloc.h>
+
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
@@ -165,6 +167,10 @@ int main(int argc, char** argv) {
 
   CLI11_PARSE(app, argc, argv);
 
+  // Keep freed heap memory in the process: glibc would otherwise trim (and later page-fault back) the
+  // megabyte-sized per-shape buffers of every extraction, ~10 % of a DGM descriptor's time.
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 64 << 20);
   try {
     pr::set_quiet(global.quiet);
     pr::init_library_logging();
