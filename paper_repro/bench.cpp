@@ -13,6 +13,7 @@
 //   and its nearest-neighbour searches against the brute-force scan; fits at k = 64 and 128.
 //   The tab:extended-timing methods, configured as in experiments/descriptors.yaml, vs that file's HKS.
 #include <cholmod.h>
+#include <dlfcn.h>
 #include <fmt/core.h>
 #include <sys/resource.h>
 #include <time.h>
@@ -243,16 +244,28 @@ void start_common(cholmod_common& common, bool supernodal) {
   common.final_ll = 0;
 }
 
+// As SparseFactorization does before each supernodal factorisation: CHOLMOD's OpenMP regions on the
+// calling thread only (their spinning team would otherwise count as work). Looked up at run time.
+void serialize_openmp_on_this_thread() {
+  using SetLevels = void (*)(int);
+  static const auto set_levels =
+      reinterpret_cast<SetLevels>(::dlsym(RTLD_DEFAULT, "omp_set_max_active_levels"));
+  if (set_levels != nullptr) set_levels(0);
+}
+
 // The bare bound of DGM's Eq. 1 stage on CHOLMOD's C API: analyse the shared pattern once, then
 // per scale — in parallel over scales, as compute_dgm — copy the symbolic factor, factorise and
-// solve all seeds as one block. supernodal: LLᵀ (SPD); else simplicial LDLᵀ.
+// solve all seeds as one block. supernodal: LLᵀ (SPD); else simplicial LDLᵀ. Threads as in
+// SparseFactorization: one BLAS thread and no OpenMP team (whose spinning would count as work).
 void cholmod_bound(const std::vector<SparseMatrix>& matrices, const Mat& rhs, bool supernodal) {
+  limit_blas_threads();
   cholmod_common common;
   start_common(common, supernodal);
   cholmod_sparse pattern = cholmod_lower_view(matrices.front());
   cholmod_factor* symbolic = cholmod_analyze(&pattern, &common);
   if (symbolic == nullptr) throw NumericalError("bench: cholmod_analyze failed");
   parallel_for(matrices.size(), [&](std::size_t j) {
+    serialize_openmp_on_this_thread();
     cholmod_common local;
     start_common(local, supernodal);
     cholmod_factor* factor = cholmod_copy_factor(symbolic, &local);
