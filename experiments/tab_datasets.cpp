@@ -19,11 +19,10 @@ ExperimentOutput run_tab_datasets(ExperimentContext& context) {
   Table table;
   table.label = "tab:datasets";
   table.caption = config["caption"].as_string();
-  table.columns = {Column{"dataset", {}, "@{}p{0.12\\linewidth}", false},
-                   Column{"task", {}, "p{0.30\\linewidth}", false},
-                   Column{"shapes", {}, "c", false},
-                   Column{"ids/classes", {}, "p{0.12\\linewidth}", false},
-                   Column{"protocol", {}, "p{0.26\\linewidth}@{}", false}};
+  table.columns = {Column::paragraph("dataset", 0.12), Column::paragraph("task", 0.30),
+                   Column::centered("shapes"), Column::paragraph("ids/classes", 0.12),
+                   Column::paragraph("protocol", 0.26)};
+  table.flush_sides = true;
   for (const auto& column : columns) {
     const ConfigNode role = roles[column.role];
     const std::string task = role["task"].as_string();

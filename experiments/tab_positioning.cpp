@@ -24,11 +24,10 @@ ExperimentOutput run_tab_positioning(ExperimentContext& context) {
 
   ExperimentOutput output;
   Table table = paper_table(context);
-  table.size = "\\footnotesize";
-  table.columns = {Column{"family", {}, ">{\\raggedright\\arraybackslash}p{0.22\\linewidth}", false},
-                   Column{"primary signal", {}, ">{\\raggedright\\arraybackslash}p{0.31\\linewidth}", false},
-                   Column{"eig.?", {}, "c", false}, Column{"seed?", {}, "c", false},
-                   Column{"role in this paper", {}, ">{\\raggedright\\arraybackslash}p{0.21\\linewidth}", false}};
+  table.size = FontSize::footnotesize;
+  table.columns = {Column::ragged_paragraph("family", 0.22), Column::ragged_paragraph("primary signal", 0.31),
+                   Column::centered("eig.?"), Column::centered("seed?"),
+                   Column::ragged_paragraph("role in this paper", 0.21)};
   for (std::size_t i = 0; i < families.size(); ++i) {
     const ConfigNode family = families.at(i);
     const std::string name = family["family"].as_string();

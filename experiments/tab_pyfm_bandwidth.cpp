@@ -34,12 +34,12 @@ ExperimentOutput run_tab_pyfm_bandwidth(ExperimentContext& context) {
   const nlohmann::json published = published_values(context);
 
   Table table = paper_table(context);
-  table.columns = {Column{"$k$", {}, "c", false},
-                   Column{"", {{"spec. NN err.", Direction::lower}}},
-                   Column{"", {{"spec. NN hit@10\\%", Direction::higher}}},
-                   Column{"", {{"spec. CSAS", Direction::higher}}},
-                   Column{"", {{"pyFM err.", Direction::lower}}},
-                   Column{"", {{"pyFM hit@10\\%", Direction::higher}}}};
+  table.columns = {Column::math_label("k"),
+                   Column::metric("spec. NN err.", Direction::lower),
+                   Column::metric("spec. NN hit@10%", Direction::higher),
+                   Column::metric("spec. CSAS", Direction::higher),
+                   Column::metric("pyFM err.", Direction::lower),
+                   Column::metric("pyFM hit@10%", Direction::higher)};
   for (const DatasetColumn& column : columns) {
     const std::string prefix = columns.size() > 1 ? column.display + " " : "";
     if (!column.manifest) {

@@ -21,11 +21,10 @@ ExperimentOutput run_tab_pyfm_correspondence(ExperimentContext& context) {
   const nlohmann::json published = published_values(context);
 
   Table table = paper_table(context);
-  table.columns = {Column{"method", {}, "l", false},
-                   Column{"", {{"NN geo. err.", Direction::lower}}},
-                   Column{"", {{"NN hit@10\\%", Direction::higher}}},
-                   Column{"", {{"pyFM geo. err.", Direction::lower}}},
-                   Column{"", {{"pyFM hit@10\\%", Direction::higher}}}};
+  table.columns = {Column::label("method"), Column::metric("NN geo. err.", Direction::lower),
+                   Column::metric("NN hit@10%", Direction::higher),
+                   Column::metric("pyFM geo. err.", Direction::lower),
+                   Column::metric("pyFM hit@10%", Direction::higher)};
   for (const DatasetColumn& column : columns) {
     const std::string prefix = columns.size() > 1 ? column.display + " " : "";
     if (!column.manifest) {

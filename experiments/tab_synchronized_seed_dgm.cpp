@@ -89,13 +89,13 @@ ExperimentOutput run_tab_synchronized_seed_dgm(ExperimentContext& context) {
   const nlohmann::json published = published_values(context);
 
   Table table = paper_table(context);
-  table.columns = {Column{"seed frame", {}, "l", false},
-                   Column{"policy", {}, "l", false},
-                   Column{"", {{"overlap", Direction::higher}}},
-                   Column{"", {{"CSAS", Direction::higher}}},
-                   Column{"", {{"NN err.", Direction::lower}}},
-                   Column{"", {{"pyFM err.", Direction::lower}}},
-                   Column{"", {{"pyFM hit@10\\%", Direction::higher}}}};
+  table.columns = {Column::label("seed frame"),
+                   Column::label("policy"),
+                   Column::metric("overlap", Direction::higher),
+                   Column::metric("CSAS", Direction::higher),
+                   Column::metric("NN err.", Direction::lower),
+                   Column::metric("pyFM err.", Direction::lower),
+                   Column::metric("pyFM hit@10%", Direction::higher)};
   for (const DatasetColumn& column : columns) {
     const std::string prefix = columns.size() > 1 ? column.display + " " : "";
     if (!column.manifest) {

@@ -31,9 +31,77 @@ Cell Cell::number(double v, int decimals) {
   return cell;
 }
 
+Cell Cell::percent(double fraction, int decimals) {
+  Cell cell = number(fraction, decimals);
+  cell.parts[0].percent = true;
+  return cell;
+}
+
 namespace {
 
-enum class Mark { none, best, second };
+Column unranked(std::string header, ColumnKind kind) {
+  Column column;
+  column.prefix = std::move(header);
+  column.kind = kind;
+  column.ranked = false;
+  return column;
+}
+
+}  // namespace
+
+Column Column::label(std::string header) { return unranked(std::move(header), ColumnKind::label); }
+
+Column Column::centered(std::string header) { return unranked(std::move(header), ColumnKind::centered); }
+
+Column Column::math_label(std::string symbol) {
+  Column column = unranked(std::move(symbol), ColumnKind::centered);
+  column.math_header = true;
+  return column;
+}
+
+Column Column::metric(std::string name, Direction direction, bool ranked) {
+  Column column;
+  column.metrics = {{std::move(name), direction}};
+  column.kind = ColumnKind::centered;
+  column.ranked = ranked;
+  return column;
+}
+
+Column Column::paragraph(std::string header, double width) {
+  Column column = unranked(std::move(header), ColumnKind::paragraph);
+  column.width = width;
+  return column;
+}
+
+Column Column::ragged_paragraph(std::string header, double width) {
+  Column column = unranked(std::move(header), ColumnKind::ragged_paragraph);
+  column.width = width;
+  return column;
+}
+
+namespace {
+
+std::string table_name(const Table& table) { return table.label.empty() ? "table" : "table " + table.label; }
+
+}  // namespace
+
+void Table::mark(std::size_t row, std::size_t column, Mark emphasis, std::size_t part) {
+  const auto where = [&] {
+    return table_name(*this) + ": cannot mark row " + std::to_string(row) + " column " +
+           std::to_string(column) + " part " + std::to_string(part) + ": ";
+  };
+  if (row >= rows.size())
+    throw InvalidInputError(where() + "the table has " + std::to_string(rows.size()) + " rows");
+  std::vector<Cell>& cells = rows[row].cells;
+  if (column >= cells.size())
+    throw InvalidInputError(where() + "the row has " + std::to_string(cells.size()) + " cells");
+  std::vector<CellValue>& parts = cells[column].parts;
+  if (part >= parts.size())
+    throw InvalidInputError(where() + "the cell has " + std::to_string(parts.size()) + " parts");
+  parts[part].mark = emphasis;
+}
+
+namespace {
 
 // Escape the LaTeX specials a dataset or method name may carry (faust_reg → faust\_reg), but
 // leave math ($...$), already escaped characters and commands alone so callers can pass markup.
@@ -71,7 +139,7 @@ std::string format_value(const CellValue& part) {
   if (!std::isfinite(*part.value)) {
     return std::isnan(*part.value) ? "nan" : (*part.value > 0 ? "inf" : "-inf");
   }
-  return format_fixed_or_scientific(*part.value, part, part.show_sign);
+  return format_fixed_or_scientific(*part.value * (part.percent ? 100.0 : 1.0), part, part.show_sign);
 }
 
 }  // namespace
@@ -84,11 +152,15 @@ std::string format_number(double value, int decimals, bool show_sign) {
   return format_value(part);
 }
 
+std::string format_percent(double fraction, int decimals) {
+  return format_number(100.0 * fraction, decimals) + "%";
+}
+
 namespace {
 
 std::string format_spread(const CellValue& part) {
   if (!std::isfinite(*part.spread)) return std::isnan(*part.spread) ? "nan" : "inf";
-  return format_fixed_or_scientific(*part.spread, part, false);
+  return format_fixed_or_scientific(*part.spread * (part.percent ? 100.0 : 1.0), part, false);
 }
 
 // The value a reader sees, which is what ranking compares (0.3601 and 0.3604 tie at 3 decimals).
@@ -101,9 +173,24 @@ Direction part_direction(const Column& column, std::size_t part) {
   return part < column.metrics.size() ? column.metrics[part].second : Direction::none;
 }
 
+// Two decimals are what the LaTeX spec prints; a width that needs more would silently change.
+void validate_width(const std::string& name, std::size_t c, const Column& column) {
+  const double hundredths = column.width * 100.0;
+  if (!(column.width > 0 && column.width <= 1) || std::abs(hundredths - std::round(hundredths)) > 1e-9) {
+    throw InvalidInputError(name + ": column " + std::to_string(c) + " (" + column.prefix +
+                            ") is a paragraph of width " + std::to_string(column.width) +
+                            ", expected a fraction of the line in (0, 1] with at most two decimals");
+  }
+}
+
 void validate(const Table& table) {
-  const std::string name = table.label.empty() ? "table" : "table " + table.label;
+  const std::string name = table_name(table);
   if (table.columns.empty()) throw InvalidInputError(name + ": no columns");
+  for (std::size_t c = 0; c < table.columns.size(); ++c) {
+    const ColumnKind kind = table.columns[c].kind;
+    if (kind == ColumnKind::paragraph || kind == ColumnKind::ragged_paragraph)
+      validate_width(name, c, table.columns[c]);
+  }
   for (std::size_t r = 0; r < table.rows.size(); ++r) {
     if (table.rows[r].cells.size() != table.columns.size()) {
       throw InvalidInputError(name + ": row " + std::to_string(r) + " has " +
@@ -162,6 +249,13 @@ std::map<std::tuple<std::size_t, std::size_t, std::size_t>, Mark> compute_marks(
       }
     }
   }
+  for (std::size_t r = 0; r < table.rows.size(); ++r) {
+    for (std::size_t c = 0; c < table.rows[r].cells.size(); ++c) {
+      const auto& parts = table.rows[r].cells[c].parts;
+      for (std::size_t p = 0; p < parts.size(); ++p)
+        if (parts[p].mark) marks[{r, c, p}] = *parts[p].mark;
+    }
+  }
   return marks;
 }
 
@@ -178,6 +272,7 @@ std::string arrow(Direction direction, bool latex) {
 // "mAP $\uparrow$".
 std::string header_text(const Column& column, bool latex) {
   const auto text = [&](const std::string& s) { return latex ? escape_latex(s) : s; };
+  if (column.math_header && column.metrics.empty()) return latex ? "$" + column.prefix + "$" : column.prefix;
   std::string metrics;
   for (std::size_t m = 0; m < column.metrics.size(); ++m) {
     const auto& [name, direction] = column.metrics[m];
@@ -197,6 +292,7 @@ std::string part_latex(const CellValue& part, Mark mark) {
   if (part.value) {
     body = format_value(part);
     if (part.spread) body += " $\\pm$ " + format_spread(part);
+    if (part.percent) body += "\\%";
   }
   body += escape_latex(part.text);
   if (!part.color.empty()) body = "\\textcolor{" + part.color + "}{" + body + "}";
@@ -210,6 +306,7 @@ std::string part_text(const CellValue& part) {
   if (part.value) {
     body = format_value(part);
     if (part.spread) body += " ± " + format_spread(part);
+    if (part.percent) body += "%";
   }
   return body + part.text;
 }
@@ -231,6 +328,55 @@ bool is_text_only(const Cell& cell) {
 
 bool same_text(const Cell& a, const Cell& b) {
   return is_text_only(b) && a.parts[0].text == b.parts[0].text && a.parts[0].color == b.parts[0].color;
+}
+
+std::string width_spec(double width) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "p{%.2f\\linewidth}", width);
+  return buffer;
+}
+
+std::string column_spec(const Column& column) {
+  switch (column.kind) {
+    case ColumnKind::label:
+      return "l";
+    case ColumnKind::centered:
+      return "c";
+    case ColumnKind::paragraph:
+      return width_spec(column.width);
+    case ColumnKind::ragged_paragraph:
+      return ">{\\raggedright\\arraybackslash}" + width_spec(column.width);
+    case ColumnKind::raw:
+      break;
+  }
+  return column.align;
+}
+
+// Text columns read left to right on the terminal; numeric (c/r) columns line up on their last digit.
+bool left_aligned(const Column& column) {
+  switch (column.kind) {
+    case ColumnKind::label:
+    case ColumnKind::paragraph:
+    case ColumnKind::ragged_paragraph:
+      return true;
+    case ColumnKind::centered:
+      return false;
+    case ColumnKind::raw:
+      break;
+  }
+  return column.align == "l" || column.align.rfind("p{", 0) == 0;
+}
+
+const char* size_command(FontSize size) {
+  switch (size) {
+    case FontSize::small:
+      return "\\small";
+    case FontSize::footnotesize:
+      return "\\footnotesize";
+    case FontSize::normal:
+      break;
+  }
+  return "";
 }
 
 std::size_t display_width(const std::string& s) {
@@ -258,12 +404,12 @@ std::string render_latex(const Table& table, const TexHeader& header) {
   out << "\\providecommand{\\best}[1]{\\textbf{#1}}\n"
       << "\\providecommand{\\second}[1]{\\underline{#1}}\n";
   out << "\\begin{table}[!htbp]\n\\centering\n";
-  if (!table.size.empty()) out << table.size << "\n";
+  if (table.size != FontSize::normal) out << size_command(table.size) << "\n";
   if (!table.caption.empty()) out << "\\caption{" << escape_latex(table.caption) << "}\n";
   if (!table.label.empty()) out << "\\label{" << table.label << "}\n";
-  out << "\\begin{tabular}{";
-  for (const auto& column : table.columns) out << column.align;
-  out << "}\n\\toprule\n";
+  out << "\\begin{tabular}{" << (table.flush_sides ? "@{}" : "");
+  for (const auto& column : table.columns) out << column_spec(column);
+  out << (table.flush_sides ? "@{}" : "") << "}\n\\toprule\n";
   for (std::size_t c = 0; c < table.columns.size(); ++c) {
     out << (c > 0 ? " & " : "") << header_text(table.columns[c], true);
   }
@@ -331,9 +477,7 @@ std::string render_text(const Table& table) {
     for (std::size_t c = 0; c < line.size(); ++c) {
       if (c > 0) s += " | ";
       const std::string pad(widths[c] - display_width(line[c]), ' ');
-      // Text columns read left to right; numeric (c/r) columns line up on their last digit.
-      const bool left = table.columns[c].align == "l" || table.columns[c].align.rfind("p{", 0) == 0;
-      s += left ? line[c] + pad : pad + line[c];
+      s += left_aligned(table.columns[c]) ? line[c] + pad : pad + line[c];
     }
     // Trailing spaces of a left-aligned last column are noise in a terminal.
     while (!s.empty() && s.back() == ' ') s.pop_back();
