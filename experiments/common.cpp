@@ -10,6 +10,7 @@
 #include "core/log.h"
 #include "core/progress.h"
 #include "descriptors/normalization.h"
+#include "repro/stages.h"
 
 namespace pr::experiments {
 
@@ -234,8 +235,8 @@ RobustnessResult frozen_codebook_drop(ExperimentContext& context, const Manifest
   if (!own)  // absent by default: keys unchanged
     config["perturbed_normalization"] =
         normalization == PerturbedNormalization::clean_shape ? "clean_shape" : "skipped";
-  const std::string key = cache_key("robustness-drop", 1, config, upstream);
-  const Mat values = workspace.cache().matrix("robustness-drop", key, [&] {
+  const std::string key = cache_key(stages::kRobustnessDrop, 1, config, upstream);
+  const Mat values = workspace.cache().matrix(stages::kRobustnessDrop, key, [&] {
     std::vector<Mat> perturbed = workspace.perturbed_local_descriptors(dataset, perturbed_spec, perturbation);
     if (!own && normalization == PerturbedNormalization::clean_shape)
       for (std::size_t i = 0; i < perturbed.size(); ++i) {
@@ -455,7 +456,7 @@ Vec column_vector(const Mat& m) { return m.size() == 0 ? Vec() : Vec(m.col(0)); 
 std::string csas_key(const Mat& source, const Mat& target, const std::vector<int>& correspondence,
                      const CsasOptions& options) {
   return cache_key(
-      "csas", kCsasStageVersion,
+      stages::kCsas, kCsasStageVersion,
       {{"lambda", options.lambda},
        {"train_fraction", options.train_fraction},
        {"seed", options.seed},
@@ -465,13 +466,14 @@ std::string csas_key(const Mat& source, const Mat& target, const std::vector<int
 
 CsasResult cached_csas(Workspace& workspace, const Mat& source, const Mat& target,
                        const std::vector<int>& correspondence, const CsasOptions& options) {
-  const Mat packed = workspace.cache().matrix("csas", csas_key(source, target, correspondence, options), [&] {
-    const CsasResult r = csas(source, target, correspondence, options);
-    Mat out(8, 1);
-    out << r.direct_cosine, r.csas_r2, r.relative_residual, r.nn_accuracy, r.train_r2, r.train_pairs,
-        r.test_pairs, r.ridge_iterations;
-    return out;
-  });
+  const Mat packed =
+      workspace.cache().matrix(stages::kCsas, csas_key(source, target, correspondence, options), [&] {
+        const CsasResult r = csas(source, target, correspondence, options);
+        Mat out(8, 1);
+        out << r.direct_cosine, r.csas_r2, r.relative_residual, r.nn_accuracy, r.train_r2, r.train_pairs,
+            r.test_pairs, r.ridge_iterations;
+        return out;
+      });
   CsasResult r;
   r.direct_cosine = packed(0, 0);
   r.csas_r2 = packed(1, 0);
@@ -490,7 +492,7 @@ std::string side_classifier_key(const std::vector<Mat>& descriptors,
   for (const Mat& d : descriptors) upstream.push_back(matrix_content_hash(d));
   for (const auto& l : labels) upstream.push_back(ints_content_hash(l));
   const LogisticOptions& logistic = options.logistic;
-  return cache_key("side-classifier", kSideClassifierStageVersion,
+  return cache_key(stages::kSideClassifier, kSideClassifierStageVersion,
                    {{"lambda", logistic.lambda},
                     {"balance_classes", logistic.balance_classes},
                     {"max_iterations", logistic.max_iterations},
@@ -505,7 +507,7 @@ std::string side_classifier_key(const std::vector<Mat>& descriptors,
 SideResult cached_side_classifier(Workspace& workspace, const std::vector<Mat>& descriptors,
                                   const std::vector<std::vector<int>>& labels, const SideOptions& options) {
   const std::string blob =
-      workspace.cache().blob("side-classifier", side_classifier_key(descriptors, labels, options), [&] {
+      workspace.cache().blob(stages::kSideClassifier, side_classifier_key(descriptors, labels, options), [&] {
         const SideResult r = side_classifier(descriptors, labels, options);
         Mat summary(4, 1);
         summary << r.balanced_accuracy_mean, r.balanced_accuracy_std, r.auc_mean, r.auc_std;

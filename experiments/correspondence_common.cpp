@@ -16,6 +16,7 @@
 #include "core/progress.h"
 #include "matching/zoomout.h"
 #include "repro/cache.h"
+#include "repro/stages.h"
 
 namespace pr::experiments {
 
@@ -252,7 +253,7 @@ std::vector<PairData> load_pairs(Workspace& workspace, const Manifest& dataset, 
     const ShapeGeometry* scored_on = misread ? data.target : data.source;
     std::vector<int> truth = misread ? data.truth.source_to_target : data.truth.target_to_source;
     const GeodesicErrorOptions& e = protocol.evaluation;
-    data.evaluation_key = cache_key("map-evaluation", kMapEvaluationStageVersion,
+    data.evaluation_key = cache_key(stages::kMapEvaluation, kMapEvaluationStageVersion,
                                     {{"samples", e.max_samples},
                                      {"seed", e.seed},
                                      {"hit_fraction", e.hit_fraction},
@@ -268,7 +269,7 @@ std::vector<PairData> load_pairs(Workspace& workspace, const Manifest& dataset, 
 }
 
 std::string map_evaluation_key(const PairData& pair, const std::vector<int>& target_to_source) {
-  return cache_key("map-evaluation", kMapEvaluationStageVersion, {},
+  return cache_key(stages::kMapEvaluation, kMapEvaluationStageVersion, {},
                    {pair.evaluation_key, ints_content_hash(target_to_source)});
 }
 
@@ -281,9 +282,9 @@ MapQuality evaluate_map(const PairData& pair, const std::vector<int>& target_to_
     packed << result.mean_error, result.hit_rate, result.sqrt_area, result.diameter;
     return packed;
   };
-  const Mat quality =
-      pair.cache ? pair.cache->matrix("map-evaluation", map_evaluation_key(pair, target_to_source), evaluate)
-                 : evaluate();
+  const Mat quality = pair.cache ? pair.cache->matrix(stages::kMapEvaluation,
+                                                      map_evaluation_key(pair, target_to_source), evaluate)
+                                 : evaluate();
   double error = quality(0, 0);
   if (pair.normalization == ErrorNormalization::none) error *= quality(2, 0);
   if (pair.normalization == ErrorNormalization::diameter) error *= quality(2, 0) / quality(3, 0);
@@ -298,12 +299,12 @@ Mat matching_descriptor(Workspace& workspace, const Manifest& dataset, std::size
 MapQuality evaluate_nn_map(const PairData& pair, const Mat& source_descriptor, const Mat& target_descriptor) {
   if (!pair.cache) return evaluate_map(pair, nn_descriptor_map(source_descriptor, target_descriptor));
   const std::string key = cache_key(
-      "nn-map-evaluation", kMapEvaluationStageVersion,
+      stages::kNnMapEvaluation, kMapEvaluationStageVersion,
       {{"error_normalization", pair.normalization == ErrorNormalization::sqrt_area  ? "sqrt_area"
                                : pair.normalization == ErrorNormalization::diameter ? "diameter"
                                                                                     : "none"}},
       {pair.evaluation_key, matrix_content_hash(source_descriptor), matrix_content_hash(target_descriptor)});
-  const Mat quality = pair.cache->matrix("nn-map-evaluation", key, [&] {
+  const Mat quality = pair.cache->matrix(stages::kNnMapEvaluation, key, [&] {
     const MapQuality q = evaluate_map(pair, nn_descriptor_map(source_descriptor, target_descriptor));
     Mat packed(2, 1);
     packed << q.error, q.hit;
@@ -322,7 +323,7 @@ std::string functional_map_key(const PairData& pair, const Mat& source_descripto
                       {"function_tolerance", fit.function_tolerance},
                       {"gradient_tolerance", fit.gradient_tolerance},
                       {"lbfgs_rank", fit.lbfgs_rank}};
-  return cache_key("functional-map", kFunctionalMapStageVersion, config,
+  return cache_key(stages::kFunctionalMap, kFunctionalMapStageVersion, config,
                    {pair.source_spectrum_key, pair.target_spectrum_key,
                     matrix_content_hash(source_descriptor), matrix_content_hash(target_descriptor)});
 }
@@ -361,7 +362,7 @@ PyfmResult run_pyfm(const PairData& pair, const Mat& source_descriptor, const Ma
   if (!pair.cache)
     return compute_pyfm(pair, source_descriptor, target_descriptor, protocol, k_fit, on_zoomout_iteration);
   const std::string key = functional_map_key(pair, source_descriptor, target_descriptor, protocol, k_fit);
-  const std::string blob = pair.cache->blob("functional-map", key, [&] {
+  const std::string blob = pair.cache->blob(stages::kFunctionalMap, key, [&] {
     const PyfmResult fm =
         compute_pyfm(pair, source_descriptor, target_descriptor, protocol, k_fit, on_zoomout_iteration);
     Mat numbers(3, 1);

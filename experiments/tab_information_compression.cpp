@@ -14,6 +14,7 @@
 #include "diagnostics/soft_voronoi.h"
 #include "experiments.h"
 #include "repro/cache.h"
+#include "repro/stages.h"
 
 namespace pr::experiments {
 
@@ -87,9 +88,9 @@ ExperimentOutput run_tab_information_compression(ExperimentContext& context) {
                                               {"index", index},
                                               {"temperature", temperature},
                                               {"normalized_entropy", normalized}};
-      const std::string key = cache_key("compression-samples", 1, sampling_config,
+      const std::string key = cache_key(stages::kCompressionSamples, 1, sampling_config,
                                         {context.workspace.descriptor_key(dataset, index, spec)});
-      const std::string blob = context.workspace.cache().blob("compression-samples", key, [&] {
+      const std::string blob = context.workspace.cache().blob(stages::kCompressionSamples, key, [&] {
         const ShapeGeometry& g = context.workspace.geometry(dataset, index);
         const DgmFields fields = compute_dgm_fields(g.mesh, g.L, g.mass(spec.mass), g.graph, spec.dgm);
         Rng rng = Rng(seed).split(index);

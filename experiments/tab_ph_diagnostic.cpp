@@ -8,6 +8,7 @@
 #include "diagnostics/persistence.h"
 #include "experiments.h"
 #include "repro/cache.h"
+#include "repro/stages.h"
 
 namespace pr::experiments {
 
@@ -66,17 +67,15 @@ ExperimentOutput run_tab_ph_diagnostic(ExperimentContext& context) {
         for (const std::size_t index : chosen) {
           // Cached per shape and channel, keyed by the descriptor it filters by.
           const Eigen::Index column_index = scale_index[s] * all + position;
-          const std::string key = cache_key("total-persistence", 1, {{"column", column_index}},
+          const std::string key = cache_key(stages::kTotalPersistence, 1, {{"column", column_index}},
                                             {context.workspace.descriptor_key(dataset, index, spec)});
-          total += context.workspace.cache()
-                       .matrix("total-persistence", key,
-                               [&] {
-                                 const Mat raw = context.workspace.raw_local_descriptor(dataset, index, spec);
-                                 const Vec channel = raw.col(column_index);
-                                 return Mat::Constant(1, 1,
-                                                      total_persistence(zero_dimensional_persistence(
-                                                          context.workspace.geometry(dataset, index).graph, channel)));
-                               })(0, 0);
+          total += context.workspace.cache().matrix(stages::kTotalPersistence, key, [&] {
+            const Mat raw = context.workspace.raw_local_descriptor(dataset, index, spec);
+            const Vec channel = raw.col(column_index);
+            return Mat::Constant(1, 1,
+                                 total_persistence(zero_dimensional_persistence(
+                                     context.workspace.geometry(dataset, index).graph, channel)));
+          })(0, 0);
         }
         const double mean = total / static_cast<double>(chosen.size());
         row.cells.push_back(Cell::number(mean));

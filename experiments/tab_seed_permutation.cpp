@@ -13,6 +13,7 @@
 #include "core/rng.h"
 #include "experiments.h"
 #include "repro/cache.h"
+#include "repro/stages.h"
 
 namespace pr::experiments {
 
@@ -137,10 +138,10 @@ ExperimentOutput run_tab_seed_permutation(ExperimentContext& context) {
           std::vector<std::string> upstream = {set.keys[index]};
           upstream.insert(upstream.end(), encoder_keys.begin(), encoder_keys.end());
           const std::string key = cache_key(
-              "permutation-check", 1,
+              stages::kPermutationCheck, 1,
               {{"permutation_seed", permutation_seed}, {"index", index}, {"aggregation", to_json(protocol)}},
               upstream);
-          const Mat check = context.workspace.cache().matrix("permutation-check", key, [&] {
+          const Mat check = context.workspace.cache().matrix(stages::kPermutationCheck, key, [&] {
             std::call_once(locals_once, load_locals);
             const ShapeGeometry& original = context.workspace.geometry(dataset, index);
             // One stream per shape index: the permutation does not depend on which shapes are checked.

@@ -14,6 +14,7 @@
 #include "diagnostics/compressibility.h"
 #include "experiments.h"
 #include "repro/cache.h"
+#include "repro/stages.h"
 
 namespace pr::experiments {
 
@@ -85,11 +86,11 @@ ExperimentOutput run_tab_spectral_compressibility(ExperimentContext& context) {
           const std::size_t index = chosen[s];
           // Cached per shape, keyed by the descriptor and the spectrum it is measured against.
           const std::string key = cache_key(
-              "compressibility", 1,
+              stages::kCompressibility, 1,
               {{"ks", ks}, {"descriptor_stage", stage}, {"normalization", to_string(spec.normalization)}},
               {context.workspace.descriptor_key(*column.manifest, index, spec),
                context.workspace.spectrum_key(*column.manifest, index, spectrum_options, mass_type)});
-          const std::string blob = context.workspace.cache().blob("compressibility", key, [&] {
+          const std::string blob = context.workspace.cache().blob(stages::kCompressibility, key, [&] {
             const Mat raw = context.workspace.raw_local_descriptor(*column.manifest, index, spec);
             const Mat descriptor =
                 stage == "raw" ? raw : normalize_shape_descriptor(raw, spec.normalization, method.name);

@@ -16,6 +16,7 @@
 #include "descriptors/dgm.h"
 #include "experiments.h"
 #include "repro/cache.h"
+#include "repro/stages.h"
 
 namespace pr::experiments {
 namespace {
@@ -30,7 +31,7 @@ std::vector<int> seeds_of(Workspace& workspace, const Manifest& dataset, std::si
 Mat dgm_with_seeds(Workspace& workspace, const Manifest& dataset, std::size_t index, const DescriptorSpec& spec,
                    const std::vector<int>& seeds) {
   const ShapeGeometry& g = workspace.geometry(dataset, index);
-  const std::string stage = "descriptor-dgm-explicit-seeds";
+  const std::string stage = stages::kDgmExplicitSeeds;
   const std::string key =
       cache_key(stage, kSynchronizedStageVersion + 100 * descriptor_stage_version(DescriptorFamily::dgm),
                 {{"spec", spec.raw_key_json()}, {"seeds", seeds}}, {g.hash});

@@ -24,6 +24,7 @@
 #include "repro/paper.h"
 #include "repro/verify.h"
 #include "core/fs.h"
+#include "repro/stages.h"
 
 namespace pr::cli {
 namespace {
@@ -81,7 +82,7 @@ int finish_shard(const GlobalOptions& global, const RunOptions& options, Workspa
   std::filesystem::remove_all(options.output_dir, ignored);
   int written = 0;
   for (const auto& [stage, stats] : workspace.cache().stats())
-    if (stage.rfind("descriptor-", 0) == 0) written += stats.computed;
+    if (is_descriptor_stage(stage)) written += stats.computed;
   std::cout << fmt::format("shard {}/{}: done, {} descriptor entries computed into {}; run without --shard to "
                            "assemble the tables\n",
                            global.shard_index, global.shard_count, written, (global.cache_dir / "entries").string());

@@ -9,6 +9,7 @@
 #include "core/parallel.h"
 #include "core/sha256.h"
 #include "repro/record.h"
+#include "repro/stages.h"
 
 namespace pr {
 namespace {
@@ -278,7 +279,7 @@ LocalSet local_set(Workspace& workspace, const Manifest& dataset, const Descript
   for (const std::string& key : raw) {
     std::vector<std::string> upstream = {key};
     if (fitted) upstream.insert(upstream.end(), raw.begin(), raw.end());  // statistics of the fitting shapes
-    set.keys.push_back(cache_key("local-descriptor", kLocalSetVersion, config, upstream));
+    set.keys.push_back(cache_key(stages::kLocalDescriptor, kLocalSetVersion, config, upstream));
   }
   set.load = [&workspace, &dataset, spec, fit] { return workspace.local_descriptors(dataset, spec, fit); };
   return set;
@@ -302,14 +303,14 @@ RetrievalKeys retrieval_keys(const std::vector<std::string>& local_keys, const s
   RetrievalKeys keys;
   std::vector<std::string> code_upstream;  // what a shape's code depends on besides its own descriptor
   if (protocol.kind == AggregationKind::vlad) {
-    keys.codebook = cache_key("codebook", kCodebookStageVersion,
+    keys.codebook = cache_key(stages::kCodebook, kCodebookStageVersion,
                               {{"kmeans", kmeans_json(protocol)}, {"fit", fit}}, fit_keys);
     code_upstream.push_back(keys.codebook);
   }
   if (protocol.pca_dimensions > 0) {
     std::vector<std::string> upstream = code_upstream;
     upstream.insert(upstream.end(), fit_keys.begin(), fit_keys.end());
-    keys.projection = cache_key("pca-basis", kProjectionStageVersion,
+    keys.projection = cache_key(stages::kPcaBasis, kProjectionStageVersion,
                                 {{"codes", code_json(protocol)},
                                  {"dimensions", protocol.pca_dimensions},
                                  {"whiten", protocol.pca_whiten},
@@ -320,7 +321,7 @@ RetrievalKeys retrieval_keys(const std::vector<std::string>& local_keys, const s
   std::vector<std::string> upstream = code_upstream;
   upstream.insert(upstream.end(), local_keys.begin(), local_keys.end());
   keys.retrieval = cache_key(
-      "retrieval", kRetrievalStageVersion,
+      stages::kRetrieval, kRetrievalStageVersion,
       {{"codes", code_json(protocol)}, {"pca", protocol.pca_dimensions > 0}, {"labels", labels}}, upstream);
   return keys;
 }
@@ -346,15 +347,15 @@ RetrievalRun run_retrieval(Workspace& workspace, const Manifest& dataset, const 
   if (!keys.codebook.empty()) {
     run.encoder.codebook = KMeansModel{};
     run.encoder.codebook->centroids = cache.matrix(
-        "codebook", keys.codebook, [&] { return fit_codebook(locals(), fit, protocol)->centroids; });
+        stages::kCodebook, keys.codebook, [&] { return fit_codebook(locals(), fit, protocol)->centroids; });
   }
   if (!keys.projection.empty()) {
-    const std::string blob = cache.blob("pca-basis", keys.projection, [&] {
+    const std::string blob = cache.blob(stages::kPcaBasis, keys.projection, [&] {
       return serialize_pca(*fit_projection(run.encoder, locals(), fit));
     });
     run.encoder.pca = deserialize_pca(blob, protocol.pca_whiten);
   }
-  const std::string blob = cache.blob("retrieval", keys.retrieval, [&] {
+  const std::string blob = cache.blob(stages::kRetrieval, keys.retrieval, [&] {
     const Mat codes = run.encoder.encode(locals());
     return serialize_retrieval(codes, evaluate_retrieval(cosine_distance_matrix(codes), labels));
   });
@@ -447,28 +448,32 @@ nlohmann::json published_values(ExperimentContext& context) {
 }
 
 const std::vector<CascadeStage>& protocol_cascade() {
-  static const std::vector<CascadeStage> stages = {
-      {"field", {"field", "heat", "seeds"}, {}, "src/fields", {"descriptor-dgm", "dgm_details"}},
+  static const std::vector<CascadeStage> cascade = {
+      {"field",
+       {"field", "heat", "seeds"},
+       {},
+       "src/fields",
+       {descriptor_stage(DescriptorFamily::dgm), stages::kDgmDetails}},
       {"local descriptor",
        {"family", "moments"},
        {},
        "src/descriptors",
-       {"spectrum", "eigenvalues", "descriptor-<family>"}},
+       {stages::kSpectrum, stages::kEigenvalues, std::string(stages::kDescriptorPrefix) + "<family>"}},
       {"normalisation", {"normalization"}, {}, "src/descriptors/normalization.h", {}},
       {"aggregation",
        {},
        {"kind", "normalization", "pca_dimensions"},
        "src/aggregate",
-       {"pca-basis", "retrieval"}},
+       {stages::kPcaBasis, stages::kRetrieval}},
       {"codebook",
        {},
        {"clusters", "seed", "restarts", "samples_per_shape", "sample_seed"},
        "src/aggregate/kmeans.h",
-       {"codebook"}},
+       {stages::kCodebook}},
       {"metric", {}, {}, "src/retrieval", {}},
       {"solver interface", {}, {}, "src/matching", {}},
   };
-  return stages;
+  return cascade;
 }
 
 }  // namespace pr

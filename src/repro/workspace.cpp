@@ -20,6 +20,7 @@
 #include "lift/npy.h"
 #include "mesh/geometry.h"
 #include "repro/record.h"
+#include "repro/stages.h"
 
 namespace pr {
 namespace {
@@ -52,7 +53,7 @@ TriMesh unpack_mesh(const Mat& packed) {
 std::string shape_spectrum_key(const ShapeGeometry& g, const SpectrumOptions& o, MassType mass) {
   const nlohmann::json config = {{"count", o.count}, {"shift", o.shift}, {"tolerance", o.tolerance},
                                  {"mass", mass == MassType::voronoi ? "voronoi" : "barycentric"}};
-  return cache_key("spectrum", kSpectrumStageVersion, config, {g.hash});
+  return cache_key(stages::kSpectrum, kSpectrumStageVersion, config, {g.hash});
 }
 
 // Spectrum <-> one matrix: row 0 holds the eigenvalues, rows 1..n the eigenvectors.
@@ -176,8 +177,8 @@ Workspace::Workspace(WorkspaceOptions options, RunRecord* record)
   // A shard's models (codebooks, ...) may be fitted on stand-ins: only real extractions are kept.
   if (sharded())
     cache_.restrict_writes([](const std::string& stage) {
-      return stage.rfind("descriptor-", 0) == 0 || stage == "spectrum" || stage == "eigenvalues" ||
-             stage == "dgm_details" || stage == "perturbed-mesh";
+      return is_descriptor_stage(stage) || stage == stages::kSpectrum || stage == stages::kEigenvalues ||
+             stage == stages::kDgmDetails || stage == stages::kPerturbedMesh;
     });
 }
 
@@ -319,7 +320,7 @@ std::shared_ptr<const Spectrum> Workspace::spectrum(const Manifest& dataset, std
 
 std::shared_ptr<const Spectrum> Workspace::spectrum(const ShapeGeometry& g, const SpectrumOptions& options,
                                                     MassType mass) {
-  const Mat packed = cache_.matrix("spectrum", shape_spectrum_key(g, options, mass),
+  const Mat packed = cache_.matrix(stages::kSpectrum, shape_spectrum_key(g, options, mass),
                                    [&] { return pack_spectrum(compute_shape_spectrum(g, options, mass)); });
   return std::make_shared<const Spectrum>(unpack_spectrum(packed));
 }
@@ -328,16 +329,15 @@ Vec Workspace::eigenvalues(const Manifest& dataset, std::size_t index, const Spe
                            MassType mass) {
   const ShapeGeometry& g = geometry(dataset, index);
   const std::string key =
-      cache_key("eigenvalues", kSpectrumStageVersion, {{"of", shape_spectrum_key(g, options, mass)}});
-  const Mat values = cache_.matrix("eigenvalues", key, [&] {
-    return Mat(this->spectrum(dataset, index, options, mass)->values);
-  });
+      cache_key(stages::kEigenvalues, kSpectrumStageVersion, {{"of", shape_spectrum_key(g, options, mass)}});
+  const Mat values = cache_.matrix(
+      stages::kEigenvalues, key, [&] { return Mat(this->spectrum(dataset, index, options, mass)->values); });
   return values.col(0);
 }
 
 std::string Workspace::raw_descriptor_key(const ShapeGeometry& g, const DescriptorSpec& spec) const {
-  return cache_key("descriptor-" + to_string(spec.family), descriptor_stage_version(spec.family),
-                   spec.raw_key_json(), {g.hash});
+  return cache_key(descriptor_stage(spec.family), descriptor_stage_version(spec.family), spec.raw_key_json(),
+                   {g.hash});
 }
 
 Mat Workspace::compute_raw(const ShapeGeometry& g, const Spectrum* spectrum, const DescriptorSpec& spec,
@@ -399,7 +399,7 @@ void count_heat_solves(RunRecord* record, const std::string& dataset, const nloh
 
 std::string Workspace::descriptor_key(const Manifest& dataset, std::size_t index, const DescriptorSpec& spec) {
   if (is_external_lift(spec))  // fitted models downstream refresh when a feature file changes
-    return cache_key("descriptor-lift", descriptor_stage_version(spec.family), spec.raw_key_json(),
+    return cache_key(stages::kLiftDescriptor, descriptor_stage_version(spec.family), spec.raw_key_json(),
                      {geometry(dataset, index).hash, sha256_file(external_lift_path(dataset, index, spec))});
   return raw_descriptor_key(geometry(dataset, index), spec);
 }
@@ -454,17 +454,17 @@ Mat Workspace::cached_raw_descriptor(const ShapeGeometry& g, const DescriptorSpe
     return select_moments(cached_raw_descriptor(g, with_all_moments(spec), heat_solves_dataset), spec);
   const std::string key = raw_descriptor_key(g, spec);
   nlohmann::json details;
-  Mat raw = cache_.matrix("descriptor-" + to_string(spec.family), key, [&] {
+  Mat raw = cache_.matrix(descriptor_stage(spec.family), key, [&] {
     std::shared_ptr<const Spectrum> spectrum;
     if (spec.needs_spectrum()) spectrum = this->spectrum(g, spec.spectrum, spec.mass);
     Mat computed = compute_raw(g, spectrum.get(), spec, &details);
     // Details before the descriptor: a run killed in between must not leave a descriptor without them.
-    if (!details.is_null()) cache_.store_blob("dgm_details", key, details.dump());
+    if (!details.is_null()) cache_.store_blob(stages::kDgmDetails, key, details.dump());
     return computed;
   });
   if (spec.family == DescriptorFamily::dgm && record_ && heat_solves_dataset) {
     if (details.is_null())
-      if (auto blob = cache_.load_blob("dgm_details", key)) details = nlohmann::json::parse(*blob);
+      if (auto blob = cache_.load_blob(stages::kDgmDetails, key)) details = nlohmann::json::parse(*blob);
     count_heat_solves(record_, *heat_solves_dataset, details);
   }
   return raw;
@@ -474,17 +474,17 @@ nlohmann::json Workspace::dgm_details(const Manifest& dataset, std::size_t index
   if (is_moment_subset(spec)) return dgm_details(dataset, index, with_all_moments(spec));  // same fields
   const ShapeGeometry& g = geometry(dataset, index);
   const std::string key = raw_descriptor_key(g, spec);
-  if (auto blob = cache_.load_blob("dgm_details", key)) return nlohmann::json::parse(*blob);
+  if (auto blob = cache_.load_blob(stages::kDgmDetails, key)) return nlohmann::json::parse(*blob);
   // A missing descriptor is computed (and cached) with its details in one go.
-  if (!cache_.load_matrix("descriptor-" + to_string(spec.family), key)) {
+  if (!cache_.load_matrix(descriptor_stage(spec.family), key)) {
     raw_local_descriptor(dataset, index, spec);
-    if (auto blob = cache_.load_blob("dgm_details", key)) return nlohmann::json::parse(*blob);
+    if (auto blob = cache_.load_blob(stages::kDgmDetails, key)) return nlohmann::json::parse(*blob);
   }
   nlohmann::json details;
   std::shared_ptr<const Spectrum> spectrum;
   if (spec.needs_spectrum()) spectrum = this->spectrum(dataset, index, spec.spectrum, spec.mass);
   compute_raw(g, spectrum.get(), spec, &details);
-  cache_.store_blob("dgm_details", key, details.dump());
+  cache_.store_blob(stages::kDgmDetails, key, details.dump());
   return details;
 }
 
@@ -517,7 +517,8 @@ std::vector<Mat> Workspace::local_descriptors(const Manifest& dataset, const Des
         [&](std::size_t i) -> std::optional<Mat> {
           if (is_external_lift(spec)) return raw_local_descriptor(dataset, i, spec);  // a file read, no work
           const DescriptorSpec base = is_moment_subset(spec) ? with_all_moments(spec) : spec;
-          std::optional<Mat> hit = cache_.load_matrix("descriptor-" + to_string(base.family), descriptor_key(dataset, i, base));
+          std::optional<Mat> hit =
+              cache_.load_matrix(descriptor_stage(base.family), descriptor_key(dataset, i, base));
           if (hit && is_moment_subset(spec)) return select_moments(*hit, spec);
           return hit;
         },
@@ -563,7 +564,7 @@ std::string Workspace::perturbed_mesh_key(const ShapeGeometry& clean,
                            {"severity", perturbation.severity},
                            {"seed", perturbation.seed}};
   if (!perturbation.rescale_to_unit_area) config["rescale"] = "none";  // absent by default: keys unchanged
-  return cache_key("perturbed-mesh", kPerturbedMeshStageVersion, config, {clean.hash});
+  return cache_key(stages::kPerturbedMesh, kPerturbedMeshStageVersion, config, {clean.hash});
 }
 
 std::vector<std::string> Workspace::perturbed_descriptor_keys(const Manifest& dataset,
@@ -575,7 +576,7 @@ std::vector<std::string> Workspace::perturbed_descriptor_keys(const Manifest& da
     const std::string mesh = perturbation.severity == identity_severity(perturbation.kind)
                                  ? clean.hash
                                  : perturbed_mesh_key(clean, perturbation);
-    keys[i] = cache_key("descriptor-" + to_string(spec.family), descriptor_stage_version(spec.family),
+    keys[i] = cache_key(descriptor_stage(spec.family), descriptor_stage_version(spec.family),
                         spec.raw_key_json(), {mesh});
   });
   return keys;
@@ -616,7 +617,7 @@ TriMesh Workspace::perturbed_mesh(const Manifest& dataset, std::size_t index, co
   // so a frozen encoder reproduces the clean scores exactly.
   if (perturbation.severity == identity_severity(perturbation.kind)) return clean.mesh;
   const std::string key = perturbed_mesh_key(clean, perturbation);
-  const Mat packed = cache_.matrix("perturbed-mesh", key, [&] {
+  const Mat packed = cache_.matrix(stages::kPerturbedMesh, key, [&] {
     // Each shape gets its own seed stream, so a shape's perturbation does not depend on the others.
     Perturbation own = perturbation;
     own.seed = Rng(perturbation.seed).split(index).next_u64();
@@ -640,13 +641,13 @@ std::vector<Mat> Workspace::perturbed_local_descriptors(const Manifest& dataset,
                         " " + to_string(spec.family) + " " + dataset.name,
                     n, "shapes");
   auto key_of = [&](const TriMesh& mesh) {
-    return cache_key("descriptor-" + to_string(spec.family), descriptor_stage_version(spec.family), spec.raw_key_json(),
-                     {mesh_hash(mesh)});
+    return cache_key(descriptor_stage(spec.family), descriptor_stage_version(spec.family),
+                     spec.raw_key_json(), {mesh_hash(mesh)});
   };
   auto extract = [&](std::size_t i) {
     TriMesh mesh = perturbed_mesh(dataset, i, perturbation);
     const std::string key = key_of(mesh);
-    return cache_.matrix("descriptor-" + to_string(spec.family), key, [&] {
+    return cache_.matrix(descriptor_stage(spec.family), key, [&] {
       const ShapeGeometry g = make_geometry(std::move(mesh));
       Spectrum spectrum;
       if (spec.needs_spectrum()) spectrum = compute_shape_spectrum(g, spec.spectrum, spec.mass);
@@ -660,7 +661,10 @@ std::vector<Mat> Workspace::perturbed_local_descriptors(const Manifest& dataset,
   if (sharded())
     fill_unowned(
         dataset, locals,
-        [&](std::size_t i) { return cache_.load_matrix("descriptor-" + to_string(spec.family), key_of(perturbed_mesh(dataset, i, perturbation))); },
+        [&](std::size_t i) {
+          return cache_.load_matrix(descriptor_stage(spec.family),
+                                    key_of(perturbed_mesh(dataset, i, perturbation)));
+        },
         extract);
   for (Mat& X : locals) X = normalize_shape_descriptor(X, spec.normalization, what);
   return locals;
@@ -681,9 +685,10 @@ double Workspace::time_extraction(const Manifest& dataset, std::size_t index, co
   // The timed computation is the same one the cache would run, so keep its result: a table that
   // both times and evaluates a method then extracts each timed shape once.
   const std::string key = raw_descriptor_key(g, spec);
-  const std::string stage = "descriptor-" + to_string(spec.family);
+  const std::string stage = descriptor_stage(spec.family);
   if (!cache_.load_matrix(stage, key)) {
-    if (!details.is_null()) cache_.store_blob("dgm_details", key, details.dump());  // details first, as above
+    if (!details.is_null())
+      cache_.store_blob(stages::kDgmDetails, key, details.dump());  // details first, as above
     cache_.store_matrix(stage, key, descriptor);
   }
   return seconds;
@@ -691,7 +696,7 @@ double Workspace::time_extraction(const Manifest& dataset, std::size_t index, co
 
 ExtractionTiming Workspace::extraction_timing(const Manifest& dataset, std::size_t index,
                                               const DescriptorSpec& spec) {
-  const std::string stage = "extraction-timing";
+  const std::string stage = stages::kExtractionTiming;
   // What time_extraction measures is fixed by the descriptor it computes: the descriptor key
   // (mesh hash + canonical spec + descriptor version) identifies the measurement.
   const std::string key = cache_key(stage, kExtractionTimingStageVersion,
