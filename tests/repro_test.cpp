@@ -20,6 +20,7 @@
 #include "repro/explain.h"
 #include "repro/paper.h"
 #include "repro/record.h"
+#include "repro/stages.h"
 #include "repro/table.h"
 #include "repro/verify.h"
 
@@ -395,6 +396,30 @@ methods: [DGM, HKS]
 quoted: "16"
 mode: fps
 )";
+}
+
+TEST_CASE("stages: the on-disk stage names stay what existing caches were written under") {
+  // Renaming a stage would orphan every cached entry of it: these literals are the cache folders.
+  CHECK(descriptor_stage(DescriptorFamily::dgm) == "descriptor-dgm");
+  CHECK(descriptor_stage(DescriptorFamily::hks_cheb) == "descriptor-hks_cheb");
+  CHECK(std::string(stages::kSpectrum) == "spectrum");
+  CHECK(std::string(stages::kEigenvalues) == "eigenvalues");
+  CHECK(std::string(stages::kDgmDetails) == "dgm_details");
+  CHECK(std::string(stages::kPerturbedMesh) == "perturbed-mesh");
+  CHECK(std::string(stages::kLiftDescriptor) == "descriptor-lift");
+  CHECK(std::string(stages::kDgmExplicitSeeds) == "descriptor-dgm-explicit-seeds");
+  CHECK(std::string(stages::kCodebook) == "codebook");
+  CHECK(std::string(stages::kPcaBasis) == "pca-basis");
+  CHECK(std::string(stages::kRetrieval) == "retrieval");
+  CHECK(std::string(stages::kLocalDescriptor) == "local-descriptor");
+  CHECK(std::string(stages::kFunctionalMap) == "functional-map");
+  CHECK(std::string(stages::kMapEvaluation) == "map-evaluation");
+  CHECK(std::string(stages::kNnMapEvaluation) == "nn-map-evaluation");
+  CHECK(std::string(stages::kCsas) == "csas");
+  CHECK(is_descriptor_stage(descriptor_stage(DescriptorFamily::wks)));
+  CHECK(is_descriptor_stage(stages::kLiftDescriptor));
+  CHECK(!is_descriptor_stage(stages::kSpectrum));
+  CHECK(!is_descriptor_stage("descriptor"));
 }
 
 TEST_CASE("config: typed getters and defaults") {
