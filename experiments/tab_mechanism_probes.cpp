@@ -24,6 +24,7 @@
 #include "experiments.h"
 #include "fields/heat_response.h"
 #include "mesh/geometry.h"
+#include "repro/stages.h"
 #include "retrieval/metrics.h"
 
 namespace pr::experiments {
@@ -477,8 +478,8 @@ std::vector<TriMesh> decimated_meshes(Workspace& workspace, const Manifest& data
     const ShapeGeometry& clean = workspace.geometry(dataset, i);
     const nlohmann::json config = {
         {"vertex_fraction", setup.vertex_fraction}, {"jitter", setup.jitter}, {"seed", setup.seed}};
-    const std::string key = cache_key("probe-decimated-mesh", 1, config, {clean.hash});
-    meshes[i] = workspace.cache().mesh("probe-decimated-mesh", key, [&] {
+    const std::string key = cache_key(stages::kProbeDecimatedMesh, 1, config, {clean.hash});
+    meshes[i] = workspace.cache().mesh(stages::kProbeDecimatedMesh, key, [&] {
       const std::uint64_t own_seed = Rng(setup.seed).split(i).next_u64();
       TriMesh mesh = apply_perturbations(
           clean.mesh, {Perturbation{PerturbationKind::noise, setup.jitter, own_seed},
@@ -497,7 +498,7 @@ std::vector<Mat> mesh_local_descriptors(Workspace& workspace, const std::vector<
                                         const DescriptorSpec& spec, const std::string& label) {
   std::vector<Mat> locals(meshes.size());
   Progress progress(label, meshes.size(), "shapes");
-  const std::string stage = "descriptor-" + to_string(spec.family);
+  const std::string stage = descriptor_stage(spec.family);
   parallel_for(meshes.size(), [&](std::size_t i) {
     const std::string key =
         cache_key(stage, descriptor_stage_version(spec.family), spec.raw_key_json(), {mesh_hash(meshes[i])});

@@ -16,6 +16,7 @@
 #include "descriptors/dgm.h"
 #include "experiments.h"
 #include "repro/cache.h"
+#include "repro/stages.h"
 
 namespace pr::experiments {
 namespace {
@@ -30,7 +31,7 @@ std::vector<int> seeds_of(Workspace& workspace, const Manifest& dataset, std::si
 Mat dgm_with_seeds(Workspace& workspace, const Manifest& dataset, std::size_t index, const DescriptorSpec& spec,
                    const std::vector<int>& seeds) {
   const ShapeGeometry& g = workspace.geometry(dataset, index);
-  const std::string stage = "descriptor-dgm-explicit-seeds";
+  const std::string stage = stages::kDgmExplicitSeeds;
   const std::string key =
       cache_key(stage, kSynchronizedStageVersion + 100 * descriptor_stage_version(DescriptorFamily::dgm),
                 {{"spec", spec.raw_key_json()}, {"seeds", seeds}}, {g.hash});
@@ -89,13 +90,13 @@ ExperimentOutput run_tab_synchronized_seed_dgm(ExperimentContext& context) {
   const nlohmann::json published = published_values(context);
 
   Table table = paper_table(context);
-  table.columns = {Column{"seed frame", {}, "l", false},
-                   Column{"policy", {}, "l", false},
-                   Column{"", {{"overlap", Direction::higher}}},
-                   Column{"", {{"CSAS", Direction::higher}}},
-                   Column{"", {{"NN err.", Direction::lower}}},
-                   Column{"", {{"pyFM err.", Direction::lower}}},
-                   Column{"", {{"pyFM hit@10\\%", Direction::higher}}}};
+  table.columns = {Column::label("seed frame"),
+                   Column::label("policy"),
+                   Column::metric("overlap", Direction::higher),
+                   Column::metric("CSAS", Direction::higher),
+                   Column::metric("NN err.", Direction::lower),
+                   Column::metric("pyFM err.", Direction::lower),
+                   Column::metric("pyFM hit@10%", Direction::higher)};
   for (const DatasetColumn& column : columns) {
     const std::string prefix = columns.size() > 1 ? column.display + " " : "";
     if (!column.manifest) {
