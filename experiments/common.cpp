@@ -16,7 +16,7 @@
 namespace pr::experiments {
 
 std::vector<NamedMethod> read_methods(ExperimentContext& context, const ConfigNode& list,
-                                     const std::vector<std::string>& extra_keys) {
+                                      const std::vector<std::string>& extra_keys) {
   std::vector<NamedMethod> methods;
   for (std::size_t i = 0; i < list.size(); ++i) {
     const ConfigNode item = list.at(i);
@@ -61,9 +61,11 @@ ScoreGrid retrieval_grid(ExperimentContext& context, const std::vector<DatasetCo
     if (!column.manifest) continue;
     record_heat_resonance(context, column, methods);
     for (std::size_t m = 0; m < methods.size(); ++m) {
-      const RetrievalRun run = run_retrieval(context.workspace, *column.manifest, methods[m].spec, protocol_of(m));
+      const RetrievalRun run =
+          run_retrieval(context.workspace, *column.manifest, methods[m].spec, protocol_of(m));
       grid[c][m] = run.scores;
-      record_value(output, published, column, methods[m].name, {{"map", run.scores.map}, {"top1", run.scores.top1}});
+      record_value(output, published, column, methods[m].name,
+                   {{"map", run.scores.map}, {"top1", run.scores.top1}});
     }
   }
   return grid;
@@ -84,7 +86,8 @@ Cell map_top1_cell(const RetrievalScores* scores) {
   return cell;
 }
 
-Column dataset_metric_column(const DatasetColumn& column, std::vector<std::pair<std::string, Direction>> metrics) {
+Column dataset_metric_column(const DatasetColumn& column,
+                             std::vector<std::pair<std::string, Direction>> metrics) {
   Column c;
   c.prefix = column.display;
   c.metrics = std::move(metrics);
@@ -190,29 +193,33 @@ void add_timing_provenance(ExperimentContext& context, ExperimentOutput& output,
 }
 
 RobustnessRetrieval robustness_retrieval_from_config(const ConfigNode& config) {
-  return config.get_choice("retrieval", {"perturbed_set", "perturbed_queries_clean_gallery"}, "perturbed_set") ==
-                 "perturbed_set"
+  return config.get_choice("retrieval", {"perturbed_set", "perturbed_queries_clean_gallery"},
+                           "perturbed_set") == "perturbed_set"
              ? RobustnessRetrieval::perturbed_set
              : RobustnessRetrieval::perturbed_queries_clean_gallery;
 }
 
 PerturbedNormalization perturbed_normalization_from_config(const ConfigNode& config) {
-  const std::string value = config.get_choice("perturbed_normalization", {"own", "clean_shape", "skipped"}, "own");
+  const std::string value =
+      config.get_choice("perturbed_normalization", {"own", "clean_shape", "skipped"}, "own");
   return value == "clean_shape" ? PerturbedNormalization::clean_shape
          : value == "skipped"   ? PerturbedNormalization::skipped
                                 : PerturbedNormalization::own;
 }
 
-RobustnessResult frozen_codebook_drop(ExperimentContext& context, const Manifest& dataset, const DescriptorSpec& spec,
-                                      const AggregationProtocol& protocol, const Perturbation& perturbation,
-                                      RobustnessRetrieval retrieval, PerturbedNormalization normalization) {
+RobustnessResult frozen_codebook_drop(ExperimentContext& context, const Manifest& dataset,
+                                      const DescriptorSpec& spec, const AggregationProtocol& protocol,
+                                      const Perturbation& perturbation, RobustnessRetrieval retrieval,
+                                      PerturbedNormalization normalization) {
   Workspace& workspace = context.workspace;
   const LocalSet clean_set = local_set(workspace, dataset, spec);
   const RetrievalRun clean = run_retrieval(workspace, dataset, clean_set, protocol);
   // Other than `own`, the perturbed descriptors are extracted raw and normalised here (clean_shape:
   // with the statistics of the clean shape; skipped: not at all).
-  const bool own = normalization == PerturbedNormalization::own || spec.normalization == NormalizationScope::none;
-  if (!own && normalization == PerturbedNormalization::clean_shape && spec.normalization != NormalizationScope::per_shape)
+  const bool own =
+      normalization == PerturbedNormalization::own || spec.normalization == NormalizationScope::none;
+  if (!own && normalization == PerturbedNormalization::clean_shape &&
+      spec.normalization != NormalizationScope::per_shape)
     throw InvalidInputError("perturbed_normalization clean_shape needs a per_shape normalisation, not " +
                             to_string(spec.normalization));
   DescriptorSpec perturbed_spec = spec;
@@ -278,15 +285,18 @@ std::vector<Perturbation> read_perturbations(const ConfigNode& list, std::uint64
       item["kind"].fail(error.what());
     }
     std::vector<double> severities;
-    if (item.has("severities")) severities = item["severities"].as_doubles();
-    else severities = {item["severity"].as_double()};
+    if (item.has("severities"))
+      severities = item["severities"].as_doubles();
+    else
+      severities = {item["severity"].as_double()};
     item.reject_unknown();
     for (double severity : severities) {
       Perturbation p{kind, severity, seed};
       // Validates the severity now, so a config error surfaces before any mesh is touched.
       if (!(severity >= 0) || ((kind == PerturbationKind::partial || kind == PerturbationKind::decimation) &&
                                !(severity > 0 && severity <= 1)))
-        item.fail("severity " + std::to_string(severity) + " is outside the valid range: " + severity_meaning(kind));
+        item.fail("severity " + std::to_string(severity) +
+                  " is outside the valid range: " + severity_meaning(kind));
       perturbations.push_back(p);
     }
   }
@@ -338,8 +348,9 @@ std::vector<ShapePair> pairs_among(const Manifest& dataset, int count,
     const ShapePair pair{shapes[(2 * round) % m], shapes[(2 * round + 1) % m]};
     if (pair.source == pair.target || !seen.insert({pair.source, pair.target}).second) {
       // A small dataset (the small benchmark) runs on the pairs it has; the record counts them.
-      log_warning(fmt::format("{}: only {} distinct same-label pairs of the {} asked for ({} labels with >= 2 shapes)",
-                              dataset.name, pairs.size(), count, labels.size()));
+      log_warning(fmt::format(
+          "{}: only {} distinct same-label pairs of the {} asked for ({} labels with >= 2 shapes)",
+          dataset.name, pairs.size(), count, labels.size()));
       break;
     }
     pairs.push_back(pair);
@@ -434,7 +445,8 @@ CsasOptions read_csas_options(const ConfigNode& node) {
   options.seed = static_cast<std::uint64_t>(node.get_int("seed", static_cast<std::int64_t>(options.seed)));
   node.reject_unknown();
   if (!(options.lambda > 0)) node.fail("lambda must be > 0");
-  if (!(options.train_fraction > 0 && options.train_fraction < 1)) node.fail("train_fraction must lie in (0, 1)");
+  if (!(options.train_fraction > 0 && options.train_fraction < 1))
+    node.fail("train_fraction must lie in (0, 1)");
   return options;
 }
 

@@ -22,7 +22,7 @@ struct NamedMethod {
 };
 // Reads a list of {name, descriptor, with?} entries; `extra_keys` are further keys the caller reads.
 std::vector<NamedMethod> read_methods(ExperimentContext& context, const ConfigNode& list,
-                                     const std::vector<std::string>& extra_keys = {});
+                                      const std::vector<std::string>& extra_keys = {});
 
 // The methods × datasets retrieval grid shared by several tables: scores[column][method] (empty for
 // an unavailable dataset). Records each value (with its published counterpart) and, for DGM
@@ -35,7 +35,8 @@ ScoreGrid retrieval_grid(ExperimentContext& context, const std::vector<DatasetCo
 
 // Cell "mAP / top-1" for a retrieval result, or "n/a" parts when the dataset is unavailable.
 Cell map_top1_cell(const RetrievalScores* scores);
-Column dataset_metric_column(const DatasetColumn& column, std::vector<std::pair<std::string, Direction>> metrics);
+Column dataset_metric_column(const DatasetColumn& column,
+                             std::vector<std::pair<std::string, Direction>> metrics);
 
 // For every DGM method: the heat system used and the distance of 1/t to the nearest eigenvalue,
 // into the run record under heat_resonance.<dataset>.<method>.
@@ -65,8 +66,8 @@ nlohmann::json to_json(const std::vector<NamedAggregation>& aggregations);
 
 // `timing:` block of tables with a runtime column.
 struct TimingOptions {
-  int shapes = 10;    // shapes timed per dataset, spread evenly over the manifest (0 = all)
-  int decimals = 2;   // printed decimals of the seconds
+  int shapes = 10;   // shapes timed per dataset, spread evenly over the manifest (0 = all)
+  int decimals = 2;  // printed decimals of the seconds
 };
 TimingOptions read_timing(const ConfigNode& node);
 // `count` manifest indices spread evenly over n shapes (count <= 0 or >= n: all of them).
@@ -110,9 +111,9 @@ struct RobustnessResult {
   double clean_map = 0, perturbed_map = 0, perturbed_top1 = 0, drop = 0;
   double mean_vertex_ratio = 0;  // perturbed / clean vertex count, mean over shapes
 };
-RobustnessResult frozen_codebook_drop(ExperimentContext& context, const Manifest& dataset, const DescriptorSpec& spec,
-                                      const AggregationProtocol& protocol, const Perturbation& perturbation,
-                                      RobustnessRetrieval retrieval,
+RobustnessResult frozen_codebook_drop(ExperimentContext& context, const Manifest& dataset,
+                                      const DescriptorSpec& spec, const AggregationProtocol& protocol,
+                                      const Perturbation& perturbation, RobustnessRetrieval retrieval,
                                       PerturbedNormalization normalization = PerturbedNormalization::own);
 // `perturbations:` list of {kind, severity} or {kind, severities: [...]} → in file order.
 std::vector<Perturbation> read_perturbations(const ConfigNode& list, std::uint64_t seed);

@@ -3,8 +3,8 @@
 // tab:symmetry-side): method rows that may be unavailable (lifted image features), per-shape local
 // descriptors of a few shapes, same-subject pairs with their ground-truth correspondence, and side
 // labels. Header-only so the group needs no build change.
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <optional>
 #include <string>
@@ -28,13 +28,15 @@ namespace pr::experiments::contract {
 // "not available: needs <needs>" instead of failing the table, and the record says why.
 struct ContractMethod {
   std::string name;
-  std::string descriptor;                // descriptors.yaml entry
-  std::optional<DescriptorSpec> spec;    // empty when unavailable
-  std::string needs;                     // "" for a required method
-  std::string unavailable;               // why the spec is empty (or why computing it failed)
+  std::string descriptor;              // descriptors.yaml entry
+  std::optional<DescriptorSpec> spec;  // empty when unavailable
+  std::string needs;                   // "" for a required method
+  std::string unavailable;             // why the spec is empty (or why computing it failed)
 };
 
-inline std::string not_available_text(const ContractMethod& method) { return "not available: needs " + method.needs; }
+inline std::string not_available_text(const ContractMethod& method) {
+  return "not available: needs " + method.needs;
+}
 
 inline std::vector<ContractMethod> read_contract_methods(ExperimentContext& context, const ConfigNode& list) {
   const ConfigNode library = ConfigNode::load_file(context.experiments_dir / "descriptors.yaml");
@@ -79,7 +81,8 @@ inline Mat shape_descriptor(Workspace& workspace, const Manifest& dataset, std::
 // Descriptors of the listed shapes (parallel over shapes, deterministic), keyed by shape index.
 inline std::map<std::size_t, Mat> shape_descriptors(Workspace& workspace, const Manifest& dataset,
                                                     const std::vector<std::size_t>& indices,
-                                                    const DescriptorSpec& spec, const std::string& method_name) {
+                                                    const DescriptorSpec& spec,
+                                                    const std::string& method_name) {
   std::vector<std::size_t> unique = indices;
   std::sort(unique.begin(), unique.end());
   unique.erase(std::unique(unique.begin(), unique.end()), unique.end());
@@ -107,7 +110,8 @@ inline std::vector<int> reference_map(const Manifest& dataset, std::size_t index
     for (int v = 0; v < shape.vertices; ++v) identity[static_cast<std::size_t>(v)] = v;
     return identity;
   }
-  throw DatasetError(dataset.name + ": shape '" + shape.id + "' has no ground-truth correspondence file (gt/)");
+  throw DatasetError(dataset.name + ": shape '" + shape.id +
+                     "' has no ground-truth correspondence file (gt/)");
 }
 
 // Ground-truth map source vertex → target vertex (−1: none) through the common reference: the
@@ -121,7 +125,8 @@ inline std::vector<int> pair_correspondence(const Manifest& dataset, std::size_t
   for (int r : target_ref) reference_size = std::max(reference_size, r + 1);
   std::vector<int> target_of_reference(static_cast<std::size_t>(reference_size), -1);
   for (std::size_t v = target_ref.size(); v-- > 0;)  // descending, so the lowest index is kept
-    if (target_ref[v] >= 0) target_of_reference[static_cast<std::size_t>(target_ref[v])] = static_cast<int>(v);
+    if (target_ref[v] >= 0)
+      target_of_reference[static_cast<std::size_t>(target_ref[v])] = static_cast<int>(v);
   std::vector<int> correspondence(source_ref.size(), -1);
   for (std::size_t v = 0; v < source_ref.size(); ++v)
     if (source_ref[v] >= 0) correspondence[v] = target_of_reference[static_cast<std::size_t>(source_ref[v])];
@@ -245,8 +250,8 @@ struct RowDescriptors {
   bool available() const { return unavailable_text.empty(); }
 };
 
-inline RowDescriptors row_descriptors(Workspace& workspace, const DatasetColumn& column, const ContractMethod& method,
-                                      const std::vector<std::size_t>& shapes) {
+inline RowDescriptors row_descriptors(Workspace& workspace, const DatasetColumn& column,
+                                      const ContractMethod& method, const std::vector<std::size_t>& shapes) {
   RowDescriptors row;
   if (!column.manifest) {
     row.unavailable_text = "n/a";

@@ -71,7 +71,8 @@ const GeodesicErrorEvaluator& LazyEvaluator::get() const {
   return *state_->evaluator;
 }
 
-PairTruth pair_ground_truth(const Manifest& dataset, const ShapePair& pair, int source_vertices, int target_vertices) {
+PairTruth pair_ground_truth(const Manifest& dataset, const ShapePair& pair, int source_vertices,
+                            int target_vertices) {
   const ShapeEntry& source = dataset.shapes[pair.source];
   const ShapeEntry& target = dataset.shapes[pair.target];
   // Shape → reference vertex; the reference shape without a file maps to itself (has_ground_truth).
@@ -91,9 +92,11 @@ PairTruth pair_ground_truth(const Manifest& dataset, const ShapePair& pair, int 
   // Reference vertex → lowest vertex of each shape that maps to it.
   std::map<int, int> source_of_reference, target_of_reference;
   for (int s = 0; s < source_vertices; ++s)
-    if (source_ref[static_cast<std::size_t>(s)] >= 0) source_of_reference.emplace(source_ref[static_cast<std::size_t>(s)], s);
+    if (source_ref[static_cast<std::size_t>(s)] >= 0)
+      source_of_reference.emplace(source_ref[static_cast<std::size_t>(s)], s);
   for (int t = 0; t < target_vertices; ++t)
-    if (target_ref[static_cast<std::size_t>(t)] >= 0) target_of_reference.emplace(target_ref[static_cast<std::size_t>(t)], t);
+    if (target_ref[static_cast<std::size_t>(t)] >= 0)
+      target_of_reference.emplace(target_ref[static_cast<std::size_t>(t)], t);
   PairTruth truth;
   truth.target_to_source.assign(static_cast<std::size_t>(target_vertices), -1);
   truth.source_to_target.assign(static_cast<std::size_t>(source_vertices), -1);
@@ -110,7 +113,9 @@ PairTruth pair_ground_truth(const Manifest& dataset, const ShapePair& pair, int 
     if (source_ref[static_cast<std::size_t>(s)] >= 0 && it != target_of_reference.end())
       truth.source_to_target[static_cast<std::size_t>(s)] = it->second;
   }
-  if (matched == 0) throw DatasetError(dataset.name + ": shapes " + source.id + " and " + target.id + " share no reference vertex");
+  if (matched == 0)
+    throw DatasetError(dataset.name + ": shapes " + source.id + " and " + target.id +
+                       " share no reference vertex");
   return truth;
 }
 
@@ -131,7 +136,9 @@ FmapProtocol read_fmap_protocol(const ConfigNode& matching, const ConfigNode& ev
   protocol.fit.w_laplacian = fit["w_laplacian"].as_double();
   protocol.fit.w_dcomm = fit["w_dcomm"].as_double();
   protocol.fit.w_orient = fit["w_orient"].as_double();
-  if (protocol.fit.w_orient != 0.0) fit["w_orient"].fail("the orientation term is not implemented; use 0 (the paper's pyFM runs set w_orient = 0)");
+  if (protocol.fit.w_orient != 0.0)
+    fit["w_orient"].fail(
+        "the orientation term is not implemented; use 0 (the paper's pyFM runs set w_orient = 0)");
   protocol.fit.descriptor_subsample = static_cast<int>(fit["descriptor_subsample"].as_int());
   protocol.fit.normalize_descriptors = fit["normalize_descriptors"].as_bool();
   const std::string init = fit["init"].as_string();
@@ -149,18 +156,20 @@ FmapProtocol read_fmap_protocol(const ConfigNode& matching, const ConfigNode& ev
   if (protocol.evaluation.max_samples < 0) evaluation["samples"].fail("must be ≥ 0 (0 = every vertex)");
   protocol.evaluation.hit_fraction = evaluation["hit_fraction"].as_double();
   protocol.evaluation.seed = static_cast<std::uint64_t>(evaluation["seed"].as_int());
-  const std::string direction =
-      evaluation.get_choice("map_direction", {"target_to_source", "source_to_target", "misread"}, "target_to_source");
+  const std::string direction = evaluation.get_choice(
+      "map_direction", {"target_to_source", "source_to_target", "misread"}, "target_to_source");
   protocol.direction = direction == "source_to_target" ? MapDirection::source_to_target
                        : direction == "misread"        ? MapDirection::misread
                                                        : MapDirection::target_to_source;
-  const std::string normalization = evaluation.get_choice("error_normalization", {"sqrt_area", "diameter", "none"}, "sqrt_area");
+  const std::string normalization =
+      evaluation.get_choice("error_normalization", {"sqrt_area", "diameter", "none"}, "sqrt_area");
   protocol.normalization = normalization == "diameter" ? ErrorNormalization::diameter
                            : normalization == "none"   ? ErrorNormalization::none
                                                        : ErrorNormalization::sqrt_area;
   evaluation.reject_unknown();
   if (required_eigenpairs(protocol, k) > protocol.spectrum.count)
-    spectrum["count"].fail(fmt::format("needs at least k + iterations·step = {} eigenpairs", required_eigenpairs(protocol, k)));
+    spectrum["count"].fail(
+        fmt::format("needs at least k + iterations·step = {} eigenpairs", required_eigenpairs(protocol, k)));
   return protocol;
 }
 
@@ -184,23 +193,27 @@ nlohmann::json with_conventions(nlohmann::json j, const FmapProtocol& p) {
 }  // namespace
 
 nlohmann::json to_json(const FmapProtocol& p) {
-  return with_conventions({{"spectrum", {{"count", p.spectrum.count}, {"shift", p.spectrum.shift}}},
-          {"mass", p.mass == MassType::voronoi ? "voronoi" : "barycentric"},
-          {"fit",
-           {{"k", p.fit.k_source},
-            {"w_descriptor", p.fit.w_descriptor},
-            {"w_laplacian", p.fit.w_laplacian},
-            {"w_dcomm", p.fit.w_dcomm},
-            {"w_orient", p.fit.w_orient},
-            {"descriptor_subsample", p.fit.descriptor_subsample},
-            {"normalize_descriptors", p.fit.normalize_descriptors},
-            {"init", p.fit.init == FunctionalMapInit::zeros ? "zeros" : "identity"}}},
-          {"zoomout", {{"iterations", p.zoomout_iterations}, {"step", p.zoomout_step}}},
-          {"evaluation",
-           {{"samples", p.evaluation.max_samples}, {"hit_fraction", p.evaluation.hit_fraction}, {"seed", p.evaluation.seed}}},
-          {"direction", "p2p indexed by target vertex (pyFM p2p_21); errors on the source mesh / sqrt(source area)"}}, p);
+  return with_conventions(
+      {{"spectrum", {{"count", p.spectrum.count}, {"shift", p.spectrum.shift}}},
+       {"mass", p.mass == MassType::voronoi ? "voronoi" : "barycentric"},
+       {"fit",
+        {{"k", p.fit.k_source},
+         {"w_descriptor", p.fit.w_descriptor},
+         {"w_laplacian", p.fit.w_laplacian},
+         {"w_dcomm", p.fit.w_dcomm},
+         {"w_orient", p.fit.w_orient},
+         {"descriptor_subsample", p.fit.descriptor_subsample},
+         {"normalize_descriptors", p.fit.normalize_descriptors},
+         {"init", p.fit.init == FunctionalMapInit::zeros ? "zeros" : "identity"}}},
+       {"zoomout", {{"iterations", p.zoomout_iterations}, {"step", p.zoomout_step}}},
+       {"evaluation",
+        {{"samples", p.evaluation.max_samples},
+         {"hit_fraction", p.evaluation.hit_fraction},
+         {"seed", p.evaluation.seed}}},
+       {"direction",
+        "p2p indexed by target vertex (pyFM p2p_21); errors on the source mesh / sqrt(source area)"}},
+      p);
 }
-
 
 std::vector<ShapePair> orient_pairs(std::vector<ShapePair> pairs, const FmapProtocol& protocol) {
   if (protocol.direction == MapDirection::source_to_target)
@@ -208,8 +221,8 @@ std::vector<ShapePair> orient_pairs(std::vector<ShapePair> pairs, const FmapProt
   return pairs;
 }
 
-std::vector<PairData> load_pairs(Workspace& workspace, const Manifest& dataset, const std::vector<ShapePair>& pairs,
-                                 const FmapProtocol& protocol) {
+std::vector<PairData> load_pairs(Workspace& workspace, const Manifest& dataset,
+                                 const std::vector<ShapePair>& pairs, const FmapProtocol& protocol) {
   // Spectra once per shape first (a shape can appear in several pairs).
   std::set<std::size_t> shape_set;
   for (const ShapePair& p : pairs) shape_set.insert({p.source, p.target});
@@ -235,7 +248,8 @@ std::vector<PairData> load_pairs(Workspace& workspace, const Manifest& dataset, 
     data.target = &workspace.geometry(dataset, pairs[i].target);
     data.source_spectrum = spectra.at(pairs[i].source);
     data.target_spectrum = spectra.at(pairs[i].target);
-    data.truth = pair_ground_truth(dataset, pairs[i], data.source->mesh.num_vertices(), data.target->mesh.num_vertices());
+    data.truth = pair_ground_truth(dataset, pairs[i], data.source->mesh.num_vertices(),
+                                   data.target->mesh.num_vertices());
     data.normalization = protocol.normalization;
     data.cache = &workspace.cache();
     data.source_spectrum_key =
@@ -246,10 +260,11 @@ std::vector<PairData> load_pairs(Workspace& workspace, const Manifest& dataset, 
     // target mesh against the source→target truth, which only lines up between meshes of equal size.
     const bool misread = protocol.direction == MapDirection::misread;
     if (misread && data.source->mesh.num_vertices() != data.target->mesh.num_vertices())
-      throw InvalidInputError(fmt::format("map_direction misread: {} and {} have {} and {} vertices; a map can be "
-                                          "misread this way only between meshes of equal size",
-                                          dataset.shapes[pairs[i].source].id, dataset.shapes[pairs[i].target].id,
-                                          data.source->mesh.num_vertices(), data.target->mesh.num_vertices()));
+      throw InvalidInputError(
+          fmt::format("map_direction misread: {} and {} have {} and {} vertices; a map can be "
+                      "misread this way only between meshes of equal size",
+                      dataset.shapes[pairs[i].source].id, dataset.shapes[pairs[i].target].id,
+                      data.source->mesh.num_vertices(), data.target->mesh.num_vertices()));
     const ShapeGeometry* scored_on = misread ? data.target : data.source;
     std::vector<int> truth = misread ? data.truth.source_to_target : data.truth.target_to_source;
     const GeodesicErrorOptions& e = protocol.evaluation;
@@ -291,7 +306,8 @@ MapQuality evaluate_map(const PairData& pair, const std::vector<int>& target_to_
   return {error, quality(1, 0)};
 }
 
-Mat matching_descriptor(Workspace& workspace, const Manifest& dataset, std::size_t index, const DescriptorSpec& spec) {
+Mat matching_descriptor(Workspace& workspace, const Manifest& dataset, std::size_t index,
+                        const DescriptorSpec& spec) {
   return normalize_shape_descriptor(workspace.raw_local_descriptor(dataset, index, spec), spec.normalization,
                                     spec.family_name + " descriptor of " + dataset.shapes[index].id);
 }
@@ -338,8 +354,8 @@ PyfmResult compute_pyfm(const PairData& pair, const Mat& source_descriptor, cons
   fit.k_source = fit.k_target = k_fit;
   PyfmResult result;
   const Mat C = fit_functional_map(*pair.source_spectrum, pair.source->mass(protocol.mass), source_descriptor,
-                                   *pair.target_spectrum, pair.target->mass(protocol.mass), target_descriptor, fit,
-                                   &result.fit);
+                                   *pair.target_spectrum, pair.target->mass(protocol.mass), target_descriptor,
+                                   fit, &result.fit);
   if (protocol.zoomout_iterations == 0) {
     result.point_map = point_map_from_fmap(C, *pair.source_spectrum, *pair.target_spectrum);
   } else {
@@ -348,7 +364,8 @@ PyfmResult compute_pyfm(const PairData& pair, const Mat& source_descriptor, cons
     refine.step = protocol.zoomout_step;
     refine.on_iteration = on_zoomout_iteration;
     result.point_map =
-        zoomout(C, *pair.source_spectrum, *pair.target_spectrum, pair.target->mass(protocol.mass), refine).point_map;
+        zoomout(C, *pair.source_spectrum, *pair.target_spectrum, pair.target->mass(protocol.mass), refine)
+            .point_map;
   }
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;

@@ -14,16 +14,15 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common.h"
 #include "core/progress.h"
 #include "diagnostics/csas.h"
 #include "matching/evaluation.h"
 #include "matching/functional_map.h"
-#include "common.h"
 #include "repro/protocols.h"
 #include "repro/workspace.h"
 
 namespace pr::experiments {
-
 
 struct PairTruth {
   std::vector<int> target_to_source;  // #V_target: source vertex of each target vertex, −1 = none
@@ -32,7 +31,8 @@ struct PairTruth {
 // Through the manifest's per-vertex correspondence files (both shapes index the reference shape's
 // vertices; lowest vertex wins if two share one). DatasetError if a shape has no correspondence file
 // or the pair has no corresponding vertex.
-PairTruth pair_ground_truth(const Manifest& dataset, const ShapePair& pair, int source_vertices, int target_vertices);
+PairTruth pair_ground_truth(const Manifest& dataset, const ShapePair& pair, int source_vertices,
+                            int target_vertices);
 
 // The pyFM pipeline of the paper's matching diagnostics: fit_functional_map at k_fit modes, then
 // ZoomOut for `zoomout_iterations` steps of `zoomout_step` modes (pyFM zoomout_refine(nit, step)).
@@ -54,9 +54,9 @@ enum class ErrorNormalization {
 };
 
 struct FmapProtocol {
-  SpectrumOptions spectrum;            // eigenpairs per shape; needs k_fit + iterations·step
+  SpectrumOptions spectrum;  // eigenpairs per shape; needs k_fit + iterations·step
   MassType mass = MassType::barycentric;
-  FunctionalMapOptions fit;            // fit.k_source = fit.k_target = k_fit
+  FunctionalMapOptions fit;  // fit.k_source = fit.k_target = k_fit
   int zoomout_iterations = 15;
   int zoomout_step = 1;
   GeodesicErrorOptions evaluation;
@@ -108,8 +108,8 @@ struct PairData {
   std::string evaluation_key;  // evaluation mesh + ground truth + evaluation options
 };
 // Loads every pair (parallel over pairs; spectra computed once per shape through the cache).
-std::vector<PairData> load_pairs(Workspace& workspace, const Manifest& dataset, const std::vector<ShapePair>& pairs,
-                                 const FmapProtocol& protocol);
+std::vector<PairData> load_pairs(Workspace& workspace, const Manifest& dataset,
+                                 const std::vector<ShapePair>& pairs, const FmapProtocol& protocol);
 
 struct MapQuality {
   double error = 0.0;  // mean geodesic error / √area
@@ -127,12 +127,13 @@ std::string map_evaluation_key(const PairData& pair, const std::vector<int>& tar
 
 // The descriptor a matching table uses for one shape: the raw local descriptor with the spec's
 // per-shape normalisation (none or per_shape; fitted scopes throw InvalidInputError).
-Mat matching_descriptor(Workspace& workspace, const Manifest& dataset, std::size_t index, const DescriptorSpec& spec);
+Mat matching_descriptor(Workspace& workspace, const Manifest& dataset, std::size_t index,
+                        const DescriptorSpec& spec);
 
 struct PyfmResult {
   std::vector<int> point_map;  // #V_target, after ZoomOut
   FunctionalMapFitSummary fit;
-  double seconds = 0.0;        // fit + ZoomOut wall time
+  double seconds = 0.0;  // fit + ZoomOut wall time
 };
 // fit at k_fit (≤ the spectra) + ZoomOut to k_fit + iterations·step; `on_zoomout_iteration` (if
 // set) is called after each ZoomOut iteration with (done, total) when the map is computed. Cached
@@ -160,6 +161,5 @@ class PyfmProgress {
 };
 
 // `csas:` {lambda, train_fraction, seed} (diagnostics/csas.h), every key required.
-
 
 }  // namespace pr::experiments

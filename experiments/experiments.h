@@ -5,7 +5,8 @@
 namespace pr::experiments {
 
 ExperimentOutput run_method_grid(ExperimentContext& context);  // methods × datasets, mAP / top-1
-ExperimentOutput run_robustness_table(ExperimentContext& context, bool severity_column);  // frozen-codebook drops
+ExperimentOutput run_robustness_table(ExperimentContext& context,
+                                      bool severity_column);  // frozen-codebook drops
 ExperimentOutput run_tab_fair_vlad(ExperimentContext& context);
 ExperimentOutput run_tab_extended_baselines(ExperimentContext& context);
 ExperimentOutput run_tab_native(ExperimentContext& context);

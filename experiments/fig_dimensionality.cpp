@@ -62,8 +62,10 @@ ExperimentOutput run_fig_dimensionality(ExperimentContext& context) {
         const long effective = run.encoder.pca ? static_cast<long>(run.encoder.pca->components.cols()) : 0;
         line.x.push_back(d);
         line.y.push_back(run.scores.map);
-        points.push_back({{"pca_dimensions", d}, {"effective_dimension", effective},
-                          {"map", run.scores.map}, {"top1", run.scores.top1}});
+        points.push_back({{"pca_dimensions", d},
+                          {"effective_dimension", effective},
+                          {"map", run.scores.map},
+                          {"top1", run.scores.top1}});
       }
       output.values[column.role][method.name] = {{"dataset", column.name}, {"reproduced", points}};
       plot.series.push_back(std::move(line));

@@ -36,7 +36,8 @@ std::vector<std::size_t> read_positions(const ConfigNode& node, std::size_t coun
   for (const double value : node.as_doubles()) {
     if (value < 0 || value != static_cast<double>(static_cast<std::size_t>(value)) ||
         static_cast<std::size_t>(value) >= count) {
-      node.fail("position " + format_scale(value) + " is not one of the descriptor's " + std::to_string(count) + " " + what);
+      node.fail("position " + format_scale(value) + " is not one of the descriptor's " +
+                std::to_string(count) + " " + what);
     }
     positions.push_back(static_cast<std::size_t>(value));
   }
@@ -73,7 +74,8 @@ ExperimentOutput run_fig_field_channels(ExperimentContext& context) {
   config.reject_unknown();
 
   // A figure has no "n/a" cell: the one dataset it draws from must be there.
-  if (columns.size() > 1) log_warning(context.label + ": drawing from " + columns.front().name + " only (the first dataset)");
+  if (columns.size() > 1)
+    log_warning(context.label + ": drawing from " + columns.front().name + " only (the first dataset)");
   columns.resize(1);
   open_datasets(context, columns);
   const DatasetColumn& column = columns.front();
@@ -134,7 +136,10 @@ ExperimentOutput run_fig_field_channels(ExperimentContext& context) {
     for (const std::size_t s : seed_positions) {
       add_panel(fields.fields[j].col(static_cast<Eigen::Index>(s)),
                 "φ seed " + std::to_string(s + 1) + ", t=" + format_scale(fields.scales[j]),
-                {{"kind", "seed_field"}, {"fps_position", s}, {"vertex", fields.seeds[s]}, {"scale", fields.scales[j]}});
+                {{"kind", "seed_field"},
+                 {"fps_position", s},
+                 {"vertex", fields.seeds[s]},
+                 {"scale", fields.scales[j]}});
     }
   }
   const std::size_t field_panels = panels.size();
@@ -150,10 +155,11 @@ ExperimentOutput run_fig_field_channels(ExperimentContext& context) {
   // The moment rows set the grid width; the field panels fill whole rows of it.
   const int columns_count = static_cast<int>(std::max(spec.dgm.moments.size(), std::size_t{1}));
 
-  const std::string caption_line =
-      column.display + " shape " + std::to_string(index) + " (" + dataset.shapes[index].id + "): " +
-      std::to_string(field_panels) + " seed fields, then moments over all " + std::to_string(fields.seeds.size()) +
-      " seeds; each panel coloured over its own 1st-99th percentile range.";
+  const std::string caption_line = column.display + " shape " + std::to_string(index) + " (" +
+                                   dataset.shapes[index].id + "): " + std::to_string(field_panels) +
+                                   " seed fields, then moments over all " +
+                                   std::to_string(fields.seeds.size()) +
+                                   " seeds; each panel coloured over its own 1st-99th percentile range.";
   const ColorbarSpec colorbar{render.colormap, 0.0, 1.0, "low → high (per panel)"};
   const std::filesystem::path base = context.output_dir / "fig_field_channels";
   write_panel_grid(base, panels, columns_count, caption_line, &colorbar);
@@ -169,14 +175,18 @@ ExperimentOutput run_fig_field_channels(ExperimentContext& context) {
                    {"seeds_shown", seed_records},
                    {"all_seed_vertices", fields.seeds},
                    {"scales", fields.scales},
-                   {"scales_shown", [&] {
+                   {"scales_shown",
+                    [&] {
                       std::vector<double> shown;
                       for (const std::size_t j : scale_positions) shown.push_back(fields.scales[j]);
                       return shown;
                     }()},
                    {"panels", panel_records},
-                   {"grid", {{"columns", columns_count}, {"rows", (panels.size() + columns_count - 1) / columns_count},
-                             {"width", page_width}, {"height", page_height}}}};
+                   {"grid",
+                    {{"columns", columns_count},
+                     {"rows", (panels.size() + columns_count - 1) / columns_count},
+                     {"width", page_width},
+                     {"height", page_height}}}};
   context.record.set("caption", config["caption"].as_string());
   return output;
 }

@@ -26,8 +26,8 @@ struct Series {
 };
 
 struct Category {
-  std::string name;                          // x tick, e.g. DGM
-  std::map<std::string, std::string> rows;   // series key → row name in that table
+  std::string name;                         // x tick, e.g. DGM
+  std::map<std::string, std::string> rows;  // series key → row name in that table
 };
 
 }  // namespace
@@ -59,7 +59,8 @@ ExperimentOutput run_fig_native_fair(ExperimentContext& context) {
   const std::string y_label = config["y_label"].as_string();
   config.allow({"caption", "published", "tolerance"});
   config.reject_unknown();
-  if (!context.dependency_values) throw std::logic_error(context.label + ": run through run_experiment (needs dependency values)");
+  if (!context.dependency_values)
+    throw std::logic_error(context.label + ": run through run_experiment (needs dependency values)");
 
   // Each table runs with its own YAML, the same --datasets and output folder (or is reused if it
   // already ran in this process), and writes its own .tex/.json as if run by hand.
@@ -104,8 +105,8 @@ ExperimentOutput run_fig_native_fair(ExperimentContext& context) {
           const nlohmann::json& entry = values[role][row];
           if (entry.at("dataset").get<std::string>() != dataset_name)
             throw std::logic_error(context.label + ": " + series[s].experiment + " used " +
-                                   entry.at("dataset").get<std::string>() + " for role " + role + ", another table used " +
-                                   dataset_name);
+                                   entry.at("dataset").get<std::string>() + " for role " + role +
+                                   ", another table used " + dataset_name);
           value = entry.at("reproduced").at(metric).get<double>();
         } else {
           log_warning(context.label + ": " + series[s].experiment + " has no row '" + row + "' for " + role);
@@ -119,7 +120,8 @@ ExperimentOutput run_fig_native_fair(ExperimentContext& context) {
       for (std::size_t s = 0; s < series.size(); ++s) {
         const double v = panel.values[s][c];
         reproduced[series[s].key] = std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
-        reproduced[series[s].key + "_source"] = series[s].experiment + " / " + categories[c].rows.at(series[s].key);
+        reproduced[series[s].key + "_source"] =
+            series[s].experiment + " / " + categories[c].rows.at(series[s].key);
       }
       record_value(output, published, column[0], categories[c].name, reproduced);
     }

@@ -43,17 +43,23 @@ ExperimentOutput run_fig_protocol_audit(ExperimentContext& context) {
     return s;
   };
   std::map<std::string, std::vector<std::string>> settings = {
-      {"field", {"implicit heat (Eq. 1-2), sign: " + to_string(dgm.dgm.heat.system),
-                 "t = {" + join(dgm.dgm.heat.scales) + "}", std::to_string(dgm.dgm.seed_count) + " seeds, " +
-                 to_string(dgm.dgm.seed_mode), "steps = " + std::to_string(dgm.dgm.heat.steps)}},
-      {"local descriptor", {"DGM: " + std::to_string(dgm.dgm.moments.size()) + " moments x " +
-                            std::to_string(dgm.dgm.heat.scales.size()) + " scales", "vs HKS / WKS / SI-HKS / GMSD"}},
+      {"field",
+       {"implicit heat (Eq. 1-2), sign: " + to_string(dgm.dgm.heat.system),
+        "t = {" + join(dgm.dgm.heat.scales) + "}",
+        std::to_string(dgm.dgm.seed_count) + " seeds, " + to_string(dgm.dgm.seed_mode),
+        "steps = " + std::to_string(dgm.dgm.heat.steps)}},
+      {"local descriptor",
+       {"DGM: " + std::to_string(dgm.dgm.moments.size()) + " moments x " +
+            std::to_string(dgm.dgm.heat.scales.size()) + " scales",
+        "vs HKS / WKS / SI-HKS / GMSD"}},
       {"normalisation", {"scope: " + to_string(dgm.normalization), "z-score + signed log"}},
-      {"aggregation", {to_string(protocol.kind) + ", PCA " + std::to_string(protocol.pca_dimensions),
-                       std::string(protocol.vlad.signed_sqrt ? "signed sqrt " : "") + (protocol.vlad.intra_l2 ? "intra-L2 " : "") +
-                           (protocol.vlad.global_l2 ? "L2" : "")}},
-      {"codebook", {"k-means++, " + std::to_string(protocol.kmeans.clusters) + " clusters",
-                    "seed " + std::to_string(protocol.kmeans.seed) + ", all-fit"}},
+      {"aggregation",
+       {to_string(protocol.kind) + ", PCA " + std::to_string(protocol.pca_dimensions),
+        std::string(protocol.vlad.signed_sqrt ? "signed sqrt " : "") +
+            (protocol.vlad.intra_l2 ? "intra-L2 " : "") + (protocol.vlad.global_l2 ? "L2" : "")}},
+      {"codebook",
+       {"k-means++, " + std::to_string(protocol.kmeans.clusters) + " clusters",
+        "seed " + std::to_string(protocol.kmeans.seed) + ", all-fit"}},
       {"metric", {"cosine distance", "leave-one-out mAP / top-1"}},
       {"solver interface", {"functional maps / CSAS", "(tab:pyfm-*, tab:csas-*)"}}};
 
@@ -66,9 +72,11 @@ ExperimentOutput run_fig_protocol_audit(ExperimentContext& context) {
         if (!cascade.contains(column.role) || !cascade[column.role].contains(factor)) continue;
         const double effect = cascade[column.role][factor]["reproduced"]["effect"].get<double>();
         const bool spread = factor.find("std") != std::string::npos;
-        flow.notes.push_back(fmt::format("{} {}: {}", column.display, label,
-                                         spread ? fmt::format("{:.3f}", effect) : fmt::format("{:+.3f}", effect)));
-        drawn.push_back({{"stage", stage.name}, {"dataset", column.name}, {"factor", factor}, {"effect", effect}});
+        flow.notes.push_back(
+            fmt::format("{} {}: {}", column.display, label,
+                        spread ? fmt::format("{:.3f}", effect) : fmt::format("{:+.3f}", effect)));
+        drawn.push_back(
+            {{"stage", stage.name}, {"dataset", column.name}, {"factor", factor}, {"effect", effect}});
       }
     }
     flow.lines.push_back(stage.code);

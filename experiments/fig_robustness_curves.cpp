@@ -24,7 +24,8 @@ ExperimentOutput run_fig_robustness_curves(ExperimentContext& context) {
   }
   const std::vector<std::string> methods = config["methods"].as_strings();
   const int panel_columns = static_cast<int>(config.get_int("columns", 2));
-  const int width = static_cast<int>(config.get_int("width", 1000)), height = static_cast<int>(config.get_int("height", 760));
+  const int width = static_cast<int>(config.get_int("width", 1000)),
+            height = static_cast<int>(config.get_int("height", 760));
   config.allow({"caption"});
   config.reject_unknown();
   open_datasets(context, columns);
@@ -47,7 +48,8 @@ ExperimentOutput run_fig_robustness_curves(ExperimentContext& context) {
           if (row.rfind(to_string(kind) + " / ", 0) != 0) continue;
           const auto& reproduced = entry.at("reproduced");
           if (!reproduced.contains(method)) continue;
-          points.emplace_back(reproduced[method]["severity"].get<double>(), reproduced[method]["drop"].get<double>());
+          points.emplace_back(reproduced[method]["severity"].get<double>(),
+                              reproduced[method]["drop"].get<double>());
         }
         std::sort(points.begin(), points.end());
         PlotSeries series{method, {}, {}};
@@ -65,7 +67,8 @@ ExperimentOutput run_fig_robustness_curves(ExperimentContext& context) {
   write_line_plot_grid(base, panels, panel_columns, width, height);
   output.files = {base.string() + ".pdf", base.string() + ".png", base.string() + ".csv"};
   for (const auto& panel : panels)
-    for (const auto& series : panel.series) output.values[panel.title][series.name] = {{"severity", series.x}, {"drop", series.y}};
+    for (const auto& series : panel.series)
+      output.values[panel.title][series.name] = {{"severity", series.x}, {"drop", series.y}};
   return output;
 }
 

@@ -178,10 +178,10 @@ MatchResult match_prepared_meshes(const PreparedMesh& source, const PreparedMesh
       throw DatasetError(
           "ground truth: no target vertex kept by validation has a source vertex kept by validation");
     // No key: this pair's evaluator is not shared with other pairs of the process.
-    pair.evaluator = LazyEvaluator("", [mesh = &pair.source->mesh, truth = pair.truth.target_to_source,
-                                        options = protocol.evaluation] {
-      return GeodesicErrorEvaluator(*mesh, truth, options);
-    });
+    pair.evaluator = LazyEvaluator(
+        "", [mesh = &pair.source->mesh, truth = pair.truth.target_to_source, options = protocol.evaluation] {
+          return GeodesicErrorEvaluator(*mesh, truth, options);
+        });
   }
   const PyfmResult fm =
       run_pyfm(pair, descriptors[0], descriptors[1], protocol, settings.k, on_zoomout_iteration);

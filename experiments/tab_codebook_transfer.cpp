@@ -14,7 +14,8 @@ ExperimentOutput run_tab_codebook_transfer(ExperimentContext& context) {
   config["method"].reject_unknown();
   const std::string method_name = config["method"]["name"].as_string();
   // A dataset-fitted normalisation would be refitted on the target, leaking target statistics.
-  if (spec.normalization == NormalizationScope::dataset || spec.normalization == NormalizationScope::pca_whiten)
+  if (spec.normalization == NormalizationScope::dataset ||
+      spec.normalization == NormalizationScope::pca_whiten)
     config["method"].fail("transfer needs a per-shape (or no) local normalisation, not a fitted one");
   const AggregationProtocol protocol = parse_aggregation(config["aggregation"]);
   ExperimentOutput output = open_table_run(context, columns);
@@ -43,15 +44,19 @@ ExperimentOutput run_tab_codebook_transfer(ExperimentContext& context) {
     }
     const Manifest& dataset = *target.manifest;
     const Mat codes = source_run->encoder.encode(context.workspace.local_descriptors(dataset, spec));
-    const RetrievalScores transferred = evaluate_retrieval(cosine_distance_matrix(codes), dataset.label_indices());
+    const RetrievalScores transferred =
+        evaluate_retrieval(cosine_distance_matrix(codes), dataset.label_indices());
     const RetrievalScores in_domain = run_retrieval(context.workspace, dataset, spec, protocol).scores;
     const double gap = in_domain.map - transferred.map;
     row.cells.push_back(Cell::number(transferred.map));
     row.cells.push_back(Cell::number(in_domain.map));
     row.cells.push_back(Cell::number(gap));
     record_value(output, published, target, method_name,
-                 {{"transfer_map", transferred.map}, {"transfer_top1", transferred.top1},
-                  {"in_domain_map", in_domain.map}, {"in_domain_top1", in_domain.top1}, {"transfer_gap", gap},
+                 {{"transfer_map", transferred.map},
+                  {"transfer_top1", transferred.top1},
+                  {"in_domain_map", in_domain.map},
+                  {"in_domain_top1", in_domain.top1},
+                  {"transfer_gap", gap},
                   {"source", source.name}});
     table.rows.push_back(std::move(row));
   }

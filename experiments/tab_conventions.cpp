@@ -30,7 +30,8 @@ ExperimentOutput run_tab_conventions(ExperimentContext& context) {
     c.alternative_text = node["alternative_text"].as_string();
     c.used = descriptor_from_method(context, node["used"]);
     c.alternative = descriptor_from_method(context, node["alternative"]);
-    c.alternative_protocol = node.has("alternative_aggregation") ? parse_aggregation(node["alternative_aggregation"]) : fair;
+    c.alternative_protocol =
+        node.has("alternative_aggregation") ? parse_aggregation(node["alternative_aggregation"]) : fair;
     const bool same_protocol = to_json(c.alternative_protocol) == to_json(fair);
     if (c.used.to_json() == c.alternative.to_json() && same_protocol)
       node.fail("the alternative is identical to the used configuration");
@@ -44,14 +45,16 @@ ExperimentOutput run_tab_conventions(ExperimentContext& context) {
   table.columns = {Column{"convention", {}, "l", false}, Column{"method", {}, "l", false},
                    Column{"paper configs", {}, "l", false}, Column{"alternative", {}, "l", false}};
   for (const auto& column : columns) {
-    Column c = dataset_metric_column(column, {{"used", Direction::none}, {"alt.", Direction::none}, {"$\\Delta$", Direction::none}});
+    Column c = dataset_metric_column(
+        column, {{"used", Direction::none}, {"alt.", Direction::none}, {"$\\Delta$", Direction::none}});
     c.ranked = false;
     table.columns.push_back(c);
   }
   const nlohmann::json published = published_values(context);
   std::vector<Row> rows(conventions.size());
   for (std::size_t i = 0; i < conventions.size(); ++i)
-    for (const std::string& text : {conventions[i].convention, conventions[i].method, conventions[i].used_text, conventions[i].alternative_text})
+    for (const std::string& text : {conventions[i].convention, conventions[i].method,
+                                    conventions[i].used_text, conventions[i].alternative_text})
       rows[i].cells.push_back(Cell::text(text));
   for (const auto& column : columns) {
     for (std::size_t i = 0; i < conventions.size(); ++i) {
@@ -60,7 +63,8 @@ ExperimentOutput run_tab_conventions(ExperimentContext& context) {
         rows[i].cells.push_back(Cell::text("n/a: " + column.unavailable));
         continue;
       }
-      log_info(fmt::format("[tab:conventions] {} on {}: {} ({} of {})", c.key, column.name, c.method, i + 1, conventions.size()));
+      log_info(fmt::format("[tab:conventions] {} on {}: {} ({} of {})", c.key, column.name, c.method, i + 1,
+                           conventions.size()));
       const RetrievalScores used = run_retrieval(context.workspace, *column.manifest, c.used, fair).scores;
       const RetrievalScores alternative =
           run_retrieval(context.workspace, *column.manifest, c.alternative, c.alternative_protocol).scores;
@@ -75,7 +79,8 @@ ExperimentOutput run_tab_conventions(ExperimentContext& context) {
       record_value(output, published, column, c.key,
                    {{"method", c.method},
                     {"used", {{"map", used.map}, {"top1", used.top1}, {"setting", c.used_text}}},
-                    {"alternative", {{"map", alternative.map}, {"top1", alternative.top1}, {"setting", c.alternative_text}}},
+                    {"alternative",
+                     {{"map", alternative.map}, {"top1", alternative.top1}, {"setting", c.alternative_text}}},
                     {"delta_map", alternative.map - used.map}});
     }
   }

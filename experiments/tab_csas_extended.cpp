@@ -3,9 +3,9 @@
 // ground-truth nearest-neighbour accuracy of the mapped descriptors, averaged over pairs.
 // Rows whose descriptor is optional (lifted image features) print "not available: needs …" when
 // this build or machine cannot compute them.
+#include <fmt/format.h>
 #include <cmath>
 #include <string>
-#include <fmt/format.h>
 
 #include "common.h"
 #include "contract_common.h"
@@ -30,18 +30,20 @@ constexpr CsasMetric kMetrics[] = {{"direct_cosine", &CsasResult::direct_cosine}
                                    {"train_r2", &CsasResult::train_r2}};
 constexpr std::size_t kPrintedMetrics = 4;  // train_r2 is recorded only (overfitting check)
 
-
 }  // namespace
 
 ExperimentOutput run_tab_csas_extended(ExperimentContext& context) {
   const ConfigNode& config = context.config;
   auto columns = read_dataset_columns(context, config["datasets"]);
-  const std::vector<contract::ContractMethod> methods = contract::read_contract_methods(context, config["methods"]);
+  const std::vector<contract::ContractMethod> methods =
+      contract::read_contract_methods(context, config["methods"]);
   const int pair_count = static_cast<int>(config.get_int("pairs", 20));
   const CsasOptions options = read_csas_options(config["csas"]);
   ExperimentOutput output = open_table_run(context, columns);
   const nlohmann::json published = published_values(context);
-  context.record.set("csas", {{"lambda", options.lambda}, {"train_fraction", options.train_fraction}, {"seed", options.seed}});
+  context.record.set(
+      "csas",
+      {{"lambda", options.lambda}, {"train_fraction", options.train_fraction}, {"seed", options.seed}});
 
   Table table = paper_table(context);
   const bool dataset_column = columns.size() > 1;
@@ -83,7 +85,8 @@ ExperimentOutput run_tab_csas_extended(ExperimentContext& context) {
                        {{"available", false}, {"text", text}, {"reason", reason}});
         table.rows.push_back(std::move(row));
       };
-      const contract::RowDescriptors computed = contract::row_descriptors(context.workspace, column, method, shapes);
+      const contract::RowDescriptors computed =
+          contract::row_descriptors(context.workspace, column, method, shapes);
       if (!computed.available()) {
         unavailable_row(computed.unavailable_text, computed.reason);
         continue;
@@ -105,11 +108,13 @@ ExperimentOutput run_tab_csas_extended(ExperimentContext& context) {
         const double mean = mean_spread(values).mean;
         reproduced[kMetrics[m].key] = mean;
         reproduced[std::string(kMetrics[m].key) + "_std"] = mean_spread(values).std;
-        if (m < kPrintedMetrics) row.cells.push_back(number_or_na(std::isfinite(mean) ? std::optional<double>(mean) : std::nullopt));
+        if (m < kPrintedMetrics)
+          row.cells.push_back(number_or_na(std::isfinite(mean) ? std::optional<double>(mean) : std::nullopt));
       }
       int test_pairs = 0;
       for (const CsasResult& r : results) test_pairs += r.test_pairs;
-      reproduced["held_out_vertices_per_pair"] = static_cast<double>(test_pairs) / static_cast<double>(results.size());
+      reproduced["held_out_vertices_per_pair"] =
+          static_cast<double>(test_pairs) / static_cast<double>(results.size());
       record_value(output, published, column, method.name, reproduced);
       table.rows.push_back(std::move(row));
     }

@@ -10,7 +10,8 @@ ExperimentOutput run_tab_dgm_linear(ExperimentContext& context) {
   auto columns = read_dataset_columns(context, config["datasets"]);
   const auto variants = read_variants(context, config["variants"], {"variant"});
   for (std::size_t i = 0; i < variants.size(); ++i)
-    if (variants[i].spec.family != DescriptorFamily::dgm) config["variants"].at(i).fail("every variant must be a DGM descriptor");
+    if (variants[i].spec.family != DescriptorFamily::dgm)
+      config["variants"].at(i).fail("every variant must be a DGM descriptor");
   const auto aggregations = read_aggregations(config["aggregations"]);
   ExperimentOutput output = open_table_run(context, columns);
   context.record.set("aggregations", to_json(aggregations));
@@ -39,7 +40,8 @@ ExperimentOutput run_tab_dgm_linear(ExperimentContext& context) {
           row.cells.push_back(Cell::text("n/a"));
           continue;
         }
-        const RetrievalRun run = run_retrieval(context.workspace, *column.manifest, variant.spec, aggregation.protocol);
+        const RetrievalRun run =
+            run_retrieval(context.workspace, *column.manifest, variant.spec, aggregation.protocol);
         row.cells.push_back(Cell::number(run.scores.map));
         row.cells.push_back(Cell::number(run.scores.top1));
         reproduced[aggregation.name] = {{"map", run.scores.map}, {"top1", run.scores.top1}};

@@ -39,7 +39,8 @@ ExperimentOutput run_tab_efficiency(ExperimentContext& context) {
       const double mean =
           mean_extraction_seconds(context, *column.manifest, method.spec, timing, method.name, &provenance);
       row.cells.push_back(Cell::number(mean, timing.decimals));
-      record_value(output, published, column, method.name, {{"seconds_per_shape", mean}, {"shapes_timed", count}});
+      record_value(output, published, column, method.name,
+                   {{"seconds_per_shape", mean}, {"shapes_timed", count}});
     }
     table.rows.push_back(row);
   }

@@ -27,7 +27,8 @@ ExperimentOutput run_tab_extended_timing(ExperimentContext& context) {
     std::optional<double> dimension;
     for (const auto& column : columns)
       if (column.manifest && !dimension)
-        dimension = static_cast<double>(context.workspace.raw_local_descriptor(*column.manifest, 0, method.spec).cols());
+        dimension = static_cast<double>(
+            context.workspace.raw_local_descriptor(*column.manifest, 0, method.spec).cols());
     row.cells.push_back(number_or_na(dimension, 0));
     for (const auto& column : columns) {
       if (!column.manifest) {

@@ -22,10 +22,11 @@ ExperimentOutput run_method_grid(ExperimentContext& context) {
   Table table = paper_table(context);
   table.columns.push_back(Column{"method", {}, "l", false});
   for (const auto& column : columns)
-    table.columns.push_back(dataset_metric_column(column, {{"mAP", Direction::higher}, {"top-1", Direction::higher}}));
+    table.columns.push_back(
+        dataset_metric_column(column, {{"mAP", Direction::higher}, {"top-1", Direction::higher}}));
 
-  const ScoreGrid scores =
-      retrieval_grid(context, columns, methods, [&](std::size_t) -> const AggregationProtocol& { return protocol; }, output);
+  const ScoreGrid scores = retrieval_grid(
+      context, columns, methods, [&](std::size_t) -> const AggregationProtocol& { return protocol; }, output);
   std::vector<Row> rows(methods.size());
   for (std::size_t m = 0; m < methods.size(); ++m) {
     rows[m].cells.push_back(Cell::text(methods[m].name));

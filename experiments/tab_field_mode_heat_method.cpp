@@ -10,7 +10,8 @@ ExperimentOutput run_tab_field_mode_heat_method(ExperimentContext& context) {
   auto columns = read_dataset_columns(context, config["datasets"]);
   const auto variants = read_variants(context, config["variants"], {"field_mode"});
   for (const auto& variant : variants)
-    if (variant.spec.family != DescriptorFamily::dgm) config["variants"].fail("every variant must be a DGM descriptor");
+    if (variant.spec.family != DescriptorFamily::dgm)
+      config["variants"].fail("every variant must be a DGM descriptor");
   const auto aggregations = read_aggregations(config["aggregations"]);
   const TimingOptions timing = read_timing(config["timing"]);
   ExperimentOutput output = open_table_run(context, columns);
@@ -39,7 +40,8 @@ ExperimentOutput run_tab_field_mode_heat_method(ExperimentContext& context) {
         if (!column.manifest) {
           pad_with_not_available(row, table);
         } else {
-          const RetrievalRun run = run_retrieval(context.workspace, *column.manifest, variant.spec, aggregation.protocol);
+          const RetrievalRun run =
+              run_retrieval(context.workspace, *column.manifest, variant.spec, aggregation.protocol);
           row.cells.push_back(Cell::number(run.scores.map));
           row.cells.push_back(Cell::number(run.scores.top1));
           row.cells.push_back(Cell::number(*seconds, timing.decimals));

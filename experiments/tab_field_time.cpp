@@ -10,7 +10,8 @@ ExperimentOutput run_tab_field_time(ExperimentContext& context) {
   auto columns = read_dataset_columns(context, config["datasets"]);
   const auto variants = read_variants(context, config["variants"], {"field", "time_scales"});
   for (const auto& variant : variants)
-    if (variant.spec.family != DescriptorFamily::dgm) config["variants"].fail("every variant must be a DGM descriptor");
+    if (variant.spec.family != DescriptorFamily::dgm)
+      config["variants"].fail("every variant must be a DGM descriptor");
   const AggregationProtocol protocol = parse_aggregation(config["aggregation"]);
   ExperimentOutput output = open_table_run(context, columns);
   context.record.set("aggregation", to_json(protocol));
@@ -18,7 +19,8 @@ ExperimentOutput run_tab_field_time(ExperimentContext& context) {
 
   Table table = paper_table(context);
   table.columns = {Column{"dataset", {}, "l", false}, Column{"field", {}, "l", false},
-                   Column{"time scales", {}, "l", false}, Column{"", {{"mAP", Direction::higher}}, "c", true}};
+                   Column{"time scales", {}, "l", false},
+                   Column{"", {{"mAP", Direction::higher}}, "c", true}};
   for (const auto& column : columns) {
     for (const auto& variant : variants) {
       Row row;

@@ -17,7 +17,8 @@ constexpr const char* kNotAvailable = "not available:";
 
 // Mean fraction of vertices a pixel lands on, over a few shapes (normal lifts only): how much of
 // each lifted feature is rendered rather than filled in from neighbours.
-double mean_seen_fraction(ExperimentContext& context, const Manifest& dataset, const LiftOptions& options, int shapes) {
+double mean_seen_fraction(ExperimentContext& context, const Manifest& dataset, const LiftOptions& options,
+                          int shapes) {
   double total = 0;
   const auto indices = spread_indices(dataset.shapes.size(), shapes);
   for (std::size_t index : indices) {
@@ -36,7 +37,8 @@ ExperimentOutput run_tab_foundation_probe(ExperimentContext& context) {
   auto columns = read_dataset_columns(context, config["datasets"]);
   const auto methods = read_methods(context, config["methods"]);
   const AggregationProtocol protocol = parse_aggregation(config["aggregation"]);
-  if (protocol.kind != AggregationKind::pooling) config["aggregation"].fail("the probe pools lifted features: kind must be pooling");
+  if (protocol.kind != AggregationKind::pooling)
+    config["aggregation"].fail("the probe pools lifted features: kind must be pooling");
   const int coverage_shapes = static_cast<int>(config.get_int("coverage_shapes", 5));
   ExperimentOutput output = open_table_run(context, columns);
   context.record.set("methods", [&] {
@@ -75,10 +77,13 @@ ExperimentOutput run_tab_foundation_probe(ExperimentContext& context) {
         row.cells.push_back(Cell::text(std::to_string(run.codes.cols())));
         row.cells.push_back(Cell::number(run.scores.map));
         row.cells.push_back(Cell::number(run.scores.top1));
-        nlohmann::json reproduced = {{"map", run.scores.map}, {"top1", run.scores.top1},
-                                     {"dim", run.codes.cols()}, {"shapes", dataset.shapes.size()}};
+        nlohmann::json reproduced = {{"map", run.scores.map},
+                                     {"top1", run.scores.top1},
+                                     {"dim", run.codes.cols()},
+                                     {"shapes", dataset.shapes.size()}};
         if (method.spec.family == DescriptorFamily::lift && method.spec.lift.source == LiftSource::normals)
-          reproduced["seen_vertex_fraction"] = mean_seen_fraction(context, dataset, method.spec.lift.view, coverage_shapes);
+          reproduced["seen_vertex_fraction"] =
+              mean_seen_fraction(context, dataset, method.spec.lift.view, coverage_shapes);
         record_value(output, published, column, method.name, reproduced);
       } catch (const DatasetError& error) {
         const std::string message = error.what();
@@ -86,12 +91,14 @@ ExperimentOutput run_tab_foundation_probe(ExperimentContext& context) {
         row.cells.push_back(Cell::text("n/a"));
         row.cells.push_back(Cell::text(brief_reason(message)));
         row.cells.push_back(Cell::text("n/a"));
-        record_value(output, published, column, method.name, {{"status", brief_reason(message)}, {"detail", message}});
+        record_value(output, published, column, method.name,
+                     {{"status", brief_reason(message)}, {"detail", message}});
         table.notes.push_back(fmt::format("{} on {}: {}", method.name, column.name, message));
       }
       table.rows.push_back(std::move(row));
     }
-    if (several && c + 1 < columns.size()) table.midrule_after.push_back(static_cast<int>(table.rows.size()) - 1);
+    if (several && c + 1 < columns.size())
+      table.midrule_after.push_back(static_cast<int>(table.rows.size()) - 1);
   }
   output.table = std::move(table);
   return output;

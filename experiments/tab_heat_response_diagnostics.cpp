@@ -12,7 +12,8 @@ ExperimentOutput run_tab_heat_response_diagnostics(ExperimentContext& context) {
   auto columns = read_dataset_columns(context, config["datasets"]);
   const auto systems = read_methods(context, config["systems"]);
   for (const auto& system : systems)
-    if (system.spec.family != DescriptorFamily::dgm) config["systems"].fail("every entry must be a DGM descriptor");
+    if (system.spec.family != DescriptorFamily::dgm)
+      config["systems"].fail("every entry must be a DGM descriptor");
   config.allow({"caption", "published"});
   config.reject_unknown();
   open_datasets(context, columns);
@@ -22,10 +23,10 @@ ExperimentOutput run_tab_heat_response_diagnostics(ExperimentContext& context) {
   const nlohmann::json published = published_values(context);
 
   Table table = paper_table(context);
-  table.columns = {Column{"dataset", {}, "l", false},         Column{"system", {}, "l", false},
-                   Column{"steps", {}, "c", false},           Column{"mean neg. frac.", {}, "c", false},
-                   Column{"max neg. frac.", {}, "c", false},  Column{"min response", {}, "c", false},
-                   Column{"max response", {}, "c", false},    Column{"min $|1/t-\\lambda|$", {}, "c", false}};
+  table.columns = {Column{"dataset", {}, "l", false},        Column{"system", {}, "l", false},
+                   Column{"steps", {}, "c", false},          Column{"mean neg. frac.", {}, "c", false},
+                   Column{"max neg. frac.", {}, "c", false}, Column{"min response", {}, "c", false},
+                   Column{"max response", {}, "c", false},   Column{"min $|1/t-\\lambda|$", {}, "c", false}};
   for (const auto& column : columns) {
     for (const auto& system : systems) {
       Row row;
@@ -53,7 +54,8 @@ ExperimentOutput run_tab_heat_response_diagnostics(ExperimentContext& context) {
       const double mean_fraction = sum_fraction / static_cast<double>(dataset.shapes.size());
       const nlohmann::json resonance = heat_resonance_report(context.workspace, dataset, system.spec);
       double min_distance = std::numeric_limits<double>::infinity();
-      for (const auto& scale : resonance.at("scales")) min_distance = std::min(min_distance, scale.at("min_distance").get<double>());
+      for (const auto& scale : resonance.at("scales"))
+        min_distance = std::min(min_distance, scale.at("min_distance").get<double>());
       row.cells.push_back(Cell::number(mean_fraction));
       row.cells.push_back(Cell::number(max_fraction));
       CellValue lo, hi;
@@ -65,9 +67,12 @@ ExperimentOutput run_tab_heat_response_diagnostics(ExperimentContext& context) {
       row.cells.push_back(Cell{{hi}});
       row.cells.push_back(Cell::number(min_distance, 3));
       record_value(output, published, column, system.name,
-                   {{"mean_negative_fraction", mean_fraction}, {"max_negative_fraction", max_fraction},
-                    {"min_response", min_response}, {"max_response", max_response},
-                    {"min_inverse_t_eigenvalue_distance", min_distance}, {"resonance", resonance}});
+                   {{"mean_negative_fraction", mean_fraction},
+                    {"max_negative_fraction", max_fraction},
+                    {"min_response", min_response},
+                    {"max_response", max_response},
+                    {"min_inverse_t_eigenvalue_distance", min_distance},
+                    {"resonance", resonance}});
       table.rows.push_back(row);
     }
   }

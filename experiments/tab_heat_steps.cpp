@@ -15,7 +15,8 @@ ExperimentOutput run_tab_heat_steps(ExperimentContext& context) {
       config["variants"].at(i).fail("every variant must be an implicit-heat DGM descriptor");
     // The printed label must be the computed one, so the table cannot disagree with its descriptor.
     if (variants[i].labels[0] != std::to_string(spec.dgm.heat.steps))
-      config["variants"].at(i).fail("steps label " + variants[i].labels[0] + " differs from the descriptor's heat.steps " +
+      config["variants"].at(i).fail("steps label " + variants[i].labels[0] +
+                                    " differs from the descriptor's heat.steps " +
                                     std::to_string(spec.dgm.heat.steps));
   }
   const auto aggregations = read_aggregations(config["aggregations"]);
@@ -38,7 +39,8 @@ ExperimentOutput run_tab_heat_steps(ExperimentContext& context) {
       for (std::size_t v = 0; v < variants.size(); ++v)
         seconds[v] = mean_extraction_seconds(context, *column.manifest, variants[v].spec, timing,
                                              "DGM steps " + variants[v].key, &provenance);
-    if (column.manifest) record_heat_resonance(context, column, [&] {
+    if (column.manifest)
+      record_heat_resonance(context, column, [&] {
         std::vector<NamedMethod> methods;
         for (const auto& v : variants) methods.push_back({"steps " + v.key, v.spec});
         return methods;
@@ -47,7 +49,8 @@ ExperimentOutput run_tab_heat_steps(ExperimentContext& context) {
       for (std::size_t v = 0; v < variants.size(); ++v) {
         Row row;
         row.rank_group = column.name + "/" + aggregation.name;
-        row.cells = {Cell::text(column.name), Cell::text(aggregation.name), Cell::text(variants[v].labels[0])};
+        row.cells = {Cell::text(column.name), Cell::text(aggregation.name),
+                     Cell::text(variants[v].labels[0])};
         if (!column.manifest) {
           pad_with_not_available(row, table);
         } else {
@@ -56,8 +59,9 @@ ExperimentOutput run_tab_heat_steps(ExperimentContext& context) {
           row.cells.push_back(Cell::number(run.scores.map));
           row.cells.push_back(Cell::number(run.scores.top1));
           row.cells.push_back(Cell::number(*seconds[v], timing.decimals));
-          record_value(output, published, column, aggregation.name + " / " + variants[v].key,
-                       {{"map", run.scores.map}, {"top1", run.scores.top1}, {"seconds_per_shape", *seconds[v]}});
+          record_value(
+              output, published, column, aggregation.name + " / " + variants[v].key,
+              {{"map", run.scores.map}, {"top1", run.scores.top1}, {"seconds_per_shape", *seconds[v]}});
         }
         table.rows.push_back(std::move(row));
       }

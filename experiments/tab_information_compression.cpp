@@ -24,7 +24,8 @@ namespace {
 double pca_variance_fraction(const Mat& X, int components) {
   const Mat centered = X.rowwise() - X.colwise().mean();
   const Mat covariance = centered.transpose() * centered / static_cast<double>(X.rows());
-  const Vec eigenvalues = Eigen::SelfAdjointEigenSolver<Mat>(covariance, Eigen::EigenvaluesOnly).eigenvalues();
+  const Vec eigenvalues =
+      Eigen::SelfAdjointEigenSolver<Mat>(covariance, Eigen::EigenvaluesOnly).eigenvalues();
   const double total = eigenvalues.sum();
   double top = 0;
   for (int i = 0; i < std::min<int>(components, static_cast<int>(eigenvalues.size())); ++i)
@@ -51,17 +52,20 @@ ExperimentOutput run_tab_information_compression(ExperimentContext& context) {
   const double lambda = config.get_double("ridge_lambda", 1e-3);
   const double temperature = config.get_double("temperature", 0.01);
   const bool normalized = config.get_choice("entropy", {"normalized", "nats"}, "normalized") == "normalized";
-  if (vertices < 2 || shapes < 1 || !(train_fraction > 0 && train_fraction < 1) || !(lambda > 0) || !(temperature > 0))
+  if (vertices < 2 || shapes < 1 || !(train_fraction > 0 && train_fraction < 1) || !(lambda > 0) ||
+      !(temperature > 0))
     config.fail("sampling/ridge/temperature values out of range");
   ExperimentOutput output = open_table_run(context, columns);
   const nlohmann::json published = published_values(context);
   const std::size_t scales = spec.dgm.heat.scales.size();
 
   Table table = paper_table(context);
-  table.columns = {Column{"dataset", {}, "l", false}, Column{"scale", {}, "c", false},
+  table.columns = {Column{"dataset", {}, "l", false},
+                   Column{"scale", {}, "c", false},
                    Column{"", {{"PCA-6 var.", Direction::higher}}, "c", false},
                    Column{"", {{"moment $R^2$", Direction::higher}}, "c", false},
-                   Column{"soft entropy", {}, "c", false}, Column{"top1--top2 margin", {}, "c", false}};
+                   Column{"soft entropy", {}, "c", false},
+                   Column{"top1--top2 margin", {}, "c", false}};
   for (const auto& column : columns) {
     if (!column.manifest) {
       for (std::size_t j = 0; j < scales; ++j) {
@@ -142,9 +146,11 @@ ExperimentOutput run_tab_information_compression(ExperimentContext& context) {
       // Held-out rows: a seeded shuffle of all sampled rows; standardisation fitted on the training rows.
       Rng rng = Rng(seed).split(1000 + j);
       const std::vector<int> order = random_permutation(static_cast<int>(responses.rows()), rng);
-      const auto train_rows = static_cast<Eigen::Index>(train_fraction * static_cast<double>(responses.rows()));
+      const auto train_rows =
+          static_cast<Eigen::Index>(train_fraction * static_cast<double>(responses.rows()));
       Mat x_train(train_rows, features.cols()), y_train(train_rows, responses.cols());
-      Mat x_test(responses.rows() - train_rows, features.cols()), y_test(responses.rows() - train_rows, responses.cols());
+      Mat x_test(responses.rows() - train_rows, features.cols()),
+          y_test(responses.rows() - train_rows, responses.cols());
       for (Eigen::Index r = 0; r < responses.rows(); ++r) {
         const int source = order[static_cast<std::size_t>(r)];
         if (r < train_rows) {
@@ -160,12 +166,17 @@ ExperimentOutput run_tab_information_compression(ExperimentContext& context) {
       const double r2 = r_squared(standardize(sy, y_test), predict(model, standardize(sx, x_test)));
       const double pca = pca_variance_fraction(responses, components);
       Row row;
-      row.cells = {Cell::text(column.name), Cell::number(spec.dgm.heat.scales[j], 2), Cell::number(pca),
-                   Cell::number(r2), Cell::number(entropy[j]), Cell::number(margin[j])};
+      row.cells = {Cell::text(column.name),  Cell::number(spec.dgm.heat.scales[j], 2),
+                   Cell::number(pca),        Cell::number(r2),
+                   Cell::number(entropy[j]), Cell::number(margin[j])};
       table.rows.push_back(std::move(row));
       record_value(output, published, column, fmt::format("t={:g}", spec.dgm.heat.scales[j]),
-                   {{"pca_variance", pca}, {"moment_r2", r2}, {"soft_entropy", entropy[j]}, {"margin", margin[j]},
-                    {"sampled_rows", responses.rows()}, {"shapes", indices.size()}});
+                   {{"pca_variance", pca},
+                    {"moment_r2", r2},
+                    {"soft_entropy", entropy[j]},
+                    {"margin", margin[j]},
+                    {"sampled_rows", responses.rows()},
+                    {"shapes", indices.size()}});
     }
   }
   output.table = std::move(table);

@@ -52,7 +52,9 @@ ExperimentOutput run_tab_moment_tensor(ExperimentContext& context) {
       delta_cell.parts[0].show_sign = true;
       row.cells.push_back(delta_cell);
       record_value(output, published, column, variant.key,
-                   {{"vlad_map", vlad_map}, {"pooled_map", pooled_map}, {"pooled_map_with_tensor", tensor_map},
+                   {{"vlad_map", vlad_map},
+                    {"pooled_map", pooled_map},
+                    {"pooled_map_with_tensor", tensor_map},
                     {"tensor_delta", delta}});
       table.rows.push_back(std::move(row));
     }

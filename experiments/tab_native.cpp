@@ -12,12 +12,14 @@ ExperimentOutput run_tab_native(ExperimentContext& context) {
   const auto methods = read_methods(context, config["methods"], {"aggregation"});
   std::map<std::string, AggregationProtocol> aggregations;
   const ConfigNode aggregation_node = config["aggregations"];
-  for (const std::string& key : aggregation_node.keys()) aggregations[key] = parse_aggregation(aggregation_node[key]);
+  for (const std::string& key : aggregation_node.keys())
+    aggregations[key] = parse_aggregation(aggregation_node[key]);
   std::vector<std::string> method_aggregation;
   for (std::size_t i = 0; i < methods.size(); ++i) {
     const ConfigNode item = config["methods"].at(i);
     const std::string name = item["aggregation"].as_string();
-    if (!aggregations.count(name)) item.fail("aggregation '" + name + "' is not defined under 'aggregations'");
+    if (!aggregations.count(name))
+      item.fail("aggregation '" + name + "' is not defined under 'aggregations'");
     method_aggregation.push_back(name);
   }
   ExperimentOutput output = open_table_run(context, columns);
@@ -29,10 +31,12 @@ ExperimentOutput run_tab_native(ExperimentContext& context) {
   table.label = "tab:native";
   table.caption = config["caption"].as_string();
   table.columns.push_back(Column{"method", {}, "l", false});
-  for (const auto& column : columns) table.columns.push_back(dataset_metric_column(column, {{"mAP", Direction::higher}}));
+  for (const auto& column : columns)
+    table.columns.push_back(dataset_metric_column(column, {{"mAP", Direction::higher}}));
   const ScoreGrid scores = retrieval_grid(
       context, columns, methods,
-      [&](std::size_t m) -> const AggregationProtocol& { return aggregations.at(method_aggregation[m]); }, output);
+      [&](std::size_t m) -> const AggregationProtocol& { return aggregations.at(method_aggregation[m]); },
+      output);
   std::vector<Row> rows(methods.size());
   for (std::size_t m = 0; m < methods.size(); ++m) {
     rows[m].cells.push_back(Cell::text(methods[m].name));

@@ -45,10 +45,13 @@ Observation approximations(const ConfigNode& node, const RecordView& retrieval, 
         best_reference = m->map, best_reference_name = name;
     if (best_approx < 0 || best_reference < 0) continue;
     all_below = all_below && best_approx < best_reference;
-    o.numbers[role] = {{"best_approximation", best_approx_name}, {"best_approximation_map", best_approx},
-                       {"best_reference", best_reference_name}, {"best_reference_map", best_reference}};
-    parts.push_back(fmt::format("{}: best approximation {} {} vs {} {}", role, best_approx_name, format_number(best_approx),
-                                best_reference_name, format_number(best_reference)));
+    o.numbers[role] = {{"best_approximation", best_approx_name},
+                       {"best_approximation_map", best_approx},
+                       {"best_reference", best_reference_name},
+                       {"best_reference_map", best_reference}};
+    parts.push_back(fmt::format("{}: best approximation {} {} vs {} {}", role, best_approx_name,
+                                format_number(best_approx), best_reference_name,
+                                format_number(best_reference)));
   }
   // Timing: the fastest approximation against exact HKS, on the first dataset with both.
   std::string timing_text;
@@ -74,9 +77,9 @@ Observation approximations(const ConfigNode& node, const RecordView& retrieval, 
     o.text = "not available: the source tables produced no values";
     return o;
   }
-  o.text = (timing_text.empty() ? std::string() : timing_text + "; ") + "matched-retrieval mAP " +
-           join(parts) +
-           (all_below ? " -- below the references on every dataset." : " -- not below the references everywhere.");
+  o.text =
+      (timing_text.empty() ? std::string() : timing_text + "; ") + "matched-retrieval mAP " + join(parts) +
+      (all_below ? " -- below the references on every dataset." : " -- not below the references everywhere.");
   o.agrees = all_below && any_faster;  // paper: faster, but far below WKS and GMSD-HKS
   return o;
 }
@@ -85,7 +88,8 @@ Observation approximations(const ConfigNode& node, const RecordView& retrieval, 
 Observation multistep(const ConfigNode& node, const RecordView& values,
                       const std::vector<std::string>& roles) {
   const std::string aggregation = node["aggregation"].as_string();
-  // The paper's claim is two claims, each on its own dataset: one step best on one, non-monotonic on the other.
+  // The paper's claim is two claims, each on its own dataset: one step best on one, non-monotonic on the
+  // other.
   const std::string one_step_best_on = node["one_step_best_on"].as_string();
   const std::string nonmonotonic_on = node["nonmonotonic_on"].as_string();
   Observation o;
@@ -99,8 +103,10 @@ Observation multistep(const ConfigNode& node, const RecordView& values,
       if (auto m = values.retrieval(role, row)) curve.emplace_back(row.substr(prefix.size()), m->map);
     }
     if (curve.size() < 2) continue;
-    std::sort(curve.begin(), curve.end(), [](const auto& a, const auto& b) { return std::stod(a.first) < std::stod(b.first); });
-    const auto best = std::max_element(curve.begin(), curve.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
+    std::sort(curve.begin(), curve.end(),
+              [](const auto& a, const auto& b) { return std::stod(a.first) < std::stod(b.first); });
+    const auto best = std::max_element(curve.begin(), curve.end(),
+                                       [](const auto& a, const auto& b) { return a.second < b.second; });
     bool increasing = true, decreasing = true;
     for (std::size_t i = 1; i < curve.size(); ++i) {
       increasing = increasing && curve[i].second >= curve[i - 1].second;
@@ -111,10 +117,15 @@ Observation multistep(const ConfigNode& node, const RecordView& values,
     if (role == nonmonotonic_on) nonmonotonic = this_nonmonotonic;
     std::string series;
     for (std::size_t i = 0; i < curve.size(); ++i)
-      series += fmt::format("{}{} step{} {}", i ? ", " : "", curve[i].first, curve[i].first == "1" ? "" : "s", format_number(curve[i].second));
-    parts.push_back(fmt::format("{}: {} (best at {} step{}{})", role, series, best->first, best->first == "1" ? "" : "s",
-                                this_nonmonotonic ? ", non-monotonic" : increasing ? ", increasing" : ", decreasing"));
-    o.numbers[role] = {{"best_steps", best->first}, {"best_map", best->second}, {"monotonic", !this_nonmonotonic}};
+      series += fmt::format("{}{} step{} {}", i ? ", " : "", curve[i].first, curve[i].first == "1" ? "" : "s",
+                            format_number(curve[i].second));
+    parts.push_back(fmt::format("{}: {} (best at {} step{}{})", role, series, best->first,
+                                best->first == "1" ? "" : "s",
+                                this_nonmonotonic ? ", non-monotonic"
+                                : increasing      ? ", increasing"
+                                                  : ", decreasing"));
+    o.numbers[role] = {
+        {"best_steps", best->first}, {"best_map", best->second}, {"monotonic", !this_nonmonotonic}};
   }
   if (parts.empty()) {
     o.text = "not available: tab:heat-steps produced no values";
@@ -144,9 +155,12 @@ Observation linear_whitening(const ConfigNode& node, const RecordView& values,
       const double with_linear = linear_cell->map, with_nonlinear = nonlinear_cell->map;
       const bool helps = with_linear > with_nonlinear;
       std::string lowered = aggregation;
-      std::transform(lowered.begin(), lowered.end(), lowered.begin(), [](unsigned char c) { return std::tolower(c); });
-      if (lowered == "vlad") vlad_helps = vlad_helps && helps;
-      else pooled_helps = pooled_helps || helps;
+      std::transform(lowered.begin(), lowered.end(), lowered.begin(),
+                     [](unsigned char c) { return std::tolower(c); });
+      if (lowered == "vlad")
+        vlad_helps = vlad_helps && helps;
+      else
+        pooled_helps = pooled_helps || helps;
       ++compared;
       parts.push_back(fmt::format("{} {}: {} {} vs {} {} ({})", role, aggregation, linear,
                                   format_number(with_linear), nonlinear, format_number(with_nonlinear),

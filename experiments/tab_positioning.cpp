@@ -34,8 +34,8 @@ ExperimentOutput run_tab_positioning(ExperimentContext& context) {
     std::string eig = family["eig"].as_string();
     std::string seed = family["seed"].as_string();
     const std::vector<std::string> methods = family["methods"].as_strings();
-    nlohmann::json entry = {{"signal", family["signal"].as_string()}, {"role", family["role"].as_string()},
-                            {"methods", methods}};
+    nlohmann::json entry = {
+        {"signal", family["signal"].as_string()}, {"role", family["role"].as_string()}, {"methods", methods}};
     if (methods.empty()) {
       entry["derived"] = false;  // not implemented here: the paper's words
     } else {
@@ -46,8 +46,9 @@ ExperimentOutput run_tab_positioning(ExperimentContext& context) {
       for (const std::string& method : methods) {
         const DescriptorSpec spec = named_descriptor(context, method);
         if (spec.needs_spectrum() != needs_eigen || conditioned_on_seeds(spec) != seeded)
-          family["methods"].fail(fmt::format("{} and {} differ in eigendecomposition or seeding; split the family",
-                                             methods.front(), method));
+          family["methods"].fail(
+              fmt::format("{} and {} differ in eigendecomposition or seeding; split the family",
+                          methods.front(), method));
       }
       if (eig != yes_no(needs_eigen))
         family["eig"].fail(fmt::format("says '{}' but {} {} an eigendecomposition", eig, methods.front(),
@@ -62,7 +63,8 @@ ExperimentOutput run_tab_positioning(ExperimentContext& context) {
     entry["seed"] = seed;
     output.values["families"][name] = entry;
     Row row;
-    for (const std::string& text : {name, family["signal"].as_string(), eig, seed, family["role"].as_string()})
+    for (const std::string& text :
+         {name, family["signal"].as_string(), eig, seed, family["role"].as_string()})
       row.cells.push_back(Cell::text(text));
     table.rows.push_back(std::move(row));
   }

@@ -29,7 +29,8 @@ ValueRef read_ref(const ConfigNode& node) {
 struct Factor {
   std::string name;
   std::string kind;  // difference | best_minus | value | negated
-  std::vector<ValueRef> terms;  // difference: [a, b]; best_minus: [baseline, candidates...]; value/negated: [v]
+  std::vector<ValueRef>
+      terms;  // difference: [a, b]; best_minus: [baseline, candidates...]; value/negated: [v]
   std::vector<std::string> roles;  // empty = every dataset
   bool signed_effect = true;
 };
@@ -74,8 +75,8 @@ ExperimentOutput run_tab_protocol_cascade(ExperimentContext& context) {
     if (!values.contains(role) || !values[role].contains(ref.row)) return std::nullopt;
     const nlohmann::json& reproduced = values[role][ref.row]["reproduced"];
     if (!reproduced.contains(ref.key))
-      throw ConfigError(context.config_path.string(), ref.table + " row '" + ref.row + "' has no value '" +
-                        ref.key + "'");
+      throw ConfigError(context.config_path.string(),
+                        ref.table + " row '" + ref.row + "' has no value '" + ref.key + "'");
     return reproduced[ref.key].get<double>();
   };
 
@@ -84,7 +85,8 @@ ExperimentOutput run_tab_protocol_cascade(ExperimentContext& context) {
                    Column{"mAP effect", {}, "c", false}};
   for (const auto& column : columns) {
     for (const auto& factor : factors) {
-      if (!factor.roles.empty() && std::find(factor.roles.begin(), factor.roles.end(), column.role) == factor.roles.end())
+      if (!factor.roles.empty() &&
+          std::find(factor.roles.begin(), factor.roles.end(), column.role) == factor.roles.end())
         continue;
       Row row;
       row.cells = {Cell::text(column.name), Cell::text(factor.name)};
@@ -92,11 +94,15 @@ ExperimentOutput run_tab_protocol_cascade(ExperimentContext& context) {
       if (column.manifest) {
         std::vector<std::optional<double>> terms;
         for (const auto& ref : factor.terms) terms.push_back(lookup(ref, column.role));
-        const bool complete = std::all_of(terms.begin(), terms.end(), [](const auto& t) { return t.has_value(); });
+        const bool complete =
+            std::all_of(terms.begin(), terms.end(), [](const auto& t) { return t.has_value(); });
         if (complete) {
-          if (factor.kind == "difference") effect = *terms[0] - *terms[1];
-          else if (factor.kind == "value") effect = *terms[0];
-          else if (factor.kind == "negated") effect = -*terms[0];
+          if (factor.kind == "difference")
+            effect = *terms[0] - *terms[1];
+          else if (factor.kind == "value")
+            effect = *terms[0];
+          else if (factor.kind == "negated")
+            effect = -*terms[0];
           else {
             double best = -std::numeric_limits<double>::infinity();
             for (std::size_t t = 1; t < terms.size(); ++t) best = std::max(best, *terms[t]);
@@ -115,7 +121,8 @@ ExperimentOutput run_tab_protocol_cascade(ExperimentContext& context) {
         if (factor.signed_effect && printed != 0.0) value.color = printed > 0 ? positive : negative;
         row.cells.push_back(Cell{{value}});
         nlohmann::json sources = nlohmann::json::array();
-        for (const auto& ref : factor.terms) sources.push_back({{"table", ref.table}, {"row", ref.row}, {"value", ref.key}});
+        for (const auto& ref : factor.terms)
+          sources.push_back({{"table", ref.table}, {"row", ref.row}, {"value", ref.key}});
         record_value(output, published, column, factor.name, {{"effect", *effect}, {"from", sources}});
       }
       table.rows.push_back(std::move(row));

@@ -27,10 +27,12 @@ ExperimentOutput run_tab_pyfm_bandwidth(ExperimentContext& context) {
   const CsasOptions csas_options = read_csas_options(config["csas"]);
   for (int k : bases)
     if (k < 2 || required_eigenpairs(protocol, k) > protocol.spectrum.count)
-      config["bases"].fail(fmt::format("k = {} needs 2 ≤ k and k + zoomout growth ≤ matching.spectrum.count = {}", k,
-                                       protocol.spectrum.count));
+      config["bases"].fail(
+          fmt::format("k = {} needs 2 ≤ k and k + zoomout growth ≤ matching.spectrum.count = {}", k,
+                      protocol.spectrum.count));
   ExperimentOutput output = open_table_run(context, columns);
-  output.header_lines.push_back("matching protocol (fit.k replaced by each row's k): " + to_json(protocol).dump());
+  output.header_lines.push_back("matching protocol (fit.k replaced by each row's k): " +
+                                to_json(protocol).dump());
   const nlohmann::json published = published_values(context);
 
   Table table = paper_table(context);
@@ -73,8 +75,9 @@ ExperimentOutput run_tab_pyfm_bandwidth(ExperimentContext& context) {
     // The unprojected baseline the caption quotes (0.782 / 0.450 on FAUST-Reg).
     record_value(output, published, column, "unprojected",
                  {{"nn_error", mean_spread(nn_error).mean}, {"nn_hit", mean_spread(nn_hit).mean}});
-    table.notes.push_back(fmt::format("{}: unprojected DGM NN {:.3f} err / {:.3f} hit@10% over {} pairs", column.name,
-                                      mean_spread(nn_error).mean, mean_spread(nn_hit).mean, pairs.size()));
+    table.notes.push_back(fmt::format("{}: unprojected DGM NN {:.3f} err / {:.3f} hit@10% over {} pairs",
+                                      column.name, mean_spread(nn_error).mean, mean_spread(nn_hit).mean,
+                                      pairs.size()));
     for (int k : bases) {
       std::vector<double> spec_error(pairs.size()), spec_hit(pairs.size()), spec_csas(pairs.size()),
           fm_error(pairs.size()), fm_hit(pairs.size()), seconds(pairs.size());
@@ -82,8 +85,10 @@ ExperimentOutput run_tab_pyfm_bandwidth(ExperimentContext& context) {
                             pairs.size(), protocol);
       parallel_for(pairs.size(), [&](std::size_t i) {
         const PairData& pair = data[i];
-        const Mat low_s = spectral_lowpass(*pair.source_spectrum, pair.source->mass(protocol.mass), source_desc[i], k);
-        const Mat low_t = spectral_lowpass(*pair.target_spectrum, pair.target->mass(protocol.mass), target_desc[i], k);
+        const Mat low_s =
+            spectral_lowpass(*pair.source_spectrum, pair.source->mass(protocol.mass), source_desc[i], k);
+        const Mat low_t =
+            spectral_lowpass(*pair.target_spectrum, pair.target->mass(protocol.mass), target_desc[i], k);
         const MapQuality spectral = evaluate_nn_map(pair, low_s, low_t);
         spec_error[i] = spectral.error;
         spec_hit[i] = spectral.hit;
@@ -103,14 +108,24 @@ ExperimentOutput run_tab_pyfm_bandwidth(ExperimentContext& context) {
                        d = mean_spread(fm_error), e = mean_spread(fm_hit);
       Row row;
       row.rank_group = column.role;
-      row.cells = {Cell::text(prefix + std::to_string(k)), Cell::number(a.mean), Cell::number(b.mean),
-                   Cell::number(c.mean), Cell::number(d.mean), Cell::number(e.mean)};
+      row.cells = {Cell::text(prefix + std::to_string(k)),
+                   Cell::number(a.mean),
+                   Cell::number(b.mean),
+                   Cell::number(c.mean),
+                   Cell::number(d.mean),
+                   Cell::number(e.mean)};
       table.rows.push_back(std::move(row));
       record_value(output, published, column, fmt::format("k{}", k),
-                   {{"spec_nn_error", a.mean}, {"spec_nn_hit", b.mean}, {"spec_csas", c.mean}, {"pyfm_error", d.mean},
+                   {{"spec_nn_error", a.mean},
+                    {"spec_nn_hit", b.mean},
+                    {"spec_csas", c.mean},
+                    {"pyfm_error", d.mean},
                     {"pyfm_hit", e.mean},
                     {"spread",
-                     {{"spec_nn_error", a.std}, {"spec_nn_hit", b.std}, {"spec_csas", c.std}, {"pyfm_error", d.std},
+                     {{"spec_nn_error", a.std},
+                      {"spec_nn_hit", b.std},
+                      {"spec_csas", c.std},
+                      {"pyfm_error", d.std},
                       {"pyfm_hit", e.std}}},
                     {"pairs", pairs.size()},
                     {"zoomout_final_k", required_eigenpairs(protocol, k)},

@@ -44,8 +44,8 @@ ExperimentOutput run_tab_pyfm_correspondence(ExperimentContext& context) {
     for (const PairData& pair : data) evaluated.push_back(mapped_fraction(pair.truth.target_to_source));
     report_ground_truth(context, table, dataset, evaluated);
     for (const NamedMethod& method : methods) {
-      std::vector<double> nn_error(pairs.size()), nn_hit(pairs.size()), fm_error(pairs.size()), fm_hit(pairs.size()),
-          seconds(pairs.size()), iterations(pairs.size());
+      std::vector<double> nn_error(pairs.size()), nn_hit(pairs.size()), fm_error(pairs.size()),
+          fm_hit(pairs.size()), seconds(pairs.size()), iterations(pairs.size());
       PyfmProgress progress("functional maps " + method.name + " " + dataset.name, pairs.size(), protocol);
       parallel_for(pairs.size(), [&](std::size_t i) {
         const Mat source = matching_descriptor(context.workspace, dataset, pairs[i].source, method.spec);
@@ -62,21 +62,26 @@ ExperimentOutput run_tab_pyfm_correspondence(ExperimentContext& context) {
         iterations[i] = fm.fit.iterations;
         progress.fit_done();
       });
-      const MeanSpread a = mean_spread(nn_error), b = mean_spread(nn_hit), c = mean_spread(fm_error), d = mean_spread(fm_hit);
+      const MeanSpread a = mean_spread(nn_error), b = mean_spread(nn_hit), c = mean_spread(fm_error),
+                       d = mean_spread(fm_hit);
       Row row;
       row.rank_group = column.role;
-      row.cells = {Cell::text(prefix + method.name), Cell::number(a.mean), Cell::number(b.mean), Cell::number(c.mean),
-                   Cell::number(d.mean)};
+      row.cells = {Cell::text(prefix + method.name), Cell::number(a.mean), Cell::number(b.mean),
+                   Cell::number(c.mean), Cell::number(d.mean)};
       table.rows.push_back(std::move(row));
-      record_value(output, published, column, method.name,
-                   {{"nn_error", a.mean}, {"nn_hit", b.mean}, {"pyfm_error", c.mean}, {"pyfm_hit", d.mean},
-                    {"spread", {{"nn_error", a.std}, {"nn_hit", b.std}, {"pyfm_error", c.std}, {"pyfm_hit", d.std}}},
-                    {"pairs", pairs.size()},
-                    {"fit_iterations_mean", mean_spread(iterations).mean},
-                    {"fit_zoomout_seconds_mean", mean_spread(seconds).mean}});
+      record_value(
+          output, published, column, method.name,
+          {{"nn_error", a.mean},
+           {"nn_hit", b.mean},
+           {"pyfm_error", c.mean},
+           {"pyfm_hit", d.mean},
+           {"spread", {{"nn_error", a.std}, {"nn_hit", b.std}, {"pyfm_error", c.std}, {"pyfm_hit", d.std}}},
+           {"pairs", pairs.size()},
+           {"fit_iterations_mean", mean_spread(iterations).mean},
+           {"fit_zoomout_seconds_mean", mean_spread(seconds).mean}});
     }
-    table.notes.push_back(fmt::format("{}: {} same-subject pairs; pyFM = fit at k = {} + ZoomOut {} -> {}", column.name,
-                                      pairs.size(), protocol.fit.k_source, protocol.fit.k_source,
+    table.notes.push_back(fmt::format("{}: {} same-subject pairs; pyFM = fit at k = {} + ZoomOut {} -> {}",
+                                      column.name, pairs.size(), protocol.fit.k_source, protocol.fit.k_source,
                                       required_eigenpairs(protocol, protocol.fit.k_source)));
   }
   output.table = std::move(table);

@@ -3,5 +3,7 @@
 #include "experiments.h"
 
 namespace pr::experiments {
-ExperimentOutput run_tab_robustness_fixed(ExperimentContext& context) { return run_robustness_table(context, false); }
+ExperimentOutput run_tab_robustness_fixed(ExperimentContext& context) {
+  return run_robustness_table(context, false);
+}
 }  // namespace pr::experiments

@@ -16,7 +16,8 @@ ExperimentOutput run_robustness_table(ExperimentContext& context, bool severity_
   auto perturbations = read_perturbations(config["perturbations"], seed);
   const RobustnessRetrieval retrieval = robustness_retrieval_from_config(config);
   // Open conventions of the perturbation path (common.h PerturbedNormalization; defaults = as stated).
-  const bool rescale = config.get_choice("perturbed_scale", {"unit_area", "none"}, "unit_area") == "unit_area";
+  const bool rescale =
+      config.get_choice("perturbed_scale", {"unit_area", "none"}, "unit_area") == "unit_area";
   for (Perturbation& p : perturbations) p.rescale_to_unit_area = rescale;
   const PerturbedNormalization perturbed_normalization = perturbed_normalization_from_config(config);
   const bool mark_best = config.get_bool("mark_best", true);
@@ -27,8 +28,9 @@ ExperimentOutput run_robustness_table(ExperimentContext& context, bool severity_
   ExperimentOutput output;
   describe_datasets(context, columns, output);
   context.record.set("aggregation", to_json(protocol));
-  context.record.set("retrieval", retrieval == RobustnessRetrieval::perturbed_set ? "perturbed_set"
-                                                                                   : "perturbed_queries_clean_gallery");
+  context.record.set("retrieval", retrieval == RobustnessRetrieval::perturbed_set
+                                      ? "perturbed_set"
+                                      : "perturbed_queries_clean_gallery");
   context.record.set("severity_meanings", [&] {
     nlohmann::json j = nlohmann::json::object();
     for (const auto& p : perturbations) j[to_string(p.kind)] = severity_meaning(p.kind);
@@ -47,20 +49,23 @@ ExperimentOutput run_robustness_table(ExperimentContext& context, bool severity_
       Row row;
       row.cells = {Cell::text(column.name), Cell::text(to_string(perturbation.kind))};
       if (severity_column) row.cells.push_back(Cell::number(perturbation.severity, 3));
-      const std::string key = severity_column ? fmt::format("{} / {:.3f}", to_string(perturbation.kind), perturbation.severity)
-                                              : to_string(perturbation.kind);
+      const std::string key =
+          severity_column ? fmt::format("{} / {:.3f}", to_string(perturbation.kind), perturbation.severity)
+                          : to_string(perturbation.kind);
       nlohmann::json reproduced = nlohmann::json::object();
       for (const auto& method : methods) {
         if (!column.manifest) {
           row.cells.push_back(Cell::text("n/a"));
           continue;
         }
-        const RobustnessResult r =
-            frozen_codebook_drop(context, *column.manifest, method.spec, protocol, perturbation, retrieval,
-                                 perturbed_normalization);
+        const RobustnessResult r = frozen_codebook_drop(context, *column.manifest, method.spec, protocol,
+                                                        perturbation, retrieval, perturbed_normalization);
         row.cells.push_back(Cell::number(r.drop));
-        reproduced[method.name] = {{"drop", r.drop}, {"clean_map", r.clean_map}, {"perturbed_map", r.perturbed_map},
-                                   {"perturbed_top1", r.perturbed_top1}, {"mean_vertex_ratio", r.mean_vertex_ratio},
+        reproduced[method.name] = {{"drop", r.drop},
+                                   {"clean_map", r.clean_map},
+                                   {"perturbed_map", r.perturbed_map},
+                                   {"perturbed_top1", r.perturbed_top1},
+                                   {"mean_vertex_ratio", r.mean_vertex_ratio},
                                    {"severity", perturbation.severity}};
       }
       if (column.manifest) record_value(output, published, column, key, reproduced);
@@ -71,6 +76,8 @@ ExperimentOutput run_robustness_table(ExperimentContext& context, bool severity_
   return output;
 }
 
-ExperimentOutput run_tab_robustness_full_grid(ExperimentContext& context) { return run_robustness_table(context, true); }
+ExperimentOutput run_tab_robustness_full_grid(ExperimentContext& context) {
+  return run_robustness_table(context, true);
+}
 
 }  // namespace pr::experiments

@@ -19,12 +19,14 @@ namespace pr::experiments {
 
 namespace {
 
-const std::vector<std::string> kSeedModes = {"euclidean_deterministic", "euclidean_random", "geodesic_deterministic"};
+const std::vector<std::string> kSeedModes = {"euclidean_deterministic", "euclidean_random",
+                                             "geodesic_deterministic"};
 
 // New vertex i is old vertex perm[i]; faces are renumbered to follow, so the surface is unchanged.
 TriMesh renumber_vertices(const TriMesh& mesh, const std::vector<int>& perm) {
   std::vector<int> old_to_new(perm.size());
-  for (std::size_t i = 0; i < perm.size(); ++i) old_to_new[static_cast<std::size_t>(perm[i])] = static_cast<int>(i);
+  for (std::size_t i = 0; i < perm.size(); ++i)
+    old_to_new[static_cast<std::size_t>(perm[i])] = static_cast<int>(i);
   TriMesh out;
   out.V.resize(mesh.V.rows(), 3);
   for (std::size_t i = 0; i < perm.size(); ++i) out.V.row(static_cast<Eigen::Index>(i)) = mesh.V.row(perm[i]);
@@ -54,15 +56,19 @@ ExperimentOutput run_tab_seed_permutation(ExperimentContext& context) {
   base.allow({"with"});
   base.reject_unknown();
   if (base_spec.family != DescriptorFamily::dgm) base.fail("must be a DGM descriptor");
-  if (base_spec.normalization != NormalizationScope::per_shape && base_spec.normalization != NormalizationScope::none)
-    base.fail("normalisation must be per_shape or none (a dataset-fitted normalisation is not a per-shape check)");
+  if (base_spec.normalization != NormalizationScope::per_shape &&
+      base_spec.normalization != NormalizationScope::none)
+    base.fail(
+        "normalisation must be per_shape or none (a dataset-fitted normalisation is not a per-shape check)");
   const std::vector<std::string> modes = config["modes"].as_strings();
   if (modes.empty()) config["modes"].fail("needs at least one seed mode");
   std::vector<DescriptorSpec> specs;
   for (const auto& mode : modes) {
     bool known = false;
     for (const auto& m : kSeedModes) known = known || m == mode;
-    if (!known) config["modes"].fail("unknown seed mode '" + mode + "' (euclidean_deterministic, euclidean_random, geodesic_deterministic)");
+    if (!known)
+      config["modes"].fail("unknown seed mode '" + mode +
+                           "' (euclidean_deterministic, euclidean_random, geodesic_deterministic)");
     nlohmann::json method = base.to_json();
     method["with"]["seeds"]["mode"] = mode;
     specs.push_back(descriptor_from_method(

@@ -15,11 +15,12 @@ namespace pr::experiments {
 namespace {
 
 struct Sweep {
-  std::vector<int> counts;                  // seed counts k, in row order
-  std::vector<std::int64_t> random_seeds;   // one euclidean_random run per entry
+  std::vector<int> counts;                 // seed counts k, in row order
+  std::vector<std::int64_t> random_seeds;  // one euclidean_random run per entry
 };
 
-const std::vector<std::string> kSeedModes = {"euclidean_deterministic", "euclidean_random", "geodesic_deterministic"};
+const std::vector<std::string> kSeedModes = {"euclidean_deterministic", "euclidean_random",
+                                             "geodesic_deterministic"};
 
 std::map<std::string, Sweep> read_sweeps(const ConfigNode& node) {
   std::map<std::string, Sweep> sweeps;
@@ -31,7 +32,8 @@ std::map<std::string, Sweep> read_sweeps(const ConfigNode& node) {
       sweep.counts.push_back(static_cast<int>(k));
     }
     for (const double s : item["random_seeds"].as_doubles()) {
-      if (s < 0 || s != std::floor(s)) item["random_seeds"].fail("random seeds must be non-negative integers");
+      if (s < 0 || s != std::floor(s))
+        item["random_seeds"].fail("random seeds must be non-negative integers");
       sweep.random_seeds.push_back(static_cast<std::int64_t>(s));
     }
     if (sweep.counts.empty()) item["counts"].fail("needs at least one seed count");
@@ -45,15 +47,15 @@ std::map<std::string, Sweep> read_sweeps(const ConfigNode& node) {
 // The base method (`descriptor:` + optional `with:`) with seeds.count/mode (and random_seed for the
 // random mode) overridden: the same deep merge as any `with:` entry, so a deterministic k=24 row is
 // exactly descriptors.yaml's `dgm` (same cache entries, same scores as tab:fair-vlad).
-DescriptorSpec seeded_spec(ExperimentContext& context, const ConfigNode& base, int count, const std::string& mode,
-                           const std::int64_t* random_seed) {
+DescriptorSpec seeded_spec(ExperimentContext& context, const ConfigNode& base, int count,
+                           const std::string& mode, const std::int64_t* random_seed) {
   nlohmann::json method = base.to_json();
   nlohmann::json& seeds = method["with"]["seeds"];
   seeds["count"] = count;
   seeds["mode"] = mode;
   if (random_seed) seeds["random_seed"] = *random_seed;
-  const ConfigNode node = ConfigNode::parse(method.dump(), base.source() + ": " + base.path() + " (k=" +
-                                                               std::to_string(count) + ", " + mode + ")");
+  const ConfigNode node = ConfigNode::parse(
+      method.dump(), base.source() + ": " + base.path() + " (k=" + std::to_string(count) + ", " + mode + ")");
   return descriptor_from_method(context, node);
 }
 
@@ -84,12 +86,15 @@ ExperimentOutput run_tab_seed_stability(ExperimentContext& context) {
   if (base_spec.family != DescriptorFamily::dgm) base.fail("must be a DGM descriptor");
   const std::map<std::string, Sweep> sweeps = read_sweeps(config["sweeps"]);
   for (const auto& column : columns)
-    if (!sweeps.count(column.role)) config["sweeps"].fail("has no entry for dataset role '" + column.role + "'");
+    if (!sweeps.count(column.role))
+      config["sweeps"].fail("has no entry for dataset role '" + column.role + "'");
   const std::vector<std::string> modes = config["modes"].as_strings();
   for (const auto& mode : modes) {
     bool known = false;
     for (const auto& m : kSeedModes) known = known || m == mode;
-    if (!known) config["modes"].fail("unknown seed mode '" + mode + "' (euclidean_deterministic, euclidean_random, geodesic_deterministic)");
+    if (!known)
+      config["modes"].fail("unknown seed mode '" + mode +
+                           "' (euclidean_deterministic, euclidean_random, geodesic_deterministic)");
   }
   if (modes.empty()) config["modes"].fail("needs at least one seed mode");
   const std::string spread = config.get_choice("spread", {"population", "sample"}, "population");
@@ -102,8 +107,9 @@ ExperimentOutput run_tab_seed_stability(ExperimentContext& context) {
   const nlohmann::json published = published_values(context);
 
   Table table = paper_table(context);
-  table.columns = {Column{"dataset", {}, "l", false}, Column{"seed mode", {}, "l", false}, Column{"k", {}, "l", false},
-                   Column{"runs", {}, "c", false}, Column{"", {{"mAP", Direction::higher}}, "c", true}};
+  table.columns = {Column{"dataset", {}, "l", false}, Column{"seed mode", {}, "l", false},
+                   Column{"k", {}, "l", false}, Column{"runs", {}, "c", false},
+                   Column{"", {{"mAP", Direction::higher}}, "c", true}};
   for (const auto& column : columns) {
     const Sweep& sweep = sweeps.at(column.role);
     for (const int k : sweep.counts) {
@@ -111,7 +117,8 @@ ExperimentOutput run_tab_seed_stability(ExperimentContext& context) {
         const bool random = mode == "euclidean_random";
         std::vector<DescriptorSpec> specs;
         if (random)
-          for (const std::int64_t& seed : sweep.random_seeds) specs.push_back(seeded_spec(context, base, k, mode, &seed));
+          for (const std::int64_t& seed : sweep.random_seeds)
+            specs.push_back(seeded_spec(context, base, k, mode, &seed));
         else
           specs.push_back(seeded_spec(context, base, k, mode, nullptr));
         Row row;
@@ -130,7 +137,8 @@ ExperimentOutput run_tab_seed_stability(ExperimentContext& context) {
           top1s.push_back(run.scores.top1);
         }
         Cell cell = Cell::number(mean_of(maps));
-        nlohmann::json reproduced = {{"map", mean_of(maps)}, {"top1", mean_of(top1s)}, {"runs", specs.size()}};
+        nlohmann::json reproduced = {
+            {"map", mean_of(maps)}, {"top1", mean_of(top1s)}, {"runs", specs.size()}};
         if (random) {
           cell.parts[0].spread = std_of(maps, ddof);
           reproduced["std"] = std_of(maps, ddof);

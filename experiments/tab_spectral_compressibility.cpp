@@ -1,10 +1,10 @@
 // tab:spectral-compressibility: mass-weighted energy of each local descriptor channel retained by the
 // first k Laplacian eigenfunctions of the same mesh (R²_k), and the channel roughness (Dirichlet
 // Rayleigh quotient), averaged over channels and then over a spread of shapes.
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
 #include <string>
-#include <fmt/format.h>
 
 #include "common.h"
 #include "contract_common.h"
@@ -18,14 +18,13 @@
 
 namespace pr::experiments {
 
-namespace {
-
-}  // namespace
+namespace {}  // namespace
 
 ExperimentOutput run_tab_spectral_compressibility(ExperimentContext& context) {
   const ConfigNode& config = context.config;
   auto columns = read_dataset_columns(context, config["datasets"]);
-  const std::vector<contract::ContractMethod> methods = contract::read_contract_methods(context, config["methods"]);
+  const std::vector<contract::ContractMethod> methods =
+      contract::read_contract_methods(context, config["methods"]);
   const int shapes = static_cast<int>(config.get_int("shapes", 20));
   std::vector<int> ks;
   for (const double k : config["ks"].as_doubles()) {
@@ -38,9 +37,9 @@ ExperimentOutput run_tab_spectral_compressibility(ExperimentContext& context) {
   SpectrumOptions spectrum_options;
   spectrum_options.count = static_cast<int>(basis.get_int("count", ks.back()));
   spectrum_options.shift = basis.get_double("shift", spectrum_options.shift);
-  const MassType mass_type =
-      basis.get_choice("mass", {"barycentric", "voronoi"}, "barycentric") == "voronoi" ? MassType::voronoi
-                                                                                        : MassType::barycentric;
+  const MassType mass_type = basis.get_choice("mass", {"barycentric", "voronoi"}, "barycentric") == "voronoi"
+                                 ? MassType::voronoi
+                                 : MassType::barycentric;
   basis.reject_unknown();
   if (spectrum_options.count < ks.back())
     basis.fail(fmt::format("count {} is below the largest band size {}", spectrum_options.count, ks.back()));
@@ -58,7 +57,8 @@ ExperimentOutput run_tab_spectral_compressibility(ExperimentContext& context) {
   if (dataset_column) table.columns.push_back(Column{"dataset", {}, "l", false});
   table.columns.push_back(Column{"method", {}, "l", false});
   table.columns.push_back(Column{"roughness", {}, "r", false});  // descriptive, not ranked (caption)
-  for (int k : ks) table.columns.push_back(Column{"", {{fmt::format("$R^2_{{{}}}$", k), Direction::higher}}, "r", true});
+  for (int k : ks)
+    table.columns.push_back(Column{"", {{fmt::format("$R^2_{{{}}}$", k), Direction::higher}}, "r", true});
 
   for (const auto& column : columns) {
     std::vector<std::size_t> chosen;
@@ -73,7 +73,8 @@ ExperimentOutput run_tab_spectral_compressibility(ExperimentContext& context) {
         const std::string text = !column.manifest ? "n/a" : contract::not_available_text(method);
         for (std::size_t c = 0; c < value_cells; ++c) row.cells.push_back(Cell::text(text));
         if (column.manifest)
-          record_value(output, published, column, method.name, {{"available", false}, {"reason", method.unavailable}});
+          record_value(output, published, column, method.name,
+                       {{"available", false}, {"reason", method.unavailable}});
         table.rows.push_back(std::move(row));
         continue;
       }
@@ -130,9 +131,11 @@ ExperimentOutput run_tab_spectral_compressibility(ExperimentContext& context) {
         const CompressibilityResult& result = results[s];
         if (result.channels.empty())
           throw NumericalError(context.config_path.string() + ": " + method.name + " on " +
-                               column.manifest->shapes[chosen[s]].id + ": every descriptor channel is constant");
+                               column.manifest->shapes[chosen[s]].id +
+                               ": every descriptor channel is constant");
         roughness.push_back(result.roughness);
-        for (std::size_t q = 0; q < ks.size(); ++q) energy[q].push_back(result.energy_fraction(static_cast<Eigen::Index>(q)));
+        for (std::size_t q = 0; q < ks.size(); ++q)
+          energy[q].push_back(result.energy_fraction(static_cast<Eigen::Index>(q)));
         used_channels.push_back(static_cast<int>(result.channels.size()));
       }
       nlohmann::json reproduced = {{"shapes", chosen.size()},

@@ -17,7 +17,8 @@ namespace {
 // evaluation when the class has two or more shapes; a single-shape class, which has no relevant
 // match to score anyway, goes to the fitting split), each class shuffled by its own stream of
 // Rng(seed), so the split is reproducible.
-std::vector<int> fitting_split(const Manifest& dataset, double fraction, std::uint64_t seed, std::string& rule) {
+std::vector<int> fitting_split(const Manifest& dataset, double fraction, std::uint64_t seed,
+                               std::string& rule) {
   std::vector<int> fit;
   for (std::size_t i = 0; i < dataset.shapes.size(); ++i)
     if (dataset.shapes[i].split == "fit") fit.push_back(static_cast<int>(i));
@@ -35,13 +36,15 @@ std::vector<int> fitting_split(const Manifest& dataset, double fraction, std::ui
     const int count = static_cast<int>(members.size());
     int take = static_cast<int>(std::lround(fraction * count));
     take = std::clamp(take, 1, std::max(1, count - 1));
-    for (int k = 0; k < take; ++k) fit.push_back(members[static_cast<std::size_t>(order[static_cast<std::size_t>(k)])]);
+    for (int k = 0; k < take; ++k)
+      fit.push_back(members[static_cast<std::size_t>(order[static_cast<std::size_t>(k)])]);
   }
   std::sort(fit.begin(), fit.end());
   return fit;
 }
 
-RetrievalScores score_subset(const Mat& codes, const std::vector<int>& labels, const std::vector<int>& subset) {
+RetrievalScores score_subset(const Mat& codes, const std::vector<int>& labels,
+                             const std::vector<int>& subset) {
   if (subset.empty()) return evaluate_retrieval(cosine_distance_matrix(codes), labels);
   Mat rows(static_cast<Eigen::Index>(subset.size()), codes.cols());
   std::vector<int> subset_labels;
@@ -98,8 +101,10 @@ ExperimentOutput run_tab_split_codebook_protocol(ExperimentContext& context) {
         const Manifest& dataset = *column.manifest;
         const std::vector<int> labels = dataset.label_indices();
         const std::vector<int> scored = evaluate_on == "held_out" ? evaluation : std::vector<int>{};
-        const RetrievalRun all_fit = run_retrieval(context.workspace, dataset, method.spec, aggregation.protocol);
-        const RetrievalRun split_fit = run_retrieval(context.workspace, dataset, method.spec, aggregation.protocol, fit);
+        const RetrievalRun all_fit =
+            run_retrieval(context.workspace, dataset, method.spec, aggregation.protocol);
+        const RetrievalRun split_fit =
+            run_retrieval(context.workspace, dataset, method.spec, aggregation.protocol, fit);
         const RetrievalScores a = score_subset(all_fit.codes, labels, scored);
         const RetrievalScores s = score_subset(split_fit.codes, labels, scored);
         row.cells.push_back(Cell::number(a.map));
@@ -108,8 +113,11 @@ ExperimentOutput run_tab_split_codebook_protocol(ExperimentContext& context) {
         delta.parts[0].show_sign = true;
         row.cells.push_back(delta);
         record_value(output, published, column, aggregation.name + " / " + method.name,
-                     {{"all_fit_map", a.map}, {"split_fit_map", s.map}, {"delta", s.map - a.map},
-                      {"fit_shapes", fit.size()}, {"scored_shapes", scored.empty() ? labels.size() : scored.size()}});
+                     {{"all_fit_map", a.map},
+                      {"split_fit_map", s.map},
+                      {"delta", s.map - a.map},
+                      {"fit_shapes", fit.size()},
+                      {"scored_shapes", scored.empty() ? labels.size() : scored.size()}});
         table.rows.push_back(std::move(row));
       }
     }

@@ -20,8 +20,10 @@ SideOptions read_side_options(const ConfigNode& node) {
   SideOptions options;
   options.logistic.lambda = node.get_double("lambda", options.logistic.lambda);
   options.logistic.balance_classes = node.get_bool("balance_classes", options.logistic.balance_classes);
-  options.logistic.max_iterations = static_cast<int>(node.get_int("max_iterations", options.logistic.max_iterations));
-  options.logistic.gradient_tolerance = node.get_double("gradient_tolerance", options.logistic.gradient_tolerance);
+  options.logistic.max_iterations =
+      static_cast<int>(node.get_int("max_iterations", options.logistic.max_iterations));
+  options.logistic.gradient_tolerance =
+      node.get_double("gradient_tolerance", options.logistic.gradient_tolerance);
   options.folds = static_cast<int>(node.get_int("folds", options.folds));
   options.seed = static_cast<std::uint64_t>(node.get_int("seed", static_cast<std::int64_t>(options.seed)));
   options.max_train_rows_per_shape =
@@ -44,17 +46,19 @@ Cell mean_std_cell(double mean, double std) {
 ExperimentOutput run_tab_symmetry_side(ExperimentContext& context) {
   const ConfigNode& config = context.config;
   auto columns = read_dataset_columns(context, config["datasets"]);
-  const std::vector<contract::ContractMethod> methods = contract::read_contract_methods(context, config["methods"]);
+  const std::vector<contract::ContractMethod> methods =
+      contract::read_contract_methods(context, config["methods"]);
   const int shape_count = static_cast<int>(config.get_int("shapes", 20));
   const SideOptions options = read_side_options(config["classifier"]);
   const std::optional<contract::SideRule> fallback = contract::read_side_rule(config["side_fallback"]);
   ExperimentOutput output = open_table_run(context, columns);
   const nlohmann::json published = published_values(context);
-  context.record.set("classifier", {{"lambda", options.logistic.lambda},
-                                    {"balance_classes", options.logistic.balance_classes},
-                                    {"folds", options.folds == 0 ? "leave-one-shape-out" : std::to_string(options.folds)},
-                                    {"seed", options.seed},
-                                    {"max_train_rows_per_shape", options.max_train_rows_per_shape}});
+  context.record.set("classifier",
+                     {{"lambda", options.logistic.lambda},
+                      {"balance_classes", options.logistic.balance_classes},
+                      {"folds", options.folds == 0 ? "leave-one-shape-out" : std::to_string(options.folds)},
+                      {"seed", options.seed},
+                      {"max_train_rows_per_shape", options.max_train_rows_per_shape}});
 
   Table table = paper_table(context);
   const bool dataset_column = columns.size() > 1;
@@ -85,14 +89,16 @@ ExperimentOutput run_tab_symmetry_side(ExperimentContext& context) {
       const auto unavailable_row = [&](const std::string& text, const std::string& reason) {
         for (int c = 0; c < 3; ++c) row.cells.push_back(Cell::text(text));
         if (column.manifest)
-          record_value(output, published, column, method.name, {{"available", false}, {"text", text}, {"reason", reason}});
+          record_value(output, published, column, method.name,
+                       {{"available", false}, {"text", text}, {"reason", reason}});
         table.rows.push_back(std::move(row));
       };
       if (!no_labels.empty()) {
         unavailable_row("n/a: no side labels", no_labels);
         continue;
       }
-      const contract::RowDescriptors computed = contract::row_descriptors(context.workspace, column, method, chosen);
+      const contract::RowDescriptors computed =
+          contract::row_descriptors(context.workspace, column, method, chosen);
       if (!computed.available()) {
         unavailable_row(computed.unavailable_text, computed.reason);
         continue;
@@ -103,8 +109,8 @@ ExperimentOutput run_tab_symmetry_side(ExperimentContext& context) {
       row.cells.push_back(Cell::text(std::to_string(chosen.size())));
       row.cells.push_back(mean_std_cell(result.balanced_accuracy_mean, result.balanced_accuracy_std));
       row.cells.push_back(mean_std_cell(result.auc_mean, result.auc_std));
-      std::vector<double> per_shape_accuracy(result.balanced_accuracy.data(),
-                                             result.balanced_accuracy.data() + result.balanced_accuracy.size());
+      std::vector<double> per_shape_accuracy(
+          result.balanced_accuracy.data(), result.balanced_accuracy.data() + result.balanced_accuracy.size());
       std::vector<double> per_shape_auc(result.auc.data(), result.auc.data() + result.auc.size());
       record_value(output, published, column, method.name,
                    {{"available", true},

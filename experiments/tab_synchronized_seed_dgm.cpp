@@ -23,13 +23,14 @@ namespace {
 
 constexpr int kSynchronizedStageVersion = 1;
 
-std::vector<int> seeds_of(Workspace& workspace, const Manifest& dataset, std::size_t index, const DescriptorSpec& spec) {
+std::vector<int> seeds_of(Workspace& workspace, const Manifest& dataset, std::size_t index,
+                          const DescriptorSpec& spec) {
   return workspace.dgm_details(dataset, index, spec).seeds;
 }
 
 // DGM of one shape with the given seeds, normalised like the spec; cached by mesh, spec and seeds.
-Mat dgm_with_seeds(Workspace& workspace, const Manifest& dataset, std::size_t index, const DescriptorSpec& spec,
-                   const std::vector<int>& seeds) {
+Mat dgm_with_seeds(Workspace& workspace, const Manifest& dataset, std::size_t index,
+                   const DescriptorSpec& spec, const std::vector<int>& seeds) {
   const ShapeGeometry& g = workspace.geometry(dataset, index);
   const std::string stage = stages::kDgmExplicitSeeds;
   const std::string key =
@@ -44,7 +45,8 @@ Mat dgm_with_seeds(Workspace& workspace, const Manifest& dataset, std::size_t in
           .moments;
     return compute_dgm(g.mesh, g.L, g.mass(spec.mass), g.graph, options).moments;
   });
-  return normalize_shape_descriptor(raw, spec.normalization, "synchronised DGM of " + dataset.shapes[index].id);
+  return normalize_shape_descriptor(raw, spec.normalization,
+                                    "synchronised DGM of " + dataset.shapes[index].id);
 }
 
 // The partial-ground-truth rule for seeds (common.h): a source seed without a ground-truth image
@@ -77,7 +79,8 @@ ExperimentOutput run_tab_synchronized_seed_dgm(ExperimentContext& context) {
   auto columns = read_dataset_columns(context, config["datasets"]);
   const std::vector<NamedMethod> frames = read_methods(context, config["seed_frames"]);
   for (const NamedMethod& frame : frames)
-    if (frame.spec.family != DescriptorFamily::dgm) config["seed_frames"].fail(frame.name + " is not a DGM descriptor");
+    if (frame.spec.family != DescriptorFamily::dgm)
+      config["seed_frames"].fail(frame.name + " is not a DGM descriptor");
   const std::vector<std::string> policies = config["policies"].as_strings();
   for (const std::string& policy : policies)
     if (policy != "independent" && policy != "synchronized")
@@ -174,20 +177,33 @@ ExperimentOutput run_tab_synchronized_seed_dgm(ExperimentContext& context) {
                          d = mean_spread(fm_error), e = mean_spread(fm_hit);
         Row row;
         row.rank_group = column.role;
-        row.cells = {Cell::text(prefix + frame.name), Cell::text(policy), Cell::number(a.mean), Cell::number(b.mean),
-                     Cell::number(c.mean), Cell::number(d.mean), Cell::number(e.mean)};
+        row.cells = {Cell::text(prefix + frame.name),
+                     Cell::text(policy),
+                     Cell::number(a.mean),
+                     Cell::number(b.mean),
+                     Cell::number(c.mean),
+                     Cell::number(d.mean),
+                     Cell::number(e.mean)};
         table.rows.push_back(std::move(row));
         record_value(output, published, column, frame.name + " / " + policy,
-                     {{"overlap", a.mean}, {"csas", b.mean}, {"nn_error", c.mean}, {"pyfm_error", d.mean},
+                     {{"overlap", a.mean},
+                      {"csas", b.mean},
+                      {"nn_error", c.mean},
+                      {"pyfm_error", d.mean},
                       {"pyfm_hit", e.mean},
                       {"spread",
-                       {{"overlap", a.std}, {"csas", b.std}, {"nn_error", c.std}, {"pyfm_error", d.std}, {"pyfm_hit", e.std}}},
+                       {{"overlap", a.std},
+                        {"csas", b.std},
+                        {"nn_error", c.std},
+                        {"pyfm_error", d.std},
+                        {"pyfm_hit", e.std}}},
                       {"pairs", pairs.size()}});
       }
     }
     report_ground_truth(context, table, dataset, evaluated, moved_share);
-    table.notes.push_back(fmt::format("{}: {} same-subject pairs; pyFM = fit at k = {} + ZoomOut to {}", column.name,
-                                      pairs.size(), protocol.fit.k_source, required_eigenpairs(protocol, protocol.fit.k_source)));
+    table.notes.push_back(fmt::format("{}: {} same-subject pairs; pyFM = fit at k = {} + ZoomOut to {}",
+                                      column.name, pairs.size(), protocol.fit.k_source,
+                                      required_eigenpairs(protocol, protocol.fit.k_source)));
   }
   output.table = std::move(table);
   return output;

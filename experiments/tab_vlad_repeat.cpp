@@ -38,7 +38,8 @@ ExperimentOutput run_tab_vlad_repeat(ExperimentContext& context) {
   auto columns = read_dataset_columns(context, config["datasets"]);
   const auto methods = read_methods(context, config["methods"]);
   const AggregationProtocol base = parse_aggregation(config["aggregation"]);
-  if (base.kind != AggregationKind::vlad) config["aggregation"].fail("kind must be vlad (this table refits the codebook)");
+  if (base.kind != AggregationKind::vlad)
+    config["aggregation"].fail("kind must be vlad (this table refits the codebook)");
   std::vector<std::int64_t> seeds;
   for (double s : config["codebook_seeds"].as_doubles()) seeds.push_back(static_cast<std::int64_t>(s));
   if (seeds.size() < 2) config["codebook_seeds"].fail("needs at least two seeds");
@@ -67,15 +68,20 @@ ExperimentOutput run_tab_vlad_repeat(ExperimentContext& context) {
       for (const std::int64_t seed : seeds) {
         AggregationProtocol protocol = base;
         protocol.kmeans.seed = static_cast<std::uint64_t>(seed);  // only the initialisation changes
-        const RetrievalRun run = run_retrieval(context.workspace, *column.manifest, methods[m].spec, protocol);
+        const RetrievalRun run =
+            run_retrieval(context.workspace, *column.manifest, methods[m].spec, protocol);
         maps.push_back(run.scores.map);
         top1s.push_back(run.scores.top1);
       }
       Result result{m, mean_std(maps), mean_std(top1s)};
       results.push_back(result);
       record_value(output, published, column, methods[m].name,
-                   {{"map", result.map.mean}, {"map_std", result.map.std}, {"top1", result.top1.mean},
-                    {"top1_std", result.top1.std}, {"map_per_seed", maps}, {"top1_per_seed", top1s}});
+                   {{"map", result.map.mean},
+                    {"map_std", result.map.std},
+                    {"top1", result.top1.mean},
+                    {"top1_std", result.top1.std},
+                    {"map_per_seed", maps},
+                    {"top1_per_seed", top1s}});
     }
     if (order == "map_descending" && column.manifest)
       std::stable_sort(results.begin(), results.end(),

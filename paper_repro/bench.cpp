@@ -360,10 +360,12 @@ void bench_matching(const ShapeGeometry& g, Timing t_eig, int repeats, BenchRepo
   Rng rng(kDefaultSeed);
   const std::vector<int> order = random_permutation(stretched.num_vertices(), rng);
   std::vector<int> new_index(order.size());
-  for (std::size_t i = 0; i < order.size(); ++i) new_index[static_cast<std::size_t>(order[i])] = static_cast<int>(i);
+  for (std::size_t i = 0; i < order.size(); ++i)
+    new_index[static_cast<std::size_t>(order[i])] = static_cast<int>(i);
   TriMesh shuffled;
   shuffled.V.resize(stretched.V.rows(), 3);
-  for (std::size_t i = 0; i < order.size(); ++i) shuffled.V.row(static_cast<Eigen::Index>(i)) = stretched.V.row(order[i]);
+  for (std::size_t i = 0; i < order.size(); ++i)
+    shuffled.V.row(static_cast<Eigen::Index>(i)) = stretched.V.row(order[i]);
   shuffled.F = stretched.F;
   for (Eigen::Index f = 0; f < shuffled.F.rows(); ++f)
     for (int c = 0; c < 3; ++c) shuffled.F(f, c) = new_index[static_cast<std::size_t>(stretched.F(f, c))];

@@ -13,23 +13,21 @@
 #include <iostream>
 #include <optional>
 
-#include "repro/build_info.h"
 #include "core/errors.h"
+#include "core/fs.h"
 #include "core/log.h"
 #include "data/prepare.h"
 #include "data/synthetic.h"
+#include "repro/build_info.h"
 #include "repro/cache.h"
+#include "repro/paper.h"
 #include "repro/record.h"
 #include "repro/registry.h"
-#include "repro/paper.h"
-#include "repro/verify.h"
-#include "core/fs.h"
 #include "repro/stages.h"
+#include "repro/verify.h"
 
 namespace pr::cli {
-namespace {
-
-}  // namespace
+namespace {}  // namespace
 
 SyntheticOptions synthetic_preset(const std::string& size) {
   SyntheticOptions options;
@@ -73,7 +71,8 @@ void run_in_shard(const std::string& label, const RunOptions& options, Workspace
   } catch (const StorageError&) {
     throw;
   } catch (const std::exception& e) {
-    log_info("[shard] " + label + " stopped early on stand-in data (" + e.what() + "); the final run computes the rest");
+    log_info("[shard] " + label + " stopped early on stand-in data (" + e.what() +
+             "); the final run computes the rest");
   }
 }
 
@@ -83,16 +82,18 @@ int finish_shard(const GlobalOptions& global, const RunOptions& options, Workspa
   int written = 0;
   for (const auto& [stage, stats] : workspace.cache().stats())
     if (is_descriptor_stage(stage)) written += stats.computed;
-  std::cout << fmt::format("shard {}/{}: done, {} descriptor entries computed into {}; run without --shard to "
-                           "assemble the tables\n",
-                           global.shard_index, global.shard_count, written, (global.cache_dir / "entries").string());
+  std::cout << fmt::format(
+      "shard {}/{}: done, {} descriptor entries computed into {}; run without --shard to "
+      "assemble the tables\n",
+      global.shard_index, global.shard_count, written, (global.cache_dir / "entries").string());
   return 0;
 }
 
 void print_result(const RunResult& result) {
   if (!result.tex.empty()) std::cout << result.label << ": table  " << result.tex.string() << "\n";
   for (const auto& file : result.files) std::cout << result.label << ": file   " << file.string() << "\n";
-  std::cout << result.label << ": record " << result.json.string() << fmt::format("  ({:.1f} s)\n", result.seconds);
+  std::cout << result.label << ": record " << result.json.string()
+            << fmt::format("  ({:.1f} s)\n", result.seconds);
 }
 
 }  // namespace
@@ -110,8 +111,9 @@ int list_command() {
     std::cout << fmt::format("{:<32} {:<7} {:<16} {}\n", entry.label, entry.kind,
                              implemented ? "implemented" : "not yet", entry.title);
   }
-  std::cout << fmt::format("{} tables, {} figures; {} implemented, {} not yet; plus {} project table(s) not in the paper\n",
-                           tables, figures, done, tables + figures - done, extra);
+  std::cout << fmt::format(
+      "{} tables, {} figures; {} implemented, {} not yet; plus {} project table(s) not in the paper\n",
+      tables, figures, done, tables + figures - done, extra);
   return 0;
 }
 
@@ -206,11 +208,14 @@ int verify_command(const GlobalOptions& global, const VerifyOptions& verify) {
     verify_record(record, report);
   }
   // Name the convention that comes nearest a failed fair-protocol cell, if tab:conventions ran.
-  const std::filesystem::path conventions = options.output_dir / "tables" / (module_name("tab:conventions") + ".json");
-  if (std::filesystem::exists(conventions)) annotate_nearest_conventions(report, nlohmann::json::parse(read_file(conventions)));
+  const std::filesystem::path conventions =
+      options.output_dir / "tables" / (module_name("tab:conventions") + ".json");
+  if (std::filesystem::exists(conventions))
+    annotate_nearest_conventions(report, nlohmann::json::parse(read_file(conventions)));
   // And, if `paper_repro explain` ran, its verdict per cell: reproduced / explained by / unexplained.
   const std::filesystem::path explained = options.output_dir / "tables" / "tab_explain.json";
-  if (std::filesystem::exists(explained)) annotate_explanations(report, nlohmann::json::parse(read_file(explained)));
+  if (std::filesystem::exists(explained))
+    annotate_explanations(report, nlohmann::json::parse(read_file(explained)));
   std::cout << render_verify_text(report);
   if (!verify.markdown.empty()) {
     write_file_atomic(verify.markdown, render_verify_markdown(report));
@@ -267,37 +272,44 @@ std::string latex_errors(const std::filesystem::path& log, int limit) {
 int paper_command(const GlobalOptions& global, const PaperOptions& paper) {
   namespace fs = std::filesystem;
   const fs::path source = paper.paper.empty() ? default_paper_path() : paper.paper;
-  if (!fs::exists(source)) throw InvalidInputError(source.string() + ": paper source not found (--paper FILE)");
+  if (!fs::exists(source))
+    throw InvalidInputError(source.string() + ": paper source not found (--paper FILE)");
   RunOptions options = run_options(global);
   options.datasets = paper.datasets;
   const fs::path out_dir = options.output_dir;
   auto output_of = [&](const std::string& label, const std::string& kind) {
-    return out_dir / (kind == "table" ? "tables" : "figures") / (module_name(label) + (kind == "table" ? ".tex" : ".pdf"));
+    return out_dir / (kind == "table" ? "tables" : "figures") /
+           (module_name(label) + (kind == "table" ? ".tex" : ".pdf"));
   };
   // Regenerate what is missing first (unless --no-run), in catalogue order, as `all` would.
   if (!paper.no_run) {
     std::optional<Workspace> workspace;
     for (const auto& entry : paper_catalogue()) {
-      if (!entry.in_paper || !is_implemented(entry.label) || fs::exists(output_of(entry.label, entry.kind))) continue;
+      if (!entry.in_paper || !is_implemented(entry.label) || fs::exists(output_of(entry.label, entry.kind)))
+        continue;
       if (!workspace) workspace.emplace(options.workspace);
-      if (!ran_in_this_process(entry.label, options, *workspace)) print_result(run_experiment(entry.label, options, *workspace));
+      if (!ran_in_this_process(entry.label, options, *workspace))
+        print_result(run_experiment(entry.label, options, *workspace));
     }
   }
-  const PaperAssembly assembly =
-      assemble_paper(read_file(source), source.string(), [&](const std::string& label, const std::string& kind) {
+  const PaperAssembly assembly = assemble_paper(
+      read_file(source), source.string(), [&](const std::string& label, const std::string& kind) {
         std::optional<std::string> file;
         if (fs::exists(output_of(label, kind)))
-          file = (fs::path("..") / (kind == "table" ? "tables" : "figures") / output_of(label, kind).filename()).string();
+          file =
+              (fs::path("..") / (kind == "table" ? "tables" : "figures") / output_of(label, kind).filename())
+                  .string();
         return file;
       });
   const fs::path paper_dir = out_dir / "paper";
   const fs::path assembled = paper_dir / "paper.tex";
   write_file_atomic(assembled, "% Assembled by paper_repro " + std::string(build_info::kVersion) + " from " +
-                                   source.filename().string() + ": " + std::to_string(assembly.replaced.size()) +
+                                   source.filename().string() + ": " +
+                                   std::to_string(assembly.replaced.size()) +
                                    " tables/figures regenerated, " + std::to_string(assembly.kept.size()) +
                                    " as published.\n" + assembly.tex);
-  std::cout << fmt::format("paper: {} ({} regenerated, {} as published", assembled.string(), assembly.replaced.size(),
-                           assembly.kept.size());
+  std::cout << fmt::format("paper: {} ({} regenerated, {} as published", assembled.string(),
+                           assembly.replaced.size(), assembly.kept.size());
   if (!assembly.kept.empty()) {
     std::string kept;
     for (const auto& label : assembly.kept) kept += (kept.empty() ? ": " : ", ") + label;
@@ -306,12 +318,14 @@ int paper_command(const GlobalOptions& global, const PaperOptions& paper) {
   std::cout << ")\n";
   if (paper.no_compile) return 0;
   if (!have_program("latexmk"))
-    throw InvalidInputError("latexmk not found: install it with scripts/setup-debian.sh (latexmk, texlive-latex-recommended, "
-                            "texlive-latex-extra) or use the Docker image, or pass --no-compile");
+    throw InvalidInputError(
+        "latexmk not found: install it with scripts/setup-debian.sh (latexmk, texlive-latex-recommended, "
+        "texlive-latex-extra) or use the Docker image, or pass --no-compile");
   // The paper's bibliography is not part of its .tex: .bib files beside the source are used when
   // present, otherwise BibTeX is skipped and citations print as [?].
   bool have_bib = false;
-  for (const auto& entry : fs::directory_iterator(source.parent_path().empty() ? fs::path(".") : source.parent_path()))
+  for (const auto& entry :
+       fs::directory_iterator(source.parent_path().empty() ? fs::path(".") : source.parent_path()))
     if (entry.path().extension() == ".bib") {
       fs::copy_file(entry.path(), paper_dir / entry.path().filename(), fs::copy_options::overwrite_existing);
       have_bib = true;
@@ -322,18 +336,21 @@ int paper_command(const GlobalOptions& global, const PaperOptions& paper) {
     write_file_atomic(paper_dir / "paper.bbl", "\\begin{thebibliography}{0}\n\\end{thebibliography}\n");
   }
   const fs::path log = paper_dir / "latexmk.log";
-  const std::string command = "cd '" + paper_dir.string() + "' && latexmk -pdf " + (have_bib ? "" : "-bibtex- ") +
+  const std::string command = "cd '" + paper_dir.string() + "' && latexmk -pdf " +
+                              (have_bib ? "" : "-bibtex- ") +
                               "-interaction=nonstopmode -halt-on-error -file-line-error paper.tex > '" +
                               log.filename().string() + "' 2>&1";
   const int status = std::system(command.c_str());
   if (status != 0 || !fs::exists(paper_dir / "paper.pdf"))
     throw std::runtime_error(assembled.string() + ": latexmk failed (log: " + log.string() + ", " +
-                             (paper_dir / "paper.log").string() + ")\n" + latex_errors(paper_dir / "paper.log", 5));
+                             (paper_dir / "paper.log").string() + ")\n" +
+                             latex_errors(paper_dir / "paper.log", 5));
   std::cout << "paper: " << (paper_dir / "paper.pdf").string() << "\n";
   return 0;
 }
 
-int data_prepare(const GlobalOptions& global, const std::string& name, const std::string& raw, bool overwrite) {
+int data_prepare(const GlobalOptions& global, const std::string& name, const std::string& raw,
+                 bool overwrite) {
   PrepareOptions options;
   options.data_root = global.data_root;
   options.overwrite = overwrite;
@@ -341,16 +358,23 @@ int data_prepare(const GlobalOptions& global, const std::string& name, const std
   for (char& c : key)
     if (c == '-') c = '_';
   std::filesystem::path manifest;
-  if (key == "faust_reg") manifest = prepare_faust_reg(raw, options);
-  else if (key == "tosca") manifest = prepare_tosca(raw, options);
-  else if (key == "kids") manifest = prepare_kids(raw, options);
-  else if (key == "shrec20b") manifest = prepare_shrec20b(raw, options);
-  else if (key == "scape") manifest = prepare_scape(raw, options);
-  else if (key == "faust_r" || key == "scape_r" || key == "tosca_r") manifest = prepare_remeshed(key, raw, options);
+  if (key == "faust_reg")
+    manifest = prepare_faust_reg(raw, options);
+  else if (key == "tosca")
+    manifest = prepare_tosca(raw, options);
+  else if (key == "kids")
+    manifest = prepare_kids(raw, options);
+  else if (key == "shrec20b")
+    manifest = prepare_shrec20b(raw, options);
+  else if (key == "scape")
+    manifest = prepare_scape(raw, options);
+  else if (key == "faust_r" || key == "scape_r" || key == "tosca_r")
+    manifest = prepare_remeshed(key, raw, options);
   else
-    throw UnknownNameError("unknown dataset '" + name +
-                           "' for `data prepare` (supported: faust-reg, tosca, kids, shrec20b, scape, faust_r, "
-                           "scape_r, tosca_r; any folder of meshes: `data import`)");
+    throw UnknownNameError(
+        "unknown dataset '" + name +
+        "' for `data prepare` (supported: faust-reg, tosca, kids, shrec20b, scape, faust_r, "
+        "scape_r, tosca_r; any folder of meshes: `data import`)");
   std::cout << "prepared " << name << ": " << manifest.string() << "\n";
   return 0;
 }
@@ -368,10 +392,12 @@ int data_import(const GlobalOptions& global, const std::string& name, const std:
 int data_status(const GlobalOptions& global) {
   std::cout << "data root: " << global.data_root.string() << "\n";
   for (const auto& status : dataset_status(global.data_root)) {
-    const char* state = status.state == DatasetState::prepared ? "prepared"
-                        : status.state == DatasetState::raw_present ? "raw present" : "missing";
-    std::cout << fmt::format("{:<10} {:<12} {:>4} shapes  {}\n", status.name, state, status.shapes,
-                             status.state == DatasetState::prepared ? status.where.string() : status.download_hint);
+    const char* state = status.state == DatasetState::prepared      ? "prepared"
+                        : status.state == DatasetState::raw_present ? "raw present"
+                                                                    : "missing";
+    std::cout << fmt::format(
+        "{:<10} {:<12} {:>4} shapes  {}\n", status.name, state, status.shapes,
+        status.state == DatasetState::prepared ? status.where.string() : status.download_hint);
   }
   std::cout << "built-in: synth_faust_reg, synth_tosca (generated on first use into the cache)\n";
   return 0;
@@ -408,8 +434,10 @@ int cite_command() {
     std::string out;
     for (const auto& a : list) {
       if (!out.empty()) out += " and ";
-      if (a["family-names"]) out += a["family-names"].as<std::string>() + ", " + a["given-names"].as<std::string>("");
-      else if (a["name"]) out += "{" + a["name"].as<std::string>() + "}";
+      if (a["family-names"])
+        out += a["family-names"].as<std::string>() + ", " + a["given-names"].as<std::string>("");
+      else if (a["name"])
+        out += "{" + a["name"].as<std::string>() + "}";
     }
     return out;
   };

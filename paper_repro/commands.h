@@ -8,7 +8,7 @@
 namespace pr {
 struct SyntheticOptions;
 struct RunOptions;
-}
+}  // namespace pr
 
 namespace pr::cli {
 
@@ -49,28 +49,29 @@ int run_labels(const std::vector<std::string>& labels, const GlobalOptions& glob
                const std::vector<std::string>& datasets, const std::string& config,
                const std::vector<std::string>& overrides = {});
 int run_all(const GlobalOptions& global, const std::vector<std::string>& datasets = {});
-int data_prepare(const GlobalOptions& global, const std::string& name, const std::string& raw, bool overwrite);
+int data_prepare(const GlobalOptions& global, const std::string& name, const std::string& raw,
+                 bool overwrite);
 int data_import(const GlobalOptions& global, const std::string& name, const std::string& dir,
                 const std::string& regex, bool overwrite);
 int data_status(const GlobalOptions& global);
 int cache_command(const GlobalOptions& global, const std::string& action);
 int cite_command();
 struct VerifyOptions {
-  std::vector<std::string> labels;     // empty: every implemented table and figure
-  std::vector<std::string> datasets;   // --datasets, for the runs verify starts
-  bool strict = false;                 // exit 1 on a failed cell or a missing record
-  bool rerun = false;                  // run every label first, not only those without a record
-  bool no_run = false;                 // never run: a missing record is reported as missing
-  std::string markdown;                // also write the report as Markdown here
-  std::string markdown_summary;        // counts + only the cells with a published value (README)
+  std::vector<std::string> labels;    // empty: every implemented table and figure
+  std::vector<std::string> datasets;  // --datasets, for the runs verify starts
+  bool strict = false;                // exit 1 on a failed cell or a missing record
+  bool rerun = false;                 // run every label first, not only those without a record
+  bool no_run = false;                // never run: a missing record is reported as missing
+  std::string markdown;               // also write the report as Markdown here
+  std::string markdown_summary;       // counts + only the cells with a published value (README)
 };
 int verify_command(const GlobalOptions& global, const VerifyOptions& options);
 int bench_command(const GlobalOptions& global, const BenchOptions& options);
 struct PaperOptions {
-  std::filesystem::path paper;   // the paper's LaTeX (default: $PAPER_REPRO_PAPER or paper/paper.tex)
+  std::filesystem::path paper;  // the paper's LaTeX (default: $PAPER_REPRO_PAPER or paper/paper.tex)
   std::vector<std::string> datasets;
-  bool no_run = false;           // assemble only what is already generated
-  bool no_compile = false;       // write the assembled .tex, do not run latexmk
+  bool no_run = false;      // assemble only what is already generated
+  bool no_compile = false;  // write the assembled .tex, do not run latexmk
 };
 int paper_command(const GlobalOptions& global, const PaperOptions& options);
 

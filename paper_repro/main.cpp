@@ -1,6 +1,6 @@
 // paper_repro: the command-line program. Thin: parses arguments and calls src/repro.
-#include <CLI/CLI.hpp>
 #include <fmt/core.h>
+#include <CLI/CLI.hpp>
 
 #include <malloc.h>
 
@@ -9,27 +9,29 @@
 #include <iostream>
 #include <tuple>
 
-#include "repro/build_info.h"
+#include "commands.h"
 #include "core/errors.h"
 #include "core/library_log.h"
 #include "core/log.h"
 #include "core/parallel.h"
 #include "data/prepare.h"
 #include "experiments.h"
+#include "explain_command.h"
+#include "library_commands.h"
 #include "operators/factorization.h"
+#include "repro/build_info.h"
 #include "repro/cache.h"
 #include "repro/record.h"
 #include "repro/registry.h"
-#include "commands.h"
-#include "explain_command.h"
-#include "library_commands.h"
 
 namespace {
 
 std::filesystem::path default_cache_dir() {
   if (const char* env = std::getenv("PAPER_REPRO_CACHE"); env && *env) return env;
-  if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg && *xdg) return std::filesystem::path(xdg) / "paper_repro";
-  if (const char* home = std::getenv("HOME"); home && *home) return std::filesystem::path(home) / ".cache" / "paper_repro";
+  if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg && *xdg)
+    return std::filesystem::path(xdg) / "paper_repro";
+  if (const char* home = std::getenv("HOME"); home && *home)
+    return std::filesystem::path(home) / ".cache" / "paper_repro";
   return ".cache/paper_repro";
 }
 
@@ -61,10 +63,10 @@ int main(int argc, char** argv) {
   pr::cli::GlobalOptions global;
   global.data_root = pr::default_data_root();
   global.cache_dir = default_cache_dir();
-  app.add_option("--data-root", global.data_root,
-                 "prepared datasets (default: $PAPER_REPRO_DATA or ./data)");
+  app.add_option("--data-root", global.data_root, "prepared datasets (default: $PAPER_REPRO_DATA or ./data)");
   app.add_option("--cache-dir", global.cache_dir,
-                 "content-addressed cache (default: $PAPER_REPRO_CACHE, $XDG_CACHE_HOME/paper_repro or ~/.cache/paper_repro)");
+                 "content-addressed cache (default: $PAPER_REPRO_CACHE, $XDG_CACHE_HOME/paper_repro or "
+                 "~/.cache/paper_repro)");
   app.add_option("--out", global.output_dir,
                  "output folder for tables and figures (default: ./results); describe: the .npy folder, "
                  "match: the map file");
@@ -77,15 +79,19 @@ int main(int argc, char** argv) {
   app.add_flag("--skip-bad", global.skip_bad,
                "run on a prepared dataset's usable shapes when its manifest lists missing, mismatched or "
                "non-file entries (each is still reported); without it such a dataset is refused");
-  app.add_option("--synthetic-size", global.synthetic_size, "built-in benchmark size: default, or small (for tests)")
+  app.add_option("--synthetic-size", global.synthetic_size,
+                 "built-in benchmark size: default, or small (for tests)")
       ->check(CLI::IsMember({"default", "small"}));
 
-  auto* list = app.add_subcommand("list", "list the paper's tables and figures and whether each is implemented");
+  auto* list =
+      app.add_subcommand("list", "list the paper's tables and figures and whether each is implemented");
 
   std::string label, datasets, config;
   auto* table = app.add_subcommand("table", "regenerate one table, e.g. `paper_repro table tab:fair-vlad`");
   table->add_option("label", label, "table label from the paper")->required();
-  table->add_option("--datasets", datasets, "comma-separated dataset names replacing the config's columns (e.g. faust_reg,tosca); a name equal to a column role fills that column, role=name fills a column explicitly");
+  table->add_option("--datasets", datasets,
+                    "comma-separated dataset names replacing the config's columns (e.g. faust_reg,tosca); a "
+                    "name equal to a column role fills that column, role=name fills a column explicitly");
   table->add_option("--config", config, "use this YAML instead of experiments/<module>.yaml");
   auto* figure = app.add_subcommand("figure", "regenerate one figure");
   figure->add_option("label", label, "figure label from the paper")->required();
@@ -102,58 +108,77 @@ int main(int argc, char** argv) {
                         "--set descriptors:hks.grid=fixed --set 'aggregations.*.pca_whiten=true'");
   std::string shard;
   for (CLI::App* command : {table, figure, all})
-    command->add_option("--shard", shard,
-                        "i/n: compute shard i of n of the descriptor extraction into the shared cache (shapes with "
-                        "index mod n = i), write no tables; then run without --shard to assemble them");
+    command->add_option(
+        "--shard", shard,
+        "i/n: compute shard i of n of the descriptor extraction into the shared cache (shapes with "
+        "index mod n = i), write no tables; then run without --shard to assemble them");
 
   auto* data = app.add_subcommand("data", "prepare datasets from your own downloads");
   data->require_subcommand(1);
   std::string data_name, raw_dir, label_regex;
   bool overwrite = false;
   auto* prepare = data->add_subcommand(
-      "prepare", "prepare a dataset the paper uses (faust-reg, tosca, kids, shrec20b, scape) or a remeshed variant "
-                 "(faust_r, scape_r, tosca_r) from its original download");
-  prepare->add_option("name", data_name, "faust-reg, tosca, kids, shrec20b, scape, faust_r, scape_r or tosca_r")->required();
+      "prepare",
+      "prepare a dataset the paper uses (faust-reg, tosca, kids, shrec20b, scape) or a remeshed variant "
+      "(faust_r, scape_r, tosca_r) from its original download");
+  prepare
+      ->add_option("name", data_name, "faust-reg, tosca, kids, shrec20b, scape, faust_r, scape_r or tosca_r")
+      ->required();
   prepare->add_option("--raw", raw_dir, "folder of the original download")->required();
   prepare->add_flag("--overwrite", overwrite, "replace an existing prepared copy");
   auto* import = data->add_subcommand("import", "import any folder of OFF/PLY/OBJ meshes as a dataset");
   import->add_option("name", data_name, "dataset name to create")->required();
   import->add_option("--dir", raw_dir, "folder of meshes (searched recursively)")->required();
-  import->add_option("--label-regex", label_regex, "regex on the file stem; group 1 (or the match) is the label")->required();
+  import
+      ->add_option("--label-regex", label_regex,
+                   "regex on the file stem; group 1 (or the match) is the label")
+      ->required();
   import->add_flag("--overwrite", overwrite, "replace an existing prepared copy");
   auto* status = data->add_subcommand("status", "which datasets are missing, raw or prepared");
 
   auto* cache = app.add_subcommand("cache", "inspect or clear the cache");
   std::string cache_action = "info";
-  cache->add_option("action", cache_action, "info | verify | clear")->check(CLI::IsMember({"info", "verify", "clear"}));
+  cache->add_option("action", cache_action, "info | verify | clear")
+      ->check(CLI::IsMember({"info", "verify", "clear"}));
   auto* env = app.add_subcommand("env", "print the environment report recorded in every run");
   auto* cite = app.add_subcommand("cite", "print BibTeX for the software and the paper (from CITATION.cff)");
 
   pr::cli::VerifyOptions verify_options;
   std::string verify_datasets;
-  auto* verify = app.add_subcommand("verify", "compare reproduced cells with the published values, within each config's tolerance");
-  verify->add_option("labels", verify_options.labels, "tables/figures to check (default: every implemented one)");
+  auto* verify = app.add_subcommand(
+      "verify", "compare reproduced cells with the published values, within each config's tolerance");
+  verify->add_option("labels", verify_options.labels,
+                     "tables/figures to check (default: every implemented one)");
   verify->add_flag("--strict", verify_options.strict, "exit 1 if a cell fails or a record is missing");
   verify->add_option("--md", verify_options.markdown, "also write the report as Markdown to this file");
-  verify->add_option("--md-summary", verify_options.markdown_summary,
-                     "also write the counts and the cells with a published value as Markdown (the README's results)");
-  verify->add_flag("--rerun", verify_options.rerun, "run every label first (default: only those without a record)");
-  verify->add_flag("--no-run", verify_options.no_run, "never run an experiment; a missing record is reported");
-  verify->add_option("--datasets", verify_datasets, "dataset names for the runs verify starts (as for table)");
+  verify->add_option(
+      "--md-summary", verify_options.markdown_summary,
+      "also write the counts and the cells with a published value as Markdown (the README's results)");
+  verify->add_flag("--rerun", verify_options.rerun,
+                   "run every label first (default: only those without a record)");
+  verify->add_flag("--no-run", verify_options.no_run,
+                   "never run an experiment; a missing record is reported");
+  verify->add_option("--datasets", verify_datasets,
+                     "dataset names for the runs verify starts (as for table)");
 
   pr::cli::ExplainCommand& explain = pr::cli::add_explain_command(app);
 
   pr::cli::PaperOptions paper_options;
   std::string paper_datasets;
-  auto* paper = app.add_subcommand("paper", "assemble the paper's LaTeX with the generated tables and figures, and compile it");
-  paper->add_option("--paper", paper_options.paper, "the paper's LaTeX source (default: $PAPER_REPRO_PAPER or paper/paper.tex)");
-  paper->add_flag("--no-run", paper_options.no_run, "use only outputs already generated; never run an experiment");
-  paper->add_flag("--no-compile", paper_options.no_compile, "write the assembled .tex without running latexmk");
+  auto* paper = app.add_subcommand(
+      "paper", "assemble the paper's LaTeX with the generated tables and figures, and compile it");
+  paper->add_option("--paper", paper_options.paper,
+                    "the paper's LaTeX source (default: $PAPER_REPRO_PAPER or paper/paper.tex)");
+  paper->add_flag("--no-run", paper_options.no_run,
+                  "use only outputs already generated; never run an experiment");
+  paper->add_flag("--no-compile", paper_options.no_compile,
+                  "write the assembled .tex without running latexmk");
   paper->add_option("--datasets", paper_datasets, "dataset names for the runs it starts (as for table)");
 
   pr::cli::BenchOptions bench_options;
   auto* bench = app.add_subcommand("bench", "time the hot stages against their bare lower bounds");
-  bench->add_option("--mesh", bench_options.mesh, "mesh to time (default: a 6,890-vertex synthetic humanoid)");
+  bench->add_option("--mesh", bench_options.mesh,
+                    "mesh to time (default: a 6,890-vertex synthetic humanoid)");
   bench->add_option("--subdivide", bench_options.subdivide,
                     "rounds of Loop subdivision (OpenMesh) of the mesh first, x4 faces each (scale runs)");
   std::string bench_stages;

@@ -15,14 +15,14 @@
 
 namespace fs = std::filesystem;
 using pr::AggregationProtocol;
+using pr::fit_encoder;
 using pr::FittedEncoder;
 using pr::Manifest;
 using pr::Mat;
+using pr::set_thread_count;
 using pr::Vec;
 using pr::Workspace;
 using pr::WorkspaceOptions;
-using pr::fit_encoder;
-using pr::set_thread_count;
 using pr::test::scratch;
 using pr::test::spec_from_yaml;
 using pr::test::write_ellipsoid_dataset;

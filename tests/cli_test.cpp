@@ -8,19 +8,19 @@
 #include <numeric>
 #include <vector>
 
-#include <nlohmann/json.hpp>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <nlohmann/json.hpp>
 
 #include <chrono>
-#include <thread>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <thread>
 
 #include "cli_support.h"
 #include "mesh/io.h"
@@ -109,7 +109,8 @@ bool run_and_kill(const std::vector<std::string>& arguments, const fs::path& cac
 TEST_CASE("list shows all 33 tables and 5 figures with their status") {
   const Outcome out = run("list");
   CHECK(out.exit_code == 0);
-  CHECK(out.output.find("33 tables, 5 figures; 38 implemented, 0 not yet; plus 1 project table") != std::string::npos);
+  CHECK(out.output.find("33 tables, 5 figures; 38 implemented, 0 not yet; plus 1 project table") !=
+        std::string::npos);
   CHECK(out.output.find("tab:conventions") != std::string::npos);
   CHECK(out.output.find("tab:fair-vlad") != std::string::npos);
   CHECK(out.output.find("fig:protocol-audit") != std::string::npos);
@@ -190,12 +191,12 @@ TEST_CASE("a malformed config key gives a message naming the file and key") {
   broken.replace(at, 12, "clustres: 16");
   const fs::path config = dir / "broken.yaml";
   std::ofstream(config) << broken;
-  const Outcome out = run(kSmall + "--cache-dir " + (dir / "cache").string() + " --out " + (dir / "out").string() +
-                          " table tab:fair-vlad --config " + config.string());
+  const Outcome out = run(kSmall + "--cache-dir " + (dir / "cache").string() + " --out " +
+                          (dir / "out").string() + " table tab:fair-vlad --config " + config.string());
   CHECK(out.exit_code == 2);
   CHECK(out.output.find("broken.yaml") != std::string::npos);
   CHECK(out.output.find("clustres") != std::string::npos);
-  CHECK(out.output.find("clusters") != std::string::npos);  // the suggestion
+  CHECK(out.output.find("clusters") != std::string::npos);                // the suggestion
   CHECK_FALSE(fs::exists(dir / "out" / "tables" / "tab_fair_vlad.tex"));  // nothing half-written
 }
 
@@ -226,17 +227,18 @@ TEST_CASE("tab:fair-vlad is byte-identical across runs, thread counts and a warm
 TEST_CASE("a run killed mid-way resumes with no corrupt cache entry and the same table") {
   const fs::path dir = scratch("resume");
   const std::string data = "--data-root " + (dir / "data").string() + " ";
-  const Outcome reference = run(kSmall + data + "--cache-dir " + (dir / "reference-cache").string() + " --out " +
-                                (dir / "reference-out").string() + " table tab:native");
+  const Outcome reference = run(kSmall + data + "--cache-dir " + (dir / "reference-cache").string() +
+                                " --out " + (dir / "reference-out").string() + " table tab:native");
   REQUIRE_MESSAGE(reference.exit_code == 0, reference.output);
   const std::size_t all_entries = count_entries(dir / "reference-cache");
   REQUIRE(all_entries > 40);
 
   // Killed once about a third of the entries are written, while descriptors are being extracted.
   const fs::path cache = dir / "cache";
-  const bool killed = run_and_kill({"--synthetic-size", "small", "--quiet", "--data-root", (dir / "data").string(),
-                                    "--cache-dir", cache.string(), "--out", (dir / "out").string(), "table", "tab:native"},
-                                   cache, all_entries / 3);
+  const bool killed =
+      run_and_kill({"--synthetic-size", "small", "--quiet", "--data-root", (dir / "data").string(),
+                    "--cache-dir", cache.string(), "--out", (dir / "out").string(), "table", "tab:native"},
+                   cache, all_entries / 3);
   REQUIRE(killed);
   const std::size_t entries_at_kill = count_entries(cache);
   CHECK(entries_at_kill < all_entries);
@@ -246,23 +248,27 @@ TEST_CASE("a run killed mid-way resumes with no corrupt cache entry and the same
   const Outcome check = run("--cache-dir " + cache.string() + " cache verify");
   CHECK_MESSAGE(check.exit_code == 0, check.output);
   CHECK(check.output.find(" 0 corrupt") != std::string::npos);
-  const Outcome resumed = run(kSmall + data + "--cache-dir " + cache.string() + " --out " + (dir / "out").string() +
-                              " table tab:native");
+  const Outcome resumed = run(kSmall + data + "--cache-dir " + cache.string() + " --out " +
+                              (dir / "out").string() + " table tab:native");
   REQUIRE_MESSAGE(resumed.exit_code == 0, resumed.output);
-  CHECK(slurp(dir / "out" / "tables" / "tab_native.tex") == slurp(dir / "reference-out" / "tables" / "tab_native.tex"));
+  CHECK(slurp(dir / "out" / "tables" / "tab_native.tex") ==
+        slurp(dir / "reference-out" / "tables" / "tab_native.tex"));
   // Same entries as the uninterrupted run: none lost, none duplicated, none corrupt, no debris.
   CHECK(count_entries(cache) == all_entries);
   const Outcome final_check = run("--cache-dir " + cache.string() + " cache verify");
-  CHECK(final_check.output.find(std::to_string(all_entries) + " entries ok, 0 corrupt, 0 temporary") != std::string::npos);
+  CHECK(final_check.output.find(std::to_string(all_entries) + " entries ok, 0 corrupt, 0 temporary") !=
+        std::string::npos);
   for (const auto& entry : fs::recursive_directory_iterator(cache))
     CHECK_MESSAGE(entry.path().filename().string().find(".tmp.") == std::string::npos, entry.path().string());
 }
 
-TEST_CASE("three concurrent shards fill one cache with every extraction once, and the final run assembles the same table") {
+TEST_CASE(
+    "three concurrent shards fill one cache with every extraction once, and the final run assembles the same "
+    "table") {
   const fs::path dir = scratch("shards");
   const std::string data = "--data-root " + (dir / "data").string() + " ";
-  const Outcome reference = run(kSmall + data + "--cache-dir " + (dir / "reference-cache").string() + " --out " +
-                                (dir / "reference-out").string() + " table tab:native");
+  const Outcome reference = run(kSmall + data + "--cache-dir " + (dir / "reference-cache").string() +
+                                " --out " + (dir / "reference-out").string() + " table tab:native");
   REQUIRE_MESSAGE(reference.exit_code == 0, reference.output);
   const std::size_t descriptors = count_descriptor_entries(dir / "reference-cache");
   REQUIRE(descriptors > 30);
@@ -271,9 +277,9 @@ TEST_CASE("three concurrent shards fill one cache with every extraction once, an
   const fs::path cache = dir / "cache";
   std::vector<pid_t> shards;
   for (int i = 0; i < 3; ++i)
-    shards.push_back(spawn({"--synthetic-size", "small", "--quiet", "--data-root", (dir / "data").string(), "--cache-dir",
-                            cache.string(), "--out", (dir / "out").string(), "table", "tab:native", "--shard",
-                            std::to_string(i) + "/3"},
+    shards.push_back(spawn({"--synthetic-size", "small", "--quiet", "--data-root", (dir / "data").string(),
+                            "--cache-dir", cache.string(), "--out", (dir / "out").string(), "table",
+                            "tab:native", "--shard", std::to_string(i) + "/3"},
                            dir / ("shard" + std::to_string(i) + ".log")));
   std::size_t computed = 0;
   for (int i = 0; i < 3; ++i) {
@@ -296,10 +302,11 @@ TEST_CASE("three concurrent shards fill one cache with every extraction once, an
   CHECK_MESSAGE(check.output.find(" 0 corrupt, 0 temporary") != std::string::npos, check.output);
 
   // The final, unsharded run extracts nothing and writes the reference table byte for byte.
-  const Outcome final_run =
-      run(kSmall + data + "--cache-dir " + cache.string() + " --out " + (dir / "out").string() + " table tab:native");
+  const Outcome final_run = run(kSmall + data + "--cache-dir " + cache.string() + " --out " +
+                                (dir / "out").string() + " table tab:native");
   REQUIRE_MESSAGE(final_run.exit_code == 0, final_run.output);
-  CHECK(slurp(dir / "out" / "tables" / "tab_native.tex") == slurp(dir / "reference-out" / "tables" / "tab_native.tex"));
+  CHECK(slurp(dir / "out" / "tables" / "tab_native.tex") ==
+        slurp(dir / "reference-out" / "tables" / "tab_native.tex"));
   const nlohmann::json record = nlohmann::json::parse(slurp(dir / "out" / "tables" / "tab_native.json"));
   for (const auto& [stage, stats] : record["cache"].items())
     if (stage.rfind("descriptor-", 0) == 0) CHECK_MESSAGE(stats["computed"].get<int>() == 0, stage);
@@ -320,7 +327,8 @@ TEST_CASE("cache verify removes temporary files of writers that no longer run, a
   std::ofstream(shard / live) << "in progress";
   const Outcome out = run("--cache-dir " + (dir / "cache").string() + " cache verify");
   CHECK_MESSAGE(out.exit_code == 0, out.output);
-  CHECK(out.output.find("0 entries ok, 0 corrupt, 1 temporary files of interrupted runs removed") != std::string::npos);
+  CHECK(out.output.find("0 entries ok, 0 corrupt, 1 temporary files of interrupted runs removed") !=
+        std::string::npos);
   CHECK_FALSE(fs::exists(shard / "abcd.bin.tmp.2147483000.0"));
   CHECK(fs::exists(shard / live));
 }
@@ -345,7 +353,8 @@ TEST_CASE("paper assembles the paper with the generated tables, which compile in
   if (have_latexmk) {
     CHECK(fs::file_size(dir / "out" / "paper" / "paper.pdf") > 10000);
   } else {
-    MESSAGE("latexmk not installed: the assembled paper was not compiled (scripts/setup-debian.sh installs it)");
+    MESSAGE(
+        "latexmk not installed: the assembled paper was not compiled (scripts/setup-debian.sh installs it)");
   }
   const Outcome missing = run(common + "paper --no-run --paper " + (dir / "nope.tex").string());
   CHECK(missing.exit_code == 2);
@@ -364,7 +373,8 @@ namespace {
 
 // Writes an ASCII OFF ellipsoid (octahedron subdivided once) stretched along x.
 void write_ellipsoid_off(const fs::path& path, double stretch, double wobble) {
-  std::vector<std::array<double, 3>> v = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  std::vector<std::array<double, 3>> v = {{1, 0, 0},  {-1, 0, 0}, {0, 1, 0},
+                                          {0, -1, 0}, {0, 0, 1},  {0, 0, -1}};
   std::vector<std::array<int, 3>> f = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4},
                                        {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
   for (int level = 0; level < 3; ++level) {
@@ -407,8 +417,8 @@ TEST_CASE("data import + a table on the imported dataset, end to end") {
   }
   const std::string roots = "--quiet --data-root " + (dir / "data").string() + " --cache-dir " +
                             (dir / "cache").string() + " --out " + (dir / "out").string() + " ";
-  const Outcome imported = run(roots + "data import toy --dir " + (dir / "raw").string() +
-                               " --label-regex '^([a-z]+)_[0-9]+$'");
+  const Outcome imported =
+      run(roots + "data import toy --dir " + (dir / "raw").string() + " --label-regex '^([a-z]+)_[0-9]+$'");
   REQUIRE_MESSAGE(imported.exit_code == 0, imported.output);
   CHECK(fs::exists(dir / "data" / "toy" / "manifest.yaml"));
   const Outcome status = run(roots + "data status");
@@ -425,7 +435,8 @@ TEST_CASE("bad meshes and missing downloads fail with the file and the reason") 
   fs::create_directories(dir / "raw");
   std::ofstream(dir / "raw" / "bad_0.off") << "OFF\n3 1 0\n0 0 0\n1 nan 0\n0 1 0\n3 0 1 2\n";
   const std::string roots = "--quiet --data-root " + (dir / "data").string() + " ";
-  const Outcome nan = run(roots + "data import broken --dir " + (dir / "raw").string() + " --label-regex '^(bad)'");
+  const Outcome nan =
+      run(roots + "data import broken --dir " + (dir / "raw").string() + " --label-regex '^(bad)'");
   CHECK(nan.exit_code != 0);
   CHECK(nan.output.find("bad_0.off") != std::string::npos);
   CHECK(nan.output.find("non-finite") != std::string::npos);
@@ -433,7 +444,8 @@ TEST_CASE("bad meshes and missing downloads fail with the file and the reason") 
 
   std::ofstream(dir / "raw" / "bad_0.off", std::ios::trunc)
       << "OFF\n5 3 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n1 1 1\n3 0 1 2\n3 0 1 3\n3 0 1 4\n";
-  const Outcome manifold = run(roots + "data import broken --dir " + (dir / "raw").string() + " --label-regex '^(bad)'");
+  const Outcome manifold =
+      run(roots + "data import broken --dir " + (dir / "raw").string() + " --label-regex '^(bad)'");
   CHECK(manifold.exit_code != 0);
   CHECK(manifold.output.find("non-manifold edge") != std::string::npos);
 
@@ -447,10 +459,11 @@ TEST_CASE("bad meshes and missing downloads fail with the file and the reason") 
 
 TEST_CASE("tab:heat-response-diagnostics separates the two signs of L in Eq. 1") {
   const fs::path dir = scratch("heat-response");
-  const Outcome out = run(kSmall + "--cache-dir " + (dir / "cache").string() + " --out " + (dir / "out").string() +
-                          " table tab:heat-response-diagnostics");
+  const Outcome out = run(kSmall + "--cache-dir " + (dir / "cache").string() + " --out " +
+                          (dir / "out").string() + " table tab:heat-response-diagnostics");
   REQUIRE_MESSAGE(out.exit_code == 0, out.output);
-  const auto record = nlohmann::json::parse(slurp(dir / "out" / "tables" / "tab_heat_response_diagnostics.json"));
+  const auto record =
+      nlohmann::json::parse(slurp(dir / "out" / "tables" / "tab_heat_response_diagnostics.json"));
   for (const std::string role : {"faust_reg", "tosca"}) {
     const auto& paper = record["values"][role]["M - tL (paper)"]["reproduced"];
     const auto& written = record["values"][role]["M + tL (as written)"]["reproduced"];
@@ -463,8 +476,8 @@ TEST_CASE("tab:heat-response-diagnostics separates the two signs of L in Eq. 1")
 
 TEST_CASE("fig:field-channels renders seed fields and moment channels to PDF and PNG") {
   const fs::path dir = scratch("field-channels");
-  const Outcome out = run(kSmall + "--cache-dir " + (dir / "cache").string() + " --out " + (dir / "out").string() +
-                          " figure fig:field-channels");
+  const Outcome out = run(kSmall + "--cache-dir " + (dir / "cache").string() + " --out " +
+                          (dir / "out").string() + " figure fig:field-channels");
   REQUIRE_MESSAGE(out.exit_code == 0, out.output);
   const fs::path figures = dir / "out" / "figures";
   REQUIRE(fs::exists(figures / "fig_field_channels.json"));
@@ -482,12 +495,14 @@ TEST_CASE("fig:field-channels renders seed fields and moment channels to PDF and
     CAPTURE(panel["title"].get<std::string>());
     const bool flat = panel["display_range"][0] == panel["display_range"][1];
     CHECK(panel["flat"].get<bool>() == flat);
-    if (panel["kind"] == "seed_field" || panel.value("moment", "") == "mean" || panel.value("moment", "") == "variance")
+    if (panel["kind"] == "seed_field" || panel.value("moment", "") == "mean" ||
+        panel.value("moment", "") == "variance")
       CHECK_FALSE(flat);
     CHECK((panel["title"].get<std::string>().find("constant)") != std::string::npos) == flat);
   }
   // Single-seed fields differ between seeds (they are seed-conditioned, not one diagonal signature).
-  CHECK(values["panels"][0]["mean"].get<double>() != doctest::Approx(values["panels"][1]["mean"].get<double>()));
+  CHECK(values["panels"][0]["mean"].get<double>() !=
+        doctest::Approx(values["panels"][1]["mean"].get<double>()));
 
   const std::string pdf = slurp(figures / "fig_field_channels.pdf");
   CHECK(pdf.rfind("%PDF-", 0) == 0);
@@ -509,23 +524,29 @@ TEST_CASE("fig:field-channels renders seed fields and moment channels to PDF and
   CHECK(png.size() > 20000);  // 18 shaded renders, not an empty page
 }
 
-TEST_CASE("verify reports synthetic cells without passing them, and --strict fails on a cell beyond its tolerance") {
+TEST_CASE(
+    "verify reports synthetic cells without passing them, and --strict fails on a cell beyond its "
+    "tolerance") {
   const fs::path out = scratch("cli-verify");
-  const std::string common = kSmall + "--cache-dir " + (out / "cache").string() + " --out " + (out / "results").string();
+  const std::string common =
+      kSmall + "--cache-dir " + (out / "cache").string() + " --out " + (out / "results").string();
   // A table without a record is run first; its published cells on synthetic columns are listed, none passes.
   Outcome first = run(common + " verify tab:ph-diagnostic --strict --md " + (out / "verify.md").string());
   CHECK_MESSAGE(first.exit_code == 0, first.output);
   CHECK(first.output.find("0 pass, 0 fail, 0 missing") != std::string::npos);
   CHECK(first.output.find("synthetic (built-in synthetic benchmark") != std::string::npos);
   CHECK(fs::exists(out / "results" / "tables" / "tab_ph_diagnostic.json"));
-  CHECK(slurp(out / "verify.md").find("| `tab:ph-diagnostic` | 0 | 0 | 0 | 0 | 12 | 0 | 0 |") != std::string::npos);
+  CHECK(slurp(out / "verify.md").find("| `tab:ph-diagnostic` | 0 | 0 | 0 | 0 | 12 | 0 | 0 |") !=
+        std::string::npos);
   // Values planted on the synthetic column (published_on names it) are compared; one off by more
   // than the tolerance fails under --strict only.
   const fs::path record = out / "results" / "tables" / "tab_ph_diagnostic.json";
   nlohmann::json json = nlohmann::json::parse(slurp(record));
   const auto& reproduced = json["values"]["faust_reg"]["total_persistence"]["reproduced"];
-  json["published"] = {{"faust_reg", {{"total_persistence", {{"mean_t0.01", reproduced["mean_t0.01"].get<double>() + 0.5},
-                                                             {"mean_t0.15", reproduced["mean_t0.15"].get<double>() + 0.01}}}}}};
+  json["published"] = {{"faust_reg",
+                        {{"total_persistence",
+                          {{"mean_t0.01", reproduced["mean_t0.01"].get<double>() + 0.5},
+                           {"mean_t0.15", reproduced["mean_t0.15"].get<double>() + 0.01}}}}}};
   json["published_on"] = {{"faust_reg", "synth_faust_reg"}};
   std::ofstream(record) << json.dump();
   const Outcome lenient = run(common + " verify tab:ph-diagnostic --no-run");
@@ -533,7 +554,8 @@ TEST_CASE("verify reports synthetic cells without passing them, and --strict fai
   CHECK(lenient.output.find("1 pass, 1 fail") != std::string::npos);
   CHECK(run(common + " verify tab:ph-diagnostic --no-run --strict").exit_code == 1);
   // The README's summary keeps the counts and only the compared, missing and stand-in cells.
-  CHECK(run(common + " verify tab:ph-diagnostic --no-run --md-summary " + (out / "summary.md").string()).exit_code == 0);
+  CHECK(run(common + " verify tab:ph-diagnostic --no-run --md-summary " + (out / "summary.md").string())
+            .exit_code == 0);
   const std::string summary = slurp(out / "summary.md");
   CHECK(summary.find("| `tab:ph-diagnostic` | 1 | 1 | 0 |") != std::string::npos);
   CHECK(summary.find("mean_t0.01") != std::string::npos);
@@ -596,21 +618,27 @@ std::string error_line(const std::string& output) {
 
 }  // namespace
 
-TEST_CASE("table --set replaces a key of the table's YAML or of descriptors.yaml, and says so in the record") {
+TEST_CASE(
+    "table --set replaces a key of the table's YAML or of descriptors.yaml, and says so in the record") {
   const fs::path dir = scratch("cli-set");
-  const std::string common = kSmall + "--cache-dir " + (dir / "cache").string() + " --out " + (dir / "out").string();
+  const std::string common =
+      kSmall + "--cache-dir " + (dir / "cache").string() + " --out " + (dir / "out").string();
   const fs::path json = dir / "out" / "tables" / "tab_fair_vlad.json";
   REQUIRE(run(common + " table tab:fair-vlad").exit_code == 0);
   const nlohmann::json base = nlohmann::json::parse(slurp(json));
-  const Outcome set = run(common + " table tab:fair-vlad --set descriptors:hks.grid=fixed --set 'aggregation.normalization=[l2]'");
+  const Outcome set =
+      run(common +
+          " table tab:fair-vlad --set descriptors:hks.grid=fixed --set 'aggregation.normalization=[l2]'");
   REQUIRE_MESSAGE(set.exit_code == 0, set.output);
   const nlohmann::json changed = nlohmann::json::parse(slurp(json));
   CHECK(changed["overrides"].size() == 2);
   CHECK(changed["config_sha256"] != base["config_sha256"]);
   CHECK(changed["aggregation"]["normalization"] == nlohmann::json::array({"l2"}));
   CHECK(changed["methods"][1]["descriptor"]["grid"] == "fixed");
-  CHECK(changed["values"]["faust_reg"]["HKS"]["reproduced"]["map"] != base["values"]["faust_reg"]["HKS"]["reproduced"]["map"]);
-  CHECK(slurp(dir / "out" / "tables" / "tab_fair_vlad.tex").find("% override: descriptors:hks.grid=fixed") != std::string::npos);
+  CHECK(changed["values"]["faust_reg"]["HKS"]["reproduced"]["map"] !=
+        base["values"]["faust_reg"]["HKS"]["reproduced"]["map"]);
+  CHECK(slurp(dir / "out" / "tables" / "tab_fair_vlad.tex").find("% override: descriptors:hks.grid=fixed") !=
+        std::string::npos);
   // A path that does not exist is a one-line error naming the override.
   const Outcome bad = run(common + " table tab:fair-vlad --set aggregaton.clusters=8");
   CHECK(bad.exit_code != 0);
@@ -618,9 +646,11 @@ TEST_CASE("table --set replaces a key of the table's YAML or of descriptors.yaml
   CHECK(bad.output.find("no key 'aggregaton'") != std::string::npos);
 }
 
-TEST_CASE("verify --strict fails when a published dataset is left out of the run, and passes on planted values") {
+TEST_CASE(
+    "verify --strict fails when a published dataset is left out of the run, and passes on planted values") {
   const fs::path dir = scratch("cli-verify-left-out");
-  const std::string common = kSmall + "--cache-dir " + (dir / "cache").string() + " --out " + (dir / "out").string();
+  const std::string common =
+      kSmall + "--cache-dir " + (dir / "cache").string() + " --out " + (dir / "out").string();
   REQUIRE(run(common + " table tab:fair-vlad").exit_code == 0);
   const nlohmann::json record = nlohmann::json::parse(slurp(dir / "out" / "tables" / "tab_fair_vlad.json"));
   std::ofstream(dir / "planted.yaml") << planted_config(record, {"faust_reg", "tosca"});
@@ -637,39 +667,50 @@ TEST_CASE("verify --strict fails when a published dataset is left out of the run
   CHECK(left_out.output.find("no tosca column in this run (dataset left out)") != std::string::npos);
 }
 
-TEST_CASE("a column filled by role=other is a stand-in, never a pass, even when it matches the published value") {
+TEST_CASE(
+    "a column filled by role=other is a stand-in, never a pass, even when it matches the published value") {
   const fs::path dir = scratch("cli-stand-in");
   fs::create_directories(dir / "raw");
   for (int i = 0; i < 4; ++i) {
     write_ellipsoid_off(dir / "raw" / ("round_" + std::to_string(i) + ".off"), 1.0, 0.01 * i);
     write_ellipsoid_off(dir / "raw" / ("long_" + std::to_string(i) + ".off"), 2.0, 0.01 * i);
   }
-  const std::string common = "--quiet --data-root " + (dir / "data").string() + " --cache-dir " + (dir / "cache").string() +
-                             " --out " + (dir / "out").string();
-  REQUIRE(run(common + " data import mine --dir " + (dir / "raw").string() + " --label-regex '^([a-z]+)_[0-9]+$'").exit_code == 0);
+  const std::string common = "--quiet --data-root " + (dir / "data").string() + " --cache-dir " +
+                             (dir / "cache").string() + " --out " + (dir / "out").string();
+  REQUIRE(
+      run(common + " data import mine --dir " + (dir / "raw").string() + " --label-regex '^([a-z]+)_[0-9]+$'")
+          .exit_code == 0);
   REQUIRE(run(common + " table tab:fair-vlad --datasets faust_reg=mine").exit_code == 0);
   nlohmann::json record = nlohmann::json::parse(slurp(dir / "out" / "tables" / "tab_fair_vlad.json"));
   // Publish exactly what `mine` gives, without naming it in published_on: still only a stand-in.
   std::string config = planted_config(record, {"faust_reg"});
-  config.replace(config.find("\npublished_on:"), config.find('\n', config.find("\npublished_on:") + 1) - config.find("\npublished_on:"), "");
+  config.replace(config.find("\npublished_on:"),
+                 config.find('\n', config.find("\npublished_on:") + 1) - config.find("\npublished_on:"), "");
   std::ofstream(dir / "published.yaml") << config;
-  REQUIRE(run(common + " table tab:fair-vlad --datasets faust_reg=mine --config " + (dir / "published.yaml").string()).exit_code == 0);
+  REQUIRE(run(common + " table tab:fair-vlad --datasets faust_reg=mine --config " +
+              (dir / "published.yaml").string())
+              .exit_code == 0);
   const Outcome verified = run(common + " verify tab:fair-vlad --no-run");
   CHECK(verified.exit_code == 0);
   CHECK(verified.output.find("0 pass, 0 fail, 0 missing, 8 stand-in") != std::string::npos);
   CHECK(verified.output.find("stand-in (mine for faust_reg, within tolerance)") != std::string::npos);
 }
 
-TEST_CASE("explain finds a planted convention set as the joint fit and reports the defaults as not matching") {
+TEST_CASE(
+    "explain finds a planted convention set as the joint fit and reports the defaults as not matching") {
   const fs::path dir = scratch("cli-explain");
-  const std::string common = kSmall + "--cache-dir " + (dir / "cache").string() + " --out " + (dir / "out").string();
+  const std::string common =
+      kSmall + "--cache-dir " + (dir / "cache").string() + " --out " + (dir / "out").string();
   // On the built-in benchmark with the paper's configs there is nothing to explain.
   const Outcome nothing = run(common + " explain tab:fair-vlad");
   REQUIRE_MESSAGE(nothing.exit_code == 0, nothing.output);
   CHECK(nothing.output.find("nothing to explain") != std::string::npos);
   // S*: two non-default HKS conventions. Its values, planted as "published" on the synthetic columns.
-  REQUIRE(run(common + " table tab:fair-vlad --set descriptors:hks.grid=fixed --set descriptors:hks.scaled=false").exit_code == 0);
-  const nlohmann::json planted_record = nlohmann::json::parse(slurp(dir / "out" / "tables" / "tab_fair_vlad.json"));
+  REQUIRE(
+      run(common + " table tab:fair-vlad --set descriptors:hks.grid=fixed --set descriptors:hks.scaled=false")
+          .exit_code == 0);
+  const nlohmann::json planted_record =
+      nlohmann::json::parse(slurp(dir / "out" / "tables" / "tab_fair_vlad.json"));
   std::ofstream(dir / "planted.yaml") << planted_config(planted_record, {"faust_reg", "tosca"});
   // A small space: three HKS conventions (8 combinations) and a DGM one that must stay at its default.
   std::ofstream(dir / "space.yaml") << R"(search: {exhaustive_limit: 32}
@@ -699,13 +740,15 @@ conventions:
       - {name: ssr_intra_l2, set: {"aggregation.normalization": [signed_sqrt, intra_l2, l2]}}
       - {name: l2, set: {"aggregation.normalization": [l2]}}
 )";
-  const Outcome explained = run(common + " explain tab:fair-vlad --conventions " + (dir / "space.yaml").string() +
-                                " --config tab:fair-vlad=" + (dir / "planted.yaml").string() + " --md " +
-                                (dir / "explain.md").string());
+  const Outcome explained =
+      run(common + " explain tab:fair-vlad --conventions " + (dir / "space.yaml").string() +
+          " --config tab:fair-vlad=" + (dir / "planted.yaml").string() + " --md " +
+          (dir / "explain.md").string());
   REQUIRE_MESSAGE(explained.exit_code == 0, explained.output);
   const nlohmann::json report = nlohmann::json::parse(slurp(dir / "out" / "tables" / "tab_explain.json"));
   const nlohmann::json& hks = report["joint"]["HKS"];
-  const nlohmann::json planted = {{"hks_grid", "fixed"}, {"hks_scaling", "unscaled"}, {"hks_zero_mode", "kept"}};
+  const nlohmann::json planted = {
+      {"hks_grid", "fixed"}, {"hks_scaling", "unscaled"}, {"hks_zero_mode", "kept"}};
   CAPTURE(hks.dump());
   // The joint fit is S* or a set with identical values: every HKS cell reproduced exactly.
   CHECK(hks["cells_total"] == 4);
@@ -723,7 +766,8 @@ conventions:
   CHECK(report["joint"]["DGM"]["conventions"]["vlad_normalization"] == "ssr_intra_l2");
   int explained_cells = 0;
   for (const auto& cell : report["cells"]) {
-    for (const char* key : {"label", "dataset", "row", "key", "published", "reproduced", "tolerance", "status", "nearest"})
+    for (const char* key :
+         {"label", "dataset", "row", "key", "published", "reproduced", "tolerance", "status", "nearest"})
       CHECK(cell.contains(key));
     if (cell["row"] == "HKS" && cell["status"] == "FAIL") {
       ++explained_cells;

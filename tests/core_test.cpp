@@ -100,7 +100,8 @@ TEST_CASE("SHA-256 of the FIPS 180-2 test messages") {
 }
 
 TEST_CASE("SHA-256 of a file equals the hash of its bytes, and a missing file names itself") {
-  const auto path = std::filesystem::temp_directory_path() / ("pr_core_test_" + std::to_string(::getpid()) + ".bin");
+  const auto path =
+      std::filesystem::temp_directory_path() / ("pr_core_test_" + std::to_string(::getpid()) + ".bin");
   { std::ofstream(path, std::ios::binary) << "abc"; }
   CHECK(pr::sha256_file(path) == "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
   std::filesystem::remove(path);

@@ -62,7 +62,8 @@ void write_ascii_ply(const fs::path& path, const TriMesh& mesh) {
   for (int i = 0; i < mesh.num_vertices(); ++i)
     s += number(mesh.V(i, 0)) + " " + number(mesh.V(i, 1)) + " " + number(mesh.V(i, 2)) + "\n";
   for (int f = 0; f < mesh.num_faces(); ++f)
-    s += "3 " + std::to_string(mesh.F(f, 0)) + " " + std::to_string(mesh.F(f, 1)) + " " + std::to_string(mesh.F(f, 2)) + "\n";
+    s += "3 " + std::to_string(mesh.F(f, 0)) + " " + std::to_string(mesh.F(f, 1)) + " " +
+         std::to_string(mesh.F(f, 2)) + "\n";
   write_text(path, s);
 }
 
@@ -107,10 +108,11 @@ void write_tosca_mat(const fs::path& path, const TriMesh& mesh) {
   }
   std::vector<double> triv(m * 3);  // column-major m×3
   for (std::size_t f = 0; f < m; ++f)
-    for (int c = 0; c < 3; ++c) triv[static_cast<std::size_t>(c) * m + f] = mesh.F(static_cast<Eigen::Index>(f), c) + 1.0;
+    for (int c = 0; c < 3; ++c)
+      triv[static_cast<std::size_t>(c) * m + f] = mesh.F(static_cast<Eigen::Index>(f), c) + 1.0;
   size_t tri_dims[2] = {m, 3};
-  Mat_VarSetStructFieldByName(surface, "TRIV", 0,
-                              Mat_VarCreate(nullptr, MAT_C_DOUBLE, MAT_T_DOUBLE, 2, tri_dims, triv.data(), 0));
+  Mat_VarSetStructFieldByName(
+      surface, "TRIV", 0, Mat_VarCreate(nullptr, MAT_C_DOUBLE, MAT_T_DOUBLE, 2, tri_dims, triv.data(), 0));
   REQUIRE(Mat_VarWrite(mat, surface, MAT_COMPRESSION_NONE) == 0);
   Mat_VarFree(surface);
   Mat_Close(mat);
@@ -159,7 +161,9 @@ std::string error_message(Fn&& fn) {
   return "<no exception>";
 }
 
-bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+bool contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
 
 fs::path make_faust_tree(const fs::path& root, int count) {
   const fs::path registrations = root / "MPI-FAUST" / "training" / "registrations";
@@ -201,7 +205,8 @@ TEST_CASE("prepare_faust_reg: subject labels, checksums, centred unit-area meshe
     CHECK(shape.vertices == 42);
     CHECK(pr::surface_area(mesh) == doctest::Approx(1.0).epsilon(1e-9));
     CHECK(pr::area_weighted_centroid(mesh).norm() < 1e-9);
-    const std::vector<int> gt = pr::read_vertex_ints(manifest.folder / shape.correspondence_file, shape.vertices);
+    const std::vector<int> gt =
+        pr::read_vertex_ints(manifest.folder / shape.correspondence_file, shape.vertices);
     for (int v = 0; v < shape.vertices; ++v) REQUIRE(gt[static_cast<std::size_t>(v)] == v);
   }
   // load_shape verifies the checksum and returns the validated mesh.
@@ -217,7 +222,8 @@ TEST_CASE("prepare_faust_reg: the registrations folder itself is accepted and th
   pr::set_thread_count(1);
   const std::string manifest_a = pr::read_file(pr::prepare_faust_reg(raw, first));
   pr::set_thread_count(2);
-  const std::string manifest_b = pr::read_file(pr::prepare_faust_reg(raw / "training" / "registrations", second));
+  const std::string manifest_b =
+      pr::read_file(pr::prepare_faust_reg(raw / "training" / "registrations", second));
   pr::set_thread_count(threads);
   // Only the informational source paths differ between the two raw_dir spellings.
   const Manifest a = pr::read_manifest(first.data_root / "faust_reg" / "manifest.yaml");
@@ -239,7 +245,8 @@ TEST_CASE("prepare_faust_reg: the registrations folder itself is accepted and th
 TEST_CASE("prepare_faust_reg: missing or empty raw folders name what was expected") {
   ScratchDir scratch("faust_missing");
   const pr::PrepareOptions options{scratch.path / "data", false};
-  const std::string missing = error_message([&] { pr::prepare_faust_reg(scratch.path / "nowhere", options); });
+  const std::string missing =
+      error_message([&] { pr::prepare_faust_reg(scratch.path / "nowhere", options); });
   CHECK_MESSAGE(contains(missing, (scratch.path / "nowhere").string()), missing);
   CHECK_MESSAGE(contains(missing, "MPI-FAUST"), missing);
   CHECK_THROWS_AS(pr::prepare_faust_reg(scratch.path / "nowhere", options), DatasetError);
@@ -266,7 +273,8 @@ TEST_CASE("prepare_tosca: .vert/.tri and .mat releases, class labels, per-class 
   write_tosca_mat(raw / "mat" / "horse0.mat", horse0);
   write_tosca_mat(raw / "mat" / "horse1.mat", horse1);
 
-  const Manifest manifest = pr::read_manifest(pr::prepare_tosca(raw, pr::PrepareOptions{scratch.path / "data", false}));
+  const Manifest manifest =
+      pr::read_manifest(pr::prepare_tosca(raw, pr::PrepareOptions{scratch.path / "data", false}));
   std::vector<std::string> ids, labels;
   for (const auto& shape : manifest.shapes) {
     ids.push_back(shape.id);
@@ -289,7 +297,8 @@ TEST_CASE("prepare_tosca: .vert/.tri and .mat releases, class labels, per-class 
 
   // Within a class, gt indexes the null shape: identical geometry at corresponding vertices.
   const auto& dog10 = manifest.shapes[4];
-  const std::vector<int> dog_gt = pr::read_vertex_ints(manifest.folder / dog10.correspondence_file, dog10.vertices);
+  const std::vector<int> dog_gt =
+      pr::read_vertex_ints(manifest.folder / dog10.correspondence_file, dog10.vertices);
   const TriMesh dog0_mesh = pr::read_mesh(manifest.mesh_path(manifest.shapes[2]));
   const TriMesh dog10_mesh = pr::read_mesh(manifest.mesh_path(dog10));
   for (int v = 0; v < dog10.vertices; ++v)
@@ -301,7 +310,8 @@ TEST_CASE("prepare_tosca: .vert/.tri and .mat releases, class labels, per-class 
   const auto& cat1 = manifest.shapes[1];
   CHECK(cat0.vertices == 42);
   CHECK(cat1.vertices == 42);
-  const std::vector<int> cat_gt = pr::read_vertex_ints(manifest.folder / cat1.correspondence_file, cat1.vertices);
+  const std::vector<int> cat_gt =
+      pr::read_vertex_ints(manifest.folder / cat1.correspondence_file, cat1.vertices);
   for (int j = 0; j < 42; ++j) CHECK(cat_gt[static_cast<std::size_t>(j)] == (j + 4 < 42 ? j + 4 : -1));
 }
 
@@ -309,7 +319,8 @@ TEST_CASE("prepare_tosca: malformed inputs are rejected with the file named") {
   ScratchDir scratch("tosca_bad");
   const pr::PrepareOptions options{scratch.path / "data", false};
   fs::create_directories(scratch.path / "empty");
-  CHECK(contains(error_message([&] { pr::prepare_tosca(scratch.path / "empty", options); }), "no TOSCA shapes found"));
+  CHECK(contains(error_message([&] { pr::prepare_tosca(scratch.path / "empty", options); }),
+                 "no TOSCA shapes found"));
   write_text(scratch.path / "lonely" / "wolf0.vert", "0 0 0\n");
   CHECK(contains(error_message([&] { pr::prepare_tosca(scratch.path / "lonely", options); }), "wolf0.tri"));
   write_text(scratch.path / "short" / "wolf0.vert", "0 0 0\n1 0\n");
@@ -326,10 +337,12 @@ TEST_CASE("import_dataset: recursive, sorted, labels from the regex's first grou
   pr::write_off(raw / "table_1.off", deformed_sphere(1, 3));
   write_text(raw / "notes.txt", "not a mesh");
   const pr::PrepareOptions options{scratch.path / "data", false};
-  const Manifest manifest = pr::read_manifest(pr::import_dataset("furniture", raw, "^([a-z]+)_[0-9]+$", options));
+  const Manifest manifest =
+      pr::read_manifest(pr::import_dataset("furniture", raw, "^([a-z]+)_[0-9]+$", options));
   REQUIRE(manifest.shapes.size() == 3);
   CHECK(manifest.paper_dataset.empty());  // imported meshes are never the paper's dataset
-  CHECK(pr::read_file(options.data_root / "furniture" / "manifest.yaml").find("\npaper_dataset:") == std::string::npos);
+  CHECK(pr::read_file(options.data_root / "furniture" / "manifest.yaml").find("\npaper_dataset:") ==
+        std::string::npos);
   CHECK(manifest.shapes[0].id == "a_chair_01");
   CHECK(manifest.shapes[1].id == "b_chair_02");
   CHECK(manifest.shapes[2].id == "table_1");
@@ -346,7 +359,8 @@ TEST_CASE("import_dataset: recursive, sorted, labels from the regex's first grou
   CHECK(whole.shapes[2].label == "t");
 
   write_text(raw / "zzz.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
-  const std::string message = error_message([&] { pr::import_dataset("other", raw, "^([a-z]+)_[0-9]+$", options); });
+  const std::string message =
+      error_message([&] { pr::import_dataset("other", raw, "^([a-z]+)_[0-9]+$", options); });
   CHECK_MESSAGE(contains(message, "zzz.off"), message);
   CHECK_MESSAGE(contains(message, "^([a-z]+)_[0-9]+$"), message);
   CHECK_THROWS_AS(pr::import_dataset("other", raw, "^([a-z]+)_[0-9]+$", options), DatasetError);
@@ -365,9 +379,11 @@ TEST_CASE("manifest: write/read round trip keeps every field") {
   manifest.reference_file = "ref/template.off";
   manifest.generator = "paper_repro test --flag=1";
   manifest.paper_dataset = "tosca";
-  pr::ShapeEntry b{"b", "meshes/b.off", "zebra", "fit", std::string(64, 'a'), 10, 16, "gt/b.txt", "side/b.txt", "/raw/b.ply"};
+  pr::ShapeEntry b{"b", "meshes/b.off", "zebra",      "fit",       std::string(64, 'a'), 10,
+                   16,  "gt/b.txt",     "side/b.txt", "/raw/b.ply"};
   pr::ShapeEntry a{"a", "meshes/a.off", "ant", "eval", std::string(64, 'b'), 7, 10, "", "", ""};
-  pr::ShapeEntry c{"c", "meshes/c.off", "yes", "all", std::string(64, 'c'), 1, 2, "", "", ""};  // YAML-special word
+  pr::ShapeEntry c{"c", "meshes/c.off", "yes", "all", std::string(64, 'c'), 1, 2, "", "",
+                   ""};  // YAML-special word
   manifest.shapes = {b, a, c};
   const fs::path path = scratch.path / "demo" / "manifest.yaml";
   pr::write_manifest(path, manifest);
@@ -406,7 +422,8 @@ TEST_CASE("manifest: write/read round trip keeps every field") {
 
 TEST_CASE("manifest: malformed files name the file, the entry and the key") {
   ScratchDir scratch("malformed");
-  const std::string good = "  - {id: a, file: meshes/a.off, label: x, sha256: " + std::string(64, '0') + "}\n";
+  const std::string good =
+      "  - {id: a, file: meshes/a.off, label: x, sha256: " + std::string(64, '0') + "}\n";
   const fs::path missing_key = scratch.path / "missing.yaml";
   write_text(missing_key, "name: t\nshapes:\n" + good + "  - {id: b, file: meshes/b.off, label: x}\n");
   const std::string message = error_message([&] { pr::read_manifest(missing_key); });
@@ -430,8 +447,8 @@ TEST_CASE("manifest: malformed files name the file, the entry and the key") {
 
 TEST_CASE("load_shape: a modified file fails the checksum") {
   ScratchDir scratch("checksum");
-  const Manifest manifest = pr::read_manifest(
-      pr::prepare_faust_reg(make_faust_tree(scratch.path / "raw", 2), pr::PrepareOptions{scratch.path / "data", false}));
+  const Manifest manifest = pr::read_manifest(pr::prepare_faust_reg(
+      make_faust_tree(scratch.path / "raw", 2), pr::PrepareOptions{scratch.path / "data", false}));
   const fs::path mesh_path = manifest.mesh_path(manifest.shapes[1]);
   std::ofstream(mesh_path, std::ios::app) << "\n";
   const std::string message = error_message([&] { pr::load_shape(manifest, 1); });
@@ -455,7 +472,8 @@ TEST_CASE("read_vertex_ints: round trip, length and format checks") {
   CHECK_MESSAGE(contains(mismatch, "found 4"), mismatch);
   CHECK_THROWS_AS(pr::read_vertex_ints(path, 3), DatasetError);
   write_text(path, "1\n2.5\n");
-  CHECK(contains(error_message([&] { pr::read_vertex_ints(path, 2); }), "line 2: expected one integer, got '2.5'"));
+  CHECK(contains(error_message([&] { pr::read_vertex_ints(path, 2); }),
+                 "line 2: expected one integer, got '2.5'"));
   CHECK_THROWS_AS(pr::read_vertex_ints(scratch.path / "none.txt", 1), DatasetError);
 }
 
@@ -498,8 +516,8 @@ TEST_CASE("import_dataset: real scanned meshes (libcgal-demo) are cleaned, centr
   fs::create_directories(scratch.path / "raw");
   fs::copy_file(blobby, scratch.path / "raw" / "blobby_3cc.off");
   fs::copy_file(cow, scratch.path / "raw" / "cow.off");
-  const Manifest manifest = pr::read_manifest(
-      pr::import_dataset("real", scratch.path / "raw", "^[a-z]+", pr::PrepareOptions{scratch.path / "data", false}));
+  const Manifest manifest = pr::read_manifest(pr::import_dataset(
+      "real", scratch.path / "raw", "^[a-z]+", pr::PrepareOptions{scratch.path / "data", false}));
   REQUIRE(manifest.shapes.size() == 2);
   const TriMesh raw_blobby = pr::read_mesh(blobby);
   const TriMesh prepared_blobby = pr::load_shape(manifest, 0);
@@ -565,7 +583,8 @@ TriMesh with_isolated_vertex(const TriMesh& mesh, int at, const Eigen::RowVector
 TriMesh renumbered_copy(const TriMesh& base, const std::vector<int>& shape_of_template) {
   TriMesh out;
   out.V.resize(base.V.rows(), 3);
-  for (Eigen::Index t = 0; t < base.V.rows(); ++t) out.V.row(shape_of_template[static_cast<std::size_t>(t)]) = base.V.row(t);
+  for (Eigen::Index t = 0; t < base.V.rows(); ++t)
+    out.V.row(shape_of_template[static_cast<std::size_t>(t)]) = base.V.row(t);
   out.F.resize(base.F.rows(), 3);
   for (Eigen::Index f = 0; f < base.F.rows(); ++f)
     for (int c = 0; c < 3; ++c) out.F(f, c) = shape_of_template[static_cast<std::size_t>(base.F(f, c))];
@@ -582,8 +601,10 @@ void write_vts(const fs::path& path, const std::vector<int>& one_based, bool mat
   std::string text;
   for (const int value : one_based) {
     char buffer[32];
-    if (matlab_ascii) std::snprintf(buffer, sizeof buffer, "   %.7e\n", static_cast<double>(value));  // save -ascii
-    else std::snprintf(buffer, sizeof buffer, "%d\n", value);
+    if (matlab_ascii)
+      std::snprintf(buffer, sizeof buffer, "   %.7e\n", static_cast<double>(value));  // save -ascii
+    else
+      std::snprintf(buffer, sizeof buffer, "%d\n", value);
     text += buffer;
   }
   write_text(path, text);
@@ -601,26 +622,32 @@ void write_remeshed_shape(const fs::path& raw, const std::string& stem, const Tr
 
 }  // namespace
 
-TEST_CASE("prepare_kids: subject from the trailing pose number (0- or 1-based), OFF and PLY, no ground truth") {
+TEST_CASE(
+    "prepare_kids: subject from the trailing pose number (0- or 1-based), OFF and PLY, no ground truth") {
   ScratchDir scratch("kids");
   const fs::path raw = scratch.path / "raw";
   int variant = 0;
-  for (const char* stem : {"kid00", "kid15", "kid16", "kid31"}) write_off_file(raw / (std::string(stem) + ".off"), deformed_sphere(1, variant++));
-  for (const char* stem : {"kid01", "kid17"}) write_ascii_ply(raw / (std::string(stem) + ".ply"), deformed_sphere(1, variant++));
-  const Manifest manifest = pr::read_manifest(pr::prepare_kids(raw, pr::PrepareOptions{scratch.path / "data", false}));
+  for (const char* stem : {"kid00", "kid15", "kid16", "kid31"})
+    write_off_file(raw / (std::string(stem) + ".off"), deformed_sphere(1, variant++));
+  for (const char* stem : {"kid01", "kid17"})
+    write_ascii_ply(raw / (std::string(stem) + ".ply"), deformed_sphere(1, variant++));
+  const Manifest manifest =
+      pr::read_manifest(pr::prepare_kids(raw, pr::PrepareOptions{scratch.path / "data", false}));
   CHECK(manifest.name == "kids");
   CHECK(manifest.label_kind == "subject");
   CHECK(ids_of(manifest) == std::vector<std::string>{"kid00", "kid01", "kid15", "kid16", "kid17", "kid31"});
-  CHECK(labels_of(manifest) ==
-        std::vector<std::string>{"subject_0", "subject_0", "subject_0", "subject_1", "subject_1", "subject_1"});
+  CHECK(labels_of(manifest) == std::vector<std::string>{"subject_0", "subject_0", "subject_0", "subject_1",
+                                                        "subject_1", "subject_1"});
   CHECK(manifest.num_classes() == 2);
   for (const auto& shape : manifest.shapes) CHECK(shape.correspondence_file.empty());
   check_processed(manifest);
 
   // 1-based numbering (smallest number 1): kid16 is still the first child, kid17 the second.
   const fs::path one_based = scratch.path / "one_based";
-  for (const char* stem : {"kid01", "kid16", "kid17", "kid32"}) write_off_file(one_based / (std::string(stem) + ".off"), deformed_sphere(1, 1));
-  CHECK(labels_of(pr::read_manifest(pr::prepare_kids(one_based, pr::PrepareOptions{scratch.path / "data1", false}))) ==
+  for (const char* stem : {"kid01", "kid16", "kid17", "kid32"})
+    write_off_file(one_based / (std::string(stem) + ".off"), deformed_sphere(1, 1));
+  CHECK(labels_of(pr::read_manifest(
+            pr::prepare_kids(one_based, pr::PrepareOptions{scratch.path / "data1", false}))) ==
         std::vector<std::string>{"subject_0", "subject_0", "subject_1", "subject_1"});
 
   // One folder per child: the folder names the subject and the id keeps it (no collision).
@@ -628,22 +655,31 @@ TEST_CASE("prepare_kids: subject from the trailing pose number (0- or 1-based), 
   write_off_file(folders / "kid_a" / "pose00.off", deformed_sphere(1, 0));
   write_off_file(folders / "kid_a" / "pose01.off", deformed_sphere(1, 1));
   write_off_file(folders / "kid_b" / "pose00.off", deformed_sphere(1, 2));
-  const Manifest by_folder = pr::read_manifest(pr::prepare_kids(folders, pr::PrepareOptions{scratch.path / "data2", false}));
+  const Manifest by_folder =
+      pr::read_manifest(pr::prepare_kids(folders, pr::PrepareOptions{scratch.path / "data2", false}));
   CHECK(ids_of(by_folder) == std::vector<std::string>{"kid_a_pose00", "kid_a_pose01", "kid_b_pose00"});
   CHECK(labels_of(by_folder) == std::vector<std::string>{"kid_a", "kid_a", "kid_b"});
 
   // Missing folder, or a name without a pose number, is named in the error.
-  const std::string missing = error_message([&] { pr::prepare_kids(scratch.path / "nowhere", pr::PrepareOptions{scratch.path / "data3", false}); });
+  const std::string missing = error_message([&] {
+    pr::prepare_kids(scratch.path / "nowhere", pr::PrepareOptions{scratch.path / "data3", false});
+  });
   CHECK_MESSAGE(contains(missing, (scratch.path / "nowhere").string()), missing);
   CHECK_MESSAGE(contains(missing, "cvg.cit.tum.de/data/datasets/kids"), missing);
   write_off_file(scratch.path / "nonumber" / "kid.off", deformed_sphere(1, 0));
-  const std::string no_number = error_message([&] { pr::prepare_kids(scratch.path / "nonumber", pr::PrepareOptions{scratch.path / "data3", false}); });
+  const std::string no_number = error_message([&] {
+    pr::prepare_kids(scratch.path / "nonumber", pr::PrepareOptions{scratch.path / "data3", false});
+  });
   CHECK_MESSAGE(contains(no_number, "kid.off: file stem has no trailing pose number"), no_number);
-  CHECK_THROWS_AS(pr::prepare_kids(scratch.path / "nonumber", pr::PrepareOptions{scratch.path / "data3", false}), DatasetError);
+  CHECK_THROWS_AS(
+      pr::prepare_kids(scratch.path / "nonumber", pr::PrepareOptions{scratch.path / "data3", false}),
+      DatasetError);
   CHECK_FALSE(fs::exists(scratch.path / "data3" / "kids" / "manifest.yaml"));
 }
 
-TEST_CASE("prepare_shrec20b: class from the stem without the _<letter> suffix, OBJ/PLY/OFF, low resolution skipped") {
+TEST_CASE(
+    "prepare_shrec20b: class from the stem without the _<letter> suffix, OBJ/PLY/OFF, low resolution "
+    "skipped") {
   ScratchDir scratch("shrec20b");
   const fs::path raw = scratch.path / "raw";
   const fs::path models = raw / "SHREC20b_hires" / "models";
@@ -654,13 +690,17 @@ TEST_CASE("prepare_shrec20b: class from the stem without the _<letter> suffix, O
   write_off_file(models / "cow.off", deformed_sphere(1, 4));
   write_obj(models / "elephant_a.obj", deformed_sphere(1, 5));
   write_obj(models / "Elephant_B.obj", deformed_sphere(1, 6));
-  write_obj(raw / "SHREC20b_lores" / "models" / "bison.obj", deformed_sphere(1, 7));  // would duplicate 'bison'
+  write_obj(raw / "SHREC20b_lores" / "models" / "bison.obj",
+            deformed_sphere(1, 7));  // would duplicate 'bison'
   write_text(raw / "SHREC20b_hires_gts" / "bison.mat", "not read");
-  const Manifest manifest = pr::read_manifest(pr::prepare_shrec20b(raw, pr::PrepareOptions{scratch.path / "data", false}));
+  const Manifest manifest =
+      pr::read_manifest(pr::prepare_shrec20b(raw, pr::PrepareOptions{scratch.path / "data", false}));
   CHECK(manifest.name == "shrec20b");
   CHECK(manifest.label_kind == "class");
-  CHECK(ids_of(manifest) == std::vector<std::string>{"Elephant_B", "bison", "camel_a", "camel_b", "cow", "elephant_a"});
-  CHECK(labels_of(manifest) == std::vector<std::string>{"elephant", "bison", "camel", "camel", "cow", "elephant"});
+  CHECK(ids_of(manifest) ==
+        std::vector<std::string>{"Elephant_B", "bison", "camel_a", "camel_b", "cow", "elephant_a"});
+  CHECK(labels_of(manifest) ==
+        std::vector<std::string>{"elephant", "bison", "camel", "camel", "cow", "elephant"});
   CHECK(manifest.num_classes() == 4);
   CHECK(contains(manifest.shapes[1].source, "SHREC20b_hires"));
   check_processed(manifest);
@@ -674,10 +714,14 @@ TEST_CASE("prepare_shrec20b: class from the stem without the _<letter> suffix, O
   // The same stem twice (outside any 'lores' folder) is ambiguous: both files are named.
   write_obj(scratch.path / "dup" / "x" / "dog.obj", deformed_sphere(1, 0));
   write_off_file(scratch.path / "dup" / "y" / "dog.off", deformed_sphere(1, 1));
-  const std::string duplicate = error_message([&] { pr::prepare_shrec20b(scratch.path / "dup", pr::PrepareOptions{scratch.path / "data2", false}); });
+  const std::string duplicate = error_message([&] {
+    pr::prepare_shrec20b(scratch.path / "dup", pr::PrepareOptions{scratch.path / "data2", false});
+  });
   CHECK_MESSAGE(contains(duplicate, "dog.obj"), duplicate);
   CHECK_MESSAGE(contains(duplicate, "dog.off"), duplicate);
-  const std::string missing = error_message([&] { pr::prepare_shrec20b(scratch.path / "nowhere", pr::PrepareOptions{scratch.path / "data2", false}); });
+  const std::string missing = error_message([&] {
+    pr::prepare_shrec20b(scratch.path / "nowhere", pr::PrepareOptions{scratch.path / "data2", false});
+  });
   CHECK_MESSAGE(contains(missing, (scratch.path / "nowhere").string() + ": does not exist"), missing);
   CHECK_MESSAGE(contains(missing, "robertodyke.com/shrec2020"), missing);
 }
@@ -705,7 +749,8 @@ TEST_CASE("prepare_scape: one label, identity ground truth that follows vertices
   write_ascii_ply(raw / "meshes" / "mesh002.ply", scaled);
   write_off_file(raw / "template.off", sphere);  // not a mesh### file: ignored
 
-  const Manifest manifest = pr::read_manifest(pr::prepare_scape(raw, pr::PrepareOptions{scratch.path / "data", false}));
+  const Manifest manifest =
+      pr::read_manifest(pr::prepare_scape(raw, pr::PrepareOptions{scratch.path / "data", false}));
   CHECK(manifest.name == "scape");
   CHECK(ids_of(manifest) == std::vector<std::string>{"mesh000", "mesh001", "mesh002"});
   CHECK(labels_of(manifest) == std::vector<std::string>{"scape", "scape", "scape"});
@@ -717,25 +762,34 @@ TEST_CASE("prepare_scape: one label, identity ground truth that follows vertices
   REQUIRE(manifest.shapes[2].vertices == 42);
   const TriMesh reference = pr::read_mesh(manifest.mesh_path(manifest.shapes[0]));
   // mesh001 keeps raw vertex 7, which the reference lost: −1 there, and raw v > 7 is reference v − 1.
-  const std::vector<int> gt_split = pr::read_vertex_ints(manifest.folder / manifest.shapes[1].correspondence_file, 43);
+  const std::vector<int> gt_split =
+      pr::read_vertex_ints(manifest.folder / manifest.shapes[1].correspondence_file, 43);
   const TriMesh split_prepared = pr::read_mesh(manifest.mesh_path(manifest.shapes[1]));
   for (int v = 0; v < 43; ++v) {
     REQUIRE(gt_split[static_cast<std::size_t>(v)] == (v < 7 ? v : v == 7 ? -1 : v - 1));
-    if (v != 7) REQUIRE((split_prepared.V.row(v) - reference.V.row(gt_split[static_cast<std::size_t>(v)])).norm() < 1e-9);
+    if (v != 7)
+      REQUIRE((split_prepared.V.row(v) - reference.V.row(gt_split[static_cast<std::size_t>(v)])).norm() <
+              1e-9);
   }
-  const std::vector<int> gt_scaled = pr::read_vertex_ints(manifest.folder / manifest.shapes[2].correspondence_file, 42);
+  const std::vector<int> gt_scaled =
+      pr::read_vertex_ints(manifest.folder / manifest.shapes[2].correspondence_file, 42);
   const TriMesh scaled_prepared = pr::read_mesh(manifest.mesh_path(manifest.shapes[2]));
   for (int v = 0; v < 42; ++v) {
     REQUIRE(gt_scaled[static_cast<std::size_t>(v)] == v);
     REQUIRE((scaled_prepared.V.row(v) - reference.V.row(v)).norm() < 1e-9);
   }
 
-  const std::string missing = error_message([&] { pr::prepare_scape(scratch.path / "nowhere", pr::PrepareOptions{scratch.path / "data2", false}); });
+  const std::string missing = error_message([&] {
+    pr::prepare_scape(scratch.path / "nowhere", pr::PrepareOptions{scratch.path / "data2", false});
+  });
   CHECK_MESSAGE(contains(missing, (scratch.path / "nowhere").string()), missing);
   CHECK_MESSAGE(contains(missing, "mesh000"), missing);
   fs::create_directories(scratch.path / "empty");
-  CHECK(contains(error_message([&] { pr::prepare_scape(scratch.path / "empty", pr::PrepareOptions{scratch.path / "data2", false}); }),
-                 "no mesh###.ply / mesh###.off files found"));
+  CHECK(
+      contains(error_message([&] {
+                 pr::prepare_scape(scratch.path / "empty", pr::PrepareOptions{scratch.path / "data2", false});
+               }),
+               "no mesh###.ply / mesh###.off files found"));
 }
 
 TEST_CASE("prepare_remeshed: .vts template correspondences in both directions, across validation") {
@@ -754,7 +808,8 @@ TEST_CASE("prepare_remeshed: .vts template correspondences in both directions, a
   write_vts(raw / "corres" / "tr_reg_000.vts", vts0, true);
   // tr_reg_001: isolated vertex at raw index 5 (dropped by validation); template vertex 0 points at it.
   const std::vector<int> perm1 = affine_permutation(n, 11, 1);
-  write_off_file(raw / "off" / "tr_reg_001.off", with_isolated_vertex(renumbered_copy(base, perm1), 5, Eigen::RowVector3d(9, 9, 9)));
+  write_off_file(raw / "off" / "tr_reg_001.off",
+                 with_isolated_vertex(renumbered_copy(base, perm1), 5, Eigen::RowVector3d(9, 9, 9)));
   std::vector<int> vts1;
   for (const int v : perm1) vts1.push_back((v < 5 ? v : v + 1) + 1);
   vts1[0] = 6;
@@ -768,7 +823,8 @@ TEST_CASE("prepare_remeshed: .vts template correspondences in both directions, a
   write_vts(raw / "corres" / "tr_reg_010.vts", vts2);
   write_vts(raw / "corres" / "tr_reg_099.vts", vts2);  // no mesh: ignored with a warning
 
-  const Manifest manifest = pr::read_manifest(pr::prepare_remeshed("faust-r", raw, pr::PrepareOptions{scratch.path / "data", false}));
+  const Manifest manifest = pr::read_manifest(
+      pr::prepare_remeshed("faust-r", raw, pr::PrepareOptions{scratch.path / "data", false}));
   CHECK(manifest.name == "faust_r");
   CHECK(manifest.reference_id.empty());  // gt indexes the template, which is not a shape
   CHECK(ids_of(manifest) == std::vector<std::string>{"tr_reg_000", "tr_reg_001", "tr_reg_010"});
@@ -783,7 +839,9 @@ TEST_CASE("prepare_remeshed: .vts template correspondences in both directions, a
     const std::vector<int> to_template = pr::read_vertex_ints(manifest.folder / shape.correspondence_file, n);
     REQUIRE(to_shape.size() == static_cast<std::size_t>(n));
     for (int t = 0; t < n; ++t) {
-      const int expected = i == 1 && t == 0 ? -1 : i == 2 && t == 1 ? (*perms[i])[2] : (*perms[i])[static_cast<std::size_t>(t)];
+      const int expected = i == 1 && t == 0   ? -1
+                           : i == 2 && t == 1 ? (*perms[i])[2]
+                                              : (*perms[i])[static_cast<std::size_t>(t)];
       REQUIRE(to_shape[static_cast<std::size_t>(t)] == expected);
       if (expected >= 0 && !(i == 2 && t == 1))  // same normalised position as the template vertex
         REQUIRE((mesh.V.row(expected) - normalised_template.V.row(t)).norm() < 1e-9);
@@ -799,17 +857,21 @@ TEST_CASE("prepare_remeshed: .vts template correspondences in both directions, a
 
   // tosca_r: class = stem without digits, natural order; scape_r: one label.
   const fs::path tosca = scratch.path / "tosca_r";
-  for (const auto& [stem, multiplier] : std::vector<std::pair<std::string, int>>{{"cat10", 5}, {"cat2", 11}, {"dog0", 13}, {"cat0", 17}})
+  for (const auto& [stem, multiplier] :
+       std::vector<std::pair<std::string, int>>{{"cat10", 5}, {"cat2", 11}, {"dog0", 13}, {"cat0", 17}})
     write_remeshed_shape(tosca, stem, base, multiplier);
-  const Manifest tosca_r = pr::read_manifest(pr::prepare_remeshed("tosca_r", tosca, pr::PrepareOptions{scratch.path / "data", false}));
+  const Manifest tosca_r = pr::read_manifest(
+      pr::prepare_remeshed("tosca_r", tosca, pr::PrepareOptions{scratch.path / "data", false}));
   CHECK(ids_of(tosca_r) == std::vector<std::string>{"cat0", "cat2", "cat10", "dog0"});
   CHECK(labels_of(tosca_r) == std::vector<std::string>{"cat", "cat", "cat", "dog"});
   CHECK(tosca_r.label_kind == "class");
-  CHECK(tosca_r.paper_dataset.empty());  // a remeshed variant stands in for tosca, it is not the paper's tosca
+  CHECK(
+      tosca_r.paper_dataset.empty());  // a remeshed variant stands in for tosca, it is not the paper's tosca
   const fs::path scape = scratch.path / "scape_r";
   write_remeshed_shape(scape, "mesh000", base, 5);
   write_remeshed_shape(scape, "mesh001", base, 11);
-  const Manifest scape_r = pr::read_manifest(pr::prepare_remeshed("scape_r", scape, pr::PrepareOptions{scratch.path / "data", false}));
+  const Manifest scape_r = pr::read_manifest(
+      pr::prepare_remeshed("scape_r", scape, pr::PrepareOptions{scratch.path / "data", false}));
   CHECK(labels_of(scape_r) == std::vector<std::string>{"scape", "scape"});
   CHECK(scape_r.num_classes() == 1);
 }
@@ -818,7 +880,9 @@ TEST_CASE("prepare_remeshed: malformed .vts files, missing files and folders are
   ScratchDir scratch("remeshed_bad");
   const TriMesh base = deformed_sphere(1, 0);  // 42 vertices
   const pr::PrepareOptions options{scratch.path / "data", false};
-  auto prepare = [&](const fs::path& raw) { return error_message([&] { pr::prepare_remeshed("tosca_r", raw, options); }); };
+  auto prepare = [&](const fs::path& raw) {
+    return error_message([&] { pr::prepare_remeshed("tosca_r", raw, options); });
+  };
 
   const fs::path range = scratch.path / "range";
   write_remeshed_shape(range, "cat0", base, 5);
@@ -827,7 +891,8 @@ TEST_CASE("prepare_remeshed: malformed .vts files, missing files and folders are
   too_big[17] = 43;
   write_vts(range / "corres" / "cat1.vts", too_big);
   const std::string out_of_range = prepare(range);
-  CHECK_MESSAGE(contains(out_of_range, (range / "corres" / "cat1.vts").string() + ": line 18: vertex index 43 out of range 1..42"),
+  CHECK_MESSAGE(contains(out_of_range, (range / "corres" / "cat1.vts").string() +
+                                           ": line 18: vertex index 43 out of range 1..42"),
                 out_of_range);
   CHECK_THROWS_AS(pr::prepare_remeshed("tosca_r", range, options), DatasetError);
   write_vts(range / "corres" / "cat1.vts", std::vector<int>(42, 0));  // 0-based file: 0 is out of range
@@ -841,7 +906,8 @@ TEST_CASE("prepare_remeshed: malformed .vts files, missing files and folders are
   write_remeshed_shape(count, "cat2", base, 13);
   write_vts(count / "corres" / "cat2.vts", std::vector<int>(41, 1));
   const std::string wrong_count = prepare(count);
-  CHECK_MESSAGE(contains(wrong_count, (count / "corres" / "cat2.vts").string() + ": 41 vertex indices"), wrong_count);
+  CHECK_MESSAGE(contains(wrong_count, (count / "corres" / "cat2.vts").string() + ": 41 vertex indices"),
+                wrong_count);
   CHECK_MESSAGE(contains(wrong_count, "have 42 (one line per template vertex)"), wrong_count);
   CHECK_FALSE(fs::exists(options.data_root / "tosca_r" / "manifest.yaml"));
 
@@ -849,7 +915,8 @@ TEST_CASE("prepare_remeshed: malformed .vts files, missing files and folders are
   write_remeshed_shape(unmatched, "cat0", base, 5);
   write_off_file(unmatched / "off" / "cat1.off", base);
   const std::string no_vts = prepare(unmatched);
-  CHECK_MESSAGE(contains(no_vts, (unmatched / "off" / "cat1.off").string() + ": no matching cat1.vts"), no_vts);
+  CHECK_MESSAGE(contains(no_vts, (unmatched / "off" / "cat1.off").string() + ": no matching cat1.vts"),
+                no_vts);
 
   const std::string missing = prepare(scratch.path / "nowhere");
   CHECK_MESSAGE(contains(missing, (scratch.path / "nowhere").string() + ": does not exist"), missing);
@@ -863,10 +930,12 @@ TEST_CASE("dataset_status: the new datasets name their providers") {
   fs::create_directories(root / "raw" / "kids");
   const auto status = pr::dataset_status(root);
   REQUIRE(status.size() == 8);
-  const std::vector<std::string> names = {"faust_reg", "tosca", "kids", "shrec20b", "scape", "faust_r", "scape_r", "tosca_r"};
+  const std::vector<std::string> names = {"faust_reg", "tosca",   "kids",    "shrec20b",
+                                          "scape",     "faust_r", "scape_r", "tosca_r"};
   for (std::size_t i = 0; i < names.size(); ++i) {
     CHECK(status[i].name == names[i]);
-    const std::string command = "data prepare " + (names[i] == "faust_reg" ? std::string("faust-reg") : names[i]);
+    const std::string command =
+        "data prepare " + (names[i] == "faust_reg" ? std::string("faust-reg") : names[i]);
     CHECK_MESSAGE(contains(status[i].download_hint, command), status[i].download_hint);
   }
   CHECK(status[2].state == pr::DatasetState::raw_present);

@@ -31,7 +31,6 @@ namespace {
 
 using namespace pr;
 
-
 DgmResult dgm_of(const TriMesh& mesh, const DgmOptions& options) {
   return compute_dgm(mesh, cotan_stiffness(mesh), lumped_mass(mesh), edge_graph(mesh), options);
 }
@@ -90,7 +89,8 @@ TEST_CASE("seed_moments against hand-computed population moments") {
 TEST_CASE("z-score + signed log normalisation") {
   Rng rng(11);
   Mat X(50, 3);
-  for (Eigen::Index i = 0; i < X.rows(); ++i) X.row(i) << 100.0 + 5.0 * rng.normal(), std::exp(3.0 * rng.normal()), 7.0;
+  for (Eigen::Index i = 0; i < X.rows(); ++i)
+    X.row(i) << 100.0 + 5.0 * rng.normal(), std::exp(3.0 * rng.normal()), 7.0;
   const FeatureStandardizer standardizer = FeatureStandardizer::fit(X);
   const Mat Z = standardizer.apply(X);
   for (int c = 0; c < 2; ++c) {
@@ -159,7 +159,8 @@ TEST_CASE("multistep DGM: split step time solves each step at t/steps, full step
   CHECK((compute_dgm(mesh, L, mass, graph, full).moments - a.moments).norm() > 1e-6);
   // One step: both readings are the same solve.
   split.heat.steps = full.heat.steps = 1;
-  CHECK((compute_dgm(mesh, L, mass, graph, split).moments - compute_dgm(mesh, L, mass, graph, full).moments).norm() == 0.0);
+  CHECK((compute_dgm(mesh, L, mass, graph, split).moments - compute_dgm(mesh, L, mass, graph, full).moments)
+            .norm() == 0.0);
 }
 
 TEST_CASE("DGM on the paper system: the checked LDLT path equals the UMFPACK path to 1e-9") {
@@ -325,7 +326,8 @@ TEST_CASE("DGM distance fields: moments of log(1 + d/t) per scale, from one dist
                                                             : HeatMethodSolver(mesh).distances(dgm.seeds);
     for (std::size_t j = 0; j < options.heat.scales.size(); ++j) {
       const Mat expected = seed_moments(log_distance_field(distances, options.heat.scales[j]));
-      CHECK((dgm.moments.middleCols(static_cast<Eigen::Index>(6 * j), 6) - expected).cwiseAbs().maxCoeff() == 0.0);
+      CHECK((dgm.moments.middleCols(static_cast<Eigen::Index>(6 * j), 6) - expected).cwiseAbs().maxCoeff() ==
+            0.0);
       CHECK(dgm.raw_stats[j].negative_fraction == 0.0);
       CHECK(dgm.raw_stats[j].max == doctest::Approx(distances.maxCoeff()));
     }
@@ -366,7 +368,8 @@ TEST_CASE("adaptive_scales: pyFM's log-spaced HKS grid between 4ln10/λ_max and 
   CHECK(scales.back() == doctest::Approx(c / 2.0).epsilon(1e-12));
   for (std::size_t i = 1; i < scales.size(); ++i) {
     CHECK(scales[i] > scales[i - 1]);
-    CHECK(scales[i] / scales[i - 1] == doctest::Approx(std::pow(20.0, 1.0 / 3.0)).epsilon(1e-12));  // log-spaced
+    CHECK(scales[i] / scales[i - 1] ==
+          doctest::Approx(std::pow(20.0, 1.0 / 3.0)).epsilon(1e-12));  // log-spaced
   }
   CHECK(adaptive_scales(eigenvalues, 1) == std::vector<double>{c / 2.0});
   Vec one_positive(2);
@@ -393,8 +396,8 @@ TEST_CASE("seed covariance invariants by hand") {
   Eigen::MatrixX3d seeds(2, 3);
   seeds << 1, 0, 0, -1, 0, 0;
   Mat fields(2, 2);
-  fields << 0.5, 0.5,   // equidistant vertex
-      0.0, 5.0;         // vertex at seed 0: weight of seed 1 is e^{−50}
+  fields << 0.5, 0.5,  // equidistant vertex
+      0.0, 5.0;        // vertex at seed 0: weight of seed 1 is e^{−50}
   const Mat inv = seed_covariance_invariants(fields, seeds, 0.1);
   REQUIRE(inv.cols() == kTensorChannels);
   CHECK(inv(0, 0) == doctest::Approx(1.0).epsilon(1e-12));
@@ -414,9 +417,9 @@ TEST_CASE("seed covariance invariants by hand") {
 
 TEST_CASE("DGM tensor branch: appends 3 channels per scale, invariant to rotating the mesh") {
   const TriMesh mesh = noisy_sphere(3, 21);
-  const Eigen::Matrix3d rotation =
-      (Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()) * Eigen::AngleAxisd(1.9, Eigen::Vector3d::UnitZ()))
-          .toRotationMatrix();
+  const Eigen::Matrix3d rotation = (Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()) *
+                                    Eigen::AngleAxisd(1.9, Eigen::Vector3d::UnitZ()))
+                                       .toRotationMatrix();
   TriMesh rotated = mesh;
   rotated.V = (mesh.V * rotation.transpose()).eval();
   for (const DgmField field : {DgmField::implicit_heat, DgmField::graph_geodesic}) {
@@ -458,7 +461,8 @@ TEST_CASE("PcaWhitener: identity covariance on its fitting data, deterministic, 
   const Mat Y = whitener.apply(X);
   REQUIRE(Y.cols() == d);
   const Vec mean = Y.colwise().mean().transpose();
-  const Mat covariance = (Y.rowwise() - mean.transpose()).transpose() * (Y.rowwise() - mean.transpose()) / double(n);
+  const Mat covariance =
+      (Y.rowwise() - mean.transpose()).transpose() * (Y.rowwise() - mean.transpose()) / double(n);
   CHECK(mean.cwiseAbs().maxCoeff() <= 1e-10);
   CHECK((covariance - Mat::Identity(d, d)).cwiseAbs().maxCoeff() <= 1e-9);
   for (Eigen::Index i = 1; i < d; ++i) CHECK(whitener.eigenvalues(i) <= whitener.eigenvalues(i - 1));
@@ -504,7 +508,8 @@ TEST_CASE("compute_dgm_fields: the per-seed fields whose moments are compute_dgm
         REQUIRE(phi.rows() == mesh.num_vertices());
         REQUIRE(phi.cols() == 12);
         // Bit for bit: the moments of the returned fields are the descriptor's columns.
-        CHECK((seed_moments(phi, options.moments) - dgm.moments.middleCols(static_cast<Eigen::Index>(j) * channels, channels))
+        CHECK((seed_moments(phi, options.moments) -
+               dgm.moments.middleCols(static_cast<Eigen::Index>(j) * channels, channels))
                   .cwiseAbs()
                   .maxCoeff() == 0.0);
         CHECK(fields.raw_stats[j].min == dgm.raw_stats[j].min);
@@ -524,7 +529,8 @@ TEST_CASE("compute_dgm_fields: the per-seed fields whose moments are compute_dgm
   CHECK_THROWS_AS(compute_dgm_fields(mesh, L, mass, graph, bad), InvalidInputError);
 }
 
-TEST_CASE("DGM explicit seeds replace sampling, and probe noise is seeded, per-shape and thread-independent") {
+TEST_CASE(
+    "DGM explicit seeds replace sampling, and probe noise is seeded, per-shape and thread-independent") {
   const TriMesh mesh = test::icosphere(2);
   const SparseMatrix L = cotan_stiffness(mesh);
   const Vec mass = lumped_mass(mesh);
@@ -569,7 +575,11 @@ TEST_CASE("DGM explicit seeds replace sampling, and probe noise is seeded, per-s
     moved.V.col(0).array() += 0.5;
     noisy.noise_seed = 13;
     const DgmResult moved_noisy = compute_dgm(moved, L, mass, graph, noisy);
-    const DgmResult moved_clean = compute_dgm(moved, L, mass, graph, [&] { DgmOptions c = noisy; c.noise_sigma = 0; return c; }());
+    const DgmResult moved_clean = compute_dgm(moved, L, mass, graph, [&] {
+      DgmOptions c = noisy;
+      c.noise_sigma = 0;
+      return c;
+    }());
     CHECK(((moved_noisy.moments - moved_clean.moments) - (a.moments - clean.moments)).norm() > 1e-6);
   }
 }

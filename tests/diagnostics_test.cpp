@@ -6,12 +6,12 @@
 
 #include "core/errors.h"
 #include "core/rng.h"
-#include "diagnostics/persistence.h"
-#include "diagnostics/soft_voronoi.h"
 #include "diagnostics/compressibility.h"
 #include "diagnostics/csas.h"
+#include "diagnostics/persistence.h"
 #include "diagnostics/ridge.h"
 #include "diagnostics/side_classifier.h"
+#include "diagnostics/soft_voronoi.h"
 #include "operators/laplacian.h"
 #include "operators/spectrum.h"
 #include "test_meshes.h"
@@ -36,10 +36,11 @@ TEST_CASE("fit_ridge (Ceres BFGS) converges to the closed form on badly scaled, 
   const Eigen::Index n = 400, dx = 12, dy = 5;
   Mat X = gaussian(n, dx, rng);
   X.col(1) = X.col(0) + 0.01 * X.col(1);  // near-duplicate channel (like neighbouring HKS times)
-  X.col(2) *= 1e3;                          // unequal scales exercise the Jacobi scaling
+  X.col(2) *= 1e3;                        // unequal scales exercise the Jacobi scaling
   X.col(3) = X.col(3) * 1e-2 + Vec::Constant(n, 7.0);
   const Mat W_true = gaussian(dx, dy, rng);
-  const Mat Y = ((X * W_true).rowwise() + Eigen::RowVectorXd::LinSpaced(dy, -3, 3)) + 0.5 * gaussian(n, dy, rng);
+  const Mat Y =
+      ((X * W_true).rowwise() + Eigen::RowVectorXd::LinSpaced(dy, -3, 3)) + 0.5 * gaussian(n, dy, rng);
   for (double lambda : {1e-4, 1e-2, 1.0}) {
     const RidgeModel ceres_fit = fit_ridge(X, Y, lambda);
     const RidgeModel closed = fit_ridge_closed_form(X, Y, lambda);
@@ -52,7 +53,8 @@ TEST_CASE("fit_ridge (Ceres BFGS) converges to the closed form on badly scaled, 
   const double lambda = 1e-2;
   const RidgeModel closed = fit_ridge_closed_form(X, Y, lambda);
   const Mat residual = predict(closed, X) - Y;
-  CHECK(max_abs(X.transpose() * residual / static_cast<double>(n) + lambda * closed.W) <= 1e-8 * max_abs(X.transpose() * Y / static_cast<double>(n)));
+  CHECK(max_abs(X.transpose() * residual / static_cast<double>(n) + lambda * closed.W) <=
+        1e-8 * max_abs(X.transpose() * Y / static_cast<double>(n)));
   CHECK(max_abs(residual.colwise().sum()) <= 1e-8 * static_cast<double>(n));
   CHECK_THROWS_AS(fit_ridge(X, Y, 0.0), InvalidInputError);
   CHECK_THROWS_AS(fit_ridge(X, Y.topRows(10), 1e-3), InvalidInputError);
@@ -82,7 +84,8 @@ TEST_CASE("fit_ridge converges on an HKS-like block of nearly collinear standard
   const RidgeModel closed = fit_ridge_closed_form(X, Y, 1e-3);
   CHECK(max_abs(ceres_fit.W - closed.W) <= 1e-6 * max_abs(closed.W));
   CHECK(ceres_fit.relative_residual <= 1e-12);
-  CHECK(r_squared(Y, predict(ceres_fit, X)) == doctest::Approx(r_squared(Y, predict(closed, X))).epsilon(1e-12));
+  CHECK(r_squared(Y, predict(ceres_fit, X)) ==
+        doctest::Approx(r_squared(Y, predict(closed, X))).epsilon(1e-12));
 }
 
 TEST_CASE("r_squared: hand values, exact linear target and independent noise") {
@@ -101,7 +104,7 @@ TEST_CASE("r_squared: hand values, exact linear target and independent noise") {
   const Mat noise = gaussian(2000, 3, rng);
   const Mat X_test = gaussian(2000, 5, rng);
   const RidgeModel noise_fit = fit_ridge(X, noise, 1e-3);
-  CHECK(std::abs(r_squared(noise, predict(noise_fit, X))) < 0.01);           // in-sample ≈ d/n
+  CHECK(std::abs(r_squared(noise, predict(noise_fit, X))) < 0.01);  // in-sample ≈ d/n
   const double held_out = r_squared(gaussian(2000, 3, rng), predict(noise_fit, X_test));
   CHECK(held_out < 0.005);
   CHECK(held_out > -0.02);
@@ -114,7 +117,8 @@ TEST_CASE("csas: a linear transform of permuted vertices is perfectly aligned, a
   const std::vector<int> perm = random_permutation(n, rng);  // source vertex i ↦ target vertex perm[i]
   const Mat A = gaussian(8, 6, rng);
   Mat target(n, 6);
-  for (int i = 0; i < n; ++i) target.row(perm[static_cast<std::size_t>(i)]) = source.row(i) * A + Eigen::RowVectorXd::Constant(6, 3.0);
+  for (int i = 0; i < n; ++i)
+    target.row(perm[static_cast<std::size_t>(i)]) = source.row(i) * A + Eigen::RowVectorXd::Constant(6, 3.0);
   std::vector<int> correspondence(perm.begin(), perm.end());
   correspondence[5] = -1;  // unmatched source vertices are skipped
   correspondence[17] = -1;
@@ -129,7 +133,8 @@ TEST_CASE("csas: a linear transform of permuted vertices is perfectly aligned, a
 
   // Same descriptors up to the vertex permutation and a per-channel affine change of units: each
   // shape's own z-score removes the latter, so the direct cosine is 1.
-  const Eigen::RowVectorXd units = Eigen::RowVectorXd::LinSpaced(8, 0.5, 4.0), offsets = Eigen::RowVectorXd::LinSpaced(8, -2.0, 5.0);
+  const Eigen::RowVectorXd units = Eigen::RowVectorXd::LinSpaced(8, 0.5, 4.0),
+                           offsets = Eigen::RowVectorXd::LinSpaced(8, -2.0, 5.0);
   Mat same(n, 8);
   for (int i = 0; i < n; ++i)
     same.row(perm[static_cast<std::size_t>(i)]) = source.row(i).cwiseProduct(units) + offsets;
@@ -166,7 +171,7 @@ TEST_CASE("csas: a descriptor against itself under the identity correspondence s
   for (int i = 0; i < n; ++i) identity[static_cast<std::size_t>(i)] = i;
   const CsasResult self = csas(D, D, identity);
   CHECK(self.direct_cosine == doctest::Approx(1.0).epsilon(1e-12));
-  CHECK(self.csas_r2 > 0.9999);          // only the 1e-3 ridge shrinkage separates it from 1
+  CHECK(self.csas_r2 > 0.9999);  // only the 1e-3 ridge shrinkage separates it from 1
   CHECK(self.csas_r2 <= 1.0);
   CHECK(self.relative_residual < 1e-2);
   CHECK(self.nn_accuracy == doctest::Approx(1.0));
@@ -199,9 +204,9 @@ TEST_CASE("spectral_compressibility: eigenfunctions are fully in band above thei
   Mat D(n, 5);
   D.col(0) = Phi.col(5);
   D.col(1) = Phi.col(20);
-  D.col(2) = Vec::Constant(n, 3.0);                   // constant: excluded
-  D.col(3) = Phi.col(3) + 2.0 * Phi.col(10);          // energy 1/5 in the first 4..10 modes
-  D.col(4) = Vec::Constant(n, 5.0) + Phi.col(3);      // offset removed by the mass-weighted centring
+  D.col(2) = Vec::Constant(n, 3.0);               // constant: excluded
+  D.col(3) = Phi.col(3) + 2.0 * Phi.col(10);      // energy 1/5 in the first 4..10 modes
+  D.col(4) = Vec::Constant(n, 5.0) + Phi.col(3);  // offset removed by the mass-weighted centring
   const std::vector<int> ks = {4, 6, 11, 21, 32};
   const CompressibilityResult r = spectral_compressibility(D, spectrum, L, mass, ks);
   REQUIRE(r.channels == std::vector<int>{0, 1, 3, 4});
@@ -244,7 +249,8 @@ TEST_CASE("roc_auc and balanced_accuracy on hand-built cases") {
   // TPR = 2/3, TNR = 1/2.
   CHECK(balanced_accuracy({1, 0, 1, 1, 0}, {1, 1, 0, 1, 0}) == doctest::Approx(7.0 / 12.0));
   CHECK(balanced_accuracy({1, 1, 1, 1}, {1, 0, 0, 0}) == doctest::Approx(0.5));
-  CHECK(side_labels_from_coordinate(Eigen::Vector4d(-0.3, 0.05, -0.05, 0.2), 0.1) == std::vector<int>{-1, 0, 0, 1});
+  CHECK(side_labels_from_coordinate(Eigen::Vector4d(-0.3, 0.05, -0.05, 0.2), 0.1) ==
+        std::vector<int>{-1, 0, 0, 1});
 }
 
 TEST_CASE("fit_logistic separates linearly separable data") {
@@ -346,7 +352,8 @@ TEST_CASE("side_classifier: a side-coordinate channel is perfectly informative, 
   folds.max_train_rows_per_shape = 100;
   const SideResult folded = side_classifier(informative, labels, folds);
   CHECK(folded.balanced_accuracy_mean == doctest::Approx(1.0));
-  for (int f = 0; f < 3; ++f) CHECK(std::count(folded.fold_of_shape.begin(), folded.fold_of_shape.end(), f) == 2);
+  for (int f = 0; f < 3; ++f)
+    CHECK(std::count(folded.fold_of_shape.begin(), folded.fold_of_shape.end(), f) == 2);
   const SideResult folded_again = side_classifier(informative, labels, folds);
   CHECK(folded_again.fold_of_shape == folded.fold_of_shape);
   const SideResult chance_folded = side_classifier(uninformative, labels, folds);
@@ -380,7 +387,8 @@ pr::EdgeGraph path_graph(int n) {
 }
 }  // namespace
 
-TEST_CASE("0-D persistence: one basin has total persistence 0, two basins the barrier above the higher minimum") {
+TEST_CASE(
+    "0-D persistence: one basin has total persistence 0, two basins the barrier above the higher minimum") {
   const pr::EdgeGraph graph = path_graph(7);
   pr::Vec single(7);
   single << 5, 4, 3, 0, 1, 2, 6;  // one minimum: every vertex joins the same component
@@ -450,7 +458,7 @@ TEST_CASE("vertex_quality: equilateral lattice is ideal in the interior") {
   CHECK(q.valence_deviation[interior] == 0.0);
   CHECK(q.edge_length_cv[interior] == doctest::Approx(0.0).epsilon(1e-12));
   CHECK(q.vertex_area[interior] == doctest::Approx(std::sqrt(3.0) / 2.0));  // 6 faces of √3/4, a third each
-  CHECK(q.valence_deviation[0] == 4.0);  // corner (0,0): 2 neighbours
+  CHECK(q.valence_deviation[0] == 4.0);                                     // corner (0,0): 2 neighbours
   CHECK(q.vertex_area.sum() == doctest::Approx(2 * n * n * std::sqrt(3.0) / 4.0));
 }
 

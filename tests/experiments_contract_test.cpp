@@ -61,7 +61,9 @@ const nlohmann::json& entry(const nlohmann::json& values, const std::string& row
 
 }  // namespace
 
-TEST_CASE("tab:csas-extended: spectral descriptors align across poses, DGM less, and optional rows degrade to text") {
+TEST_CASE(
+    "tab:csas-extended: spectral descriptors align across poses, DGM less, and optional rows degrade to "
+    "text") {
   Bench& b = bench();
   const std::string config = edited(
       "tab_csas_extended",
@@ -104,27 +106,29 @@ TEST_CASE("tab:csas-extended: spectral descriptors align across poses, DGM less,
 
   // A required row with an unknown descriptor is a config error, not a silent "not available".
   const std::string broken = edited(
-      "tab_csas_extended", {methods_edit("tab_csas_extended", "methods:\n  - {name: X, descriptor: no_such_lift_descriptor}"),
-                            {"pairs: 20", "pairs: 3"}});
+      "tab_csas_extended",
+      {methods_edit("tab_csas_extended", "methods:\n  - {name: X, descriptor: no_such_lift_descriptor}"),
+       {"pairs: 20", "pairs: 3"}});
   CHECK_THROWS_AS(run_and_read("tab:csas-extended", b.options, *b.workspace, broken), ConfigError);
 }
 
 TEST_CASE("tab:spectral-compressibility: retained energy is a fraction, non-decreasing in k") {
   Bench& b = bench();
-  const std::string config = edited("tab_spectral_compressibility",
-                                    {methods_edit("tab_spectral_compressibility",
-                                                  "methods:\n"
-                                                  "  - {name: HKS, descriptor: hks}\n"
-                                                  "  - {name: DGM, descriptor: dgm}"),
-                                     {"shapes: 20", "shapes: 3"},
-                                     {"ks: [32, 64, 96]", "ks: [8, 24, 48]"},
-                                     {"count: 96", "count: 48"}});
+  const std::string config =
+      edited("tab_spectral_compressibility", {methods_edit("tab_spectral_compressibility",
+                                                           "methods:\n"
+                                                           "  - {name: HKS, descriptor: hks}\n"
+                                                           "  - {name: DGM, descriptor: dgm}"),
+                                              {"shapes: 20", "shapes: 3"},
+                                              {"ks: [32, 64, 96]", "ks: [8, 24, 48]"},
+                                              {"count: 96", "count: 48"}});
   const nlohmann::json values = run_and_read("tab:spectral-compressibility", b.options, *b.workspace, config);
   for (const std::string row : {"HKS", "DGM"}) {
     const nlohmann::json& r = entry(values, row);
     CAPTURE(row);
     CHECK(r.at("shapes").get<int>() == 3);
-    const double r8 = r.at("r2_8").get<double>(), r24 = r.at("r2_24").get<double>(), r48 = r.at("r2_48").get<double>();
+    const double r8 = r.at("r2_8").get<double>(), r24 = r.at("r2_24").get<double>(),
+                 r48 = r.at("r2_48").get<double>();
     CHECK(r8 >= 0.0);
     CHECK(r8 <= r24);
     CHECK(r24 <= r48);
@@ -136,26 +140,29 @@ TEST_CASE("tab:spectral-compressibility: retained energy is a fraction, non-decr
   CHECK(entry(values, "HKS").at("r2_48").get<double>() > 0.5);
 
   // Config checks: descending band sizes and a basis smaller than the largest k are errors.
-  CHECK_THROWS_AS(run_and_read("tab:spectral-compressibility", b.options, *b.workspace,
-                               edited("tab_spectral_compressibility", {{"ks: [32, 64, 96]", "ks: [64, 32]"}})),
-                  ConfigError);
+  CHECK_THROWS_AS(
+      run_and_read("tab:spectral-compressibility", b.options, *b.workspace,
+                   edited("tab_spectral_compressibility", {{"ks: [32, 64, 96]", "ks: [64, 32]"}})),
+      ConfigError);
   CHECK_THROWS_AS(run_and_read("tab:spectral-compressibility", b.options, *b.workspace,
                                edited("tab_spectral_compressibility", {{"count: 96", "count: 64"}})),
                   ConfigError);
 }
 
-TEST_CASE("tab:symmetry-side: side labels from the benchmark's side/ files, and intrinsic WKS stays at chance") {
+TEST_CASE(
+    "tab:symmetry-side: side labels from the benchmark's side/ files, and intrinsic WKS stays at chance") {
   Bench& b = bench();
-  const std::string config = edited("tab_symmetry_side",
-                                    {methods_edit("tab_symmetry_side",
-                                                  "methods:\n"
-                                                  "  - {name: DGM, descriptor: dgm}\n"
-                                                  "  - {name: WKS, descriptor: wks}\n"
-                                                  "  - {name: HKS, descriptor: hks}"),
-                                     {"shapes: 20", "shapes: 4"},
-                                     {"max_train_rows_per_shape: 2000", "max_train_rows_per_shape: 1000"}});
+  const std::string config =
+      edited("tab_symmetry_side", {methods_edit("tab_symmetry_side",
+                                                "methods:\n"
+                                                "  - {name: DGM, descriptor: dgm}\n"
+                                                "  - {name: WKS, descriptor: wks}\n"
+                                                "  - {name: HKS, descriptor: hks}"),
+                                   {"shapes: 20", "shapes: 4"},
+                                   {"max_train_rows_per_shape: 2000", "max_train_rows_per_shape: 1000"}});
   const nlohmann::json values = run_and_read("tab:symmetry-side", b.options, *b.workspace, config);
-  const nlohmann::json record = nlohmann::json::parse(read_text(b.options.output_dir / "tables" / "tab_symmetry_side.json"));
+  const nlohmann::json record =
+      nlohmann::json::parse(read_text(b.options.output_dir / "tables" / "tab_symmetry_side.json"));
   CHECK(record.at("side_labels_faust_reg").at("from_side_files").get<int>() == 4);
   for (const std::string row : {"DGM", "WKS", "HKS"}) {
     const nlohmann::json& r = entry(values, row);
@@ -164,7 +171,8 @@ TEST_CASE("tab:symmetry-side: side labels from the benchmark's side/ files, and 
     REQUIRE(r.at("per_shape_auc").size() == 4);
     double mean = 0;
     for (std::size_t s = 0; s < 4; ++s) {
-      const double auc = r.at("per_shape_auc")[s].get<double>(), acc = r.at("per_shape_balanced_accuracy")[s].get<double>();
+      const double auc = r.at("per_shape_auc")[s].get<double>(),
+                   acc = r.at("per_shape_balanced_accuracy")[s].get<double>();
       CHECK(auc >= 0.0);
       CHECK(auc <= 1.0);
       CHECK(acc >= 0.0);

@@ -43,7 +43,8 @@ std::string replace_all(std::string text, const std::string& from, const std::st
 
 // A module's YAML with 2 pairs, a 24-eigenpair spectrum, fit k (or the bandwidth grid) small and 4
 // ZoomOut steps, 100 evaluation samples.
-std::string quick_config(const std::string& module, const std::string& fit_k_line, const std::string& small_k_line) {
+std::string quick_config(const std::string& module, const std::string& fit_k_line,
+                         const std::string& small_k_line) {
   std::string yaml = read_text(default_experiments_dir() / (module + ".yaml"));
   yaml = replace_all(yaml, "pairs: 20", "pairs: 2");
   const auto spectrum_at = yaml.find("spectrum: {count: ");
@@ -121,10 +122,12 @@ TEST_CASE("correspondence pipeline: pairs, ground truth and the self-pair sanity
   // the pyFM + ZoomOut map both recover it (zero error, every sample a hit).
   const ConfigNode matching = ConfigNode::parse(
       "spectrum: {count: 24, shift: -0.01}\nmass: barycentric\n"
-      "fit: {k: 12, w_descriptor: 1.0, w_laplacian: 1.0e-2, w_dcomm: 1.0e-1, w_orient: 0, descriptor_subsample: 1, "
+      "fit: {k: 12, w_descriptor: 1.0, w_laplacian: 1.0e-2, w_dcomm: 1.0e-1, w_orient: 0, "
+      "descriptor_subsample: 1, "
       "normalize_descriptors: true, init: zeros}\nzoomout: {iterations: 6, step: 2}\n",
       "matching.yaml");
-  const ConfigNode evaluation = ConfigNode::parse("samples: 100\nhit_fraction: 0.1\nseed: 13\n", "evaluation.yaml");
+  const ConfigNode evaluation =
+      ConfigNode::parse("samples: 100\nhit_fraction: 0.1\nseed: 13\n", "evaluation.yaml");
   const experiments::FmapProtocol protocol = experiments::read_fmap_protocol(matching, evaluation);
   CHECK(experiments::required_eigenpairs(protocol, 12) == 24);
   const std::vector<experiments::PairData> self =
@@ -135,8 +138,8 @@ TEST_CASE("correspondence pipeline: pairs, ground truth and the self-pair sanity
   for (std::size_t t = 0; t < self[1].truth.target_to_source.size(); ++t)
     REQUIRE(self[1].truth.target_to_source[t] == static_cast<int>(t));
 
-  const DescriptorSpec dgm = parse_descriptor_spec(
-      ConfigNode::load_file(default_experiments_dir() / "descriptors.yaml")["dgm"]);
+  const DescriptorSpec dgm =
+      parse_descriptor_spec(ConfigNode::load_file(default_experiments_dir() / "descriptors.yaml")["dgm"]);
   const Mat desc = experiments::matching_descriptor(workspace, dataset, pairs[0].source, dgm);
   const experiments::MapQuality nn = experiments::evaluate_map(self[0], nn_descriptor_map(desc, desc));
   CHECK(nn.error == 0.0);
@@ -168,13 +171,14 @@ TEST_CASE("tab:pyfm-correspondence runs on a cut-down config and scores every me
   const std::string progress = read_text(progress_log);
   const std::string unit = "steps (fit + ZoomOut iterations per pair)";
   for (const std::string method : {"WKS", "HKS", "DGM"})
-    CHECK_MESSAGE(progress.find("[functional maps " + method + " synth_faust_reg] 10/10 " + unit) !=
-                      std::string::npos,
-                  progress);
+    CHECK_MESSAGE(
+        progress.find("[functional maps " + method + " synth_faust_reg] 10/10 " + unit) != std::string::npos,
+        progress);
   for (const std::string method : {"WKS", "HKS", "DGM"}) {
     CAPTURE(method);
     CHECK(reproduced(values, "faust_reg", method, {"pairs"}) == 2);
-    for (const std::string key : {"nn_hit", "pyfm_hit"}) check_unit_interval(reproduced(values, "faust_reg", method, {key}));
+    for (const std::string key : {"nn_hit", "pyfm_hit"})
+      check_unit_interval(reproduced(values, "faust_reg", method, {key}));
     for (const std::string key : {"nn_error", "pyfm_error"}) {
       const double error = reproduced(values, "faust_reg", method, {key});
       CHECK(std::isfinite(error));
@@ -183,7 +187,8 @@ TEST_CASE("tab:pyfm-correspondence runs on a cut-down config and scores every me
     }
   }
   // Different descriptors give different maps.
-  CHECK(reproduced(values, "faust_reg", "WKS", {"nn_error"}) != reproduced(values, "faust_reg", "DGM", {"nn_error"}));
+  CHECK(reproduced(values, "faust_reg", "WKS", {"nn_error"}) !=
+        reproduced(values, "faust_reg", "DGM", {"nn_error"}));
 
   // The open conventions of the evaluation (`paper_repro explain` searches them).
   const std::string config = quick_config("tab_pyfm_correspondence", "k: 35 ", "k: 12 ");
@@ -198,8 +203,10 @@ TEST_CASE("tab:pyfm-correspondence runs on a cut-down config and scores every me
   const auto raw = run_with("evaluation.error_normalization=none");
   for (const std::string method : {"WKS", "DGM"}) {
     CAPTURE(method);
-    CHECK(reproduced(by_diameter, "faust_reg", method, {"nn_hit"}) == reproduced(values, "faust_reg", method, {"nn_hit"}));
-    CHECK(reproduced(by_diameter, "faust_reg", method, {"nn_error"}) < reproduced(values, "faust_reg", method, {"nn_error"}));
+    CHECK(reproduced(by_diameter, "faust_reg", method, {"nn_hit"}) ==
+          reproduced(values, "faust_reg", method, {"nn_hit"}));
+    CHECK(reproduced(by_diameter, "faust_reg", method, {"nn_error"}) <
+          reproduced(values, "faust_reg", method, {"nn_error"}));
     CHECK(reproduced(raw, "faust_reg", method, {"nn_error"}) ==
           doctest::Approx(reproduced(values, "faust_reg", method, {"nn_error"})).epsilon(1e-9));
   }

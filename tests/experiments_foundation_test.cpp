@@ -16,7 +16,8 @@
 using namespace pr;
 using namespace pr::test;
 
-TEST_CASE("tab:foundation-probe: DINOv2 row not available without files, equal to the normal lift with them") {
+TEST_CASE(
+    "tab:foundation-probe: DINOv2 row not available without files, equal to the normal lift with them") {
   register_paper_experiments();
   const fs::path root = scratch("foundation-probe");
   const RunOptions options = small_benchmark_run(root);
@@ -24,7 +25,8 @@ TEST_CASE("tab:foundation-probe: DINOv2 row not available without files, equal t
   const auto values = run_and_read("tab:foundation-probe", options, workspace);
   const std::string tex = read_text(options.output_dir / "tables" / "tab_foundation_probe.tex");
   const auto& faust = values.at("faust_reg");
-  CHECK(faust.at("DINOv2-small lift").at("reproduced").at("status") == "not available: needs DINOv2 features");
+  CHECK(faust.at("DINOv2-small lift").at("reproduced").at("status") ==
+        "not available: needs DINOv2 features");
   CHECK(tex.find("not available: needs DINOv2 features") != std::string::npos);
   // Pooled dims: 3 statistics per local channel (WKS 24, GMSD-HKS 6, DGM 24, rendered normals 3).
   CHECK(faust.at("WKS").at("reproduced").at("dim") == 72);

@@ -32,7 +32,8 @@ std::string shown(double value) {
 
 }  // namespace
 
-TEST_CASE("tab:followup-design-probes: identity settings reproduce the plain runs, and cells quote the record") {
+TEST_CASE(
+    "tab:followup-design-probes: identity settings reproduce the plain runs, and cells quote the record") {
   register_paper_experiments();
   const fs::path root = scratch("probes-followup");
   const RunOptions options = small_benchmark_run(root);
@@ -59,26 +60,34 @@ TEST_CASE("tab:followup-design-probes: identity settings reproduce the plain run
     CHECK(concat.at("spectral").get<double>() != concat.at("with_dgm").get<double>());
     // Every number the cells print is a recorded value.
     for (const auto& [entry, keys] : std::vector<std::pair<nlohmann::json, std::vector<std::string>>>{
-             {noise, {"clean", "best"}}, {concat, {"spectral", "with_dgm", "change"}}, {fusion, {"base", "best", "gain"}}})
+             {noise, {"clean", "best"}},
+             {concat, {"spectral", "with_dgm", "change"}},
+             {fusion, {"base", "best", "gain"}}})
       for (const auto& key : keys) {
         CAPTURE(key);
         const double v = entry.at(key).get<double>();
-        CHECK(tex.find(key == "change" || key == "gain" ? (v >= 0 ? "+" : "") + shown(v) : shown(v)) != std::string::npos);
+        CHECK(tex.find(key == "change" || key == "gain" ? (v >= 0 ? "+" : "") + shown(v) : shown(v)) !=
+              std::string::npos);
       }
   }
   CHECK(tex.find("\\best{") != std::string::npos);
 
   SUBCASE("a one-method concatenation without block scaling is that method's own VLAD run") {
-    std::string single = replaced(yaml, "  spectral:\n    - {name: GMSD-HKS, descriptor: gmsd_hks}\n    - {name: WKS, descriptor: wks}\n",
-                                  "  spectral:\n    - {name: WKS, descriptor: wks}\n");
+    std::string single = replaced(
+        yaml,
+        "  spectral:\n    - {name: GMSD-HKS, descriptor: gmsd_hks}\n    - {name: WKS, descriptor: wks}\n",
+        "  spectral:\n    - {name: WKS, descriptor: wks}\n");
     single = replaced(single, "block_scaling: unit_rms", "block_scaling: none");
     const auto one = run_and_read("tab:followup-design-probes", options, workspace, single);
     for (const std::string role : {"faust_reg", "tosca"})
-      CHECK(reproduced(one, role, "local_concatenation", {"spectral"}) == reproduced(fair, role, "WKS", {"map"}));
+      CHECK(reproduced(one, role, "local_concatenation", {"spectral"}) ==
+            reproduced(fair, role, "WKS", {"map"}));
   }
 }
 
-TEST_CASE("tab:mechanism-probes: completes on the small benchmark, and sigma 0 is clean, and cells quote the record") {
+TEST_CASE(
+    "tab:mechanism-probes: completes on the small benchmark, and sigma 0 is clean, and cells quote the "
+    "record") {
   register_paper_experiments();
   const fs::path root = scratch("probes-mechanism");
   const RunOptions options = small_benchmark_run(root);
@@ -97,7 +106,8 @@ TEST_CASE("tab:mechanism-probes: completes on the small benchmark, and sigma 0 i
     CAPTURE(role);
     const auto& noisy = values.at(role).at("noisy_heat_method").at("reproduced");
     CHECK(noisy.at("map_by_sigma").at("0").at("vlad").get<double>() == noisy.at("clean").get<double>());
-    CHECK(noisy.at("map_by_sigma").at("0").at("pooled").get<double>() == noisy.at("clean_pooled").get<double>());
+    CHECK(noisy.at("map_by_sigma").at("0").at("pooled").get<double>() ==
+          noisy.at("clean_pooled").get<double>());
     for (const char* key : {"clean", "best", "clean_pooled", "best_pooled", "gain", "implicit_gap"}) {
       CAPTURE(key);
       CHECK(has(noisy.at(key).get<double>()));
@@ -144,7 +154,8 @@ TEST_CASE("tab:mechanism-probes: completes on the small benchmark, and sigma 0 i
   if (values.contains("cross_shape_alignment")) {
     CHECK(tex.find("not available") != std::string::npos);
   } else {
-    for (const auto& [name, r] : values.at("faust_reg").at("cross_shape_alignment").at("reproduced").items()) {
+    for (const auto& [name, r] :
+         values.at("faust_reg").at("cross_shape_alignment").at("reproduced").items()) {
       CAPTURE(name);
       CHECK(has(r.get<double>()));
     }

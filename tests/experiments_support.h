@@ -86,7 +86,6 @@ inline DescriptorSpec spec_from_yaml(const std::string& yaml) {
   return parse_descriptor_spec(ConfigNode::parse(yaml, "test.yaml"));
 }
 
-
 // The small built-in benchmark (as `--synthetic-size small`), shared by the cross-table checks.
 inline RunOptions small_benchmark_run(const fs::path& root) {
   set_quiet(true);  // progress lines would drown the test report
@@ -102,7 +101,7 @@ inline RunOptions small_benchmark_run(const fs::path& root) {
 }
 
 inline nlohmann::json run_and_read(const std::string& label, RunOptions options, Workspace& workspace,
-                            const std::optional<std::string>& config_text = std::nullopt) {
+                                   const std::optional<std::string>& config_text = std::nullopt) {
   if (config_text) {
     const fs::path path = options.output_dir / "configs" / (label.substr(4) + ".yaml");
     fs::create_directories(path.parent_path());
@@ -127,16 +126,16 @@ inline std::string with_two_timed_shapes(const std::string& module) {
 }
 
 inline double reproduced(const nlohmann::json& values, const std::string& role, const std::string& row,
-                  const std::vector<std::string>& path) {
+                         const std::vector<std::string>& path) {
   const nlohmann::json* node = &values.at(role).at(row).at("reproduced");
   for (const auto& key : path) node = &node->at(key);
   return node->get<double>();
 }
 
-
 // A copy of experiments/ under root with text replacements applied to some YAMLs, so tables that
 // run their dependencies with "their own" configs can be made quick in a test.
-inline fs::path experiments_copy(const fs::path& root, const std::map<std::string, std::pair<std::string, std::string>>& edits) {
+inline fs::path experiments_copy(const fs::path& root,
+                                 const std::map<std::string, std::pair<std::string, std::string>>& edits) {
   const fs::path dir = root / "experiments";
   fs::create_directories(dir);
   for (const auto& entry : fs::directory_iterator(default_experiments_dir())) {
@@ -173,6 +172,5 @@ inline std::string with_perturbations(const std::string& module, const std::stri
   yaml.replace(start, end - start, block);
   return yaml;
 }
-
 
 }  // namespace pr::test

@@ -40,8 +40,8 @@ TEST_CASE("descriptor specs: defaults are filled in, unknown keys are rejected w
   CHECK(dgm.dgm.heat.scales.size() == 2);
   CHECK(dgm.dgm.seed_count == 24);
   CHECK(dgm.raw_key_json()["heat"]["system"] == "paper");
-  CHECK_THROWS_WITH_AS(spec_from_yaml("family: dgm\nheat: {sytem: paper}\n"),
-                       doctest::Contains("sytem"), ConfigError);
+  CHECK_THROWS_WITH_AS(spec_from_yaml("family: dgm\nheat: {sytem: paper}\n"), doctest::Contains("sytem"),
+                       ConfigError);
   CHECK_THROWS_AS(spec_from_yaml("family: hks\nspectrum: {shift: 0.5}\n"), ConfigError);
   // The normalisation is not part of the raw-descriptor key: both share one cache entry.
   const DescriptorSpec a = spec_from_yaml("family: hks\nnormalization: none\n");
@@ -49,7 +49,6 @@ TEST_CASE("descriptor specs: defaults are filled in, unknown keys are rejected w
   CHECK(a.raw_key_json() == b.raw_key_json());
   CHECK(a.to_json() != b.to_json());
 }
-
 
 // The ablation tables share rows with the main tables by construction (the paper's own numbers
 // repeat across them: heat-steps' one-step VLAD row is the fair-VLAD DGM entry, etc.). Equal
@@ -61,7 +60,8 @@ TEST_CASE("ablation tables agree with the main tables on their shared configurat
   Workspace workspace(options.workspace);
   const auto fair = run_and_read("tab:fair-vlad", options, workspace);
   const auto native = run_and_read("tab:native", options, workspace);
-  const auto steps = run_and_read("tab:heat-steps", options, workspace, with_two_timed_shapes("tab_heat_steps"));
+  const auto steps =
+      run_and_read("tab:heat-steps", options, workspace, with_two_timed_shapes("tab_heat_steps"));
   const auto linear = run_and_read("tab:dgm-linear", options, workspace);
   const auto field_time = run_and_read("tab:field-time", options, workspace);
   const auto moments = run_and_read("tab:moment-tensor", options, workspace);
@@ -72,7 +72,8 @@ TEST_CASE("ablation tables agree with the main tables on their shared configurat
     const double fair_dgm = reproduced(fair, role, "DGM", {"map"});
     CHECK(reproduced(steps, role, "vlad / 1", {"map"}) == fair_dgm);
     CHECK(reproduced(linear, role, "DGM-NL", {"VLAD", "map"}) == fair_dgm);
-    CHECK(reproduced(linear, role, "DGM-NL", {"pooled", "map"}) == reproduced(steps, role, "pooled / 1", {"map"}));
+    CHECK(reproduced(linear, role, "DGM-NL", {"pooled", "map"}) ==
+          reproduced(steps, role, "pooled / 1", {"map"}));
     const double native_vlad = reproduced(native, role, "DGM-VLAD", {"map"});
     CHECK(reproduced(field_time, role, "heat / fixed", {"map"}) == native_vlad);
     CHECK(reproduced(moments, role, "+min/max", {"vlad_map"}) == native_vlad);
@@ -157,7 +158,6 @@ TEST_CASE(
   CHECK(report.count(VerifyStatus::fail) == 0);
 }
 
-
 TEST_CASE("codebook protocols: repeat, transfer and split-fit agree with tab:fair-vlad where they coincide") {
   register_paper_experiments();
   const fs::path root = scratch("codebook-protocols");
@@ -171,19 +171,24 @@ TEST_CASE("codebook protocols: repeat, transfer and split-fit agree with tab:fai
     CAPTURE(role);
     // Codebook seed 13 is the first repeat: exactly the fair-VLAD codebook.
     for (const std::string method : {"DGM", "WKS", "HKS"})
-      CHECK(repeat[role][method]["reproduced"]["map_per_seed"][0].get<double>() == reproduced(fair, role, method, {"map"}));
+      CHECK(repeat[role][method]["reproduced"]["map_per_seed"][0].get<double>() ==
+            reproduced(fair, role, method, {"map"}));
     const auto& seeds = repeat[role]["DGM"]["reproduced"]["map_per_seed"];
     CHECK(seeds.size() == 5);
     CHECK(reproduced(repeat, role, "DGM", {"map_std"}) > 0.0);  // different seeds, different codebooks
     for (const std::string method : {"DGM", "HKS", "SI-HKS", "WKS"})
-      CHECK(reproduced(split, role, "VLAD / " + method, {"all_fit_map"}) == reproduced(fair, role, method, {"map"}));
-    CHECK(reproduced(split, role, "VLAD / DGM", {"split_fit_map"}) != reproduced(split, role, "VLAD / DGM", {"all_fit_map"}));
+      CHECK(reproduced(split, role, "VLAD / " + method, {"all_fit_map"}) ==
+            reproduced(fair, role, method, {"map"}));
+    CHECK(reproduced(split, role, "VLAD / DGM", {"split_fit_map"}) !=
+          reproduced(split, role, "VLAD / DGM", {"all_fit_map"}));
   }
   // Transfer: the in-domain column is tab:fair-vlad's DGM; the FAUST codebook scores differently.
   CHECK(reproduced(transfer, "tosca", "DGM", {"in_domain_map"}) == reproduced(fair, "tosca", "DGM", {"map"}));
-  CHECK(reproduced(transfer, "tosca", "DGM", {"transfer_map"}) != reproduced(transfer, "tosca", "DGM", {"in_domain_map"}));
+  CHECK(reproduced(transfer, "tosca", "DGM", {"transfer_map"}) !=
+        reproduced(transfer, "tosca", "DGM", {"in_domain_map"}));
   CHECK(reproduced(transfer, "tosca", "DGM", {"transfer_gap"}) ==
-        reproduced(transfer, "tosca", "DGM", {"in_domain_map"}) - reproduced(transfer, "tosca", "DGM", {"transfer_map"}));
+        reproduced(transfer, "tosca", "DGM", {"in_domain_map"}) -
+            reproduced(transfer, "tosca", "DGM", {"transfer_map"}));
   CHECK_FALSE(transfer.contains("kids"));  // not prepared here: the row says n/a, nothing is recorded
   // The stratified split gives every class at least one fitting and one evaluated shape.
   std::ifstream record_file(options.output_dir / "tables" / "tab_split_codebook_protocol.json");
@@ -193,7 +198,8 @@ TEST_CASE("codebook protocols: repeat, transfer and split-fit agree with tab:fai
     const std::vector<int> labels = dataset.label_indices();
     std::map<int, std::pair<int, int>> per_class;  // fit, evaluation
     for (int i : record["splits"][name]["fit"]) ++per_class[labels[static_cast<std::size_t>(i)]].first;
-    for (int i : record["splits"][name]["evaluation"]) ++per_class[labels[static_cast<std::size_t>(i)]].second;
+    for (int i : record["splits"][name]["evaluation"])
+      ++per_class[labels[static_cast<std::size_t>(i)]].second;
     for (const auto& [label, counts] : per_class) {
       CHECK(counts.first >= 1);
       if (counts.first + counts.second >= 2) CHECK(counts.second >= 1);  // a singleton class is fit-only
@@ -224,7 +230,8 @@ TEST_CASE("tab:protocol-cascade is computed from the other tables' records and f
     CHECK(reproduced(cascade, role, "input signal: GMSD-HKS - DGM", {"effect"}) ==
           reproduced(extended, role, "GMSD-HKS", {"map"}) - reproduced(extended, role, "DGM", {"map"}));
     CHECK(reproduced(cascade, role, "heat steps: best - one-step", {"effect"}) >= 0.0);
-    CHECK(reproduced(cascade, role, "codebook repeat std.", {"effect"}) == reproduced(repeat, role, "DGM", {"map_std"}));
+    CHECK(reproduced(cascade, role, "codebook repeat std.", {"effect"}) ==
+          reproduced(repeat, role, "DGM", {"map_std"}));
   }
   CHECK(reproduced(cascade, "tosca", "codebook transfer drop", {"effect"}) ==
         -reproduced(transfer, "tosca", "DGM", {"transfer_gap"}));
@@ -253,7 +260,9 @@ TEST_CASE("protocol_cascade names keys that the paper configs really have") {
   }
 }
 
-TEST_CASE("robustness: a frozen encoder on identity perturbations reproduces the clean mAP and drops are deterministic") {
+TEST_CASE(
+    "robustness: a frozen encoder on identity perturbations reproduces the clean mAP and drops are "
+    "deterministic") {
   register_paper_experiments();
   const fs::path root = scratch("robustness");
   const RunOptions options = small_benchmark_run(root);
@@ -282,9 +291,11 @@ TEST_CASE("robustness: a frozen encoder on identity perturbations reproduces the
     const Manifest& b = other.dataset(name);
     for (const std::size_t index : {std::size_t{0}, a.shapes.size() - 1}) {
       const Perturbation noise{PerturbationKind::noise, 0.01, 13};
-      CHECK(mesh_hash(workspace.perturbed_mesh(a, index, noise)) == mesh_hash(other.perturbed_mesh(b, index, noise)));
+      CHECK(mesh_hash(workspace.perturbed_mesh(a, index, noise)) ==
+            mesh_hash(other.perturbed_mesh(b, index, noise)));
       const Perturbation cut{PerturbationKind::partial, 0.8, 13};
-      CHECK(mesh_hash(workspace.perturbed_mesh(a, index, cut)) == mesh_hash(other.perturbed_mesh(b, index, cut)));
+      CHECK(mesh_hash(workspace.perturbed_mesh(a, index, cut)) ==
+            mesh_hash(other.perturbed_mesh(b, index, cut)));
       // `perturbed_scale: none` keeps the cut mesh in the clean shape's frame: 80 % of its unit area.
       CHECK(surface_area(workspace.perturbed_mesh(a, index, cut)) == doctest::Approx(1.0));
       Perturbation unscaled = cut;
@@ -307,7 +318,8 @@ TEST_CASE("robustness: a frozen encoder on identity perturbations reproduces the
   }
 }
 
-TEST_CASE("tab:seed-permutation: deterministic seed modes are invariant to vertex reordering, random FPS is not") {
+TEST_CASE(
+    "tab:seed-permutation: deterministic seed modes are invariant to vertex reordering, random FPS is not") {
   register_paper_experiments();
   const fs::path root = scratch("seed-permutation");
   const RunOptions options = small_benchmark_run(root);
@@ -326,7 +338,9 @@ TEST_CASE("tab:seed-permutation: deterministic seed modes are invariant to verte
   }
 }
 
-TEST_CASE("tab:seed-stability: the deterministic k = 24 row is tab:fair-vlad's DGM, random rows spread over their starts") {
+TEST_CASE(
+    "tab:seed-stability: the deterministic k = 24 row is tab:fair-vlad's DGM, random rows spread over their "
+    "starts") {
   register_paper_experiments();
   const fs::path root = scratch("seed-stability");
   const RunOptions options = small_benchmark_run(root);
@@ -338,14 +352,17 @@ TEST_CASE("tab:seed-stability: the deterministic k = 24 row is tab:fair-vlad's D
   const auto values = run_and_read("tab:seed-stability", options, workspace, yaml);
   for (const std::string role : {"faust_reg", "tosca"}) {
     CAPTURE(role);
-    CHECK(reproduced(values, role, "euclidean_deterministic / 24", {"map"}) == reproduced(fair, role, "DGM", {"map"}));
+    CHECK(reproduced(values, role, "euclidean_deterministic / 24", {"map"}) ==
+          reproduced(fair, role, "DGM", {"map"}));
     CHECK(reproduced(values, role, "euclidean_random / 24", {"runs"}) == (role == "faust_reg" ? 5 : 3));
     CHECK(reproduced(values, role, "euclidean_random / 24", {"std"}) > 0.0);
     CHECK(reproduced(values, role, "geodesic_deterministic / 24", {"runs"}) == 1);
   }
 }
 
-TEST_CASE("fig:native-fair shows the tab:native and tab:fair-vlad values, fig:dimensionality meets tab:fair-vlad at 96") {
+TEST_CASE(
+    "fig:native-fair shows the tab:native and tab:fair-vlad values, fig:dimensionality meets tab:fair-vlad "
+    "at 96") {
   register_paper_experiments();
   const fs::path root = scratch("native-fair");
   const RunOptions options = small_benchmark_run(root);
@@ -410,13 +427,17 @@ TEST_CASE("tab:conventions: the used setting is tab:fair-vlad's run, the delta i
   const auto fair = run_and_read("tab:fair-vlad", options, workspace);
   for (const std::string role : {"faust_reg", "tosca"}) {
     CAPTURE(role);
-    CHECK(reproduced(conventions, role, "sign_of_L", {"used", "map"}) == reproduced(fair, role, "DGM", {"map"}));
-    CHECK(reproduced(conventions, role, "spectral_zscore", {"used", "map"}) == reproduced(fair, role, "WKS", {"map"}));
+    CHECK(reproduced(conventions, role, "sign_of_L", {"used", "map"}) ==
+          reproduced(fair, role, "DGM", {"map"}));
+    CHECK(reproduced(conventions, role, "spectral_zscore", {"used", "map"}) ==
+          reproduced(fair, role, "WKS", {"map"}));
     for (const std::string key : {"sign_of_L", "spectral_zscore"})
       CHECK(reproduced(conventions, role, key, {"delta_map"}) ==
-            reproduced(conventions, role, key, {"alternative", "map"}) - reproduced(conventions, role, key, {"used", "map"}));
+            reproduced(conventions, role, key, {"alternative", "map"}) -
+                reproduced(conventions, role, key, {"used", "map"}));
     // The two signs of L give different descriptors, so (almost surely) different mAP.
-    CHECK(reproduced(conventions, role, "sign_of_L", {"alternative", "map"}) != reproduced(conventions, role, "sign_of_L", {"used", "map"}));
+    CHECK(reproduced(conventions, role, "sign_of_L", {"alternative", "map"}) !=
+          reproduced(conventions, role, "sign_of_L", {"used", "map"}));
   }
 }
 
@@ -452,12 +473,14 @@ TEST_CASE("tab:negative-insights writes its observations from the source tables'
   const std::string whitening = values["rows"]["linear_whitening"]["observation"];
   // Every number quoted is the source record's, to the printed precision.
   for (const std::string step : {"1", "2", "4", "8"})
-    CHECK(multistep.find(three_decimals(reproduced(steps, "faust_reg", "vlad / " + step, {"map"}))) != std::string::npos);
+    CHECK(multistep.find(three_decimals(reproduced(steps, "faust_reg", "vlad / " + step, {"map"}))) !=
+          std::string::npos);
   // The multistep row agrees only when both claims hold, each on its own column: one step best on
   // faust_reg and a non-monotonic curve on tosca.
   std::map<std::string, std::vector<double>> curves;
   for (const std::string role : {"faust_reg", "tosca"})
-    for (const std::string step : {"1", "2", "4", "8"}) curves[role].push_back(reproduced(steps, role, "vlad / " + step, {"map"}));
+    for (const std::string step : {"1", "2", "4", "8"})
+      curves[role].push_back(reproduced(steps, role, "vlad / " + step, {"map"}));
   const auto& faust = curves["faust_reg"];
   const auto& tosca = curves["tosca"];
   const bool one_step_best = std::max_element(faust.begin(), faust.end()) == faust.begin();
@@ -466,6 +489,8 @@ TEST_CASE("tab:negative-insights writes its observations from the source tables'
   CHECK(values["rows"]["multistep"]["agrees_with_paper"].get<bool>() == (one_step_best && rises && falls));
   const double with_linear = reproduced(linear, "tosca", "DGM-Linear", {"VLAD", "map"});
   const double with_nonlinear = reproduced(linear, "tosca", "DGM-NL", {"VLAD", "map"});
-  CHECK(whitening.find("tosca VLAD: DGM-Linear " + three_decimals(with_linear) + " vs DGM-NL " + three_decimals(with_nonlinear) +
-                       (with_linear > with_nonlinear ? " (improves)" : " (does not improve)")) != std::string::npos);
+  CHECK(whitening.find("tosca VLAD: DGM-Linear " + three_decimals(with_linear) + " vs DGM-NL " +
+                       three_decimals(with_nonlinear) +
+                       (with_linear > with_nonlinear ? " (improves)" : " (does not improve)")) !=
+        std::string::npos);
 }

@@ -632,7 +632,8 @@ TEST_CASE(
 
   // The table's later stages (codebook, projection, codes + scores) are cached too, so a plain rerun
   // would never open the flipped entries: remove those, and the rerun must read both.
-  for (const std::string stage : {"codebook", "pca-basis", "retrieval"}) fs::remove_all(dir / "cache" / "entries" / stage);
+  for (const std::string stage : {"codebook", "pca-basis", "retrieval"})
+    fs::remove_all(dir / "cache" / "entries" / stage);
 
   // Not --quiet: the warnings are what is checked.
   const Outcome second =
@@ -710,8 +711,9 @@ TEST_CASE(
   // Random kill points (the seed is printed; PR_FAULT_SEED=N replays it), placed by the run's progress in
   // cache entries rather than by wall time, so a fast or a loaded machine kills at the same stage.
   const char* replay = std::getenv("PR_FAULT_SEED");
-  const auto seed = replay ? static_cast<unsigned>(std::stoul(replay))
-                           : static_cast<unsigned>(std::chrono::steady_clock::now().time_since_epoch().count());
+  const auto seed = replay
+                        ? static_cast<unsigned>(std::stoul(replay))
+                        : static_cast<unsigned>(std::chrono::steady_clock::now().time_since_epoch().count());
   std::mt19937 random(seed);
   // First kill: mid-extraction of the first table, after a random number of cache entries.
   const std::size_t entries = static_cast<std::size_t>(std::uniform_int_distribution<int>(5, 30)(random));
@@ -745,6 +747,7 @@ TEST_CASE(
   }
   const Outcome verify = run("--cache-dir " + cache.string() + " cache verify");
   CHECK_MESSAGE(verify.exit_code == 0, verify.output);
-  CHECK_MESSAGE(verify.output.find(std::to_string(all_entries) + " entries ok, 0 corrupt") != std::string::npos,
-                verify.output);
+  CHECK_MESSAGE(
+      verify.output.find(std::to_string(all_entries) + " entries ok, 0 corrupt") != std::string::npos,
+      verify.output);
 }

@@ -51,11 +51,11 @@ TriMesh bumpy_sphere(int levels, std::uint64_t seed) {
   return mesh;
 }
 
-
 Vec euclidean_nearest_seed_distance(const TriMesh& mesh, const std::vector<int>& seeds) {
   Vec d = Vec::Constant(mesh.num_vertices(), std::numeric_limits<double>::infinity());
   for (const int s : seeds)
-    for (int v = 0; v < mesh.num_vertices(); ++v) d(v) = std::min(d(v), (mesh.V.row(v) - mesh.V.row(s)).norm());
+    for (int v = 0; v < mesh.num_vertices(); ++v)
+      d(v) = std::min(d(v), (mesh.V.row(v) - mesh.V.row(s)).norm());
   return d;
 }
 
@@ -90,7 +90,8 @@ TEST_CASE("dijkstra on the edge graph of a grid follows axis and diagonal edges"
   const Vec d = dijkstra_distances(edge_graph(mesh), {0});
   for (int j = 0; j <= 4; ++j)
     for (int i = 0; i <= 5; ++i)
-      CHECK(d(j * 6 + i) == doctest::Approx(std::abs(i - j) + std::sqrt(2.0) * std::min(i, j)).epsilon(1e-14));
+      CHECK(d(j * 6 + i) ==
+            doctest::Approx(std::abs(i - j) + std::sqrt(2.0) * std::min(i, j)).epsilon(1e-14));
 }
 
 TEST_CASE("farthest point seeds: distinct, farthest-first, max-min at every step") {
@@ -105,8 +106,9 @@ TEST_CASE("farthest point seeds: distinct, farthest-first, max-min at every step
     CHECK(std::set<int>(seeds.begin(), seeds.end()).size() == static_cast<std::size_t>(k));
     for (int i = 1; i < k; ++i) {
       const std::vector<int> earlier(seeds.begin(), seeds.begin() + i);
-      const Vec nearest = mode == SeedMode::geodesic_deterministic ? dijkstra_distances(graph, earlier)
-                                                                   : euclidean_nearest_seed_distance(mesh, earlier);
+      const Vec nearest = mode == SeedMode::geodesic_deterministic
+                              ? dijkstra_distances(graph, earlier)
+                              : euclidean_nearest_seed_distance(mesh, earlier);
       CHECK(nearest(seeds[static_cast<std::size_t>(i)]) >= nearest.maxCoeff() - 1e-12);
     }
   }
@@ -133,8 +135,9 @@ TEST_CASE("farthest point seeds: distinct, farthest-first, max-min at every step
   CHECK(random13 != farthest_point_seeds(mesh, graph, k, SeedMode::euclidean_random, 14));
 
   CHECK_THROWS_AS(farthest_point_seeds(mesh, graph, 0, SeedMode::euclidean_deterministic), InvalidInputError);
-  CHECK_THROWS_AS(farthest_point_seeds(mesh, graph, mesh.num_vertices() + 1, SeedMode::euclidean_deterministic),
-                  InvalidInputError);
+  CHECK_THROWS_AS(
+      farthest_point_seeds(mesh, graph, mesh.num_vertices() + 1, SeedMode::euclidean_deterministic),
+      InvalidInputError);
 }
 
 TEST_CASE("deterministic seeds break exact ties lexicographically and ignore vertex numbering") {
@@ -153,7 +156,8 @@ TEST_CASE("deterministic seeds break exact ties lexicographically and ignore ver
     CAPTURE(to_string(mode));
     const auto original = farthest_point_seeds(mesh, graph, 12, mode);
     const auto relabelled = farthest_point_seeds(shuffled, shuffled_graph, 12, mode);
-    for (std::size_t i = 0; i < original.size(); ++i) CHECK(perm[static_cast<std::size_t>(relabelled[i])] == original[i]);
+    for (std::size_t i = 0; i < original.size(); ++i)
+      CHECK(perm[static_cast<std::size_t>(relabelled[i])] == original[i]);
   }
 }
 
@@ -181,7 +185,8 @@ TEST_CASE("as_written heat system: small residual, nonnegative responses") {
     const Mat u = solver.raw_responses(j, seeds);
     REQUIRE(u.rows() == mesh.num_vertices());
     REQUIRE(u.cols() == 4);
-    const SparseMatrix A = system_matrix(L, mass, options.scales[static_cast<std::size_t>(j)], options.epsilon, 1.0);
+    const SparseMatrix A =
+        system_matrix(L, mass, options.scales[static_cast<std::size_t>(j)], options.epsilon, 1.0);
     Mat rhs = Mat::Zero(mesh.num_vertices(), 4);
     for (int i = 0; i < 4; ++i) rhs(seeds[static_cast<std::size_t>(i)], i) = 1.0;
     CHECK((A * u - rhs).norm() <= 1e-10 * rhs.norm());
@@ -206,11 +211,13 @@ TEST_CASE("paper heat system on a unit-area sphere: indefinite, many negative re
   HeatResponseOptions options;
   options.system = HeatSystem::paper;
   const HeatResponseSolver solver(L, mass, options);
-  const std::vector<int> seeds = farthest_point_seeds(mesh, edge_graph(mesh), 8, SeedMode::euclidean_deterministic);
+  const std::vector<int> seeds =
+      farthest_point_seeds(mesh, edge_graph(mesh), 8, SeedMode::euclidean_deterministic);
   double negative_fraction = 0;
   for (int j = 0; j < solver.num_scales(); ++j) {
     const Mat u = solver.raw_responses(j, seeds);
-    const SparseMatrix A = system_matrix(L, mass, options.scales[static_cast<std::size_t>(j)], options.epsilon, -1.0);
+    const SparseMatrix A =
+        system_matrix(L, mass, options.scales[static_cast<std::size_t>(j)], options.epsilon, -1.0);
     Mat rhs = Mat::Zero(mesh.num_vertices(), static_cast<Eigen::Index>(seeds.size()));
     for (std::size_t i = 0; i < seeds.size(); ++i) rhs(seeds[i], static_cast<Eigen::Index>(i)) = 1.0;
     CHECK((A * u - rhs).norm() <= 1e-8 * u.norm());
@@ -362,7 +369,8 @@ TEST_CASE("quantile_linear matches numpy's default percentile") {
   CHECK(quantile_linear(Vec{{4.0, 1.0, 3.0, 2.0}}, 0.95) == doctest::Approx(3.85).epsilon(1e-15));
   CHECK(quantile_linear(Vec{{1.0, 2.0, 3.0, 4.0}}, 0.5) == 2.5);
   // np.percentile([3, 1, 4, 1, 5, 9, 2, 6], 95) = 7.95
-  CHECK(quantile_linear(Vec{{3.0, 1.0, 4.0, 1.0, 5.0, 9.0, 2.0, 6.0}}, 0.95) == doctest::Approx(7.95).epsilon(1e-15));
+  CHECK(quantile_linear(Vec{{3.0, 1.0, 4.0, 1.0, 5.0, 9.0, 2.0, 6.0}}, 0.95) ==
+        doctest::Approx(7.95).epsilon(1e-15));
   CHECK(quantile_linear(Vec{{3.0, 1.0, 4.0}}, 0.0) == 1.0);
   CHECK(quantile_linear(Vec{{3.0, 1.0, 4.0}}, 1.0) == 4.0);
   CHECK(quantile_linear(Vec{{5.0}}, 0.95) == 5.0);
@@ -384,9 +392,11 @@ TEST_CASE("varadhan transform (Eq. 2): min 0, q95 1, decreasing in the response"
     // Sorted by decreasing response, the transformed values never decrease.
     std::vector<Eigen::Index> order(static_cast<std::size_t>(u.rows()));
     std::iota(order.begin(), order.end(), 0);
-    std::sort(order.begin(), order.end(), [&](Eigen::Index a, Eigen::Index b) { return original(a, c) > original(b, c); });
+    std::sort(order.begin(), order.end(),
+              [&](Eigen::Index a, Eigen::Index b) { return original(a, c) > original(b, c); });
     bool monotone = true;
-    for (std::size_t i = 1; i < order.size(); ++i) monotone = monotone && u(order[i - 1], c) <= u(order[i], c);
+    for (std::size_t i = 1; i < order.size(); ++i)
+      monotone = monotone && u(order[i - 1], c) <= u(order[i], c);
     CHECK(monotone);
   }
   // The maximum response maps to 0 and every clipped (negative) entry to the same largest value.
@@ -437,7 +447,8 @@ TEST_CASE("raw_response_stats and name conversions") {
   CHECK(stats.negative_fraction == doctest::Approx(2.0 / 6.0));
   CHECK(stats.min == -2.0);
   CHECK(stats.max == 3.0);
-  for (const HeatSystem s : {HeatSystem::as_written, HeatSystem::paper}) CHECK(heat_system_from_string(to_string(s)) == s);
+  for (const HeatSystem s : {HeatSystem::as_written, HeatSystem::paper})
+    CHECK(heat_system_from_string(to_string(s)) == s);
   for (const SeedMode m :
        {SeedMode::euclidean_deterministic, SeedMode::geodesic_deterministic, SeedMode::euclidean_random})
     CHECK(seed_mode_from_string(to_string(m)) == m);

@@ -28,7 +28,8 @@ bool is_background(const pr::Image& image, int x, int y, const Eigen::Vector3d& 
 // Largest per-channel difference between a pixel and a colour in [0,1].
 int colour_distance(const std::uint8_t* p, const Eigen::Vector3d& colour) {
   int worst = 0;
-  for (int c = 0; c < 3; ++c) worst = std::max(worst, std::abs(int(p[c]) - int(std::lround(colour(c) * 255))));
+  for (int c = 0; c < 3; ++c)
+    worst = std::max(worst, std::abs(int(p[c]) - int(std::lround(colour(c) * 255))));
   return worst;
 }
 
@@ -90,7 +91,8 @@ TEST_CASE("render: unit sphere coloured by z, seen from +z") {
 
   // The centre faces the camera and the headlight: exactly the colour of the top of the range.
   CHECK(colour_distance(image.pixel(240, 240), pr::colormap_color("viridis", 1.0)) <= 3);
-  for (auto [x, y] : {std::pair{0, 0}, {479, 0}, {0, 479}, {479, 479}}) CHECK(is_background(image, x, y, options.background));
+  for (auto [x, y] : {std::pair{0, 0}, {479, 0}, {0, 479}, {479, 479}})
+    CHECK(is_background(image, x, y, options.background));
 
   // Silhouette: a disc spanning `fill` of the image, filling π/4 of its bounding square.
   int covered = 0, x0 = image.width, x1 = -1, y0 = image.height, y1 = -1;
@@ -111,7 +113,8 @@ TEST_CASE("render: unit sphere coloured by z, seen from +z") {
 
   // Smooth shading: the rim is darker than the centre (the headlight grazes it).
   const std::uint8_t* rim = image.pixel(x0 + 3, 240);
-  CHECK(int(rim[0]) + rim[1] + rim[2] < int(image.pixel(240, 240)[0]) + image.pixel(240, 240)[1] + image.pixel(240, 240)[2]);
+  CHECK(int(rim[0]) + rim[1] + rim[2] <
+        int(image.pixel(240, 240)[0]) + image.pixel(240, 240)[1] + image.pixel(240, 240)[2]);
 }
 
 TEST_CASE("render: image axes follow right = up × view and up") {
@@ -135,7 +138,8 @@ TEST_CASE("render: image axes follow right = up × view and up") {
   const pr::Image side = pr::render_scalar_field(sphere, coordinate(sphere, 2), options);
   int top = side.height, bottom = -1;
   for (int y = 0; y < side.height; ++y)
-    if (!is_background(side, 100, y, options.background)) top = std::min(top, y), bottom = std::max(bottom, y);
+    if (!is_background(side, 100, y, options.background))
+      top = std::min(top, y), bottom = std::max(bottom, y);
   CHECK(bottom - top + 1 == doctest::Approx(options.fill * 160).epsilon(0.03));
   CHECK(colour_distance(side.pixel(100, top + 4), high) <= 3);
 }
@@ -146,7 +150,8 @@ TEST_CASE("render: a constant field renders one colour") {
   options.width = options.height = 160;
   options.shading = false;
   options.background = {0, 0, 0};
-  const pr::Image image = pr::render_scalar_field(sphere, pr::Vec::Constant(sphere.num_vertices(), 3.5), options);
+  const pr::Image image =
+      pr::render_scalar_field(sphere, pr::Vec::Constant(sphere.num_vertices(), 3.5), options);
   std::set<std::array<int, 3>> colours;
   for (int y = 0; y < image.height; ++y)
     for (int x = 0; x < image.width; ++x)
@@ -165,7 +170,8 @@ TEST_CASE("render: bad input is rejected") {
   pr::RenderOptions options;
   CHECK_THROWS_AS(pr::render_scalar_field(sphere, pr::Vec::Zero(3), options), pr::InvalidInputError);
   options.colormap = "nope";
-  CHECK_THROWS_AS(pr::render_scalar_field(sphere, pr::Vec::Zero(sphere.num_vertices()), options), pr::InvalidInputError);
+  CHECK_THROWS_AS(pr::render_scalar_field(sphere, pr::Vec::Zero(sphere.num_vertices()), options),
+                  pr::InvalidInputError);
 }
 
 TEST_CASE("panel grid: PDF and PNG of the same layout, deterministic, atomic") {
@@ -177,7 +183,8 @@ TEST_CASE("panel grid: PDF and PNG of the same layout, deterministic, atomic") {
     panel.image.width = 120;
     panel.image.height = 90;
     panel.image.rgb.assign(120 * 90 * 3, 0);
-    for (int p = 0; p < 120 * 90; ++p) panel.image.rgb[3 * p + static_cast<std::size_t>(i)] = 200;  // red, green, blue
+    for (int p = 0; p < 120 * 90; ++p)
+      panel.image.rgb[3 * p + static_cast<std::size_t>(i)] = 200;  // red, green, blue
     panels.push_back(panel);
   }
   const pr::ColorbarSpec colorbar{"viridis", -1.0, 2.5, "heat response"};
@@ -189,8 +196,8 @@ TEST_CASE("panel grid: PDF and PNG of the same layout, deterministic, atomic") {
   REQUIRE(png.rfind(kPngSignature, 0) == 0);
   const auto [width, height] = pr::panel_grid_size(panels, 2, true, true);
   CHECK(png_size(png) == std::pair{width, height});
-  CHECK(width > 2 * 120);   // two columns plus the colour bar
-  CHECK(height > 2 * 90);   // two rows
+  CHECK(width > 2 * 120);  // two columns plus the colour bar
+  CHECK(height > 2 * 90);  // two rows
   CHECK(width < 2 * 120 + 250);
   CHECK(height < 2 * 90 + 150);
 
@@ -223,7 +230,8 @@ TEST_CASE("panel grid of renders (fig:field-channels shape)") {
   options.width = options.height = 200;
   std::vector<pr::Panel> panels;
   for (int axis = 0; axis < 3; ++axis)
-    panels.push_back({pr::render_scalar_field(sphere, coordinate(sphere, axis), options), std::string("xyz").substr(axis, 1)});
+    panels.push_back({pr::render_scalar_field(sphere, coordinate(sphere, axis), options),
+                      std::string("xyz").substr(axis, 1)});
   const fs::path dir = scratch_dir("renders");
   const pr::ColorbarSpec colorbar{"viridis", -1.0, 1.0, "coordinate"};
   pr::write_panel_grid(dir / "coords", panels, 3, "unit sphere coloured by x, y, z (view +z)", &colorbar);
@@ -236,7 +244,8 @@ TEST_CASE("line plot: PDF, PNG and the data as CSV") {
   spec.title = "mAP vs. noise (it's a test_title)";
   spec.x_label = "noise sigma";
   spec.y_label = "mAP";
-  spec.series = {{"DGM_fair", {0.0, 0.01, 0.02}, {0.9, 0.8, 0.55}}, {"HKS, native", {0.0, 0.01, 0.02}, {0.7, 0.65, 0.6}}};
+  spec.series = {{"DGM_fair", {0.0, 0.01, 0.02}, {0.9, 0.8, 0.55}},
+                 {"HKS, native", {0.0, 0.01, 0.02}, {0.7, 0.65, 0.6}}};
   pr::write_line_plot(dir / "plot", spec);
   CHECK(pr::read_file(dir / "plot.pdf").rfind("%PDF", 0) == 0);
   const std::string png = pr::read_file(dir / "plot.png");
@@ -252,7 +261,8 @@ TEST_CASE("line plot: PDF, PNG and the data as CSV") {
   REQUIRE(rows.size() == 6);
   CHECK(rows[0] == "DGM_fair,0,0.90000000000000002");
   CHECK(rows[5] == "\"HKS, native\",0.02,0.59999999999999998");
-  for (const auto& entry : fs::directory_iterator(dir)) CHECK(entry.path().string().find(".tmp.") == std::string::npos);
+  for (const auto& entry : fs::directory_iterator(dir))
+    CHECK(entry.path().string().find(".tmp.") == std::string::npos);
 
   pr::PlotSpec bad = spec;
   bad.series[0].y.pop_back();

@@ -78,7 +78,8 @@ TEST_CASE("log_distance_field: min 0, q95 = 1, monotone in d, unreachable treate
   with_inf(victim, 0) = std::numeric_limits<double>::infinity();
   Mat replaced = D;
   replaced(victim, 0) = D(far, 0);
-  CHECK((log_distance_field(with_inf, 0.07) - log_distance_field(replaced, 0.07)).cwiseAbs().maxCoeff() == 0.0);
+  CHECK((log_distance_field(with_inf, 0.07) - log_distance_field(replaced, 0.07)).cwiseAbs().maxCoeff() ==
+        0.0);
   CHECK_THROWS_AS(log_distance_field(D, 0.0), InvalidInputError);
   CHECK_THROWS_AS(log_distance_field(D, -1.0), InvalidInputError);
 }
@@ -97,7 +98,8 @@ TEST_CASE("heat-method distances on the unit sphere match great-circle distances
       CAPTURE(s);
       std::vector<bool> near(static_cast<std::size_t>(mesh.num_vertices()), false);
       near[static_cast<std::size_t>(s)] = true;
-      for (int e = graph.offsets[static_cast<std::size_t>(s)]; e < graph.offsets[static_cast<std::size_t>(s) + 1]; ++e)
+      for (int e = graph.offsets[static_cast<std::size_t>(s)];
+           e < graph.offsets[static_cast<std::size_t>(s) + 1]; ++e)
         near[static_cast<std::size_t>(graph.neighbors[static_cast<std::size_t>(e)])] = true;
       double sum_relative = 0, max_relative = 0;
       int counted = 0;
@@ -110,7 +112,8 @@ TEST_CASE("heat-method distances on the unit sphere match great-circle distances
         ++counted;
       }
       const double mean_relative = sum_relative / counted;
-      MESSAGE(to_string(mode) << " source " << s << ": mean rel. err. " << mean_relative << ", max " << max_relative);
+      MESSAGE(to_string(mode) << " source " << s << ": mean rel. err. " << mean_relative << ", max "
+                              << max_relative);
       CHECK(D(s, static_cast<Eigen::Index>(i)) == 0.0);
       CHECK(mean_relative < 0.02);  // measured ≈ 1.0%
       CHECK(max_relative < 0.15);   // measured ≤ 9.8%
@@ -150,7 +153,8 @@ TEST_CASE("heat-method distances on a real scanned mesh sit just below the edge-
     REQUIRE(heat_d.allFinite());
     for (Eigen::Index c = 0; c < heat_d.cols(); ++c) {
       const double ratio = heat_d.col(c).sum() / graph_d.col(c).sum();
-      MESSAGE(to_string(mode) << " source " << sources[static_cast<std::size_t>(c)] << ": sum(heat)/sum(graph) = " << ratio);
+      MESSAGE(to_string(mode) << " source " << sources[static_cast<std::size_t>(c)]
+                              << ": sum(heat)/sum(graph) = " << ratio);
       CHECK(ratio > 0.85);
       CHECK(ratio < 1.0);
     }

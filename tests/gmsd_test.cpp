@@ -47,8 +47,8 @@ TEST_CASE("gmsd of a constant signature: (c, 0, 0) temporally and no ring variat
 TEST_CASE("gmsd matches hand-computed values on a 3-vertex path graph") {
   const pr::EdgeGraph graph = path_graph();
   pr::Mat s(3, 3);
-  s << 1, 2, 3,   //
-      0, 0, 3,    //
+  s << 1, 2, 3,  //
+      0, 0, 3,   //
       2, 2, 2;
   const pr::Vec mass = (pr::Vec(3) << 1, 2, 1).finished();
   pr::GmsdOptions options;
@@ -111,7 +111,8 @@ TEST_CASE("gmsd log mode: a global factor shifts only the means") {
   // Law of total variance: the pooled ring variance of vertex 0 equals column 4 + column 5.
   const pr::Mat logs = s.array().log().matrix();
   std::vector<int> ring = {0};
-  for (int e = graph.offsets[0]; e < graph.offsets[1]; ++e) ring.push_back(graph.neighbors[static_cast<std::size_t>(e)]);
+  for (int e = graph.offsets[0]; e < graph.offsets[1]; ++e)
+    ring.push_back(graph.neighbors[static_cast<std::size_t>(e)]);
   double sum = 0, sum2 = 0;
   for (const int y : ring) {
     sum += logs.row(y).sum();
@@ -140,7 +141,8 @@ TEST_CASE("gmsd is equivariant under vertex permutation") {
   const pr::Mat a = pr::gmsd(s, pr::edge_graph(mesh), pr::lumped_mass(mesh), options);
   const pr::Mat b = pr::gmsd(s_permuted, pr::edge_graph(permuted), pr::lumped_mass(permuted), options);
   double worst = 0;
-  for (int v = 0; v < n; ++v) worst = std::max(worst, (a.row(v) - b.row(perm[static_cast<std::size_t>(v)])).cwiseAbs().maxCoeff());
+  for (int v = 0; v < n; ++v)
+    worst = std::max(worst, (a.row(v) - b.row(perm[static_cast<std::size_t>(v)])).cwiseAbs().maxCoeff());
   CHECK(worst < 1e-12);
   // And the ring terms really use the neighbours: they differ from the centre's own values.
   CHECK((a.col(3) - a.col(0)).cwiseAbs().maxCoeff() > 1e-3);

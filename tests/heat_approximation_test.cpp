@@ -86,7 +86,9 @@ pr::Mat column_subset(const pr::Mat& values) {
   return subset;
 }
 
-double relative_error(const pr::Mat& approx, const pr::Mat& exact) { return (approx - exact).norm() / exact.norm(); }
+double relative_error(const pr::Mat& approx, const pr::Mat& exact) {
+  return (approx - exact).norm() / exact.norm();
+}
 
 double correlation(const pr::Vec& a, const pr::Vec& b) {
   const pr::Vec x = a.array() - a.mean(), y = b.array() - b.mean();
@@ -100,7 +102,8 @@ TEST_CASE("scaled Bessel Chebyshev coefficients match std::cyl_bessel_i and repr
     const double lambda_max = 10.0, t = 2.0 * alpha / lambda_max;
     const pr::Vec c = pr::chebyshev_heat_coefficients(t, lambda_max, 20);
     for (int k = 0; k <= 20; ++k) {
-      const double expected = 2.0 * (k % 2 == 0 ? 1 : -1) * std::exp(-alpha) * std::cyl_bessel_i(static_cast<double>(k), alpha);
+      const double expected =
+          2.0 * (k % 2 == 0 ? 1 : -1) * std::exp(-alpha) * std::cyl_bessel_i(static_cast<double>(k), alpha);
       CHECK(c(k) == doctest::Approx(expected).epsilon(1e-10).scale(1e-300));
     }
   }
@@ -133,7 +136,8 @@ TEST_CASE("HKS-Cheb error falls with the degree (exact diagonal) and with the pr
     pr::HksChebyshevOptions options;
     options.degree = degree;
     options.probes = 0;
-    const double error = relative_error(pr::hks_chebyshev(r.L, r.mass, time_subset(r.times), options), column_subset(r.exact));
+    const double error =
+        relative_error(pr::hks_chebyshev(r.L, r.mass, time_subset(r.times), options), column_subset(r.exact));
     MESSAGE("cheb degree " << degree << ": relative error " << error);
     CHECK(error < 0.8 * previous);
     previous = error;
@@ -164,7 +168,8 @@ TEST_CASE("HKS-Padé error falls with the number of backward-Euler steps and wit
     pr::HksPadeOptions options;
     options.steps = steps;
     options.probes = 0;
-    const double error = relative_error(pr::hks_pade(r.L, r.mass, time_subset(r.times), options), column_subset(r.exact));
+    const double error =
+        relative_error(pr::hks_pade(r.L, r.mass, time_subset(r.times), options), column_subset(r.exact));
     MESSAGE("pade steps " << steps << ": relative error " << error);
     CHECK(error < 0.6 * previous);
     previous = error;
@@ -200,7 +205,8 @@ TEST_CASE("HKS-MR proxy correlates with the exact HKS and is deterministic") {
     if (t >= 16) CHECK(rho > 0.8);
   }
   // At large t both tend to 1/area = 1 (zero mode kept).
-  CHECK(proxy.col(r.times.size() - 1).mean() == doctest::Approx(r.exact.col(r.times.size() - 1).mean()).epsilon(0.2));
+  CHECK(proxy.col(r.times.size() - 1).mean() ==
+        doctest::Approx(r.exact.col(r.times.size() - 1).mean()).epsilon(0.2));
   CHECK((proxy - pr::hks_multiresolution(r.mesh, graph, r.L, r.mass, r.times, options)).norm() == 0.0);
 
   // The finite-volume coarse operator is on the mesh Laplacian's scale: at large t its heat
@@ -208,8 +214,9 @@ TEST_CASE("HKS-MR proxy correlates with the exact HKS and is deterministic") {
   options.coarse_operator = pr::HksCoarseOperator::finite_volume;
   const pr::Mat fv = pr::hks_multiresolution(r.mesh, graph, r.L, r.mass, r.times, options);
   const Eigen::Index last = r.times.size() - 1;
-  MESSAGE("finite-volume proxy: last-time correlation " << correlation(fv.col(last), r.exact.col(last)) << ", mean "
-                                                         << fv.col(last).mean() << " vs " << r.exact.col(last).mean());
+  MESSAGE("finite-volume proxy: last-time correlation " << correlation(fv.col(last), r.exact.col(last))
+                                                        << ", mean " << fv.col(last).mean() << " vs "
+                                                        << r.exact.col(last).mean());
   CHECK(fv.allFinite());
   CHECK(fv.col(last).mean() == doctest::Approx(r.exact.col(last).mean()).epsilon(0.25));
 }

@@ -95,7 +95,8 @@ TEST_CASE("normal lift: per view, a sphere's lifted camera-space normal matches 
   }
 }
 
-TEST_CASE("normal lift: 8 views see nearly every vertex of a convex shape, and hidden geometry is never seen") {
+TEST_CASE(
+    "normal lift: 8 views see nearly every vertex of a convex shape, and hidden geometry is never seen") {
   TriMesh ellipsoid = test::icosphere(3);
   ellipsoid.V.col(1) *= 1.5;
   LiftStats stats;
@@ -114,7 +115,8 @@ TEST_CASE("normal lift: 8 views see nearly every vertex of a convex shape, and h
   const Mat nested_lift = lifted_normals(nested, LiftOptions{}, &nested_stats);
   CHECK(nested_stats.mean_filled == inner.num_vertices());
   CHECK(nested_stats.seen_vertices <= test::icosphere(3).num_vertices());
-  const Eigen::RowVectorXd seen_mean = nested_lift.topRows(test::icosphere(3).num_vertices()).colwise().mean();
+  const Eigen::RowVectorXd seen_mean =
+      nested_lift.topRows(test::icosphere(3).num_vertices()).colwise().mean();
   CHECK((nested_lift.row(nested.num_vertices() - 1) - seen_mean).norm() < 0.05);
 }
 
@@ -126,10 +128,12 @@ TEST_CASE("normal lift: deterministic, and a vertex permutation permutes the lif
   const std::vector<int> perm = random_permutation(mesh.num_vertices(), rng);
   const Mat permuted = lifted_normals(test::permuted_mesh(mesh, perm), LiftOptions{});
   double worst = 0;
-  for (int i = 0; i < mesh.num_vertices(); ++i) worst = std::max(worst, (permuted.row(i) - first.row(perm[static_cast<std::size_t>(i)])).norm());
+  for (int i = 0; i < mesh.num_vertices(); ++i)
+    worst = std::max(worst, (permuted.row(i) - first.row(perm[static_cast<std::size_t>(i)])).norm());
   CHECK(worst < 1e-12);
   // The lifted normal of a real scan is not constant (guards against a lift that returns the mean).
-  CHECK((first.rowwise() - first.colwise().mean()).norm() > 0.1 * std::sqrt(static_cast<double>(mesh.num_vertices())));
+  CHECK((first.rowwise() - first.colwise().mean()).norm() >
+        0.1 * std::sqrt(static_cast<double>(mesh.num_vertices())));
 }
 
 TEST_CASE("npy reader: round trip of float64 and float32, strict rejection naming the file") {
@@ -152,7 +156,8 @@ TEST_CASE("npy reader: round trip of float64 and float32, strict rejection namin
   CHECK(external_feature_path("/data/faust_reg", "dinov2_small", "tr_reg_003") ==
         fs::path("/data/faust_reg/features/dinov2_small/tr_reg_003.npy"));
 
-  const auto write_with_header = [&](const std::string& name, const std::string& dict, std::size_t data_bytes) {
+  const auto write_with_header = [&](const std::string& name, const std::string& dict,
+                                     std::size_t data_bytes) {
     std::string header = dict;
     header.append((64 - (10 + header.size() + 1) % 64) % 64, ' ');
     header.push_back('\n');
@@ -164,14 +169,20 @@ TEST_CASE("npy reader: round trip of float64 and float32, strict rejection namin
     return dir / name;
   };
   const auto rejects = [](const fs::path& path, const std::string& reason, Eigen::Index rows = -1) {
-    CHECK_THROWS_WITH_AS(read_npy_matrix(path, rows), doctest::Contains(path.filename().string().c_str()), DatasetError);
+    CHECK_THROWS_WITH_AS(read_npy_matrix(path, rows), doctest::Contains(path.filename().string().c_str()),
+                         DatasetError);
     CHECK_THROWS_WITH_AS(read_npy_matrix(path, rows), doctest::Contains(reason.c_str()), DatasetError);
   };
-  rejects(write_with_header("int.npy", "{'descr': '<i4', 'fortran_order': False, 'shape': (2, 2), }", 16), "dtype");
-  rejects(write_with_header("big.npy", "{'descr': '>f8', 'fortran_order': False, 'shape': (2, 2), }", 32), "dtype");
-  rejects(write_with_header("fortran.npy", "{'descr': '<f8', 'fortran_order': True, 'shape': (2, 2), }", 32), "fortran_order");
-  rejects(write_with_header("rank1.npy", "{'descr': '<f8', 'fortran_order': False, 'shape': (4,), }", 32), "2-D");
-  rejects(write_with_header("short.npy", "{'descr': '<f8', 'fortran_order': False, 'shape': (2, 2), }", 31), "bytes");
+  rejects(write_with_header("int.npy", "{'descr': '<i4', 'fortran_order': False, 'shape': (2, 2), }", 16),
+          "dtype");
+  rejects(write_with_header("big.npy", "{'descr': '>f8', 'fortran_order': False, 'shape': (2, 2), }", 32),
+          "dtype");
+  rejects(write_with_header("fortran.npy", "{'descr': '<f8', 'fortran_order': True, 'shape': (2, 2), }", 32),
+          "fortran_order");
+  rejects(write_with_header("rank1.npy", "{'descr': '<f8', 'fortran_order': False, 'shape': (4,), }", 32),
+          "2-D");
+  rejects(write_with_header("short.npy", "{'descr': '<f8', 'fortran_order': False, 'shape': (2, 2), }", 31),
+          "bytes");
   rejects(dir / "f8.npy", "vertices", 6);  // 5 rows, the mesh has 6 vertices
   rejects(dir / "missing.npy", "cannot open");
   std::ofstream(dir / "text.npy") << "0.1 0.2\n";

@@ -35,7 +35,8 @@ TriMesh asymmetric_blob(int levels) {
   const Eigen::RowVector3d b = Eigen::RowVector3d(-0.5, 0.2, -0.8).normalized();
   for (int v = 0; v < mesh.num_vertices(); ++v) {
     const Eigen::RowVector3d p = mesh.V.row(v);
-    const double bump = 1.0 + 0.35 * std::exp(-(p - a).squaredNorm() / 0.25) + 0.2 * std::exp(-(p - b).squaredNorm() / 0.15);
+    const double bump =
+        1.0 + 0.35 * std::exp(-(p - a).squaredNorm() / 0.25) + 0.2 * std::exp(-(p - b).squaredNorm() / 0.15);
     mesh.V.row(v) = (p * bump).cwiseProduct(Eigen::RowVector3d(1.0, 1.3, 0.8));
   }
   return mesh;
@@ -137,7 +138,8 @@ TEST_CASE("functional map energy: analytic gradient matches central finite diffe
   options.w_descriptor = 0.7;
   options.w_laplacian = 0.3;  // large enough that the term matters in the comparison
   options.w_dcomm = 1.3;
-  const FunctionalMapEnergy energy(source.spectrum, source.mass, desc_s, target.spectrum, target.mass, desc_t, options);
+  const FunctionalMapEnergy energy(source.spectrum, source.mass, desc_s, target.spectrum, target.mass, desc_t,
+                                   options);
   REQUIRE(energy.k_target() == 7);
   REQUIRE(energy.k_source() == 9);
   REQUIRE(energy.num_descriptors() == 6);
@@ -168,7 +170,8 @@ TEST_CASE("functional map energy: analytic gradient matches central finite diffe
     single.w_descriptor = term == 0 ? 1.0 : 0.0;
     single.w_laplacian = term == 1 ? 1.0 : 0.0;
     single.w_dcomm = term == 2 ? 1.0 : 0.0;
-    const FunctionalMapEnergy e(source.spectrum, source.mass, desc_s, target.spectrum, target.mass, desc_t, single);
+    const FunctionalMapEnergy e(source.spectrum, source.mass, desc_s, target.spectrum, target.mass, desc_t,
+                                single);
     Mat g;
     e.evaluate(C, &g);
     REQUIRE(g.norm() > 0.0);
@@ -187,13 +190,15 @@ TEST_CASE("functional map energy: analytic gradient matches central finite diffe
   lap_only.w_descriptor = 0.0;
   lap_only.w_dcomm = 0.0;
   lap_only.w_laplacian = 1.0;
-  const FunctionalMapEnergy lap(source.spectrum, source.mass, desc_s, target.spectrum, target.mass, desc_t, lap_only);
+  const FunctionalMapEnergy lap(source.spectrum, source.mass, desc_s, target.spectrum, target.mass, desc_t,
+                                lap_only);
   CHECK(lap.evaluate(Mat::Ones(7, 9)) == doctest::Approx(0.5));
 
   FunctionalMapOptions orient = options;
   orient.w_orient = 1.0;
-  CHECK_THROWS_AS(FunctionalMapEnergy(source.spectrum, source.mass, desc_s, target.spectrum, target.mass, desc_t, orient),
-                  InvalidInputError);
+  CHECK_THROWS_AS(
+      FunctionalMapEnergy(source.spectrum, source.mass, desc_s, target.spectrum, target.mass, desc_t, orient),
+      InvalidInputError);
   CHECK_THROWS_AS(FunctionalMapEnergy(source.spectrum, source.mass, desc_s, target.spectrum, target.mass,
                                       desc_t.leftCols(5), options),
                   InvalidInputError);
@@ -220,10 +225,12 @@ TEST_CASE("fmap_from_point_map: identity and permutation maps give the identity 
   CHECK((P - Mat::Identity(20, 20)).cwiseAbs().maxCoeff() < 1e-6);
   CHECK(point_map_from_fmap(P, shape.spectrum, permuted.spectrum) == perm);
 
-  CHECK_THROWS_AS(fmap_from_point_map(identity, shape.spectrum, shape.spectrum, shape.mass, 21, 20), InvalidInputError);
+  CHECK_THROWS_AS(fmap_from_point_map(identity, shape.spectrum, shape.spectrum, shape.mass, 21, 20),
+                  InvalidInputError);
   std::vector<int> bad = identity;
   bad[3] = n;
-  CHECK_THROWS_AS(fmap_from_point_map(bad, shape.spectrum, shape.spectrum, shape.mass, 10, 10), InvalidInputError);
+  CHECK_THROWS_AS(fmap_from_point_map(bad, shape.spectrum, shape.spectrum, shape.mass, 10, 10),
+                  InvalidInputError);
 }
 
 TEST_CASE("direction conventions on shapes with different vertex counts") {
@@ -237,7 +244,9 @@ TEST_CASE("direction conventions on shapes with different vertex counts") {
   REQUIRE(ns == 642);
   REQUIRE(nt == 2562);
   std::vector<int> ground_truth(static_cast<std::size_t>(nt));  // target vertex → source vertex
-  for (int t = 0; t < nt; ++t) ground_truth[static_cast<std::size_t>(t)] = parent[static_cast<std::size_t>(perm[static_cast<std::size_t>(t)])];
+  for (int t = 0; t < nt; ++t)
+    ground_truth[static_cast<std::size_t>(t)] =
+        parent[static_cast<std::size_t>(perm[static_cast<std::size_t>(t)])];
 
   // C maps source coefficients to target coefficients: C·(Φ_sᵀ M_s f) ≈ Φ_tᵀ M_t (f ∘ p2p) for a
   // smooth source function f (the y coordinate).
@@ -247,8 +256,10 @@ TEST_CASE("direction conventions on shapes with different vertex counts") {
   const Vec f = source.mesh.V.col(1);
   Vec f_on_target(nt);
   for (int t = 0; t < nt; ++t) f_on_target(t) = f(ground_truth[static_cast<std::size_t>(t)]);
-  const Vec transferred = C * (source.spectrum.vectors.leftCols(20).transpose() * source.mass.cwiseProduct(f));
-  const Vec expected = target.spectrum.vectors.leftCols(15).transpose() * target.mass.cwiseProduct(f_on_target);
+  const Vec transferred =
+      C * (source.spectrum.vectors.leftCols(20).transpose() * source.mass.cwiseProduct(f));
+  const Vec expected =
+      target.spectrum.vectors.leftCols(15).transpose() * target.mass.cwiseProduct(f_on_target);
   CHECK((transferred - expected).norm() < 0.05 * expected.norm());
 
   // Point maps are indexed by target vertex and hold source vertices.
@@ -266,7 +277,8 @@ TEST_CASE("direction conventions on shapes with different vertex counts") {
   FunctionalMapOptions options;
   options.k_source = 20;
   options.k_target = 15;
-  const Mat fitted = fit_functional_map(source.spectrum, source.mass, desc_s, target.spectrum, target.mass, desc_t, options);
+  const Mat fitted =
+      fit_functional_map(source.spectrum, source.mass, desc_s, target.spectrum, target.mass, desc_t, options);
   REQUIRE(fitted.rows() == 15);
   REQUIRE(fitted.cols() == 20);
   const std::vector<int> fitted_map = point_map_from_fmap(fitted, source.spectrum, target.spectrum);
@@ -275,8 +287,10 @@ TEST_CASE("direction conventions on shapes with different vertex counts") {
   // Accuracy on a square basis (a rectangular fit is harder: B's extra modes have no source
   // counterpart); HKS on a subdivided copy still determines the map.
   options.k_target = 20;
-  const Mat square = fit_functional_map(source.spectrum, source.mass, desc_s, target.spectrum, target.mass, desc_t, options);
-  const GeodesicErrorResult fitted_error = evaluator.evaluate(point_map_from_fmap(square, source.spectrum, target.spectrum));
+  const Mat square =
+      fit_functional_map(source.spectrum, source.mass, desc_s, target.spectrum, target.mass, desc_t, options);
+  const GeodesicErrorResult fitted_error =
+      evaluator.evaluate(point_map_from_fmap(square, source.spectrum, target.spectrum));
   CHECK(fitted_error.mean_error < 0.05);
   CHECK(fitted_error.hit_rate > 0.9);
 
@@ -285,7 +299,8 @@ TEST_CASE("direction conventions on shapes with different vertex counts") {
   CHECK_THROWS_AS(fmap_from_point_map(wrong_direction, source.spectrum, target.spectrum, target.mass, 10, 10),
                   InvalidInputError);
   CHECK_THROWS_AS(evaluator.evaluate(wrong_direction), InvalidInputError);
-  CHECK_THROWS_AS(point_map_from_fmap(Mat::Identity(31, 20), source.spectrum, target.spectrum), InvalidInputError);
+  CHECK_THROWS_AS(point_map_from_fmap(Mat::Identity(31, 20), source.spectrum, target.spectrum),
+                  InvalidInputError);
 }
 
 TEST_CASE("fit_functional_map + point map recovers a permutation of an asymmetric shape") {
@@ -298,16 +313,17 @@ TEST_CASE("fit_functional_map + point map recovers a permutation of an asymmetri
   options.k_source = 20;
   options.k_target = 20;
   FunctionalMapFitSummary summary;
-  const Mat C = fit_functional_map(source.spectrum, source.mass, desc_s, target.spectrum, target.mass, desc_t, options,
-                                   &summary);
-  MESSAGE("fit: ", summary.iterations, " iterations, energy ", summary.initial_energy, " → ", summary.final_energy, ": ",
-          summary.message);
+  const Mat C = fit_functional_map(source.spectrum, source.mass, desc_s, target.spectrum, target.mass, desc_t,
+                                   options, &summary);
+  MESSAGE("fit: ", summary.iterations, " iterations, energy ", summary.initial_energy, " → ",
+          summary.final_energy, ": ", summary.message);
   CHECK(summary.converged);
   CHECK(summary.iterations > 0);
   CHECK(summary.final_energy < summary.initial_energy);
   // At the optimum the free columns' gradient vanishes (to the pgtol-like tolerance).
   Mat gradient;
-  FunctionalMapEnergy(source.spectrum, source.mass, desc_s, target.spectrum, target.mass, desc_t, options).evaluate(C, &gradient);
+  FunctionalMapEnergy(source.spectrum, source.mass, desc_s, target.spectrum, target.mass, desc_t, options)
+      .evaluate(C, &gradient);
   CHECK(gradient.rightCols(19).cwiseAbs().maxCoeff() < 1e-4);
   REQUIRE(C.rows() == 20);
   REQUIRE(C.cols() == 20);
@@ -321,19 +337,22 @@ TEST_CASE("fit_functional_map + point map recovers a permutation of an asymmetri
   // Identity initialisation reaches the same answer on this easy problem.
   FunctionalMapOptions identity_init = options;
   identity_init.init = FunctionalMapInit::identity;
-  const Mat C_id = fit_functional_map(source.spectrum, source.mass, desc_s, target.spectrum, target.mass, desc_t, identity_init);
+  const Mat C_id = fit_functional_map(source.spectrum, source.mass, desc_s, target.spectrum, target.mass,
+                                      desc_t, identity_init);
   CHECK(fraction_equal(point_map_from_fmap(C_id, source.spectrum, target.spectrum), perm) > 0.8);
 
   // Deterministic: same inputs, same bits, whatever the thread count.
   set_thread_count(1);
-  const Mat C_serial = fit_functional_map(source.spectrum, source.mass, desc_s, target.spectrum, target.mass, desc_t, options);
+  const Mat C_serial =
+      fit_functional_map(source.spectrum, source.mass, desc_s, target.spectrum, target.mass, desc_t, options);
   set_thread_count(0);
   CHECK((C_serial - C).cwiseAbs().maxCoeff() == 0.0);
 
   // Descriptor subsampling keeps columns 0, 3, 6, ... (24 HKS times → 8 descriptors).
   FunctionalMapOptions sub = options;
   sub.descriptor_subsample = 3;
-  const FunctionalMapEnergy e(source.spectrum, source.mass, desc_s, target.spectrum, target.mass, desc_t, sub);
+  const FunctionalMapEnergy e(source.spectrum, source.mass, desc_s, target.spectrum, target.mass, desc_t,
+                              sub);
   CHECK(e.num_descriptors() == 8);
 }
 
@@ -349,7 +368,8 @@ TEST_CASE("ZoomOut reaches k_final and does not increase the geodesic error of i
   FunctionalMapOptions options;
   options.k_source = 10;
   options.k_target = 10;
-  const Mat C = fit_functional_map(source.spectrum, source.mass, desc_s, target.spectrum, target.mass, desc_t, options);
+  const Mat C =
+      fit_functional_map(source.spectrum, source.mass, desc_s, target.spectrum, target.mass, desc_t, options);
   const std::vector<int> initial = point_map_from_fmap(C, source.spectrum, target.spectrum);
 
   ZoomOutOptions zo;
@@ -363,8 +383,8 @@ TEST_CASE("ZoomOut reaches k_final and does not increase the geodesic error of i
   const GeodesicErrorEvaluator evaluator(source.mesh, perm);
   const GeodesicErrorResult before = evaluator.evaluate(initial);
   const GeodesicErrorResult after = evaluator.evaluate(refined.point_map);
-  MESSAGE("fit k=10: err ", before.mean_error, " hit ", before.hit_rate, "; ZoomOut 10→40: err ", after.mean_error,
-          " hit ", after.hit_rate);
+  MESSAGE("fit k=10: err ", before.mean_error, " hit ", before.hit_rate, "; ZoomOut 10→40: err ",
+          after.mean_error, " hit ", after.hit_rate);
   CHECK(after.mean_error <= before.mean_error);
   CHECK(after.hit_rate >= before.hit_rate);
   CHECK(after.mean_error < 0.05);
@@ -423,7 +443,9 @@ TEST_CASE("geodesic_error: zero for the exact map, positive for a shifted one, �
   // A one-vertex shift: positive but small error, still within 10% of the diameter.
   const EdgeGraph graph = edge_graph(sphere);
   std::vector<int> shifted(static_cast<std::size_t>(n));
-  for (int v = 0; v < n; ++v) shifted[static_cast<std::size_t>(v)] = graph.neighbors[static_cast<std::size_t>(graph.offsets[static_cast<std::size_t>(v)])];
+  for (int v = 0; v < n; ++v)
+    shifted[static_cast<std::size_t>(v)] =
+        graph.neighbors[static_cast<std::size_t>(graph.offsets[static_cast<std::size_t>(v)])];
   const GeodesicErrorResult near = geodesic_error(sphere, shifted, identity, options);
   CHECK(near.mean_error > 0.0);
   CHECK(near.mean_error < 0.1);
@@ -433,7 +455,8 @@ TEST_CASE("geodesic_error: zero for the exact map, positive for a shifted one, �
   // max_samples = 0 evaluates every target vertex; the sample is deterministic.
   GeodesicErrorOptions all = options;
   all.max_samples = 0;
-  CHECK(geodesic_error(sphere, identity, identity, all).evaluated_targets.size() == static_cast<std::size_t>(n));
+  CHECK(geodesic_error(sphere, identity, identity, all).evaluated_targets.size() ==
+        static_cast<std::size_t>(n));
   CHECK(GeodesicErrorEvaluator(sphere, identity, options).evaluate(shifted).errors == near.errors);
 
   std::vector<int> short_map(identity.begin(), identity.end() - 1);

@@ -1,12 +1,12 @@
 #include <doctest/doctest.h>
 
+#include <unistd.h>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <string>
-#include <unistd.h>
 
 #include "core/errors.h"
 #include "core/parallel.h"
@@ -75,14 +75,16 @@ std::string tetra_faces(int base) {
   std::string s;
   const int f[4][3] = {{0, 1, 2}, {0, 3, 1}, {0, 2, 3}, {1, 3, 2}};
   for (const auto& t : f)
-    s += "3 " + std::to_string(base + t[0]) + " " + std::to_string(base + t[1]) + " " + std::to_string(base + t[2]) + "\n";
+    s += "3 " + std::to_string(base + t[0]) + " " + std::to_string(base + t[1]) + " " +
+         std::to_string(base + t[2]) + "\n";
   return s;
 }
 
 // Unit cube with coordinates that a float cannot hold (0.1), as six quads.
 const double kCube[8][3] = {{0.1, 0.1, 0.1}, {1.1, 0.1, 0.1}, {1.1, 1.1, 0.1}, {0.1, 1.1, 0.1},
                             {0.1, 0.1, 1.1}, {1.1, 0.1, 1.1}, {1.1, 1.1, 1.1}, {0.1, 1.1, 1.1}};
-const int kCubeQuads[6][4] = {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4}, {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}};
+const int kCubeQuads[6][4] = {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4},
+                              {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}};
 
 }  // namespace
 
@@ -106,8 +108,9 @@ TEST_CASE("write_off then read_mesh is bitwise exact, and mesh_hash survives it"
 
 TEST_CASE("OFF, PLY and OBJ of the same quad cube read identically, fan-triangulated, in double") {
   std::string off = "OFF\n8 6 0\n", ply, obj = "# cube\n";
-  ply = "ply\nformat ascii 1.0\ncomment test\nelement vertex 8\nproperty double x\nproperty double y\n"
-        "property double z\nelement face 6\nproperty list uchar int vertex_indices\nend_header\n";
+  ply =
+      "ply\nformat ascii 1.0\ncomment test\nelement vertex 8\nproperty double x\nproperty double y\n"
+      "property double z\nelement face 6\nproperty list uchar int vertex_indices\nend_header\n";
   for (const auto& v : kCube) {
     char buffer[96];
     std::snprintf(buffer, sizeof buffer, "%.17g %.17g %.17g", v[0], v[1], v[2]);
@@ -117,17 +120,17 @@ TEST_CASE("OFF, PLY and OBJ of the same quad cube read identically, fan-triangul
   }
   for (int f = 0; f < 6; ++f) {
     const int* q = kCubeQuads[f];
-    const std::string quad = std::to_string(q[0]) + " " + std::to_string(q[1]) + " " + std::to_string(q[2]) + " " +
-                             std::to_string(q[3]);
+    const std::string quad = std::to_string(q[0]) + " " + std::to_string(q[1]) + " " + std::to_string(q[2]) +
+                             " " + std::to_string(q[3]);
     off += "4 " + quad + "\n";
     ply += "4 " + quad + "\n";
     // OBJ is 1-based; the last face uses relative (negative) indices and v/vt/vn syntax.
     if (f < 5)
-      obj += "f " + std::to_string(q[0] + 1) + " " + std::to_string(q[1] + 1) + "//1 " + std::to_string(q[2] + 1) +
-             " " + std::to_string(q[3] + 1) + "\n";
+      obj += "f " + std::to_string(q[0] + 1) + " " + std::to_string(q[1] + 1) + "//1 " +
+             std::to_string(q[2] + 1) + " " + std::to_string(q[3] + 1) + "\n";
     else
-      obj += "f " + std::to_string(q[0] - 8) + " " + std::to_string(q[1] - 8) + " " + std::to_string(q[2] - 8) + " " +
-             std::to_string(q[3] - 8) + "\n";
+      obj += "f " + std::to_string(q[0] - 8) + " " + std::to_string(q[1] - 8) + " " +
+             std::to_string(q[2] - 8) + " " + std::to_string(q[3] - 8) + "\n";
   }
   const TriMesh from_off = pr::read_mesh(write_text("cube.off", off));
   const TriMesh from_ply = pr::read_mesh(write_text("cube.ply", ply));
@@ -144,9 +147,10 @@ TEST_CASE("OFF, PLY and OBJ of the same quad cube read identically, fan-triangul
   CHECK(bitwise_equal(from_off, from_ply));
 
   // Binary little-endian PLY with double coordinates and an extra float property per vertex.
-  std::string binary = "ply\nformat binary_little_endian 1.0\nelement vertex 8\nproperty float quality\n"
-                       "property double x\nproperty double y\nproperty double z\nelement face 6\n"
-                       "property list uchar int vertex_indices\nend_header\n";
+  std::string binary =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 8\nproperty float quality\n"
+      "property double x\nproperty double y\nproperty double z\nelement face 6\n"
+      "property list uchar int vertex_indices\nend_header\n";
   auto append = [&binary](const auto& value) {  // this test machine is little-endian (x86-64)
     char bytes[sizeof value];
     std::memcpy(bytes, &value, sizeof value);
@@ -244,8 +248,10 @@ TEST_CASE("bad inputs are rejected with the file name and a specific reason") {
   const std::string tetra = tetra_vertices(1, 0);
   require_rejected(write_text("nan.off", "OFF\n4 4 0\n1 1 1\nnan 0 0\n-1 1 -1\n-1 -1 1\n" + tetra_faces(0)),
                    "vertex 1 has a non-finite coordinate");
-  require_rejected(write_text("inf.obj", "v 1 1 1\nv 1 -1 -1\nv -1 inf -1\nv -1 -1 1\nf 1 2 3\nf 1 4 2\nf 1 3 4\nf 2 4 3\n"),
-                   "vertex 2 has a non-finite coordinate");
+  require_rejected(
+      write_text("inf.obj",
+                 "v 1 1 1\nv 1 -1 -1\nv -1 inf -1\nv -1 -1 1\nf 1 2 3\nf 1 4 2\nf 1 3 4\nf 2 4 3\n"),
+      "vertex 2 has a non-finite coordinate");
   require_rejected(write_text("range.off", "OFF\n4 4 0\n" + tetra + "3 0 1 2\n3 0 3 1\n3 0 2 7\n3 1 3 2\n"),
                    "face 2 has vertex index 7 out of range [0, 4)");
   require_rejected(write_text("repeat.off", "OFF\n4 4 0\n" + tetra + "3 0 1 2\n3 0 3 3\n3 0 2 3\n3 1 3 2\n"),
@@ -255,15 +261,18 @@ TEST_CASE("bad inputs are rejected with the file name and a specific reason") {
   require_rejected(write_text("duplicate.off", "OFF\n4 5 0\n" + tetra + tetra_faces(0) + "3 2 1 0\n"),
                    "faces 0 and 4 are duplicates");
   // Vertex 4 lies on the segment 0-1: face (0, 1, 4) has zero area but is otherwise valid.
-  require_rejected(write_text("zero_area.off", "OFF\n5 5 0\n" + tetra + "1 0 0\n" + tetra_faces(0) + "3 0 4 1\n"),
-                   "face 4 is degenerate");
+  require_rejected(
+      write_text("zero_area.off", "OFF\n5 5 0\n" + tetra + "1 0 0\n" + tetra_faces(0) + "3 0 4 1\n"),
+      "face 4 is degenerate");
   // Edge (0, 1) carries three triangles with apexes 2, 3, 4.
-  require_rejected(write_text("fin.off", "OFF\n5 3 0\n0 0 0\n1 0 0\n0 1 0\n0 -1 0\n0 0 1\n3 0 1 2\n3 1 0 3\n3 0 1 4\n"),
-                   "non-manifold edge (0, 1) shared by 3 faces");
+  require_rejected(
+      write_text("fin.off", "OFF\n5 3 0\n0 0 0\n1 0 0\n0 1 0\n0 -1 0\n0 0 1\n3 0 1 2\n3 1 0 3\n3 0 1 4\n"),
+      "non-manifold edge (0, 1) shared by 3 faces");
   // Two closed cones (tetrahedra) touching at their shared apex, vertex 0.
-  require_rejected(write_text("pinch.off", "OFF\n7 8 0\n0 0 0\n1 0 -1\n-1 1 -1\n-1 -1 -1\n1 0 1\n-1 1 1\n-1 -1 1\n"
-                                           "3 0 1 2\n3 0 2 3\n3 0 3 1\n3 1 3 2\n"
-                                           "3 0 5 4\n3 0 6 5\n3 0 4 6\n3 4 5 6\n"),
+  require_rejected(write_text("pinch.off",
+                              "OFF\n7 8 0\n0 0 0\n1 0 -1\n-1 1 -1\n-1 -1 -1\n1 0 1\n-1 1 1\n-1 -1 1\n"
+                              "3 0 1 2\n3 0 2 3\n3 0 3 1\n3 1 3 2\n"
+                              "3 0 5 4\n3 0 6 5\n3 0 4 6\n3 4 5 6\n"),
                    "non-manifold vertex 0: its faces form 2 separate fans");
   require_rejected(write_text("empty.off", ""), "file is empty");
   require_rejected(write_text("no_faces.off", "OFF\n4 0 0\n" + tetra), "no faces");
@@ -272,30 +281,39 @@ TEST_CASE("bad inputs are rejected with the file name and a specific reason") {
   require_rejected(write_text("garbage.off", "this is not a mesh\n"), "expected an OFF header, got 'this'");
   // OpenMesh's OFF reader would report success with garbage faces here.
   require_rejected(write_text("comment.off", "OFF\n4 4 0\n# vertices\n" + tetra + tetra_faces(0)), "comment");
-  require_rejected(write_text("bad_number.off", "OFF\n4 4 0\n1 1 1\n1 -1 x\n-1 1 -1\n-1 -1 1\n" + tetra_faces(0)),
-                   "cannot parse coordinate 'x' of vertex 1");
-  require_rejected(write_text("counts_on_header.off", "OFF 4 4 0\n" + tetra + tetra_faces(0)), "counts on the header line");
-  require_rejected(write_text("huge_count.off", "OFF\n4 2000000000 0\n" + tetra + tetra_faces(0)), "declares 2000000000 faces, more than its remaining");
-  require_rejected(write_text("short.off", "OFF\n4 4 0\n" + tetra + "3 0 1 2\n"), "unexpected end of file, expected the corner count of face 1");
+  require_rejected(
+      write_text("bad_number.off", "OFF\n4 4 0\n1 1 1\n1 -1 x\n-1 1 -1\n-1 -1 1\n" + tetra_faces(0)),
+      "cannot parse coordinate 'x' of vertex 1");
+  require_rejected(write_text("counts_on_header.off", "OFF 4 4 0\n" + tetra + tetra_faces(0)),
+                   "counts on the header line");
+  require_rejected(write_text("huge_count.off", "OFF\n4 2000000000 0\n" + tetra + tetra_faces(0)),
+                   "declares 2000000000 faces, more than its remaining");
+  require_rejected(write_text("short.off", "OFF\n4 4 0\n" + tetra + "3 0 1 2\n"),
+                   "unexpected end of file, expected the corner count of face 1");
   // Counts are bounded by the file's size before OpenMesh sees them (it would allocate what they say):
   // the first is a libFuzzer finding, 15 bytes that made OpenMesh ask for 1 GiB.
   require_rejected(write_text("fuzz_oom.off", std::string("OFFFOl\0\0\0\0\0\0\0OF", 15)),
                    "expected the vertex count");
   require_rejected(write_text("huge_corners.off", "OFF\n4 1 0\n" + tetra + "1000000 0 1 2\n"),
                    "declares 1000000 corners in face 0, more than its remaining");
-  require_rejected(write_text("binary.off", std::string("OFF BINARY\n\x04\0\0\0", 15)), "binary OFF is not supported");
-  const std::string ply_header = "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
-                                 "property float z\nelement face 4\n";
-  require_rejected(write_text("huge_count.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 100000000\n"
-                                                "property float x\nelement face 0\n"
-                                                "property list uchar int vertex_indices\nend_header\n"),
+  require_rejected(write_text("binary.off", std::string("OFF BINARY\n\x04\0\0\0", 15)),
+                   "binary OFF is not supported");
+  const std::string ply_header =
+      "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 4\n";
+  require_rejected(write_text("huge_count.ply",
+                              "ply\nformat binary_little_endian 1.0\nelement vertex 100000000\n"
+                              "property float x\nelement face 0\n"
+                              "property list uchar int vertex_indices\nend_header\n"),
                    "declares 100000000 element records, more than its remaining 0 bytes");
-  require_rejected(write_text("int_list.ply", ply_header + "property list int int vertex_indices\nend_header\n"),
-                   "list property with a 'int' length");
+  require_rejected(
+      write_text("int_list.ply", ply_header + "property list int int vertex_indices\nend_header\n"),
+      "list property with a 'int' length");
   require_rejected(write_text("no_end.ply", ply_header), "no end_header line");
   // libFuzzer findings: OpenMesh hangs on this PLY header and crashes on a face before its vertices.
-  require_rejected(write_text("typo.ply", "ply\nformat ascii 1.0\nroperty float x\nelement face 1\nend_header\n"),
-                   "line 3: unexpected 'roperty' in the PLY header");
+  require_rejected(
+      write_text("typo.ply", "ply\nformat ascii 1.0\nroperty float x\nelement face 1\nend_header\n"),
+      "line 3: unexpected 'roperty' in the PLY header");
   require_rejected(write_text("face_first.obj", "f 1 3 2\nv 0 0 0\nv 1 0 0\nv 0 1 0\n"),
                    "line 1: face 0 has an invalid vertex reference '1'");
 
@@ -305,7 +323,8 @@ TEST_CASE("bad inputs are rejected with the file name and a specific reason") {
 
 TEST_CASE("unreferenced vertices are removed and face indices remapped") {
   // Vertex 2 of the file is unused; the tetrahedron uses 0, 1, 3, 4.
-  const std::string off = "OFF\n5 4 0\n1 1 1\n1 -1 -1\n9 9 9\n-1 1 -1\n-1 -1 1\n3 0 1 3\n3 0 4 1\n3 0 3 4\n3 1 4 3\n";
+  const std::string off =
+      "OFF\n5 4 0\n1 1 1\n1 -1 -1\n9 9 9\n-1 1 -1\n-1 -1 1\n3 0 1 3\n3 0 4 1\n3 0 3 4\n3 1 4 3\n";
   const fs::path path = write_text("unreferenced.off", off);
   const TriMesh raw = pr::read_mesh(path);
   pr::ValidationReport report;
@@ -318,13 +337,14 @@ TEST_CASE("unreferenced vertices are removed and face indices remapped") {
   CHECK(mesh.F.maxCoeff() == 3);
   for (int f = 0; f < 4; ++f)
     for (int c = 0; c < 3; ++c) CHECK(mesh.V.row(mesh.F(f, c)) == raw.V.row(raw.F(f, c)));
-  CHECK(mesh.V.row(2) == Eigen::RowVector3d(-1, 1, -1));  // order of the kept vertices preserved
+  CHECK(mesh.V.row(2) == Eigen::RowVector3d(-1, 1, -1));        // order of the kept vertices preserved
   CHECK(report.kept_vertices == std::vector<int>{0, 1, 3, 4});  // the row map back to the file
 }
 
 TEST_CASE("keep_largest keeps the component with the largest area, ties to the lower id") {
   // Component 0: small tetrahedron; component 1: one three times larger.
-  const std::string two = "OFF\n8 8 0\n" + tetra_vertices(1, 0) + tetra_vertices(3, 10) + tetra_faces(0) + tetra_faces(4);
+  const std::string two =
+      "OFF\n8 8 0\n" + tetra_vertices(1, 0) + tetra_vertices(3, 10) + tetra_faces(0) + tetra_faces(4);
   const fs::path path = write_text("two_parts.off", two);
   pr::ValidationReport report;
   const TriMesh mesh = pr::load_mesh(path, {.components = pr::ComponentPolicy::keep_largest}, &report);
@@ -337,8 +357,10 @@ TEST_CASE("keep_largest keeps the component with the largest area, ties to the l
   CHECK(report.kept_vertices == std::vector<int>{4, 5, 6, 7});
   require_rejected(path, "2 connected components", {.components = pr::ComponentPolicy::refuse});
 
-  const std::string tie = "OFF\n8 8 0\n" + tetra_vertices(2, 10) + tetra_vertices(2, 0) + tetra_faces(0) + tetra_faces(4);
-  const TriMesh tied = pr::load_mesh(write_text("tie.off", tie), {.components = pr::ComponentPolicy::keep_largest});
+  const std::string tie =
+      "OFF\n8 8 0\n" + tetra_vertices(2, 10) + tetra_vertices(2, 0) + tetra_faces(0) + tetra_faces(4);
+  const TriMesh tied =
+      pr::load_mesh(write_text("tie.off", tie), {.components = pr::ComponentPolicy::keep_largest});
   REQUIRE(tied.num_vertices() == 4);
   CHECK(tied.V(0, 0) == doctest::Approx(12.0));  // component 0 (listed first) wins the tie
 }

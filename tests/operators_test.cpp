@@ -68,7 +68,8 @@ std::vector<NamedMesh> property_meshes() {
   std::vector<NamedMesh> meshes = {{"icosphere(3)", pr::test::icosphere(3)},
                                    {"icosphere(4)", pr::test::icosphere(4)},
                                    {"grid(7,5)", pr::test::grid(7, 5)}};
-  for (const char* name : {"elephant.off", "cow.off"}) meshes.push_back({name, pr::read_mesh(pr::test::cgal_mesh(name))});
+  for (const char* name : {"elephant.off", "cow.off"})
+    meshes.push_back({name, pr::read_mesh(pr::test::cgal_mesh(name))});
   return meshes;
 }
 
@@ -231,8 +232,10 @@ TEST_CASE("spectrum of the unit sphere: l(l+1) with multiplicities 1, 3, 5, 7") 
   for (int i = 1; i < 16; ++i) CHECK(spectrum.values(i) >= spectrum.values(i - 1));
   const Mat gram = spectrum.vectors.transpose() * mass.asDiagonal() * spectrum.vectors;
   CHECK((gram - Mat::Identity(16, 16)).cwiseAbs().maxCoeff() < 1e-8);
-  const Mat residual = L * spectrum.vectors - mass.asDiagonal() * spectrum.vectors * spectrum.values.asDiagonal();
-  CHECK(residual.colwise().norm().maxCoeff() < 1e-8 * (L * spectrum.vectors).colwise().norm().maxCoeff() + 1e-10);
+  const Mat residual =
+      L * spectrum.vectors - mass.asDiagonal() * spectrum.vectors * spectrum.values.asDiagonal();
+  CHECK(residual.colwise().norm().maxCoeff() <
+        1e-8 * (L * spectrum.vectors).colwise().norm().maxCoeff() + 1e-10);
   // Sign convention: the largest-magnitude entry of each eigenvector is positive.
   for (int j = 0; j < 16; ++j) {
     Eigen::Index where = 0;
@@ -243,7 +246,7 @@ TEST_CASE("spectrum of the unit sphere: l(l+1) with multiplicities 1, 3, 5, 7") 
 
 TEST_CASE("spectrum matches a dense generalised eigensolver on small meshes") {
   for (const auto& [name, mesh] : std::vector<NamedMesh>{{"icosphere(2)", pr::test::icosphere(2)},
-                                                          {"grid(9,7)", pr::test::grid(9, 7)}}) {
+                                                         {"grid(9,7)", pr::test::grid(9, 7)}}) {
     CAPTURE(name);
     const SparseMatrix L = pr::cotan_stiffness(mesh);
     const Vec mass = pr::lumped_mass(mesh, pr::MassType::voronoi);
@@ -252,7 +255,8 @@ TEST_CASE("spectrum matches a dense generalised eigensolver on small meshes") {
     const pr::Spectrum spectrum = pr::compute_spectrum(L, mass, options);
     const Eigen::GeneralizedSelfAdjointEigenSolver<Mat> dense(Mat(L), Mat(mass.asDiagonal()));
     REQUIRE(dense.info() == Eigen::Success);
-    for (int k = 0; k < 12; ++k) CHECK(spectrum.values(k) == doctest::Approx(dense.eigenvalues()(k)).epsilon(1e-9));
+    for (int k = 0; k < 12; ++k)
+      CHECK(spectrum.values(k) == doctest::Approx(dense.eigenvalues()(k)).epsilon(1e-9));
   }
 }
 
@@ -278,7 +282,8 @@ TEST_CASE("spectrum keeps every copy of exactly repeated eigenvalues (two identi
   }
   const Mat gram = spectrum.vectors.transpose() * mass.asDiagonal() * spectrum.vectors;
   CHECK((gram - Mat::Identity(20, 20)).cwiseAbs().maxCoeff() < 1e-8);
-  const Mat residual = L * spectrum.vectors - mass.asDiagonal() * spectrum.vectors * spectrum.values.asDiagonal();
+  const Mat residual =
+      L * spectrum.vectors - mass.asDiagonal() * spectrum.vectors * spectrum.values.asDiagonal();
   CHECK(residual.colwise().norm().maxCoeff() < 1e-7);
 }
 
@@ -352,7 +357,8 @@ TEST_CASE("indefinite system M - tL + eps I: pivoting kinds solve it, supernodal
   try {
     pr::SparseFactorization(A, pr::FactorizationKind::cholmod_supernodal);
   } catch (const pr::NumericalError& error) {
-    CHECK(std::string(error.what()).find("cholmod_supernodal: matrix is not positive definite") != std::string::npos);
+    CHECK(std::string(error.what()).find("cholmod_supernodal: matrix is not positive definite") !=
+          std::string::npos);
   }
 }
 
@@ -362,10 +368,12 @@ TEST_CASE("factorisation kinds: names round-trip, bad input is rejected") {
     CHECK(pr::factorization_from_string(pr::to_string(kind)) == kind);
   CHECK_THROWS_AS(pr::factorization_from_string("cholesky"), pr::InvalidInputError);
   const SparseMatrix rectangular(4, 3);
-  CHECK_THROWS_AS(pr::SparseFactorization(rectangular, pr::FactorizationKind::umfpack_lu), pr::InvalidInputError);
+  CHECK_THROWS_AS(pr::SparseFactorization(rectangular, pr::FactorizationKind::umfpack_lu),
+                  pr::InvalidInputError);
   SparseMatrix asymmetric = diagonal(Vec::Constant(3, 2.0));
   asymmetric.insert(0, 2) = 1.0;
-  CHECK_THROWS_AS(pr::SparseFactorization(asymmetric, pr::FactorizationKind::eigen_ldlt), pr::InvalidInputError);
+  CHECK_THROWS_AS(pr::SparseFactorization(asymmetric, pr::FactorizationKind::eigen_ldlt),
+                  pr::InvalidInputError);
   const pr::SparseFactorization lu(asymmetric, pr::FactorizationKind::umfpack_lu);  // LU takes it
   const Mat x = lu.solve(Mat::Ones(3, 1));
   CHECK((asymmetric * x - Mat::Ones(3, 1)).norm() < 1e-14);

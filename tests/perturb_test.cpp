@@ -20,8 +20,8 @@ using pr::TriMesh;
 
 namespace {
 
-constexpr std::array kKinds = {PerturbationKind::partial, PerturbationKind::decimation, PerturbationKind::remeshing,
-                               PerturbationKind::noise};
+constexpr std::array kKinds = {PerturbationKind::partial, PerturbationKind::decimation,
+                               PerturbationKind::remeshing, PerturbationKind::noise};
 
 // A real scanned mesh, closed and manifold (6200 vertices, genus 0), loaded once.
 const TriMesh& bull() {
@@ -56,7 +56,8 @@ TEST_CASE("perturbation names round-trip and unknown names list the valid ones")
     CHECK(pr::perturbation_kind_from_string(pr::to_string(kind)) == kind);
     CHECK(!pr::severity_meaning(kind).empty());
   }
-  CHECK(pr::severity_meaning(PerturbationKind::partial) != pr::severity_meaning(PerturbationKind::decimation));
+  CHECK(pr::severity_meaning(PerturbationKind::partial) !=
+        pr::severity_meaning(PerturbationKind::decimation));
   try {
     pr::perturbation_kind_from_string("blur");
     FAIL("no exception");
@@ -86,7 +87,8 @@ TEST_CASE("severities outside the valid range throw InvalidInputError") {
   const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
   for (const auto kind : kKinds) {
     CAPTURE(pr::to_string(kind));
-    for (const double bad : {nan, -0.1, -inf, inf}) CHECK_THROWS_AS(perturb(mesh, kind, bad), pr::InvalidInputError);
+    for (const double bad : {nan, -0.1, -inf, inf})
+      CHECK_THROWS_AS(perturb(mesh, kind, bad), pr::InvalidInputError);
   }
   for (const auto kind : {PerturbationKind::partial, PerturbationKind::decimation}) {
     CHECK_THROWS_AS(perturb(mesh, kind, 0.0), pr::InvalidInputError);
@@ -100,20 +102,26 @@ TEST_CASE("partial keeps the requested area fraction of a real mesh, as a subset
   const TriMesh& mesh = bull();
   const double total = pr::surface_area(mesh);
   std::set<std::array<double, 3>> input_points;
-  for (int v = 0; v < mesh.num_vertices(); ++v) input_points.insert({mesh.V(v, 0), mesh.V(v, 1), mesh.V(v, 2)});
+  for (int v = 0; v < mesh.num_vertices(); ++v)
+    input_points.insert({mesh.V(v, 0), mesh.V(v, 1), mesh.V(v, 2)});
   for (const double s : {0.6, 0.8}) {
     CAPTURE(s);
     const TriMesh out = perturb(mesh, PerturbationKind::partial, s);
     CHECK(std::abs(pr::surface_area(out) / total - s) <= 0.05 * s);
     require_clean(out);
-    for (int v = 0; v < out.num_vertices(); ++v) CHECK(input_points.count({out.V(v, 0), out.V(v, 1), out.V(v, 2)}) == 1);
+    for (int v = 0; v < out.num_vertices(); ++v)
+      CHECK(input_points.count({out.V(v, 0), out.V(v, 1), out.V(v, 2)}) == 1);
   }
   // Also on an open mesh and on an exact sphere, other seeds.
   for (const std::uint64_t seed : {1, 2, 3}) {
     const TriMesh sphere = pr::test::icosphere(4);
-    CHECK(std::abs(pr::surface_area(perturb(sphere, PerturbationKind::partial, 0.5, seed)) / pr::surface_area(sphere) - 0.5) <= 0.025);
+    CHECK(std::abs(pr::surface_area(perturb(sphere, PerturbationKind::partial, 0.5, seed)) /
+                       pr::surface_area(sphere) -
+                   0.5) <= 0.025);
     const TriMesh plane = pr::test::grid(40, 40);
-    CHECK(std::abs(pr::surface_area(perturb(plane, PerturbationKind::partial, 0.7, seed)) / pr::surface_area(plane) - 0.7) <= 0.035);
+    CHECK(std::abs(pr::surface_area(perturb(plane, PerturbationKind::partial, 0.7, seed)) /
+                       pr::surface_area(plane) -
+                   0.7) <= 0.035);
   }
 }
 
@@ -183,7 +191,8 @@ TEST_CASE("noise displaces along the oriented normals with sigma = s x bounding-
   const double off_normal = (displacement - along.asDiagonal() * normals).rowwise().norm().maxCoeff();
   CHECK(off_normal < 1e-12 * pr::bounding_box_diagonal(mesh));
   const double mean = along.mean();
-  const double std_dev = std::sqrt((along.array() - mean).square().sum() / static_cast<double>(along.size() - 1));
+  const double std_dev =
+      std::sqrt((along.array() - mean).square().sum() / static_cast<double>(along.size() - 1));
   CAPTURE(std_dev / sigma);
   CHECK(std::abs(std_dev / sigma - 1.0) < 0.05);
   CHECK(std::abs(mean) < 5.0 * sigma / std::sqrt(static_cast<double>(along.size())));
@@ -202,7 +211,8 @@ TEST_CASE("noise with mesh normals uses the area-weighted vertex normals") {
   CHECK(((normals - sphere.V).rowwise().norm().maxCoeff()) < 0.02);
   const TriMesh out = pr::apply_perturbation(sphere, Perturbation{PerturbationKind::noise, 0.02}, options);
   const Eigen::MatrixX3d displacement = out.V - sphere.V;
-  CHECK((displacement - (displacement.array() * normals.array()).rowwise().sum().matrix().asDiagonal() * normals)
+  CHECK((displacement -
+         (displacement.array() * normals.array()).rowwise().sum().matrix().asDiagonal() * normals)
             .rowwise()
             .norm()
             .maxCoeff() < 1e-12);

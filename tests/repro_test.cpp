@@ -119,9 +119,12 @@ Table golden_table() {
                     Cell::text("50% #1")}),
       row("tosca", {Cell::text("DGM"), cell({value(0.3601), value(0.7)}), cell({value(0.5, 2)}),
                     Cell::text("$\\alpha_1$")}),
-      row("tosca", {Cell::text("HKS"), cell({value(0.3604), missing}), cell({value(0.5, 2)}), cell({signed_zero})}),
-      row("tosca", {Cell::text("WKS"), cell({value(0.35), value(0.65)}), cell({value(0.5, 2)}), cell({colored})}),
-      row("kids", {Cell::text("SI-HKS"), cell({value(0.4), value(0.5)}), cell({value(3.0, 2)}), cell({scientific})}),
+      row("tosca",
+          {Cell::text("HKS"), cell({value(0.3604), missing}), cell({value(0.5, 2)}), cell({signed_zero})}),
+      row("tosca",
+          {Cell::text("WKS"), cell({value(0.35), value(0.65)}), cell({value(0.5, 2)}), cell({colored})}),
+      row("kids",
+          {Cell::text("SI-HKS"), cell({value(0.4), value(0.5)}), cell({value(3.0, 2)}), cell({scientific})}),
   };
   table.midrule_after = {2, 5};
   table.notes = {"values are synthetic"};
@@ -177,8 +180,8 @@ TEST_CASE("render_latex: ranking uses displayed values and the next distinct val
   // 0.3601 and 0.3604 both print as 0.360: a reader sees a tie, so both are best.
   for (double v : {0.3604, 0.3601, 0.5, 0.5, 0.9}) table.rows.push_back(row("", {Cell::number(v)}));
   const std::string tex = render_latex(table, {});
-  CHECK(tex.find("\\best{0.360} \\\\\n\\best{0.360} \\\\\n\\second{0.500} \\\\\n\\second{0.500} \\\\\n0.900 \\\\\n") !=
-        std::string::npos);
+  CHECK(tex.find("\\best{0.360} \\\\\n\\best{0.360} \\\\\n\\second{0.500} \\\\\n\\second{0.500} \\\\\n0.900 "
+                 "\\\\\n") != std::string::npos);
   // At 4 decimals they differ and only the smaller one is best.
   for (auto& r : table.rows) r.cells[0].parts[0].decimals = 4;
   const std::string finer = render_latex(table, {});
@@ -190,14 +193,16 @@ TEST_CASE("render_latex: a run of equal text cells is one multicolumn, other cel
   table.columns.resize(4);
   table.columns[0].align = "l";
   const std::string reason = "not available: needs DINOv2 features";
-  table.rows.push_back(row("", {Cell::text("DINOv2 lift"), Cell::text(reason), Cell::text(reason), Cell::text(reason)}));
+  table.rows.push_back(
+      row("", {Cell::text("DINOv2 lift"), Cell::text(reason), Cell::text(reason), Cell::text(reason)}));
   table.rows.push_back(row("", {Cell::text("n/a"), Cell::text("n/a"), Cell::number(0.5), Cell::text("n/a")}));
   table.rows.push_back(row("", {Cell::text("WKS"), Cell::number(0.25), Cell::text("x"), Cell::text("x")}));
   const std::string tex = render_latex(table, {});
   CHECK(tex.find("DINOv2 lift & \\multicolumn{3}{c}{" + reason + "} \\\\\n") != std::string::npos);
   CHECK(tex.find("n/a & n/a & 0.500 & n/a \\\\\n") != std::string::npos);  // the label column never merges
   CHECK(tex.find("WKS & 0.250 & \\multicolumn{2}{c}{x} \\\\\n") != std::string::npos);
-  CHECK(render_text(table).find(reason + " | " + reason) != std::string::npos);  // the terminal shows every cell
+  CHECK(render_text(table).find(reason + " | " + reason) !=
+        std::string::npos);  // the terminal shows every cell
 }
 
 TEST_CASE("render_latex: rank_across_rows marks the best column of each row (tab:efficiency style)") {
@@ -245,7 +250,8 @@ TEST_CASE("render_text: aligned plain rendering without LaTeX marks") {
   while (std::getline(lines, line)) {
     if (line.find(" | ") == std::string::npos) continue;
     std::size_t width = 0;
-    for (std::size_t i = 0; i < line.find(" | "); ++i) width += (static_cast<unsigned char>(line[i]) & 0xC0) != 0x80;
+    for (std::size_t i = 0; i < line.find(" | "); ++i)
+      width += (static_cast<unsigned char>(line[i]) & 0xC0) != 0x80;
     CHECK(width == first_bar);
     ++checked;
   }
@@ -256,14 +262,17 @@ TEST_CASE("cache_key: sensitive to stage, version, config and upstream, not to j
   const auto config = nlohmann::json::parse(R"({"scales": [0.01, 0.03], "k": 16, "mode": "fps"})");
   const std::string base = cache_key("fields", 1, config, {"mesh-key"});
   CHECK(base.size() == 64);
-  CHECK(base == cache_key("fields", 1, nlohmann::json::parse(R"({"mode": "fps", "k": 16, "scales": [0.01, 0.03]})"),
+  CHECK(base == cache_key("fields", 1,
+                          nlohmann::json::parse(R"({"mode": "fps", "k": 16, "scales": [0.01, 0.03]})"),
                           {"mesh-key"}));
   // 16 and 16.0 are the same config value.
-  CHECK(base == cache_key("fields", 1, nlohmann::json::parse(R"({"scales": [0.01, 0.03], "k": 16.0, "mode": "fps"})"),
+  CHECK(base == cache_key("fields", 1,
+                          nlohmann::json::parse(R"({"scales": [0.01, 0.03], "k": 16.0, "mode": "fps"})"),
                           {"mesh-key"}));
   CHECK(base != cache_key("fields", 2, config, {"mesh-key"}));
   CHECK(base != cache_key("operators", 1, config, {"mesh-key"}));
-  CHECK(base != cache_key("fields", 1, nlohmann::json::parse(R"({"scales": [0.01, 0.031], "k": 16, "mode": "fps"})"),
+  CHECK(base != cache_key("fields", 1,
+                          nlohmann::json::parse(R"({"scales": [0.01, 0.031], "k": 16, "mode": "fps"})"),
                           {"mesh-key"}));
   CHECK(base != cache_key("fields", 1, config, {"other-mesh"}));
   CHECK(base != cache_key("fields", 1, config, {"mesh-key", "x"}));
@@ -349,8 +358,14 @@ TEST_CASE("cache: corrupt or truncated entries are detected, removed and counted
 
   // Recomputed afterwards.
   int computed = 0;
-  CHECK(cache.blob("descriptors", key, [&] { ++computed; return payload; }) == payload);
-  CHECK(cache.blob("descriptors", key, [&] { ++computed; return payload; }) == payload);
+  CHECK(cache.blob("descriptors", key, [&] {
+    ++computed;
+    return payload;
+  }) == payload);
+  CHECK(cache.blob("descriptors", key, [&] {
+    ++computed;
+    return payload;
+  }) == payload);
   CHECK(computed == 1);
   CHECK(cache.verify_all() == 1);
 }
@@ -362,7 +377,11 @@ TEST_CASE("cache: a disabled cache never hits and writes nothing") {
   cache.store_blob("operators", key, "payload");
   CHECK(!cache.load_blob("operators", key));
   int computed = 0;
-  for (int i = 0; i < 2; ++i) cache.matrix("operators", key, [&] { ++computed; return Mat::Ones(2, 2); });
+  for (int i = 0; i < 2; ++i)
+    cache.matrix("operators", key, [&] {
+      ++computed;
+      return Mat::Ones(2, 2);
+    });
   CHECK(computed == 2);
   CHECK(!fs::exists(dir.path / "cache"));
   CHECK(cache.stats().at("operators").hits == 0);
@@ -495,7 +514,8 @@ TEST_CASE("workspace: a manifest whose mesh changed is an error naming the file"
   WorkspaceOptions options{root / "data", root / "cache", true, {}};
   Workspace workspace(options);
   // The manifest is checked before anything is computed on it (the file is named on the log line).
-  CHECK_THROWS_WITH_AS(workspace.dataset("ellipsoids"), doctest::Contains("1 of 6 shapes are unusable"), DatasetError);
+  CHECK_THROWS_WITH_AS(workspace.dataset("ellipsoids"), doctest::Contains("1 of 6 shapes are unusable"),
+                       DatasetError);
   options.skip_bad = true;
   Workspace skipping(options);
   const Manifest& rest = skipping.dataset("ellipsoids");
@@ -523,7 +543,8 @@ TEST_CASE("workspace: a timed extraction leaves the same descriptor in the cache
   CHECK(workspace.raw_local_descriptor(workspace.dataset("ellipsoids"), 1, spec) == timed);
 }
 
-TEST_CASE("workspace: a DGM moment subset is the matching columns of the all-moments descriptor, bit for bit") {
+TEST_CASE(
+    "workspace: a DGM moment subset is the matching columns of the all-moments descriptor, bit for bit") {
   const fs::path root = scratch("moment-subset");
   write_ellipsoid_dataset(root / "data");
   WorkspaceOptions options{root / "data", root / "cache", true, {}};
@@ -531,8 +552,10 @@ TEST_CASE("workspace: a DGM moment subset is the matching columns of the all-mom
   const Manifest& dataset = workspace.dataset("ellipsoids");
   for (const std::string tensor : {"false", "true"}) {
     CAPTURE(tensor);
-    const DescriptorSpec subset = spec_from_yaml("family: dgm\nseeds: {count: 8}\nmoments: [kurtosis, mean]\n"
-                                                 "tensor_branch: " + tensor + "\n");
+    const DescriptorSpec subset = spec_from_yaml(
+        "family: dgm\nseeds: {count: 8}\nmoments: [kurtosis, mean]\n"
+        "tensor_branch: " +
+        tensor + "\n");
     const Mat derived = workspace.raw_local_descriptor(dataset, 2, subset);
     const Mat direct = compute_local_descriptor(workspace.geometry(dataset, 2), subset);
     CHECK(derived.cols() == (tensor == "true" ? 8 + 12 : 8));
@@ -614,15 +637,17 @@ TEST_CASE("config: errors name the file, the dotted key and the reason") {
   CHECK(missing.find("did you mean 'clusters'") != std::string::npos);
 
   const std::string bad_int = message_of([&] { (void)config["vlad"]["bad_int"].as_int(); });
-  CHECK(bad_int.rfind("experiments/demo.yaml: key 'vlad.bad_int': expected an integer, got 'sixteen'", 0) == 0);
+  CHECK(bad_int.rfind("experiments/demo.yaml: key 'vlad.bad_int': expected an integer, got 'sixteen'", 0) ==
+        0);
   CHECK(bad_int.find("line 7") != std::string::npos);
   CHECK(message_of([&] { (void)config["name"].as_double(); }).find("expected a number, got 'demo'") !=
         std::string::npos);
   CHECK(message_of([&] { (void)config["vlad"].as_string(); }).find("expected a string, got a mapping") !=
         std::string::npos);
   CHECK(message_of([&] { (void)config["scales"].at(5); }).find("'scales'") != std::string::npos);
-  CHECK(message_of([&] { (void)config.get_choice("mode", {"fsp", "random"}, "random"); })
-            .find("expected one of fsp, random, got 'fps' (did you mean 'fsp'?)") != std::string::npos);
+  CHECK(message_of([&] {
+          (void)config.get_choice("mode", {"fsp", "random"}, "random");
+        }).find("expected one of fsp, random, got 'fps' (did you mean 'fsp'?)") != std::string::npos);
   const std::string parse = message_of([] { ConfigNode::parse("a: [1, 2\nb: 3\n", "broken.yaml"); });
   CHECK(parse.rfind("broken.yaml: YAML parse error at line", 0) == 0);
   const std::string duplicate = message_of([] { ConfigNode::parse("a: 1\nb: 2\na: 3\n", "dup.yaml"); });
@@ -659,7 +684,8 @@ TEST_CASE("config: to_json is sorted and typed") {
   CHECK(config.to_json().dump() ==
         R"({"methods":["DGM","HKS"],"mode":"fps","name":"demo","quoted":"16","scales":[0.01,0.03,0.07],)"
         R"("vlad":{"bad_int":"sixteen","clusters":16,"enabled":true,"scale":0.5}})");
-  CHECK(ConfigNode::parse("a: ~\nb: -3\nc: 1e-3\n", "x.yaml").to_json().dump() == R"({"a":null,"b":-3,"c":0.001})");
+  CHECK(ConfigNode::parse("a: ~\nb: -3\nc: 1e-3\n", "x.yaml").to_json().dump() ==
+        R"({"a":null,"b":-3,"c":0.001})");
 }
 
 TEST_CASE("config overrides: path syntax, wildcards, list elements, modes and errors naming the path") {
@@ -691,9 +717,11 @@ TEST_CASE("config overrides: path syntax, wildcards, list elements, modes and er
   // List elements by index and by `[*]`; quoted keys with dots.
   CHECK(apply({parse_config_override("methods[1].descriptor=wks")})["methods"][1]["descriptor"] == "wks");
   CHECK(apply({parse_config_override("methods[*].descriptor=sihks")})["methods"][0]["descriptor"] == "sihks");
-  CHECK(apply({parse_config_override("published.faust_reg.\"t=0.01\".map=0.2")})["published"]["faust_reg"]["t=0.01"]["map"] == 0.2);
+  CHECK(apply({parse_config_override(
+            "published.faust_reg.\"t=0.01\".map=0.2")})["published"]["faust_reg"]["t=0.01"]["map"] == 0.2);
   // Structured values are YAML.
-  CHECK(apply({parse_config_override("aggregation={kind: pooling}")})["aggregation"] == nlohmann::json({{"kind", "pooling"}}));
+  CHECK(apply({parse_config_override("aggregation={kind: pooling}")})["aggregation"] ==
+        nlohmann::json({{"kind", "pooling"}}));
   // The descriptors: prefix addresses descriptors.yaml: a table parse ignores it.
   const ConfigOverride descriptor = parse_config_override("descriptors:hks.grid=fixed");
   CHECK(descriptor.file == ConfigOverride::File::descriptors);
@@ -719,7 +747,9 @@ TEST_CASE("config overrides: path syntax, wildcards, list elements, modes and er
   CHECK(applied == std::vector<int>{0});
 }
 
-TEST_CASE("search_combinations: exhaustive when small, coordinate search with restarts otherwise, one call per combination") {
+TEST_CASE(
+    "search_combinations: exhaustive when small, coordinate search with restarts otherwise, one call per "
+    "combination") {
   // A separable objective with its optimum at (2, 0, 1, 3): coordinate search finds it from the defaults.
   const std::vector<int> target = {2, 0, 1, 3};
   std::map<std::vector<int>, int> calls;
@@ -784,7 +814,8 @@ TEST_CASE("search_combinations: exhaustive when small, coordinate search with re
 }
 
 TEST_CASE("close_matches: edit distance suggestions, best first") {
-  const std::vector<std::string> labels = {"tab:native", "tab:fair-vlad", "tab:vlad-repeat", "tab:fair-vlad-ext"};
+  const std::vector<std::string> labels = {"tab:native", "tab:fair-vlad", "tab:vlad-repeat",
+                                           "tab:fair-vlad-ext"};
   const auto matches = close_matches("tab:fair-vald", labels);
   REQUIRE(!matches.empty());
   CHECK(matches[0] == "tab:fair-vlad");
@@ -794,14 +825,15 @@ TEST_CASE("close_matches: edit distance suggestions, best first") {
 
 TEST_CASE("environment_report and RunRecord") {
   const auto env = environment_report();
-  for (const char* field : {"version", "commit", "dirty", "build", "libraries", "blas", "host", "os", "cpu", "cores"}) {
+  for (const char* field :
+       {"version", "commit", "dirty", "build", "libraries", "blas", "host", "os", "cpu", "cores"}) {
     CHECK_MESSAGE(env.contains(field), field);
   }
   CHECK(env["version"].get<std::string>().find('.') != std::string::npos);
   CHECK(env["cores"].get<unsigned>() >= 1);
   CHECK(env["libraries"]["Eigen"].get<std::string>().rfind("3.", 0) == 0);
-  for (const char* library : {"CGAL", "OpenMesh", "CHOLMOD", "Ceres", "TBB", "fmt", "nlohmann_json", "Spectra",
-                              "yaml-cpp"}) {
+  for (const char* library :
+       {"CGAL", "OpenMesh", "CHOLMOD", "Ceres", "TBB", "fmt", "nlohmann_json", "Spectra", "yaml-cpp"}) {
     CHECK_MESSAGE(!env["libraries"][library].get<std::string>().empty(), library);
   }
   CHECK(!env["build"]["compiler"].get<std::string>().empty());
@@ -821,7 +853,8 @@ TEST_CASE("environment_report and RunRecord") {
   CHECK(header.program_version == env["version"].get<std::string>());
   const std::string tex = render_latex(golden_table(), header);
   CHECK(tex.rfind("% Generated by paper_repro " + header.program_version + " (commit " + header.commit +
-                      (header.dirty ? ", dirty)" : ", clean)") + " from experiments/x.yaml [config sha256 abcd]\n",
+                      (header.dirty ? ", dirty)" : ", clean)") +
+                      " from experiments/x.yaml [config sha256 abcd]\n",
                   0) == 0);
 
   RunRecord record("tab:golden", "table");
@@ -886,11 +919,12 @@ const VerifyCell& find_cell(const VerifyReport& report, const std::string& role,
 
 }  // namespace
 
-TEST_CASE("verify loops over the published values: pass, fail, missing, synthetic, runtimes and fixed values") {
+TEST_CASE(
+    "verify loops over the published values: pass, fail, missing, synthetic, runtimes and fixed values") {
   VerifyReport report;
   verify_record(verify_fixture(), report);
   REQUIRE(report.cells.size() == 10);  // every published leaf, none of the unpublished ones
-  CHECK(find_cell(report, "faust_reg", "dgm", "map").status == VerifyStatus::pass);   // |0.370 − 0.361| ≤ 0.02
+  CHECK(find_cell(report, "faust_reg", "dgm", "map").status == VerifyStatus::pass);  // |0.370 − 0.361| ≤ 0.02
   CHECK(find_cell(report, "faust_reg", "dgm", "top1").status == VerifyStatus::fail);  // |0.45 − 0.5| > 0.02
   CHECK(find_cell(report, "faust_reg", "hks", "map").status == VerifyStatus::fail);
   // A spread is compared within a fraction of its value: 0.014 vs 0.010 is within 50 %, not ±0.02 by luck.
@@ -938,10 +972,15 @@ TEST_CASE("verify loops over the published values: pass, fail, missing, syntheti
   CHECK(clean.passed());
 }
 
-TEST_CASE("verify: a column filled by another dataset is a stand-in with its delta, never a pass, and planted values compare") {
+TEST_CASE(
+    "verify: a column filled by another dataset is a stand-in with its delta, never a pass, and planted "
+    "values compare") {
   nlohmann::json record = verify_fixture();
   // role=other: faust_reg filled by an imported set whose manifest names no paper dataset.
-  record["datasets"][0] = {{"role", "faust_reg"}, {"name", "mine"}, {"available", true}, {"synthetic", false},
+  record["datasets"][0] = {{"role", "faust_reg"},
+                           {"name", "mine"},
+                           {"available", true},
+                           {"synthetic", false},
                            {"paper_dataset", ""}};
   VerifyReport report;
   verify_record(record, report);
@@ -949,7 +988,8 @@ TEST_CASE("verify: a column filled by another dataset is a stand-in with its del
   CHECK(cell.status == VerifyStatus::stand_in);
   CHECK(cell.within_tolerance);  // its value is within tolerance, and it is still not a pass
   CHECK(cell.note == "mine for faust_reg, within tolerance");
-  CHECK(render_verify_text(report).find("stand-in (mine for faust_reg, within tolerance)") != std::string::npos);
+  CHECK(render_verify_text(report).find("stand-in (mine for faust_reg, within tolerance)") !=
+        std::string::npos);
   CHECK(report.count(VerifyStatus::pass) == 0);
   CHECK(render_verify_text(report).find("+0.0090") != std::string::npos);  // the delta is shown
   // Another paper dataset in the column (tosca_r for tosca) is a stand-in too.
@@ -967,21 +1007,26 @@ TEST_CASE("verify: a column filled by another dataset is a stand-in with its del
 
 TEST_CASE("tolerances: shared kinds, a table's tolerance and its own block, exact keys before globs") {
   TempDir dir;
-  std::ofstream(dir.path / "tolerances.yaml") << "default_kind: score\n"
-                                                 "kinds:\n  score: {absolute: 0.02}\n  spread: {relative: 0.5}\n"
-                                                 "  runtime: {informational: true}\n  count: {exact: true}\n"
-                                                 "keys:\n  \"*_std\": spread\n  top1_std: count\n  seconds_per_shape: runtime\n";
-  const ConfigNode config = ConfigNode::parse("tolerance: 0.05\ntolerances: {kinds: {spread: {relative: 0.25}}}\n", "t.yaml");
+  std::ofstream(dir.path / "tolerances.yaml")
+      << "default_kind: score\n"
+         "kinds:\n  score: {absolute: 0.02}\n  spread: {relative: 0.5}\n"
+         "  runtime: {informational: true}\n  count: {exact: true}\n"
+         "keys:\n  \"*_std\": spread\n  top1_std: count\n  seconds_per_shape: runtime\n";
+  const ConfigNode config =
+      ConfigNode::parse("tolerance: 0.05\ntolerances: {kinds: {spread: {relative: 0.25}}}\n", "t.yaml");
   const nlohmann::json t = resolve_tolerances(dir.path, config);
-  CHECK(*tolerance_rule(t, "map").accepted(0.5) == doctest::Approx(0.05));  // the table's tolerance
+  CHECK(*tolerance_rule(t, "map").accepted(0.5) == doctest::Approx(0.05));      // the table's tolerance
   CHECK(*tolerance_rule(t, "map_std").accepted(0.2) == doctest::Approx(0.05));  // 25 % of 0.2
-  CHECK(*tolerance_rule(t, "top1_std").accepted(0.2) == 0.0);                  // exact key wins over the glob
+  CHECK(*tolerance_rule(t, "top1_std").accepted(0.2) == 0.0);  // exact key wins over the glob
   CHECK_FALSE(tolerance_rule(t, "seconds_per_shape").accepted(1.0));
   CHECK(tolerance_rule(t, "map_std").text(0.2) == "±25% (0.05)");
-  CHECK_THROWS_AS(resolve_tolerances(dir.path, ConfigNode::parse("tolerances: {keys: {map: nonsense}}\n", "u.yaml")),
-                  ConfigError);
-  CHECK_THROWS_AS(resolve_tolerances(dir.path, ConfigNode::parse("tolerances: {kinds: {x: {absolute: 1, relative: 1}}}\n", "v.yaml")),
-                  ConfigError);
+  CHECK_THROWS_AS(
+      resolve_tolerances(dir.path, ConfigNode::parse("tolerances: {keys: {map: nonsense}}\n", "u.yaml")),
+      ConfigError);
+  CHECK_THROWS_AS(
+      resolve_tolerances(
+          dir.path, ConfigNode::parse("tolerances: {kinds: {x: {absolute: 1, relative: 1}}}\n", "v.yaml")),
+      ConfigError);
 }
 
 TEST_CASE("verify names the convention that comes nearest a failed fair-VLAD cell") {
@@ -993,7 +1038,8 @@ TEST_CASE("verify names the convention that comes nearest a failed fair-VLAD cel
       "DGM": {"dataset": "faust_reg", "reproduced": {"map": 0.300}},
       "HKS": {"dataset": "faust_reg", "reproduced": {"map": 0.200}}}}})"),
                 report);
-  const nlohmann::json conventions = nlohmann::json::parse(R"({"label": "tab:conventions", "values": {"faust_reg": {
+  const nlohmann::json conventions =
+      nlohmann::json::parse(R"({"label": "tab:conventions", "values": {"faust_reg": {
       "sign_of_L": {"reproduced": {"method": "DGM", "used": {"map": 0.300}, "alternative": {"map": 0.340, "setting": "as written"}}},
       "zscore_scope": {"reproduced": {"method": "DGM", "used": {"map": 0.300}, "alternative": {"map": 0.365, "setting": "dataset"}}},
       "hks_grid": {"reproduced": {"method": "HKS", "used": {"map": 0.200}, "alternative": {"map": 0.100, "setting": "fixed"}}}}}})");
@@ -1002,7 +1048,8 @@ TEST_CASE("verify names the convention that comes nearest a failed fair-VLAD cel
   for (const auto& cell : report.cells) {
     CAPTURE(cell.row);
     if (cell.row == "DGM") CHECK(cell.note == "nearest convention: zscore_scope = dataset: 0.3650");
-    if (cell.row == "HKS") CHECK(cell.note.empty());  // the alternative is further from the paper than the used setting
+    if (cell.row == "HKS")
+      CHECK(cell.note.empty());  // the alternative is further from the paper than the used setting
   }
 }
 
@@ -1037,13 +1084,14 @@ Outro.
 \end{document}
 )";
   std::vector<std::pair<std::string, std::string>> asked;
-  const PaperAssembly assembly = assemble_paper(paper, "paper.tex", [&](const std::string& label, const std::string& kind) {
-    asked.emplace_back(label, kind);
-    std::optional<std::string> file;
-    if (label == "tab:a") file = "../tables/tab_a.tex";
-    if (label == "fig:f") file = "../figures/fig_f.pdf";
-    return file;
-  });
+  const PaperAssembly assembly =
+      assemble_paper(paper, "paper.tex", [&](const std::string& label, const std::string& kind) {
+        asked.emplace_back(label, kind);
+        std::optional<std::string> file;
+        if (label == "tab:a") file = "../tables/tab_a.tex";
+        if (label == "fig:f") file = "../figures/fig_f.pdf";
+        return file;
+      });
   // The algorithm float is not a paper table: it is never asked about and stays as it is.
   CHECK(asked == std::vector<std::pair<std::string, std::string>>{
                      {"tab:a", "table"}, {"tab:b", "table"}, {"fig:f", "figure"}, {"fig:g", "figure"}});
@@ -1062,7 +1110,8 @@ Outro.
   CHECK(tex.find("Outro.\n\\end{document}") != std::string::npos);
   CHECK(tex.substr(0, 40) == paper.substr(0, 40));
 
-  CHECK_THROWS_WITH_AS(assemble_paper("\\begin{table}\\label{tab:a}", "broken.tex",
-                                      [](const std::string&, const std::string&) { return std::optional<std::string>(); }),
-                       doctest::Contains("broken.tex: \\begin{table} at offset 0 is never closed"), InvalidInputError);
+  CHECK_THROWS_WITH_AS(
+      assemble_paper("\\begin{table}\\label{tab:a}", "broken.tex",
+                     [](const std::string&, const std::string&) { return std::optional<std::string>(); }),
+      doctest::Contains("broken.tex: \\begin{table} at offset 0 is never closed"), InvalidInputError);
 }

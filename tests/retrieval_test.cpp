@@ -16,10 +16,20 @@ namespace {
 Mat hand_distances() {
   Mat d = Mat::Zero(6, 6);
   auto set = [&](int i, int j, double v) { d(i, j) = d(j, i) = v; };
-  set(0, 1, 0.10); set(0, 2, 0.50); set(0, 3, 0.30); set(0, 4, 0.60); set(0, 5, 0.90);
-  set(1, 2, 0.40); set(1, 3, 0.20); set(1, 4, 0.70); set(1, 5, 0.80);
-  set(2, 3, 0.35); set(2, 4, 0.25); set(2, 5, 0.45);
-  set(3, 4, 0.50); set(3, 5, 0.15);
+  set(0, 1, 0.10);
+  set(0, 2, 0.50);
+  set(0, 3, 0.30);
+  set(0, 4, 0.60);
+  set(0, 5, 0.90);
+  set(1, 2, 0.40);
+  set(1, 3, 0.20);
+  set(1, 4, 0.70);
+  set(1, 5, 0.80);
+  set(2, 3, 0.35);
+  set(2, 4, 0.25);
+  set(2, 5, 0.45);
+  set(3, 4, 0.50);
+  set(3, 5, 0.15);
   set(4, 5, 0.55);
   return d;
 }
@@ -74,7 +84,7 @@ TEST_CASE("ties are broken by the lower shape index") {
 TEST_CASE("perfectly clustered codes give mAP 1 and top-1 1") {
   Mat codes(6, 3);
   codes << 1, 0.01, 0, 2, 0.03, 0, 1, -0.02, 0.01,  //
-      0, 1, 0.02, 0, 3, -0.01, 0.01, 0, 5;           // class 0: x-axis, class 1: y-axis, class 2: z
+      0, 1, 0.02, 0, 3, -0.01, 0.01, 0, 5;          // class 0: x-axis, class 1: y-axis, class 2: z
   const Mat d = pr::cosine_distance_matrix(codes);
   const auto s = pr::evaluate_retrieval(d, {0, 0, 0, 1, 1, 2});
   CHECK(s.map == doctest::Approx(1.0));
@@ -101,8 +111,8 @@ TEST_CASE("cosine distance: parallel 0, orthogonal 1, opposite 2, zero rows 1") 
 
 TEST_CASE("fusion is scale-free and weights each matrix by its median") {
   Mat a(3, 3), b(3, 3);
-  a << 0, 1, 2, 1, 0, 3, 2, 3, 0;   // off-diagonal median 2
-  b << 0, 4, 4, 4, 0, 8, 4, 8, 0;   // off-diagonal median 4
+  a << 0, 1, 2, 1, 0, 3, 2, 3, 0;  // off-diagonal median 2
+  b << 0, 4, 4, 4, 0, 8, 4, 8, 0;  // off-diagonal median 4
   const Mat fused = pr::fuse_distances({a, b}, {1.0, 0.5});
   CHECK(fused(0, 2) == doctest::Approx(2.0 / 2.0 + 0.5 * 4.0 / 4.0));
   CHECK(fused(1, 2) == doctest::Approx(3.0 / 2.0 + 0.5 * 8.0 / 4.0));
@@ -116,7 +126,8 @@ TEST_CASE("bad input is rejected") {
   CHECK_THROWS(pr::evaluate_retrieval(Mat::Zero(3, 3), {0, 0}));
 }
 
-TEST_CASE("exact_nearest_rows: the argmin of a hand-made case, ties to the lowest index, equal to brute force") {
+TEST_CASE(
+    "exact_nearest_rows: the argmin of a hand-made case, ties to the lowest index, equal to brute force") {
   Mat candidates(4, 2), queries(3, 2);
   candidates << 0, 0, 1, 0, 1, 0, 5, 5;
   queries << 0.9, 0.1, 4, 4, -1, 0;

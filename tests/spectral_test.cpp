@@ -137,13 +137,15 @@ TEST_CASE("HKS on the sphere is constant across vertices and matches Σ (2l+1)/4
     // 642 vertices: the l = 5 modes carry a few % discretisation error at the smallest t.
     CHECK((h.col(j).maxCoeff() - h.col(j).minCoeff()) / mean < 0.05);
     double analytic = 0;
-    for (int l = 0; l <= 5; ++l) analytic += (2 * l + 1) / (4 * std::numbers::pi) * std::exp(-l * (l + 1) * times(j));
+    for (int l = 0; l <= 5; ++l)
+      analytic += (2 * l + 1) / (4 * std::numbers::pi) * std::exp(-l * (l + 1) * times(j));
     CHECK(mean == doctest::Approx(analytic).epsilon(0.03));
   }
   // A cut multiplet (l = 6 only partly inside 48 eigenpairs) is not constant: the test can tell.
   const Mat partial = pr::hks(sphere48(), options);
-  MESSAGE("relative spread at t = 0.02: complete " << (h.col(0).maxCoeff() - h.col(0).minCoeff()) / h.col(0).mean()
-          << ", cut multiplet " << (partial.col(0).maxCoeff() - partial.col(0).minCoeff()) / partial.col(0).mean());
+  MESSAGE("relative spread at t = 0.02: complete "
+          << (h.col(0).maxCoeff() - h.col(0).minCoeff()) / h.col(0).mean() << ", cut multiplet "
+          << (partial.col(0).maxCoeff() - partial.col(0).minCoeff()) / partial.col(0).mean());
   CHECK((partial.col(0).maxCoeff() - partial.col(0).minCoeff()) / partial.col(0).mean() > 0.05);
 }
 
@@ -268,7 +270,8 @@ Mat naive_hks(const Vec& values, const Mat& vectors, const Vec& times, bool scal
     for (Eigen::Index k = 0; k < values.size(); ++k) trace += std::exp(-values(k) * times(t));
     for (Eigen::Index x = 0; x < vectors.rows(); ++x) {
       double sum = 0;
-      for (Eigen::Index k = 0; k < values.size(); ++k) sum += std::exp(-values(k) * times(t)) * vectors(x, k) * vectors(x, k);
+      for (Eigen::Index k = 0; k < values.size(); ++k)
+        sum += std::exp(-values(k) * times(t)) * vectors(x, k) * vectors(x, k);
       out(x, t) = scaled ? sum / trace : sum;
     }
   }
@@ -277,7 +280,9 @@ Mat naive_hks(const Vec& values, const Mat& vectors, const Vec& times, bool scal
 
 }  // namespace
 
-TEST_CASE("solver_spectrum: a negated stiffness gives -lambda in solver order, pyFM pairs sorted |lambda| with reversed modes") {
+TEST_CASE(
+    "solver_spectrum: a negated stiffness gives -lambda in solver order, pyFM pairs sorted |lambda| with "
+    "reversed modes") {
   const pr::Spectrum& psd = sphere48();
   const Eigen::Index K = psd.values.size();
   CHECK(pr::solver_spectrum(psd, pr::SpectrumSign::psd).values == psd.values);
@@ -287,13 +292,15 @@ TEST_CASE("solver_spectrum: a negated stiffness gives -lambda in solver order, p
     CHECK(signed_.values(j) == -psd.values(K - 1 - j));  // ascending −λ (scipy eigsh order)
     CHECK(signed_.vectors.col(j) == psd.vectors.col(K - 1 - j));
     CHECK(pyfm.values(j) == doctest::Approx(std::abs(psd.values(j))).epsilon(1e-12));  // sorted |λ|
-    CHECK(pyfm.vectors.col(j) == psd.vectors.col(K - 1 - j));                         // modes not re-sorted
+    CHECK(pyfm.vectors.col(j) == psd.vectors.col(K - 1 - j));                          // modes not re-sorted
   }
   CHECK(pr::spectrum_sign_from_string("libigl_pyfm") == pr::SpectrumSign::libigl_pyfm);
   CHECK_THROWS_AS(pr::spectrum_sign_from_string("nsd"), pr::InvalidInputError);
 }
 
-TEST_CASE("hks on a negated spectrum: e^{+t lambda} on the |lambda| grid, the PSD values again on the signed (sun) grid") {
+TEST_CASE(
+    "hks on a negated spectrum: e^{+t lambda} on the |lambda| grid, the PSD values again on the signed (sun) "
+    "grid") {
   const pr::Spectrum& psd = sphere48();
   const pr::Spectrum negated = pr::solver_spectrum(psd, pr::SpectrumSign::libigl_signed);
   pr::HksOptions options;
@@ -333,7 +340,8 @@ TEST_CASE("wks and sihks on a negated spectrum") {
   // WKS works on log|λ|: the signed spectrum gives the PSD signature; pyFM's reversed pairing does not.
   pr::WksOptions wks;
   CHECK(relative_difference(pr::wks(psd, wks), pr::wks(negated, wks)) < 1e-12);
-  CHECK(relative_difference(pr::wks(psd, wks), pr::wks(pr::solver_spectrum(psd, pr::SpectrumSign::libigl_pyfm), wks)) > 0.1);
+  CHECK(relative_difference(pr::wks(psd, wks),
+                            pr::wks(pr::solver_spectrum(psd, pr::SpectrumSign::libigl_pyfm), wks)) > 0.1);
   // SI-HKS differentiates log Σ e^{+λt} φ²: finite, and not the PSD signature.
   pr::SihksOptions sihks;
   sihks.keep_zero_mode = true;
@@ -349,7 +357,8 @@ TEST_CASE("sihks derivative variants: |DFT| of diff(log h) and of diff of the an
   o.num_frequencies = 8;
   o.keep_zero_mode = true;
   const int n = static_cast<int>(std::floor((o.tau_max - o.tau_min) / o.tau_step + 1e-9)) + 1;
-  for (pr::SihksDerivative derivative : {pr::SihksDerivative::finite_difference, pr::SihksDerivative::second_difference}) {
+  for (pr::SihksDerivative derivative :
+       {pr::SihksDerivative::finite_difference, pr::SihksDerivative::second_difference}) {
     CAPTURE(pr::to_string(derivative));
     o.derivative = derivative;
     const Mat signature = pr::sihks(s, o);

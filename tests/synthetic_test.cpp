@@ -7,9 +7,9 @@
 #include <filesystem>
 #include <map>
 #include <set>
+#include <string>
 #include <utility>
 #include <vector>
-#include <string>
 
 #include "core/errors.h"
 #include "core/fs.h"
@@ -28,7 +28,7 @@ pr::SyntheticOptions small_options() {
   pr::SyntheticOptions options;
   options.faust_subjects = 2;
   options.faust_poses = 2;
-  options.tosca_shapes = 11;  // one shape per class
+  options.tosca_shapes = 11;          // one shape per class
   options.target_edge_length = 0.04;  // a few hundred vertices per shape keeps the test fast
   options.write_posed_templates = true;
   return options;
@@ -36,7 +36,8 @@ pr::SyntheticOptions small_options() {
 
 fs::path fresh_dir(const std::string& name) {
   // Per process: ctest runs each test case as its own process, possibly concurrently.
-  const fs::path dir = fs::temp_directory_path() / ("pr_synthetic_test_" + std::to_string(::getpid()) + "_" + name);
+  const fs::path dir =
+      fs::temp_directory_path() / ("pr_synthetic_test_" + std::to_string(::getpid()) + "_" + name);
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
@@ -141,9 +142,11 @@ TEST_CASE("synth_faust_reg: shared topology, subject labels, identity correspond
     check_mesh(manifest.mesh_path(shape));
     const pr::TriMesh mesh = pr::load_shape(manifest, i);
     CHECK(mesh.F == reference.F);
-    const std::vector<int> gt = pr::read_vertex_ints(manifest.folder / shape.correspondence_file, mesh.num_vertices());
+    const std::vector<int> gt =
+        pr::read_vertex_ints(manifest.folder / shape.correspondence_file, mesh.num_vertices());
     for (int v = 0; v < mesh.num_vertices(); ++v) REQUIRE(gt[static_cast<std::size_t>(v)] == v);
-    const std::vector<int> side = pr::read_vertex_ints(manifest.folder / shape.side_file, mesh.num_vertices());
+    const std::vector<int> side =
+        pr::read_vertex_ints(manifest.folder / shape.side_file, mesh.num_vertices());
     for (const int s : side) {
       saw_left |= s < 0;
       saw_right |= s > 0;
@@ -191,7 +194,8 @@ TEST_CASE("synth_tosca: 11 classes with near-duplicates, independent remeshing, 
     const pr::TriMesh tpl = pr::read_mesh(manifest.folder / ("meshes/template_" + shape.label + ".off"));
     check_mesh(manifest.folder / ("meshes/template_" + shape.label + ".off"));
     CHECK(mesh.F.rows() != tpl.F.rows());  // its own topology, not the template's
-    const std::vector<int> gt = pr::read_vertex_ints(manifest.folder / shape.correspondence_file, mesh.num_vertices());
+    const std::vector<int> gt =
+        pr::read_vertex_ints(manifest.folder / shape.correspondence_file, mesh.num_vertices());
     // The shape is posed and reproportioned, so compare with the template only through
     // intrinsic structure: neighbouring shape vertices map to nearby template vertices, and
     // the map covers most of the template.
@@ -205,7 +209,9 @@ TEST_CASE("synth_tosca: 11 classes with near-duplicates, independent remeshing, 
     const Eigen::MatrixX2i edges = pr::unique_edges(mesh);
     double mapped = 0;
     for (Eigen::Index e = 0; e < edges.rows(); ++e)
-      mapped += (tpl.V.row(gt[static_cast<std::size_t>(edges(e, 0))]) - tpl.V.row(gt[static_cast<std::size_t>(edges(e, 1))])).norm();
+      mapped += (tpl.V.row(gt[static_cast<std::size_t>(edges(e, 0))]) -
+                 tpl.V.row(gt[static_cast<std::size_t>(edges(e, 1))]))
+                    .norm();
     mapped /= static_cast<double>(edges.rows());
     // A correct map sends an edge to a pair at most a couple of template edges apart.
     CHECK(mapped < 2.0 * pr::mean_edge_length(tpl));
@@ -223,7 +229,8 @@ TEST_CASE("synth_tosca: 11 classes with near-duplicates, independent remeshing, 
     const double posed_edge = pr::mean_edge_length(posed);
     CHECK(distance < 0.5 * posed_edge);
     CHECK(worst < 1.5 * posed_edge);
-    const std::vector<int> side = pr::read_vertex_ints(manifest.folder / shape.side_file, mesh.num_vertices());
+    const std::vector<int> side =
+        pr::read_vertex_ints(manifest.folder / shape.side_file, mesh.num_vertices());
     for (const int s : side) {
       saw_left |= s < 0;
       saw_right |= s > 0;

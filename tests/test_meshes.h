@@ -16,9 +16,9 @@ namespace pr::test {
 // Icosahedron subdivided `levels` times, projected to the unit sphere (10·4^l + 2 vertices).
 inline TriMesh icosphere(int levels) {
   const double t = (1.0 + std::sqrt(5.0)) / 2.0;
-  std::vector<Eigen::RowVector3d> verts = {{-1, t, 0}, {1, t, 0},   {-1, -t, 0}, {1, -t, 0},
-                                           {0, -1, t}, {0, 1, t},   {0, -1, -t}, {0, 1, -t},
-                                           {t, 0, -1}, {t, 0, 1},   {-t, 0, -1}, {-t, 0, 1}};
+  std::vector<Eigen::RowVector3d> verts = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0},
+                                           {0, -1, t}, {0, 1, t}, {0, -1, -t}, {0, 1, -t},
+                                           {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
   std::vector<Eigen::RowVector3i> faces = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
                                            {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
                                            {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
@@ -73,7 +73,8 @@ inline TriMesh grid(int nx, int ny) {
 // The same surface with renumbered vertices: new vertex i is old vertex perm[i], faces follow.
 inline TriMesh permuted_mesh(const TriMesh& mesh, const std::vector<int>& perm) {
   std::vector<int> old_to_new(perm.size());
-  for (std::size_t i = 0; i < perm.size(); ++i) old_to_new[static_cast<std::size_t>(perm[i])] = static_cast<int>(i);
+  for (std::size_t i = 0; i < perm.size(); ++i)
+    old_to_new[static_cast<std::size_t>(perm[i])] = static_cast<int>(i);
   TriMesh out;
   out.V.resize(mesh.V.rows(), 3);
   for (std::size_t i = 0; i < perm.size(); ++i) out.V.row(static_cast<Eigen::Index>(i)) = mesh.V.row(perm[i]);
@@ -89,7 +90,8 @@ inline TriMesh permuted_mesh(const TriMesh& mesh, const std::vector<int>& perm) 
 inline std::filesystem::path cgal_mesh(const std::string& name) {
   const std::filesystem::path path = std::filesystem::path(PR_CGAL_DATA_DIR) / "data" / "meshes" / name;
   if (!std::filesystem::exists(path))
-    throw std::runtime_error(path.string() + ": libcgal-demo test mesh missing (scripts/setup-debian.sh installs "
+    throw std::runtime_error(path.string() +
+                             ": libcgal-demo test mesh missing (scripts/setup-debian.sh installs "
                              "libcgal-demo; re-run cmake to extract /usr/share/doc/libcgal-dev/data.tar.gz)");
   return path;
 }

@@ -22,7 +22,8 @@ Mat FittedEncoder::encode(const std::vector<Mat>& locals) const {
   std::vector<Vec> codes(locals.size());
   parallel_for(locals.size(), [&](std::size_t i) { codes[i] = encode_raw(locals[i]); });
   Mat stacked(static_cast<Eigen::Index>(codes.size()), codes.front().size());
-  for (std::size_t i = 0; i < codes.size(); ++i) stacked.row(static_cast<Eigen::Index>(i)) = codes[i].transpose();
+  for (std::size_t i = 0; i < codes.size(); ++i)
+    stacked.row(static_cast<Eigen::Index>(i)) = codes[i].transpose();
   return pca ? pca->transform(stacked) : stacked;
 }
 

@@ -19,21 +19,21 @@ std::string to_string(AggregationKind kind);
 
 struct AggregationProtocol {
   AggregationKind kind = AggregationKind::vlad;
-  KMeansOptions kmeans;             // clusters 16, seed 13
+  KMeansOptions kmeans;  // clusters 16, seed 13
   VladOptions vlad;
   // Vertices sampled per fitting shape for the k-means fit (0 = all). Sampling draws from
   // Rng(sample_seed).split(shape index), so it is independent of thread count and shape order.
   int samples_per_shape = 1000;
   std::uint64_t sample_seed = 13;
-  int pca_dimensions = 0;           // 0 = no projection; paper fair runs: 96
+  int pca_dimensions = 0;  // 0 = no projection; paper fair runs: 96
   bool pca_whiten = false;
 };
 
 struct FittedEncoder {
   AggregationProtocol protocol;
-  std::optional<KMeansModel> codebook;  // VLAD only
-  std::optional<PcaModel> pca;          // when pca_dimensions > 0
-  Vec encode_raw(const Mat& local) const;           // pooling/VLAD code of one shape (no PCA)
+  std::optional<KMeansModel> codebook;               // VLAD only
+  std::optional<PcaModel> pca;                       // when pca_dimensions > 0
+  Vec encode_raw(const Mat& local) const;            // pooling/VLAD code of one shape (no PCA)
   Mat encode(const std::vector<Mat>& locals) const;  // rows = shapes, after PCA if fitted
 };
 

@@ -140,7 +140,8 @@ KMeansModel kmeans_fit(const Mat& points, const KMeansOptions& options) {
   if (options.restarts < 1)
     throw InvalidInputError("kmeans_fit: restarts must be ≥ 1, got " + std::to_string(options.restarts));
   if (options.max_iterations < 0)
-    throw InvalidInputError("kmeans_fit: max_iterations must be ≥ 0, got " + std::to_string(options.max_iterations));
+    throw InvalidInputError("kmeans_fit: max_iterations must be ≥ 0, got " +
+                            std::to_string(options.max_iterations));
   if (points.cols() == 0) throw InvalidInputError("kmeans_fit: points have 0 columns");
   if (points.rows() < options.clusters)
     throw InvalidInputError("kmeans_fit: " + std::to_string(points.rows()) + " points for " +

@@ -10,16 +10,16 @@
 namespace pr {
 
 struct KMeansOptions {
-  int clusters = 16;                // paper: 16 VLAD clusters
-  std::uint64_t seed = 13;          // paper: runtime seed 13
+  int clusters = 16;        // paper: 16 VLAD clusters
+  std::uint64_t seed = 13;  // paper: runtime seed 13
   int max_iterations = 100;
-  double tolerance = 1e-6;          // stop when the relative inertia change falls below this
-  int restarts = 1;                 // best inertia of this many k-means++ initialisations
+  double tolerance = 1e-6;  // stop when the relative inertia change falls below this
+  int restarts = 1;         // best inertia of this many k-means++ initialisations
 };
 
 struct KMeansModel {
-  Mat centroids;                    // clusters×d
-  double inertia = 0;               // Σ squared distance to the assigned centroid
+  Mat centroids;       // clusters×d
+  double inertia = 0;  // Σ squared distance to the assigned centroid
   int iterations = 0;
 };
 

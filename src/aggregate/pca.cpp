@@ -36,7 +36,8 @@ PcaModel pca_fit(const Mat& X, const PcaOptions& options) {
 
   Vec values;      // descending
   Mat components;  // d×r
-  const bool use_gram = options.method == PcaMethod::gram || (options.method == PcaMethod::automatic && n < d);
+  const bool use_gram =
+      options.method == PcaMethod::gram || (options.method == PcaMethod::automatic && n < d);
   if (use_gram) {
     // Gram trick: XcXcᵀ u = μ u gives the covariance eigenvector Xcᵀu/√μ with variance μ/(n−1).
     const Eigen::SelfAdjointEigenSolver<Mat> solver(centred * centred.transpose());
@@ -56,7 +57,8 @@ PcaModel pca_fit(const Mat& X, const PcaOptions& options) {
     for (Eigen::Index c = 0; c < r; ++c) components.col(c) /= std::sqrt(mu(c));
   } else {
     const Eigen::SelfAdjointEigenSolver<Mat> solver(centred.transpose() * centred / denominator);
-    if (solver.info() != Eigen::Success) throw NumericalError("pca_fit: covariance eigendecomposition failed");
+    if (solver.info() != Eigen::Success)
+      throw NumericalError("pca_fit: covariance eigendecomposition failed");
     values = solver.eigenvalues().reverse();
     const double floor = kRankTolerance * std::max(values(0), 0.0);
     Eigen::Index rank = 0;
@@ -84,8 +86,8 @@ PcaModel pca_fit(const Mat& X, const PcaOptions& options) {
 
 Mat PcaModel::transform(const Mat& X) const {
   if (X.cols() != mean.size())
-    throw InvalidInputError("PcaModel::transform: data have " + std::to_string(X.cols()) + " columns, model has " +
-                            std::to_string(mean.size()));
+    throw InvalidInputError("PcaModel::transform: data have " + std::to_string(X.cols()) +
+                            " columns, model has " + std::to_string(mean.size()));
   Mat projected = (X.rowwise() - mean.transpose()) * components;
   if (whiten) projected = projected.array().rowwise() / variances.transpose().array().sqrt();
   return projected;

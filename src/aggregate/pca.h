@@ -13,8 +13,8 @@ enum class PcaMethod {
 };
 
 struct PcaOptions {
-  int dimensions = 96;  // paper: PCA target dimension 96 in the fair runs
-  bool whiten = false;  // divide each component by its standard deviation
+  int dimensions = 96;                      // paper: PCA target dimension 96 in the fair runs
+  bool whiten = false;                      // divide each component by its standard deviation
   PcaMethod method = PcaMethod::automatic;  // both give the same model up to rounding
 };
 

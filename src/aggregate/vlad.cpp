@@ -22,15 +22,15 @@ Vec vlad_encode(const KMeansModel& codebook, const Mat& local, const VladOptions
     for (Eigen::Index i = 0; i < local.rows(); ++i)
       residuals.row(assignment(i)) += local.row(i) - codebook.centroids.row(assignment(i));
   }
-  if (options.signed_sqrt)
-    residuals = residuals.array().sign() * residuals.array().abs().sqrt();
+  if (options.signed_sqrt) residuals = residuals.array().sign() * residuals.array().abs().sqrt();
   if (options.intra_l2)
     for (Eigen::Index c = 0; c < k; ++c) {
       const double norm = residuals.row(c).norm();
       if (norm > 0) residuals.row(c) /= norm;  // an empty cluster stays 0, never NaN
     }
   Vec code(k * d);
-  for (Eigen::Index c = 0; c < k; ++c) code.segment(c * d, d) = residuals.row(c).transpose();  // cluster-major
+  for (Eigen::Index c = 0; c < k; ++c)
+    code.segment(c * d, d) = residuals.row(c).transpose();  // cluster-major
   if (options.global_l2) {
     const double norm = code.norm();
     if (norm > 0) code /= norm;

@@ -6,8 +6,8 @@
 namespace pr {
 
 struct VladOptions {
-  bool signed_sqrt = true;   // power normalisation with α = 0.5
-  bool intra_l2 = true;      // per-cluster L2 ("All about VLAD")
+  bool signed_sqrt = true;  // power normalisation with α = 0.5
+  bool intra_l2 = true;     // per-cluster L2 ("All about VLAD")
   bool global_l2 = true;
 };
 

@@ -24,8 +24,7 @@ void set_thread_count(int threads) {
 }
 
 int thread_count() {
-  return static_cast<int>(
-      tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
+  return static_cast<int>(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
 }
 
 void parallel_for(std::size_t n, const std::function<void(std::size_t)>& body) {
@@ -33,11 +32,20 @@ void parallel_for(std::size_t n, const std::function<void(std::size_t)>& body) {
   std::vector<std::exception_ptr> errors(n);
   if (thread_count() <= 1 || n == 1) {
     for (std::size_t i = 0; i < n; ++i) {
-      try { body(i); } catch (...) { errors[i] = std::current_exception(); break; }
+      try {
+        body(i);
+      } catch (...) {
+        errors[i] = std::current_exception();
+        break;
+      }
     }
   } else {
     tbb::parallel_for(std::size_t{0}, n, [&](std::size_t i) {
-      try { body(i); } catch (...) { errors[i] = std::current_exception(); }
+      try {
+        body(i);
+      } catch (...) {
+        errors[i] = std::current_exception();
+      }
     });
   }
   for (auto& e : errors)

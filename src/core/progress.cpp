@@ -33,8 +33,11 @@ void log_error(const std::string& line) {
 }
 
 Progress::Progress(std::string stage, std::size_t total, std::string unit)
-    : stage_(std::move(stage)), unit_(std::move(unit)), total_(total),
-      start_(std::chrono::steady_clock::now()), last_print_(start_) {}
+    : stage_(std::move(stage)),
+      unit_(std::move(unit)),
+      total_(total),
+      start_(std::chrono::steady_clock::now()),
+      last_print_(start_) {}
 
 Progress::~Progress() { print(done_.load(), true); }
 

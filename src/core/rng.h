@@ -12,11 +12,11 @@ class Rng {
  public:
   explicit Rng(std::uint64_t seed = kDefaultSeed);
   std::uint64_t next_u64();
-  double uniform();                        // [0, 1), 53 random bits
-  double uniform(double lo, double hi);    // [lo, hi)
-  double normal();                         // standard normal (Box–Muller, no cached pair)
-  std::uint64_t below(std::uint64_t n);    // uniform integer in [0, n), unbiased (rejection)
-  int rademacher();                        // ±1 with probability ½ each
+  double uniform();                      // [0, 1), 53 random bits
+  double uniform(double lo, double hi);  // [lo, hi)
+  double normal();                       // standard normal (Box–Muller, no cached pair)
+  std::uint64_t below(std::uint64_t n);  // uniform integer in [0, n), unbiased (rejection)
+  int rademacher();                      // ±1 with probability ½ each
   // Derive an independent stream, e.g. one per shape, so results do not depend on scheduling.
   Rng split(std::uint64_t stream) const;
 

@@ -5,8 +5,8 @@
 
 namespace pr {
 
-using Vec = Eigen::VectorXd;                 // dense column vector
-using Mat = Eigen::MatrixXd;                 // dense, column-major
+using Vec = Eigen::VectorXd;                       // dense column vector
+using Mat = Eigen::MatrixXd;                       // dense, column-major
 using SparseMatrix = Eigen::SparseMatrix<double>;  // column-major, int indices
 using Triplet = Eigen::Triplet<double>;
 

@@ -7,7 +7,9 @@ namespace pr {
 
 class UnionFind {
  public:
-  explicit UnionFind(int n) : parent_(static_cast<std::size_t>(n)) { std::iota(parent_.begin(), parent_.end(), 0); }
+  explicit UnionFind(int n) : parent_(static_cast<std::size_t>(n)) {
+    std::iota(parent_.begin(), parent_.end(), 0);
+  }
 
   int find(int x) {
     while (parent_[index(x)] != x) {

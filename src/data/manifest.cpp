@@ -61,8 +61,7 @@ class ManifestReader {
     return value.Scalar();
   }
 
-  int int_at(const YAML::Node& node, const std::string& key, const std::string& where,
-             bool required) const {
+  int int_at(const YAML::Node& node, const std::string& key, const std::string& where, bool required) const {
     const std::string text = string_at(node, key, where, required, "0");
     int result = 0;
     const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), result);
@@ -85,7 +84,8 @@ class ManifestReader {
 // Strings that YAML 1.1 readers (e.g. PyYAML) would turn into booleans, nulls or numbers are
 // double-quoted, so labels like "yes" or "007" survive any reader; yaml-cpp leaves them plain.
 bool needs_quotes(const std::string& text) {
-  static const std::set<std::string> special = {"y", "n", "yes", "no", "true", "false", "on", "off", "null", "~"};
+  static const std::set<std::string> special = {"y",     "n",  "yes", "no",   "true",
+                                                "false", "on", "off", "null", "~"};
   std::string lower;
   for (const char c : text) lower += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   if (text.empty() || special.count(lower) > 0) return true;
@@ -123,8 +123,7 @@ int Manifest::num_classes() const {
 
 Manifest read_manifest(const std::filesystem::path& manifest_path) {
   namespace fs = std::filesystem;
-  if (!fs::exists(manifest_path))
-    throw DatasetError(manifest_path.string() + ": manifest not found");
+  if (!fs::exists(manifest_path)) throw DatasetError(manifest_path.string() + ": manifest not found");
   YAML::Node root;
   try {
     root = YAML::LoadFile(manifest_path.string());
@@ -193,8 +192,7 @@ void write_manifest(const std::filesystem::path& manifest_path, const Manifest& 
     emit(out, "sha256", shape.sha256);
     out << YAML::Key << "vertices" << YAML::Value << shape.vertices;
     out << YAML::Key << "faces" << YAML::Value << shape.faces;
-    if (!shape.correspondence_file.empty())
-      emit(out, "correspondence_file", shape.correspondence_file);
+    if (!shape.correspondence_file.empty()) emit(out, "correspondence_file", shape.correspondence_file);
     if (!shape.side_file.empty()) emit(out, "side_file", shape.side_file);
     if (!shape.source.empty()) emit(out, "source", shape.source);
     out << YAML::EndMap;
@@ -277,8 +275,8 @@ TriMesh load_shape(const Manifest& manifest, std::size_t index) {
                        "'; re-run data prepare)");
   const std::string actual = sha256_file(path);
   if (actual != shape.sha256)
-    throw DatasetError(path.string() + ": checksum mismatch: manifest says " + shape.sha256 +
-                       ", file has " + actual);
+    throw DatasetError(path.string() + ": checksum mismatch: manifest says " + shape.sha256 + ", file has " +
+                       actual);
   return load_mesh(path);
 }
 

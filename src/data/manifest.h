@@ -12,11 +12,11 @@
 namespace pr {
 
 struct ShapeEntry {
-  std::string id;                  // unique within the dataset, e.g. "tr_reg_042"
-  std::string file;                // processed OFF, relative to the manifest folder
-  std::string label;               // class or subject name (retrieval label)
-  std::string split = "all";       // "fit" / "eval" / "all"
-  std::string sha256;              // of the processed file's bytes
+  std::string id;             // unique within the dataset, e.g. "tr_reg_042"
+  std::string file;           // processed OFF, relative to the manifest folder
+  std::string label;          // class or subject name (retrieval label)
+  std::string split = "all";  // "fit" / "eval" / "all"
+  std::string sha256;         // of the processed file's bytes
   int vertices = 0;
   int faces = 0;
   // Optional per-vertex ground truth: one integer per line, the index of the corresponding
@@ -25,23 +25,23 @@ struct ShapeEntry {
   // Optional per-vertex left/right side label: one integer per line in {-1, 0, +1}
   // (0 = near the median plane).
   std::string side_file;
-  std::string source;              // raw file it was prepared from (informational)
+  std::string source;  // raw file it was prepared from (informational)
 };
 
 struct Manifest {
-  std::string name;                // e.g. "faust_reg", "synth_tosca"
+  std::string name;  // e.g. "faust_reg", "synth_tosca"
   std::string description;
-  std::string label_kind;          // "subject", "class", ...
-  bool synthetic = false;          // built-in benchmark: no published value applies
+  std::string label_kind;  // "subject", "class", ...
+  bool synthetic = false;  // built-in benchmark: no published value applies
   // Which of the paper's datasets this is (faust_reg, tosca, kids, shrec20b, scape), written by
   // `data prepare <that dataset>` only; "" for imported, remeshed and synthetic sets. `verify`
   // compares a published cell only when its column holds the paper's own dataset.
   std::string paper_dataset;
-  std::string reference_id;        // shape whose vertices the correspondence files index into
-  std::string reference_file;      // reference mesh (OFF) if it is not one of the shapes
-  std::string generator;           // program + version + options that produced the files
+  std::string reference_id;    // shape whose vertices the correspondence files index into
+  std::string reference_file;  // reference mesh (OFF) if it is not one of the shapes
+  std::string generator;       // program + version + options that produced the files
   std::vector<ShapeEntry> shapes;
-  std::filesystem::path folder;    // set by read_manifest; not written
+  std::filesystem::path folder;  // set by read_manifest; not written
   // Shapes left out by drop_shapes (`--skip-bad`): "shapes[i] '<id>': <problem>"; not written.
   std::vector<std::string> skipped;
 

@@ -140,10 +140,11 @@ enum class DatasetState {
 struct DatasetStatus {
   std::string name;
   DatasetState state = DatasetState::missing;
-  std::filesystem::path where;  // manifest (prepared), raw folder (raw_present), expected raw folder (missing)
-  std::string download_hint;    // where to obtain the raw data and how to prepare it
-  int shapes = 0;               // manifest entries when prepared, else 0
-  std::string problem;          // non-empty when the manifest exists but cannot be read
+  std::filesystem::path
+      where;                  // manifest (prepared), raw folder (raw_present), expected raw folder (missing)
+  std::string download_hint;  // where to obtain the raw data and how to prepare it
+  int shapes = 0;             // manifest entries when prepared, else 0
+  std::string problem;        // non-empty when the manifest exists but cannot be read
 };
 
 // The paper's datasets in table order: faust_reg, tosca, kids, shrec20b, scape; then the remeshed

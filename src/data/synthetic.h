@@ -20,21 +20,26 @@ namespace pr {
 
 struct SyntheticOptions {
   std::uint64_t seed = 13;
-  double target_edge_length = 0.0;  // area-normalised units; 0 = default 0.02 (about 3,400 vertices per shape)
+  double target_edge_length =
+      0.0;  // area-normalised units; 0 = default 0.02 (about 3,400 vertices per shape)
   int faust_subjects = 10;
   int faust_poses = 10;
   int tosca_shapes = 80;
   // Variation levels (defaults chosen so retrieval is neither trivial nor hopeless; tunable).
   // Real FAUST subjects differ subtly while each scan carries non-isometric pose nuisance, and
   // real TOSCA has near-duplicate classes; the defaults mimic both (see synthetic/skeletons.cpp).
-  double subject_variation = 0.10;       // synth_faust_reg subjects: per-bone length 1 ± v; limb girth 1 ± 0.6 v, global girth 1 ± 0.5 v
-  double shape_nuisance = 0.06;          // per shape and bone group: girth 1 ± n, length 1 ± 0.4 n; smooth bumps up to n·thickness
-  double tosca_shape_variation = 0.04;   // synth_tosca: per-shape build spread within a class (same scheme as subject_variation)
-  double tosca_variant_variation = 0.07; // synth_tosca: class-level build separating human_a/b/c (TOSCA's three humans)
-  double pose_variation = 1.0;           // scales every joint's maximum rotation angle
-  double pose_subject_jitter = 0.15;     // per-subject deviation from a shared pose (fraction of the range)
-  double noise_fraction = 0.002;         // normal noise amplitude, fraction of the mean edge length
-  double tosca_edge_jitter = 0.2;        // synth_tosca target edge length drawn in (1 ± jitter)·target
+  double subject_variation =
+      0.10;  // synth_faust_reg subjects: per-bone length 1 ± v; limb girth 1 ± 0.6 v, global girth 1 ± 0.5 v
+  double shape_nuisance =
+      0.06;  // per shape and bone group: girth 1 ± n, length 1 ± 0.4 n; smooth bumps up to n·thickness
+  double tosca_shape_variation =
+      0.04;  // synth_tosca: per-shape build spread within a class (same scheme as subject_variation)
+  double tosca_variant_variation =
+      0.07;  // synth_tosca: class-level build separating human_a/b/c (TOSCA's three humans)
+  double pose_variation = 1.0;        // scales every joint's maximum rotation angle
+  double pose_subject_jitter = 0.15;  // per-subject deviation from a shared pose (fraction of the range)
+  double noise_fraction = 0.002;      // normal noise amplitude, fraction of the mean edge length
+  double tosca_edge_jitter = 0.2;     // synth_tosca target edge length drawn in (1 ± jitter)·target
   // For checking the ground truth: also write posed/<id>.off, the posed class template of each
   // synth_tosca shape in that shape's normalised frame (same topology as the class template).
   bool write_posed_templates = false;
@@ -76,11 +81,11 @@ using SignedDistance = std::function<double(const Eigen::Vector3d&)>;
 
 struct ImplicitMeshingOptions {
   Eigen::Vector3d inside_point = Eigen::Vector3d::Zero();  // must be inside (sdf < 0)
-  double bounding_radius = 1;                               // sphere about inside_point enclosing the surface
-  double facet_size = 0.05;                                 // CGAL radius bound
-  double facet_distance = 0.005;                            // CGAL distance bound
+  double bounding_radius = 1;                              // sphere about inside_point enclosing the surface
+  double facet_size = 0.05;                                // CGAL radius bound
+  double facet_distance = 0.005;                           // CGAL distance bound
   double angle_bound_degrees = 30;
-  std::uint64_t seed = 1;                                   // CGAL's initial-point generator
+  std::uint64_t seed = 1;  // CGAL's initial-point generator
 };
 
 // CGAL surface mesher (Manifold_tag) on the zero level set of `sdf`; outward-oriented.

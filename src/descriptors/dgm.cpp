@@ -16,22 +16,28 @@ namespace pr {
 
 std::string to_string(DgmField field) {
   switch (field) {
-    case DgmField::implicit_heat: return "implicit_heat";
-    case DgmField::graph_geodesic: return "graph_geodesic";
-    case DgmField::heat_method_geodesic: return "heat_method_geodesic";
+    case DgmField::implicit_heat:
+      return "implicit_heat";
+    case DgmField::graph_geodesic:
+      return "graph_geodesic";
+    case DgmField::heat_method_geodesic:
+      return "heat_method_geodesic";
   }
   return "unknown";
 }
 
 DgmField dgm_field_from_string(const std::string& name) {
-  for (const DgmField field : {DgmField::implicit_heat, DgmField::graph_geodesic, DgmField::heat_method_geodesic}) {
+  for (const DgmField field :
+       {DgmField::implicit_heat, DgmField::graph_geodesic, DgmField::heat_method_geodesic}) {
     if (to_string(field) == name) return field;
   }
-  throw InvalidInputError("DGM field '" + name + "': expected implicit_heat, graph_geodesic or heat_method_geodesic");
+  throw InvalidInputError("DGM field '" + name +
+                          "': expected implicit_heat, graph_geodesic or heat_method_geodesic");
 }
 
 std::vector<double> adaptive_scales(const Vec& eigenvalues, int count) {
-  if (count < 1) throw InvalidInputError("adaptive_scales: count " + std::to_string(count) + " must be at least 1");
+  if (count < 1)
+    throw InvalidInputError("adaptive_scales: count " + std::to_string(count) + " must be at least 1");
   if (eigenvalues.size() == 0) throw InvalidInputError("adaptive_scales: no eigenvalues");
   const double lambda_max = eigenvalues.maxCoeff();
   const double threshold = 1e-8 * lambda_max;
@@ -44,7 +50,8 @@ std::vector<double> adaptive_scales(const Vec& eigenvalues, int count) {
     }
   }
   if (positive < 2) {
-    throw InvalidInputError("adaptive_scales: need at least two positive eigenvalues, got " + std::to_string(positive));
+    throw InvalidInputError("adaptive_scales: need at least two positive eigenvalues, got " +
+                            std::to_string(positive));
   }
   // pyFM's HKS grid: t = 4 ln 10 / λ makes exp(−λ t) = 1e-4, i.e. the mode λ has decayed away.
   const double log_t_min = std::log(4.0 * std::log(10.0) / lambda_max);
@@ -60,7 +67,8 @@ std::vector<double> adaptive_scales(const Vec& eigenvalues, int count) {
 
 int dgm_channel_count(const DgmOptions& options) {
   const int num_scales = static_cast<int>(options.heat.scales.size());
-  return static_cast<int>(options.moments.size()) * num_scales + (options.tensor_branch ? kTensorChannels * num_scales : 0);
+  return static_cast<int>(options.moments.size()) * num_scales +
+         (options.tensor_branch ? kTensorChannels * num_scales : 0);
 }
 
 namespace {
@@ -95,7 +103,8 @@ class SeedFieldSource {
     scales_ = options.heat.scales;
     if (options.scales_from_spectrum) {
       if (eigenvalues == nullptr) {
-        throw InvalidInputError(name + ": scales_from_spectrum needs the eigenvalues (use the overload taking them)");
+        throw InvalidInputError(
+            name + ": scales_from_spectrum needs the eigenvalues (use the overload taking them)");
       }
       scales_ = adaptive_scales(*eigenvalues, static_cast<int>(options.heat.scales.size()));
     }
@@ -106,8 +115,9 @@ class SeedFieldSource {
       seeds_ = options.explicit_seeds;
       for (int s : seeds_)
         if (s < 0 || s >= mesh.num_vertices())
-          throw InvalidInputError(name + ": explicit seed " + std::to_string(s) + " is not a vertex of a mesh with " +
-                                  std::to_string(mesh.num_vertices()) + " vertices");
+          throw InvalidInputError(name + ": explicit seed " + std::to_string(s) +
+                                  " is not a vertex of a mesh with " + std::to_string(mesh.num_vertices()) +
+                                  " vertices");
     }
     if (!(options.noise_sigma >= 0)) throw InvalidInputError(name + ": noise_sigma must be >= 0");
     noise_stream_ = options.noise_seed ^ coordinate_fingerprint(mesh);
@@ -160,7 +170,8 @@ class SeedFieldSource {
     const Rng base(stream_seed);
     for (Eigen::Index c = 0; c < values.cols(); ++c) {
       Rng rng = base.split(static_cast<std::uint64_t>(c));
-      const double rms = std::sqrt(values.col(c).squaredNorm() / std::max<double>(1.0, static_cast<double>(values.rows())));
+      const double rms =
+          std::sqrt(values.col(c).squaredNorm() / std::max<double>(1.0, static_cast<double>(values.rows())));
       const double sd = options_.noise_sigma * rms;
       for (Eigen::Index r = 0; r < values.rows(); ++r) values(r, c) += sd * rng.normal();
     }
@@ -176,8 +187,8 @@ class SeedFieldSource {
   RawResponseStats distance_stats_{};
 };
 
-DgmResult compute_dgm_impl(const TriMesh& mesh, const SparseMatrix& L, const Vec& mass, const EdgeGraph& graph,
-                           const DgmOptions& options, const Vec* eigenvalues) {
+DgmResult compute_dgm_impl(const TriMesh& mesh, const SparseMatrix& L, const Vec& mass,
+                           const EdgeGraph& graph, const DgmOptions& options, const Vec* eigenvalues) {
   const SeedFieldSource source(mesh, L, mass, graph, options, eigenvalues, "compute_dgm");
   DgmResult result;
   result.scales = source.scales();
@@ -189,7 +200,8 @@ DgmResult compute_dgm_impl(const TriMesh& mesh, const SparseMatrix& L, const Vec
   const int num_scales = static_cast<int>(result.scales.size());
   const Eigen::Index channels = static_cast<Eigen::Index>(options.moments.size());
   const Eigen::Index tensor_offset = channels * num_scales;
-  result.moments.resize(mesh.num_vertices(), tensor_offset + (options.tensor_branch ? kTensorChannels * num_scales : 0));
+  result.moments.resize(mesh.num_vertices(),
+                        tensor_offset + (options.tensor_branch ? kTensorChannels * num_scales : 0));
   result.raw_stats.resize(static_cast<std::size_t>(num_scales));
   std::vector<HeatSolveReport> solves(static_cast<std::size_t>(num_scales));
   // Steps 3–5 per scale: factorise on the shared analysis, block-solve all seeds, transform, take
@@ -200,7 +212,8 @@ DgmResult compute_dgm_impl(const TriMesh& mesh, const SparseMatrix& L, const Vec
     result.moments.middleCols(static_cast<Eigen::Index>(j) * channels, channels) =
         seed_moments(fields, options.moments);
     if (options.tensor_branch) {
-      result.moments.middleCols(tensor_offset + static_cast<Eigen::Index>(j) * kTensorChannels, kTensorChannels) =
+      result.moments.middleCols(tensor_offset + static_cast<Eigen::Index>(j) * kTensorChannels,
+                                kTensorChannels) =
           seed_covariance_invariants(fields, seed_positions, options.tensor_temperature);
     }
   });
@@ -208,8 +221,8 @@ DgmResult compute_dgm_impl(const TriMesh& mesh, const SparseMatrix& L, const Vec
   return result;
 }
 
-DgmFields compute_dgm_fields_impl(const TriMesh& mesh, const SparseMatrix& L, const Vec& mass, const EdgeGraph& graph,
-                                  const DgmOptions& options, const Vec* eigenvalues) {
+DgmFields compute_dgm_fields_impl(const TriMesh& mesh, const SparseMatrix& L, const Vec& mass,
+                                  const EdgeGraph& graph, const DgmOptions& options, const Vec* eigenvalues) {
   const SeedFieldSource source(mesh, L, mass, graph, options, eigenvalues, "compute_dgm_fields");
   DgmFields result;
   result.seeds = source.seeds();
@@ -235,13 +248,13 @@ DgmResult compute_dgm(const TriMesh& mesh, const SparseMatrix& L, const Vec& mas
   return compute_dgm_impl(mesh, L, mass, graph, options, &eigenvalues);
 }
 
-DgmFields compute_dgm_fields(const TriMesh& mesh, const SparseMatrix& L, const Vec& mass, const EdgeGraph& graph,
-                             const DgmOptions& options) {
+DgmFields compute_dgm_fields(const TriMesh& mesh, const SparseMatrix& L, const Vec& mass,
+                             const EdgeGraph& graph, const DgmOptions& options) {
   return compute_dgm_fields_impl(mesh, L, mass, graph, options, nullptr);
 }
 
-DgmFields compute_dgm_fields(const TriMesh& mesh, const SparseMatrix& L, const Vec& mass, const EdgeGraph& graph,
-                             const DgmOptions& options, const Vec& eigenvalues) {
+DgmFields compute_dgm_fields(const TriMesh& mesh, const SparseMatrix& L, const Vec& mass,
+                             const EdgeGraph& graph, const DgmOptions& options, const Vec& eigenvalues) {
   return compute_dgm_fields_impl(mesh, L, mass, graph, options, &eigenvalues);
 }
 

@@ -19,7 +19,8 @@ namespace pr {
 enum class DgmField {
   implicit_heat,         // default: Eq. 1 response, Eq. 2 transform
   graph_geodesic,        // Dijkstra edge-graph distances d, then log_distance_field(d, t)
-  heat_method_geodesic,  // CGAL heat-method distances d (options.heat_method_mode), then log_distance_field(d, t)
+  heat_method_geodesic,  // CGAL heat-method distances d (options.heat_method_mode), then
+                         // log_distance_field(d, t)
 };
 std::string to_string(DgmField field);
 DgmField dgm_field_from_string(const std::string& name);  // throws InvalidInputError
@@ -77,12 +78,12 @@ struct DgmResult {
 // |moments|·|scales| + (tensor_branch ? kTensorChannels·|scales| : 0).
 int dgm_channel_count(const DgmOptions& options);
 
-DgmResult compute_dgm(const TriMesh& mesh, const SparseMatrix& L, const Vec& mass,
-                      const EdgeGraph& graph, const DgmOptions& options);
+DgmResult compute_dgm(const TriMesh& mesh, const SparseMatrix& L, const Vec& mass, const EdgeGraph& graph,
+                      const DgmOptions& options);
 // The same, with the spectrum (L φ = λ M φ, ascending) for scales_from_spectrum; the eigenvalues
 // are ignored when scales_from_spectrum is false.
-DgmResult compute_dgm(const TriMesh& mesh, const SparseMatrix& L, const Vec& mass,
-                      const EdgeGraph& graph, const DgmOptions& options, const Vec& eigenvalues);
+DgmResult compute_dgm(const TriMesh& mesh, const SparseMatrix& L, const Vec& mass, const EdgeGraph& graph,
+                      const DgmOptions& options, const Vec& eigenvalues);
 
 }  // namespace pr
 
@@ -94,17 +95,17 @@ namespace pr {
 // seed_moments(fields[j], options.moments) (same arithmetic, bit for bit). For figures and for
 // analyses that need the per-seed fields (soft Voronoi, moment compression).
 struct DgmFields {
-  std::vector<int> seeds;                   // as DgmResult::seeds
-  std::vector<double> scales;               // as DgmResult::scales (fixed or adaptive)
-  std::vector<Mat> fields;                  // one #V×|seeds| matrix per scale: fields[j](x, s) = φ_{seeds[s], scales[j]}(x)
-  std::vector<RawResponseStats> raw_stats;  // as DgmResult::raw_stats
+  std::vector<int> seeds;      // as DgmResult::seeds
+  std::vector<double> scales;  // as DgmResult::scales (fixed or adaptive)
+  std::vector<Mat> fields;  // one #V×|seeds| matrix per scale: fields[j](x, s) = φ_{seeds[s], scales[j]}(x)
+  std::vector<RawResponseStats> raw_stats;   // as DgmResult::raw_stats
   std::vector<HeatSolveReport> heat_solves;  // as DgmResult::heat_solves
 };
 
-DgmFields compute_dgm_fields(const TriMesh& mesh, const SparseMatrix& L, const Vec& mass, const EdgeGraph& graph,
-                             const DgmOptions& options);
+DgmFields compute_dgm_fields(const TriMesh& mesh, const SparseMatrix& L, const Vec& mass,
+                             const EdgeGraph& graph, const DgmOptions& options);
 // With the spectrum, for scales_from_spectrum (ignored otherwise), as the matching compute_dgm.
-DgmFields compute_dgm_fields(const TriMesh& mesh, const SparseMatrix& L, const Vec& mass, const EdgeGraph& graph,
-                             const DgmOptions& options, const Vec& eigenvalues);
+DgmFields compute_dgm_fields(const TriMesh& mesh, const SparseMatrix& L, const Vec& mass,
+                             const EdgeGraph& graph, const DgmOptions& options, const Vec& eigenvalues);
 
 }  // namespace pr

@@ -20,12 +20,14 @@ namespace {
 void check_inputs(const char* who, const SparseMatrix& L, const Vec& mass, const Vec& times) {
   const std::string name(who);
   if (L.rows() != L.cols() || L.rows() != mass.size() || L.rows() == 0) {
-    throw InvalidInputError(name + ": Laplacian " + std::to_string(L.rows()) + "×" + std::to_string(L.cols()) +
-                            " does not match mass of size " + std::to_string(mass.size()));
+    throw InvalidInputError(name + ": Laplacian " + std::to_string(L.rows()) + "×" +
+                            std::to_string(L.cols()) + " does not match mass of size " +
+                            std::to_string(mass.size()));
   }
   if (!(mass.minCoeff() > 0.0)) throw InvalidInputError(name + ": lumped masses must be strictly positive");
   if (times.size() == 0) throw InvalidInputError(name + ": no times given");
-  if (!(times.minCoeff() > 0.0) || !times.allFinite()) throw InvalidInputError(name + ": times must be positive");
+  if (!(times.minCoeff() > 0.0) || !times.allFinite())
+    throw InvalidInputError(name + ": times must be positive");
 }
 
 // (1/p) Σ_j z_j ⊙ y_j, or the diagonal of Y when the probes are the identity (exact mode).
@@ -97,7 +99,8 @@ Vec chebyshev_heat_coefficients(double t, double lambda_max, int degree) {
   f[static_cast<std::size_t>(start)] = 1e-280;
   for (int k = start; k >= 1; --k) {
     // I_{k−1}(α) = (2k/α) I_k(α) + I_{k+1}(α); rescale the tail to stay in range.
-    f[static_cast<std::size_t>(k) - 1] = (2.0 * k / alpha) * f[static_cast<std::size_t>(k)] + f[static_cast<std::size_t>(k) + 1];
+    f[static_cast<std::size_t>(k) - 1] =
+        (2.0 * k / alpha) * f[static_cast<std::size_t>(k)] + f[static_cast<std::size_t>(k) + 1];
     if (f[static_cast<std::size_t>(k) - 1] > 1e250) {
       for (int j = k - 1; j <= start; ++j) f[static_cast<std::size_t>(j)] *= 1e-250;
     }
@@ -112,7 +115,8 @@ Vec chebyshev_heat_coefficients(double t, double lambda_max, int degree) {
   return c;
 }
 
-Mat hks_chebyshev(const SparseMatrix& L, const Vec& mass, const Vec& times, const HksChebyshevOptions& options) {
+Mat hks_chebyshev(const SparseMatrix& L, const Vec& mass, const Vec& times,
+                  const HksChebyshevOptions& options) {
   check_inputs("hks_chebyshev", L, mass, times);
   if (options.degree < 1) throw InvalidInputError("hks_chebyshev: degree must be ≥ 1");
   const int n = static_cast<int>(L.rows());
@@ -129,7 +133,9 @@ Mat hks_chebyshev(const SparseMatrix& L, const Vec& mass, const Vec& times, cons
   const bool exact = options.probes == 0;
   const Mat Z = hutchinson_probes(n, options.probes, options.seed);
   // X = (S − a₂)/a₁ maps the spectrum [0, λ_max] to [−1, 1]; T_{k+1} = 2X T_k − T_{k−1}.
-  auto apply_shifted = [&](const Mat& T) -> Mat { return (apply_normalized(L, inv_sqrt_mass, T) - half * T) / half; };
+  auto apply_shifted = [&](const Mat& T) -> Mat {
+    return (apply_normalized(L, inv_sqrt_mass, T) - half * T) / half;
+  };
   std::vector<Mat> accumulated(static_cast<std::size_t>(num_times));
   Mat previous = Z;
   Mat current = apply_shifted(Z);
@@ -208,7 +214,8 @@ Mat hks_multiresolution(const TriMesh& mesh, const EdgeGraph& graph, const Spars
     const auto [d, v] = queue.top();
     queue.pop();
     if (d > distance[static_cast<std::size_t>(v)]) continue;
-    for (int e = graph.offsets[static_cast<std::size_t>(v)]; e < graph.offsets[static_cast<std::size_t>(v) + 1]; ++e) {
+    for (int e = graph.offsets[static_cast<std::size_t>(v)];
+         e < graph.offsets[static_cast<std::size_t>(v) + 1]; ++e) {
       const int u = graph.neighbors[static_cast<std::size_t>(e)];
       const double candidate = d + graph.lengths[static_cast<std::size_t>(e)];
       if (candidate < distance[static_cast<std::size_t>(u)]) {
@@ -224,7 +231,8 @@ Mat hks_multiresolution(const TriMesh& mesh, const EdgeGraph& graph, const Spars
   Mat crossing = Mat::Constant(k, k, kInf);
   Vec coarse_mass = Vec::Zero(k);
   for (int v = 0; v < n; ++v) {
-    if (owner[static_cast<std::size_t>(v)] < 0) throw InvalidInputError("hks_multiresolution: mesh is disconnected");
+    if (owner[static_cast<std::size_t>(v)] < 0)
+      throw InvalidInputError("hks_multiresolution: mesh is disconnected");
     coarse_mass(owner[static_cast<std::size_t>(v)]) += mass(v);
   }
   for (int v = 0; v < n; ++v) {
@@ -234,11 +242,13 @@ Mat hks_multiresolution(const TriMesh& mesh, const EdgeGraph& graph, const Spars
       const int i = owner[static_cast<std::size_t>(u)];
       if (u == v || i == j) continue;
       // Entry (u ∈ cell i, v ∈ cell j), visited once per ordered pair: flux from i to j.
-      const Eigen::RowVector3d direction =
-          (mesh.V.row(landmarks[static_cast<std::size_t>(j)]) - mesh.V.row(landmarks[static_cast<std::size_t>(i)])).normalized();
+      const Eigen::RowVector3d direction = (mesh.V.row(landmarks[static_cast<std::size_t>(j)]) -
+                                            mesh.V.row(landmarks[static_cast<std::size_t>(i)]))
+                                               .normalized();
       flux(i, j) += -it.value() * (mesh.V.row(v) - mesh.V.row(u)).dot(direction);
       const double length = (mesh.V.row(v) - mesh.V.row(u)).norm();
-      crossing(i, j) = std::min(crossing(i, j), distance[static_cast<std::size_t>(u)] + length + distance[static_cast<std::size_t>(v)]);
+      crossing(i, j) = std::min(crossing(i, j), distance[static_cast<std::size_t>(u)] + length +
+                                                    distance[static_cast<std::size_t>(v)]);
     }
   }
   Mat coarse_laplacian = Mat::Zero(k, k);
@@ -275,8 +285,10 @@ Mat hks_multiresolution(const TriMesh& mesh, const EdgeGraph& graph, const Spars
     };
     consider(i);
     for (const int j : coarse_neighbors[static_cast<std::size_t>(i)]) consider(j);
-    const auto count = std::min<std::size_t>(candidates.size(), static_cast<std::size_t>(options.interpolation_neighbors));
-    std::partial_sort(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(count), candidates.end());
+    const auto count =
+        std::min<std::size_t>(candidates.size(), static_cast<std::size_t>(options.interpolation_neighbors));
+    std::partial_sort(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(count),
+                      candidates.end());
     if (candidates.front().first == 0.0) {
       prolongation_entries.emplace_back(v, candidates.front().second, 1.0);
       continue;
@@ -284,7 +296,8 @@ Mat hks_multiresolution(const TriMesh& mesh, const EdgeGraph& graph, const Spars
     double total = 0.0;
     for (std::size_t c = 0; c < count; ++c) total += 1.0 / (candidates[c].first * candidates[c].first);
     for (std::size_t c = 0; c < count; ++c) {
-      prolongation_entries.emplace_back(v, candidates[c].second, 1.0 / (candidates[c].first * candidates[c].first) / total);
+      prolongation_entries.emplace_back(v, candidates[c].second,
+                                        1.0 / (candidates[c].first * candidates[c].first) / total);
     }
   }
   SparseMatrix P(n, k);
@@ -298,7 +311,8 @@ Mat hks_multiresolution(const TriMesh& mesh, const EdgeGraph& graph, const Spars
     coarse_stiffness = 0.5 * (coarse_stiffness + coarse_stiffness.transpose()).eval();
     const Mat coarse_gram = Mat(P.transpose() * (mass.asDiagonal() * P));
     Eigen::GeneralizedSelfAdjointEigenSolver<Mat> solver(coarse_stiffness, coarse_gram);
-    if (solver.info() != Eigen::Success) throw NumericalError("hks_multiresolution: coarse eigensolver failed");
+    if (solver.info() != Eigen::Success)
+      throw NumericalError("hks_multiresolution: coarse eigensolver failed");
     const Vec mu = solver.eigenvalues().cwiseMax(0.0);  // round-off negatives of the zero mode
     const Mat prolonged_squared = Mat(P * solver.eigenvectors()).array().square().matrix();
     for (Eigen::Index t = 0; t < times.size(); ++t) {

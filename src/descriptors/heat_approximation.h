@@ -28,19 +28,20 @@ double estimate_lambda_max(const SparseMatrix& L, const Vec& mass, int steps = 3
 Vec chebyshev_heat_coefficients(double t, double lambda_max, int degree);
 
 struct HksChebyshevOptions {
-  int degree = 24;           // paper: Chebyshev degree 24
-  int probes = 8;            // paper: 8 Hutchinson probes; 0 = exact diagonal (tests)
-  std::uint64_t seed = 13;   // paper's runtime seed
-  int lanczos_steps = 30;    // for λ_max
+  int degree = 24;          // paper: Chebyshev degree 24
+  int probes = 8;           // paper: 8 Hutchinson probes; 0 = exact diagonal (tests)
+  std::uint64_t seed = 13;  // paper's runtime seed
+  int lanczos_steps = 30;   // for λ_max
 };
 // diag e^{−tS} ≈ (1/p) Σ_j z_j ⊙ p_t(S) z_j, divided by m_x. One Chebyshev recurrence serves all
 // times (the T_k(S)Z blocks are shared; only the coefficients depend on t). Degree needed grows
 // like √(tλ_max), so large times are poorly resolved at degree 24 (docs/methods.md#heat-approximations).
-Mat hks_chebyshev(const SparseMatrix& L, const Vec& mass, const Vec& times, const HksChebyshevOptions& options = {});
+Mat hks_chebyshev(const SparseMatrix& L, const Vec& mass, const Vec& times,
+                  const HksChebyshevOptions& options = {});
 
 struct HksPadeOptions {
-  int steps = 4;             // paper: 4 backward-Euler (Padé [0/1]) steps
-  int probes = 8;            // 0 = exact diagonal (tests)
+  int steps = 4;   // paper: 4 backward-Euler (Padé [0/1]) steps
+  int probes = 8;  // 0 = exact diagonal (tests)
   std::uint64_t seed = 13;
   FactorizationKind factorization = FactorizationKind::cholmod_supernodal;  // M + hL is SPD
 };
@@ -61,7 +62,7 @@ enum class HksCoarseOperator {
 };
 
 struct HksMultiresolutionOptions {
-  int landmarks = 384;       // paper: 384 landmarks (capped at #V)
+  int landmarks = 384;              // paper: 384 landmarks (capped at #V)
   int interpolation_neighbors = 3;  // inverse-square-distance over the nearest landmarks
   HksCoarseOperator coarse_operator = HksCoarseOperator::galerkin;
 };

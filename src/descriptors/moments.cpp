@@ -8,12 +8,18 @@ namespace pr {
 
 std::string to_string(Moment moment) {
   switch (moment) {
-    case Moment::mean: return "mean";
-    case Moment::variance: return "variance";
-    case Moment::skewness: return "skewness";
-    case Moment::kurtosis: return "kurtosis";
-    case Moment::min: return "min";
-    case Moment::max: return "max";
+    case Moment::mean:
+      return "mean";
+    case Moment::variance:
+      return "variance";
+    case Moment::skewness:
+      return "skewness";
+    case Moment::kurtosis:
+      return "kurtosis";
+    case Moment::min:
+      return "min";
+    case Moment::max:
+      return "max";
   }
   return "unknown";
 }
@@ -58,16 +64,24 @@ Mat seed_moments(const Mat& fields, const std::vector<Moment>& moments) {
   for (std::size_t j = 0; j < moments.size(); ++j) {
     auto column = out.col(static_cast<Eigen::Index>(j));
     switch (moments[j]) {
-      case Moment::mean: column = mean; break;
-      case Moment::variance: column = m2.matrix(); break;
+      case Moment::mean:
+        column = mean;
+        break;
+      case Moment::variance:
+        column = m2.matrix();
+        break;
       case Moment::skewness:
         column = constant.select(0.0, m3 / safe_m2.pow(1.5)).matrix();
         break;
       case Moment::kurtosis:
         column = constant.select(0.0, m4 / safe_m2.square() - 3.0).matrix();
         break;
-      case Moment::min: column = lowest; break;
-      case Moment::max: column = highest; break;
+      case Moment::min:
+        column = lowest;
+        break;
+      case Moment::max:
+        column = highest;
+        break;
     }
   }
   return out;

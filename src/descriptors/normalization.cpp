@@ -43,14 +43,16 @@ namespace pr {
 
 PcaWhitener PcaWhitener::fit(const Mat& X, double relative_floor) {
   if (X.rows() == 0) throw InvalidInputError("PcaWhitener::fit: no rows to fit");
-  if (!(relative_floor >= 0.0)) throw InvalidInputError("PcaWhitener::fit: relative_floor must be non-negative");
+  if (!(relative_floor >= 0.0))
+    throw InvalidInputError("PcaWhitener::fit: relative_floor must be non-negative");
   const double n = static_cast<double>(X.rows());
   PcaWhitener whitener;
   whitener.mean = X.colwise().sum().transpose() / n;
   const Mat centered = X.rowwise() - whitener.mean.transpose();
   const Mat covariance = (centered.transpose() * centered) / n;  // ddof 0: identity covariance on X
   const Eigen::SelfAdjointEigenSolver<Mat> solver(covariance);
-  if (solver.info() != Eigen::Success) throw NumericalError("PcaWhitener::fit: covariance eigensolver failed");
+  if (solver.info() != Eigen::Success)
+    throw NumericalError("PcaWhitener::fit: covariance eigensolver failed");
   const Eigen::Index d = X.cols();
   whitener.eigenvalues.resize(d);
   whitener.basis.resize(d, d);
@@ -78,8 +80,8 @@ PcaWhitener PcaWhitener::fit(const std::vector<Mat>& blocks, double relative_flo
   Eigen::Index rows = 0;
   for (const Mat& block : blocks) {
     if (block.cols() != blocks.front().cols()) {
-      throw InvalidInputError("PcaWhitener::fit: blocks have " + std::to_string(blocks.front().cols()) + " and " +
-                              std::to_string(block.cols()) + " columns");
+      throw InvalidInputError("PcaWhitener::fit: blocks have " + std::to_string(blocks.front().cols()) +
+                              " and " + std::to_string(block.cols()) + " columns");
     }
     rows += block.rows();
   }

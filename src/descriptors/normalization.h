@@ -24,9 +24,9 @@ struct FeatureStandardizer {
 // of (near-)zero variance are not blown up. Each eigenvector's sign is fixed so that its entry of
 // largest magnitude is positive (lowest index wins a tie): the output is deterministic.
 struct PcaWhitener {
-  Vec mean;     // per column
-  Mat basis;    // d×d, column i the i-th principal axis
-  Vec scale;    // d, 1/sqrt(max(λ_i, floor))
+  Vec mean;         // per column
+  Mat basis;        // d×d, column i the i-th principal axis
+  Vec scale;        // d, 1/sqrt(max(λ_i, floor))
   Vec eigenvalues;  // d, descending (before the floor)
   static constexpr double kDefaultRelativeFloor = 1e-10;
   static PcaWhitener fit(const Mat& X, double relative_floor = kDefaultRelativeFloor);

@@ -13,9 +13,12 @@ namespace pr {
 
 std::string to_string(SpectrumSign sign) {
   switch (sign) {
-    case SpectrumSign::psd: return "psd";
-    case SpectrumSign::libigl_pyfm: return "libigl_pyfm";
-    case SpectrumSign::libigl_signed: return "libigl_signed";
+    case SpectrumSign::psd:
+      return "psd";
+    case SpectrumSign::libigl_pyfm:
+      return "libigl_pyfm";
+    case SpectrumSign::libigl_signed:
+      return "libigl_signed";
   }
   return "?";
 }
@@ -47,9 +50,12 @@ Spectrum solver_spectrum(const Spectrum& psd, SpectrumSign sign) {
 
 std::string to_string(SihksDerivative derivative) {
   switch (derivative) {
-    case SihksDerivative::analytic: return "analytic";
-    case SihksDerivative::finite_difference: return "finite_difference";
-    case SihksDerivative::second_difference: return "second_difference";
+    case SihksDerivative::analytic:
+      return "analytic";
+    case SihksDerivative::finite_difference:
+      return "finite_difference";
+    case SihksDerivative::second_difference:
+      return "second_difference";
   }
   return "?";
 }
@@ -95,7 +101,8 @@ void squared_modes(const Spectrum& spectrum, const std::vector<Eigen::Index>& mo
 // n points from a to b inclusive (numpy linspace; n = 1 gives a).
 Vec linspace(double a, double b, int n) {
   Vec out(n);
-  for (int i = 0; i < n; ++i) out(i) = n == 1 ? a : a + (b - a) * static_cast<double>(i) / static_cast<double>(n - 1);
+  for (int i = 0; i < n; ++i)
+    out(i) = n == 1 ? a : a + (b - a) * static_cast<double>(i) / static_cast<double>(n - 1);
   if (n > 1) out(n - 1) = b;
   return out;
 }
@@ -124,8 +131,9 @@ Vec hks_times(const Vec& eigenvalues, const HksOptions& options) {
     if (magnitude > std::abs(eigenvalues(largest))) largest = k;
     if (magnitude > threshold && (first < 0 || magnitude < std::abs(eigenvalues(first)))) first = k;
   }
-  if (first < 0) throw InvalidInputError("hks: " + std::string(options.grid == HksTimeGrid::sun ? "sun" : "pyfm") +
-                                         " time grid needs a non-zero eigenvalue");
+  if (first < 0)
+    throw InvalidInputError("hks: " + std::string(options.grid == HksTimeGrid::sun ? "sun" : "pyfm") +
+                            " time grid needs a non-zero eigenvalue");
   const double lambda_1 = std::abs(eigenvalues(first)), lambda_max = std::abs(eigenvalues(largest));
   // pyFM: t = geomspace(4 ln10/λ_max, 4 ln10/λ_1, n), i.e. e^{−λt} = 1e-4 at both ends.
   const double t_min = 4.0 * std::log(10.0) / lambda_max, t_max = 4.0 * std::log(10.0) / lambda_1;
@@ -133,7 +141,8 @@ Vec hks_times(const Vec& eigenvalues, const HksOptions& options) {
   if (options.grid == HksTimeGrid::sun) {
     const bool negative_1 = eigenvalues(first) < 0, negative_max = eigenvalues(largest) < 0;
     if (negative_1 != negative_max)
-      throw InvalidInputError("hks: sun time grid from eigenvalues of both signs (λ_1 and λ_max differ in sign)");
+      throw InvalidInputError(
+          "hks: sun time grid from eigenvalues of both signs (λ_1 and λ_max differ in sign)");
     if (negative_1) times = -times;  // 4 ln10 / (−λ): the grid changes sign with the spectrum
   }
   return times;
@@ -142,7 +151,8 @@ Vec hks_times(const Vec& eigenvalues, const HksOptions& options) {
 Mat hks(const Spectrum& spectrum, const HksOptions& options) {
   check_spectrum(spectrum, "hks");
   const Vec times = hks_times(spectrum.values, options);
-  const auto modes = select_modes(spectrum.values, options.keep_zero_mode, zero_mode_threshold(spectrum.values));
+  const auto modes =
+      select_modes(spectrum.values, options.keep_zero_mode, zero_mode_threshold(spectrum.values));
   if (modes.empty()) throw InvalidInputError("hks: no eigenpairs left after dropping the zero mode");
   Mat phi_squared;
   Vec values;
@@ -157,7 +167,8 @@ Mat hks(const Spectrum& spectrum, const HksOptions& options) {
   if (options.scaled) signature.array().rowwise() /= decay.colwise().sum().array();  // heat trace
   // Unscaled e^{+tλ} (a negated spectrum on a |λ| grid) can overflow: the code would have made inf.
   if (!signature.allFinite())
-    throw NumericalError("hks: e^{-t lambda} is not finite (unscaled signature of a negated spectrum overflowed)");
+    throw NumericalError(
+        "hks: e^{-t lambda} is not finite (unscaled signature of a negated spectrum overflowed)");
   return signature;
 }
 
@@ -170,7 +181,8 @@ Mat wks(const Spectrum& spectrum, const WksOptions& options) {
   // Both grids drop λ ≤ zero_cutoff (pyFM; §11 "keep λ₀ out of WKS"): log λ₀ would be −∞.
   const auto modes = select_modes(spectrum.values, false, options.zero_cutoff);
   if (modes.size() < 2)
-    throw InvalidInputError("wks: need at least 2 eigenvalues above zero_cutoff, got " + std::to_string(modes.size()));
+    throw InvalidInputError("wks: need at least 2 eigenvalues above zero_cutoff, got " +
+                            std::to_string(modes.size()));
   Mat phi_squared;
   Vec values;
   squared_modes(spectrum, modes, phi_squared, values);
@@ -214,7 +226,8 @@ Mat sihks(const Spectrum& spectrum, const SihksOptions& options) {
   if (!(options.tau_step > 0) || !(options.tau_max >= options.tau_min))
     throw InvalidInputError("sihks: need tau_step > 0 and tau_max ≥ tau_min");
   // MATLAB colon semantics tau_min:tau_step:tau_max (the slack absorbs 1/16 rounding).
-  const int samples = static_cast<int>(std::floor((options.tau_max - options.tau_min) / options.tau_step + 1e-9)) + 1;
+  const int samples =
+      static_cast<int>(std::floor((options.tau_max - options.tau_min) / options.tau_step + 1e-9)) + 1;
   const int first_bin = options.drop_dc ? 1 : 0;
   // A difference of the τ series has one sample fewer; the DFT runs over what the derivative gives.
   const bool differenced = options.derivative != SihksDerivative::analytic;
@@ -223,7 +236,8 @@ Mat sihks(const Spectrum& spectrum, const SihksOptions& options) {
     throw InvalidInputError("sihks: num_frequencies " + std::to_string(options.num_frequencies) +
                             " does not fit the " + std::to_string(series_length) + " τ samples");
 
-  const auto modes = select_modes(spectrum.values, options.keep_zero_mode, zero_mode_threshold(spectrum.values));
+  const auto modes =
+      select_modes(spectrum.values, options.keep_zero_mode, zero_mode_threshold(spectrum.values));
   if (modes.empty()) throw InvalidInputError("sihks: no eigenpairs left after dropping the zero mode");
   Mat phi_squared;
   Vec values;
@@ -231,12 +245,14 @@ Mat sihks(const Spectrum& spectrum, const SihksOptions& options) {
   const Eigen::Index V = phi_squared.rows(), K = values.size();
 
   Vec times(samples);
-  for (int i = 0; i < samples; ++i) times(i) = options.t0 * std::pow(options.alpha, options.tau_min + i * options.tau_step);
+  for (int i = 0; i < samples; ++i)
+    times(i) = options.t0 * std::pow(options.alpha, options.tau_min + i * options.tau_step);
 
   // sc(x,τ) = −ln α · Σ λ_k t e^{−λ_k t} φ_k² / Σ e^{−λ_k t} φ_k², t = t0 α^τ: the analytic
   // d/dτ log h(x, t). e^{−λ_ref t} cancels in the ratio and keeps large t from underflowing.
   const double reference = values.minCoeff();
-  Mat weights(K, 2 * samples);  // [e^{−(λ_k−λ_ref)t_i} | λ_k t_i e^{−(λ_k−λ_ref)t_i}]: one product gives both sums
+  Mat weights(
+      K, 2 * samples);  // [e^{−(λ_k−λ_ref)t_i} | λ_k t_i e^{−(λ_k−λ_ref)t_i}]: one product gives both sums
   weights.leftCols(samples) = (-(values.array() - reference).matrix() * times.transpose()).array().exp();
   weights.rightCols(samples) = weights.leftCols(samples).array() * (values * times.transpose()).array();
 
@@ -247,7 +263,8 @@ Mat sihks(const Spectrum& spectrum, const SihksOptions& options) {
   for (int j = 0; j < series_length; ++j)
     for (int m = 0; m < F; ++m) {
       const long phase = (static_cast<long>(j) * (first_bin + m)) % series_length;
-      const double angle = 2.0 * std::numbers::pi * static_cast<double>(phase) / static_cast<double>(series_length);
+      const double angle =
+          2.0 * std::numbers::pi * static_cast<double>(phase) / static_cast<double>(series_length);
       fourier(j, m) = std::cos(angle);
       fourier(j, F + m) = std::sin(angle);
     }
@@ -283,11 +300,13 @@ Mat sihks(const Spectrum& spectrum, const SihksOptions& options) {
         if (std::isfinite(log_max))
           for (Eigen::Index k = 0; k < K; ++k) {
             if (!(phi_squared(x, k) > 0)) continue;
-            const double w = std::exp(std::log(phi_squared(x, k)) - (values(k) - reference) * times(i) - log_max);
+            const double w =
+                std::exp(std::log(phi_squared(x, k)) - (values(k) - reference) * times(i) - log_max);
             weight_sum += w;
             weighted += w * values(k) * times(i);
           }
-        scale_derivative(r, i) = weight_sum > 0 ? minus_log_alpha * weighted / weight_sum : 0.0;  // all φ_k(x) = 0
+        scale_derivative(r, i) =
+            weight_sum > 0 ? minus_log_alpha * weighted / weight_sum : 0.0;  // all φ_k(x) = 0
         if (options.derivative == SihksDerivative::finite_difference)
           log_heat(r, i) = weight_sum > 0 ? std::log(weight_sum) + log_max - reference * times(i) : 0.0;
       }
@@ -295,8 +314,10 @@ Mat sihks(const Spectrum& spectrum, const SihksOptions& options) {
     if (!differenced) {
       block_spectrum.noalias() = scale_derivative.topRows(rows) * fourier;
     } else {
-      const Mat& source = options.derivative == SihksDerivative::finite_difference ? log_heat : scale_derivative;
-      series.topRows(rows) = source.topRows(rows).rightCols(series_length) - source.topRows(rows).leftCols(series_length);
+      const Mat& source =
+          options.derivative == SihksDerivative::finite_difference ? log_heat : scale_derivative;
+      series.topRows(rows) =
+          source.topRows(rows).rightCols(series_length) - source.topRows(rows).leftCols(series_length);
       block_spectrum.noalias() = series.topRows(rows) * fourier;
     }
     signature.middleRows(start, rows) =

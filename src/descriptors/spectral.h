@@ -18,7 +18,7 @@ namespace pr {
 // eigenvectors with eigenvalues −λ, in ascending order, i.e. the mode order reversed:
 // [−λ_{K−1}, …, −λ_1, −λ_0] (checked with scipy 1.10: eigsh(−L, M=M, sigma=−0.01) ascending).
 enum class SpectrumSign {
-  psd,            // L_psd: (λ_k, φ_k) ascending, λ_0 ≈ 0 (this repository; pyFM's cotangent_weights)
+  psd,  // L_psd: (λ_k, φ_k) ascending, λ_0 ≈ 0 (this repository; pyFM's cotangent_weights)
   // −L_psd into pyFM's auto_HKS / auto_WKS: they take sorted(|λ|) = [λ_0, …, λ_{K−1}] but leave the
   // eigenvectors in solver order [φ_{K−1}, …, φ_0], so λ_j is paired with φ_{K−1−j}.
   libigl_pyfm,
@@ -55,22 +55,22 @@ Vec hks_times(const Vec& eigenvalues, const HksOptions& options);
 Mat hks(const Spectrum& spectrum, const HksOptions& options = {});  // #V×num_times
 
 enum class WksEnergyGrid {
-  pyfm,   // σ = 7(log λ_max − log λ_1)/n, e = linspace(log λ_1 + 2σ, log λ_max − 2σ, n)
+  pyfm,  // σ = 7(log λ_max − log λ_1)/n, e = linspace(log λ_1 + 2σ, log λ_max − 2σ, n)
   aubry,  // e = linspace(log λ_1, log λ_max/1.02, n), σ = variance_factor·(e₂ − e₁); λ_1 = first kept
 };
 
 struct WksOptions {
   int num_energies = 24;
   WksEnergyGrid grid = WksEnergyGrid::aubry;
-  double variance_factor = 6.0;   // aubry grid: σ = 6·Δe (wks_variance = 6)
-  double zero_cutoff = 1e-5;      // eigenvalues ≤ cutoff are dropped (pyFM)
-  bool scaled = true;             // divide by C_e = Σ_k exp(−(e − log λ_k)²/2σ²)
+  double variance_factor = 6.0;  // aubry grid: σ = 6·Δe (wks_variance = 6)
+  double zero_cutoff = 1e-5;     // eigenvalues ≤ cutoff are dropped (pyFM)
+  bool scaled = true;            // divide by C_e = Σ_k exp(−(e − log λ_k)²/2σ²)
 };
 Mat wks(const Spectrum& spectrum, const WksOptions& options = {});  // #V×num_energies
 
 // How SI-HKS takes the scale derivative of log h(x, t0·α^τ) before the |FFT| over τ.
 enum class SihksDerivative {
-  analytic,           // −ln α · Σ λ t e^{−λt}φ² / Σ e^{−λt}φ² (Bronstein's sihks.m), one value per τ
+  analytic,  // −ln α · Σ λ t e^{−λt}φ² / Σ e^{−λt}φ² (Bronstein's sihks.m), one value per τ
   finite_difference,  // log h(τ_{i+1}) − log h(τ_i): the discrete derivative (one τ sample fewer)
   // The finite difference of the analytic derivative (ChunyuanLI/spectral_descriptors
   // Get_Signature.m takes an extra difference before the FFT: effectively a second derivative).
@@ -79,13 +79,13 @@ enum class SihksDerivative {
 std::string to_string(SihksDerivative derivative);
 
 struct SihksOptions {
-  double alpha = 2.0;        // t = t0·α^τ
-  double t0 = 0.01;          // Bronstein's t0 = 1 is nearly degenerate on unit-area meshes
+  double alpha = 2.0;  // t = t0·α^τ
+  double t0 = 0.01;    // Bronstein's t0 = 1 is nearly degenerate on unit-area meshes
   double tau_min = 0.0;
   double tau_max = 15.0;
   double tau_step = 1.0 / 16.0;
-  int num_frequencies = 24;  // |FFT| bins kept
-  bool drop_dc = true;       // skip the DC bin (1-based index 1 in Bronstein's Omega)
+  int num_frequencies = 24;     // |FFT| bins kept
+  bool drop_dc = true;          // skip the DC bin (1-based index 1 in Bronstein's Omega)
   bool keep_zero_mode = false;  // λ₀ contributes nothing to the derivative numerator
   SihksDerivative derivative = SihksDerivative::analytic;
 };

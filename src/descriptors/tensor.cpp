@@ -10,10 +10,12 @@
 
 namespace pr {
 
-Mat seed_covariance_invariants(const Mat& fields, const Eigen::MatrixX3d& seed_positions, double temperature) {
+Mat seed_covariance_invariants(const Mat& fields, const Eigen::MatrixX3d& seed_positions,
+                               double temperature) {
   if (fields.cols() != seed_positions.rows()) {
-    throw InvalidInputError("seed_covariance_invariants: " + std::to_string(fields.cols()) + " field columns but " +
-                            std::to_string(seed_positions.rows()) + " seed positions");
+    throw InvalidInputError("seed_covariance_invariants: " + std::to_string(fields.cols()) +
+                            " field columns but " + std::to_string(seed_positions.rows()) +
+                            " seed positions");
   }
   if (fields.cols() == 0) throw InvalidInputError("seed_covariance_invariants: no seeds");
   if (!(temperature > 0.0)) {
@@ -34,7 +36,8 @@ Mat seed_covariance_invariants(const Mat& fields, const Eigen::MatrixX3d& seed_p
     // The iterative solver (not computeDirect) for accuracy on nearly rank-deficient C.
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(covariance, Eigen::EigenvaluesOnly);
     const Eigen::Vector3d ascending = solver.eigenvalues();
-    for (int c = 0; c < kTensorChannels; ++c) invariants(x, c) = std::max(0.0, ascending(2 - c));  // PSD: clip round-off
+    for (int c = 0; c < kTensorChannels; ++c)
+      invariants(x, c) = std::max(0.0, ascending(2 - c));  // PSD: clip round-off
   }
   return invariants;
 }

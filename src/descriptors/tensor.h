@@ -11,7 +11,7 @@
 
 namespace pr {
 
-inline constexpr int kTensorChannels = 3;  // per scale
+inline constexpr int kTensorChannels = 3;                 // per scale
 inline constexpr double kDefaultTensorTemperature = 0.1;  // τ, in units of the normalised φ (q95 = 1)
 
 // fields: #V×k normalised seed fields (one column per seed); seed_positions: k×3, row s the

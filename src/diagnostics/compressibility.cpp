@@ -32,8 +32,9 @@ CompressibilityResult spectral_compressibility(const Mat& descriptors, const Spe
                                                const std::vector<int>& ks) {
   check_shapes(descriptors, spectrum, mass, "spectral_compressibility");
   if (stiffness.rows() != mass.size() || stiffness.cols() != mass.size())
-    throw InvalidInputError("spectral_compressibility: stiffness is " + std::to_string(stiffness.rows()) + "x" +
-                            std::to_string(stiffness.cols()) + " for " + std::to_string(mass.size()) + " vertices");
+    throw InvalidInputError("spectral_compressibility: stiffness is " + std::to_string(stiffness.rows()) +
+                            "x" + std::to_string(stiffness.cols()) + " for " + std::to_string(mass.size()) +
+                            " vertices");
   if (ks.empty()) throw InvalidInputError("spectral_compressibility: no band sizes k given");
   for (int k : ks) check_k(k, spectrum, "spectral_compressibility");
 
@@ -52,7 +53,8 @@ CompressibilityResult spectral_compressibility(const Mat& descriptors, const Spe
   const auto used = static_cast<Eigen::Index>(centred.size());
   result.channel_energy = Mat::Zero(used, static_cast<Eigen::Index>(ks.size()));
   result.channel_roughness = Vec::Zero(used);
-  result.energy_fraction = Vec::Constant(static_cast<Eigen::Index>(ks.size()), std::numeric_limits<double>::quiet_NaN());
+  result.energy_fraction =
+      Vec::Constant(static_cast<Eigen::Index>(ks.size()), std::numeric_limits<double>::quiet_NaN());
   result.roughness = std::numeric_limits<double>::quiet_NaN();
   if (used == 0) return result;
 
@@ -62,7 +64,8 @@ CompressibilityResult spectral_compressibility(const Mat& descriptors, const Spe
     const double energy = dc.dot(Mdc);
     const Vec coefficients = spectrum.vectors.transpose() * Mdc;  // M-orthonormal basis coordinates
     for (std::size_t q = 0; q < ks.size(); ++q)
-      result.channel_energy(c, static_cast<Eigen::Index>(q)) = coefficients.head(ks[q]).squaredNorm() / energy;
+      result.channel_energy(c, static_cast<Eigen::Index>(q)) =
+          coefficients.head(ks[q]).squaredNorm() / energy;
     result.channel_roughness(c) = dc.dot(stiffness * dc) / energy;
   }
   result.energy_fraction = result.channel_energy.colwise().mean().transpose();

@@ -26,7 +26,8 @@ CsasResult csas(const Mat& source_desc, const Mat& target_desc, const std::vecto
     throw InvalidInputError("csas: correspondence has " + std::to_string(correspondence.size()) +
                             " entries for " + std::to_string(source_desc.rows()) + " source vertices");
   if (!(options.train_fraction > 0.0 && options.train_fraction < 1.0))
-    throw InvalidInputError("csas: train_fraction must lie in (0, 1), got " + std::to_string(options.train_fraction));
+    throw InvalidInputError("csas: train_fraction must lie in (0, 1), got " +
+                            std::to_string(options.train_fraction));
   if (!source_desc.allFinite() || !target_desc.allFinite())
     throw InvalidInputError("csas: descriptors contain NaN/Inf");
   std::vector<int> pair_source, pair_target;
@@ -35,16 +36,19 @@ CsasResult csas(const Mat& source_desc, const Mat& target_desc, const std::vecto
     if (t < 0) continue;
     if (t >= target_desc.rows())
       throw InvalidInputError("csas: correspondence[" + std::to_string(i) + "] = " + std::to_string(t) +
-                              " is out of range for " + std::to_string(target_desc.rows()) + " target vertices");
+                              " is out of range for " + std::to_string(target_desc.rows()) +
+                              " target vertices");
     pair_source.push_back(static_cast<int>(i));
     pair_target.push_back(t);
   }
   const int n_pairs = static_cast<int>(pair_source.size());
-  if (n_pairs < 2) throw InvalidInputError("csas: need at least 2 corresponding vertices, got " + std::to_string(n_pairs));
+  if (n_pairs < 2)
+    throw InvalidInputError("csas: need at least 2 corresponding vertices, got " + std::to_string(n_pairs));
 
   Rng rng(options.seed);
   const std::vector<int> order = random_permutation(n_pairs, rng);
-  const int n_train = std::clamp(static_cast<int>(std::lround(options.train_fraction * n_pairs)), 1, n_pairs - 1);
+  const int n_train =
+      std::clamp(static_cast<int>(std::lround(options.train_fraction * n_pairs)), 1, n_pairs - 1);
   std::vector<int> train_s, train_t, test_s, test_t;
   for (int r = 0; r < n_pairs; ++r) {
     const auto p = static_cast<std::size_t>(order[static_cast<std::size_t>(r)]);

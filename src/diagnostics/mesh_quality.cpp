@@ -23,7 +23,8 @@ VertexQuality vertex_quality(const TriMesh& mesh) {
     for (int c = 0; c < 3; ++c)
       if (mesh.F(f, c) < 0 || mesh.F(f, c) >= n)
         throw InvalidInputError("vertex_quality: face " + std::to_string(f) + " has an out-of-range index");
-    const Eigen::Vector3d a = mesh.V.row(mesh.F(f, 0)), b = mesh.V.row(mesh.F(f, 1)), c = mesh.V.row(mesh.F(f, 2));
+    const Eigen::Vector3d a = mesh.V.row(mesh.F(f, 0)), b = mesh.V.row(mesh.F(f, 1)),
+                          c = mesh.V.row(mesh.F(f, 2));
     const double ab = (b - a).norm(), bc = (c - b).norm(), ca = (a - c).norm();
     const double area = 0.5 * (b - a).cross(c - a).norm();
     if (!(area > 0)) throw InvalidInputError("vertex_quality: face " + std::to_string(f) + " has zero area");
@@ -61,7 +62,8 @@ VertexQuality vertex_quality(const TriMesh& mesh) {
 }
 
 const std::vector<std::string>& vertex_quality_names() {
-  static const std::vector<std::string> names = {"valence_deviation", "edge_length_cv", "aspect_ratio", "vertex_area"};
+  static const std::vector<std::string> names = {"valence_deviation", "edge_length_cv", "aspect_ratio",
+                                                 "vertex_area"};
   return names;
 }
 

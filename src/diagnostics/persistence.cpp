@@ -14,8 +14,8 @@ namespace pr {
 std::vector<PersistencePair> zero_dimensional_persistence(const EdgeGraph& graph, const Vec& values) {
   const int n = graph.num_vertices();
   if (values.size() != n)
-    throw InvalidInputError("zero_dimensional_persistence: " + std::to_string(values.size()) + " values for " +
-                            std::to_string(n) + " vertices");
+    throw InvalidInputError("zero_dimensional_persistence: " + std::to_string(values.size()) +
+                            " values for " + std::to_string(n) + " vertices");
   if (!values.allFinite()) throw InvalidInputError("zero_dimensional_persistence: values contain NaN or Inf");
   std::vector<int> order(static_cast<std::size_t>(n));
   std::iota(order.begin(), order.end(), 0);
@@ -29,12 +29,14 @@ std::vector<PersistencePair> zero_dimensional_persistence(const EdgeGraph& graph
   std::vector<PersistencePair> pairs;
   for (const int v : order) {
     present[static_cast<std::size_t>(v)] = 1;
-    for (int e = graph.offsets[static_cast<std::size_t>(v)]; e < graph.offsets[static_cast<std::size_t>(v) + 1]; ++e) {
+    for (int e = graph.offsets[static_cast<std::size_t>(v)];
+         e < graph.offsets[static_cast<std::size_t>(v) + 1]; ++e) {
       const int u = graph.neighbors[static_cast<std::size_t>(e)];
       if (!present[static_cast<std::size_t>(u)]) continue;
       int a = components.find(u), b = components.find(v);
       if (a == b) continue;
-      if (rank[static_cast<std::size_t>(a)] > rank[static_cast<std::size_t>(b)]) std::swap(a, b);  // a is older
+      if (rank[static_cast<std::size_t>(a)] > rank[static_cast<std::size_t>(b)])
+        std::swap(a, b);                        // a is older
       pairs.push_back({values(b), values(v)});  // the younger component dies when v joins them
       components.attach(b, a);
     }

@@ -33,15 +33,16 @@ Mat standardize(const Standardizer& standardizer, const Mat& X) {
   if (X.cols() != standardizer.mean.size())
     throw InvalidInputError("standardize: " + std::to_string(X.cols()) + " columns, standardiser fitted on " +
                             std::to_string(standardizer.mean.size()));
-  return (X.rowwise() - standardizer.mean.transpose()).array().rowwise() / standardizer.scale.transpose().array();
+  return (X.rowwise() - standardizer.mean.transpose()).array().rowwise() /
+         standardizer.scale.transpose().array();
 }
 
 namespace {
 
 void check_ridge_inputs(const Mat& X, const Mat& Y, double lambda) {
   if (X.rows() == 0 || X.rows() != Y.rows())
-    throw InvalidInputError("fit_ridge: X has " + std::to_string(X.rows()) + " rows and Y " + std::to_string(Y.rows()) +
-                            " (need equal and ≥ 1)");
+    throw InvalidInputError("fit_ridge: X has " + std::to_string(X.rows()) + " rows and Y " +
+                            std::to_string(Y.rows()) + " (need equal and ≥ 1)");
   if (!(lambda > 0.0) || !std::isfinite(lambda))
     throw InvalidInputError("fit_ridge: lambda must be finite and > 0, got " + std::to_string(lambda));
   if (!X.allFinite() || !Y.allFinite()) throw InvalidInputError("fit_ridge: X or Y contains NaN/Inf");
@@ -50,9 +51,9 @@ void check_ridge_inputs(const Mat& X, const Mat& Y, double lambda) {
 // Centred sufficient statistics of the ridge objective.
 struct RidgeStatistics {
   Vec x_mean, y_mean;
-  Mat gram;        // XcᵀXc / n
-  Mat cross;       // XcᵀYc / n
-  double y_energy; // ‖Yc‖²_F / n
+  Mat gram;         // XcᵀXc / n
+  Mat cross;        // XcᵀYc / n
+  double y_energy;  // ‖Yc‖²_F / n
 };
 
 RidgeStatistics ridge_statistics(const Mat& X, const Mat& Y) {
@@ -171,9 +172,10 @@ RidgeModel fit_ridge(const Mat& X, const Mat& Y, double lambda, const RidgeOptio
       const double residual = (A * V.col(j) - C.col(j)).norm();
       if (!(residual <= options.relative_tolerance * column_norm))
         throw NumericalError("fit_ridge: Ceres BFGS stopped at relative normal-equation residual " +
-                             format_g(residual / column_norm) + " > tolerance " + format_g(options.relative_tolerance) +
-                             " for output column " + std::to_string(j) + " after " +
-                             std::to_string(iterations[column]) + " iterations");
+                             format_g(residual / column_norm) + " > tolerance " +
+                             format_g(options.relative_tolerance) + " for output column " +
+                             std::to_string(j) + " after " + std::to_string(iterations[column]) +
+                             " iterations");
     }
     const double c_norm = C.norm();
     model.relative_residual = c_norm > 0.0 ? (A * V - C).norm() / c_norm : 0.0;

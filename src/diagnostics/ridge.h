@@ -16,17 +16,17 @@ Standardizer fit_standardizer(const Mat& X);
 Mat standardize(const Standardizer& standardizer, const Mat& X);
 
 struct RidgeOptions {
-  int max_iterations = 2000;        // Ceres BFGS iterations per output column (needs ≈ d_x)
+  int max_iterations = 2000;  // Ceres BFGS iterations per output column (needs ≈ d_x)
   // Converged when every output column's relative normal-equation residual ‖Av − c‖ / ‖c‖
   // (Jacobi-scaled, see fit_ridge) is ≤ this; checked after Ceres returns, else NumericalError (a
   // half-fitted map would corrupt a table silently). Error in W ≲ cond(A)·tolerance: tight on purpose.
   double relative_tolerance = 1e-12;
-  int max_refinements = 8;          // Ceres restarts on the residual problem (see fit_ridge)
+  int max_refinements = 8;  // Ceres restarts on the residual problem (see fit_ridge)
 };
 
 struct RidgeModel {
-  Mat W;                      // d_x × d_y
-  Vec bias;                   // d_y
+  Mat W;     // d_x × d_y
+  Vec bias;  // d_y
   double lambda = 0.0;
   int iterations = 0;              // Ceres BFGS iterations, all columns and rounds (0: constant Y)
   int refinements = 0;             // most Ceres solves (refinement rounds) one column needed

@@ -34,11 +34,13 @@ double sigmoid(double t) {
 void count_classes(const std::vector<int>& labels01, const char* where, long& n0, long& n1) {
   n0 = n1 = 0;
   for (std::size_t i = 0; i < labels01.size(); ++i) {
-    if (labels01[i] == 0) ++n0;
-    else if (labels01[i] == 1) ++n1;
+    if (labels01[i] == 0)
+      ++n0;
+    else if (labels01[i] == 1)
+      ++n1;
     else
-      throw InvalidInputError(std::string(where) + ": label[" + std::to_string(i) + "] = " +
-                              std::to_string(labels01[i]) + ", expected 0 or 1");
+      throw InvalidInputError(std::string(where) + ": label[" + std::to_string(i) +
+                              "] = " + std::to_string(labels01[i]) + ", expected 0 or 1");
   }
   if (n0 == 0 || n1 == 0)
     throw InvalidInputError(std::string(where) + ": both classes must be present (" + std::to_string(n0) +
@@ -101,7 +103,8 @@ LogisticModel fit_logistic(const Mat& X, const std::vector<int>& labels01, const
   for (Eigen::Index i = 0; i < n; ++i) {
     const bool positive = labels01[static_cast<std::size_t>(i)] == 1;
     signs(i) = positive ? 1.0 : -1.0;
-    weights(i) = options.balance_classes ? 0.5 / static_cast<double>(positive ? n1 : n0) : 1.0 / static_cast<double>(n);
+    weights(i) = options.balance_classes ? 0.5 / static_cast<double>(positive ? n1 : n0)
+                                         : 1.0 / static_cast<double>(n);
   }
   auto* objective = new LogisticObjective(X, std::move(signs), std::move(weights), options.lambda);
   const ceres::GradientProblem problem(objective);  // takes ownership
@@ -113,7 +116,8 @@ LogisticModel fit_logistic(const Mat& X, const std::vector<int>& labels01, const
   solver_options.minimizer_progress_to_stdout = false;
   solver_options.function_tolerance = 1e-16;
   solver_options.parameter_tolerance = 1e-16;
-  solver_options.gradient_tolerance = 0.1 * options.gradient_tolerance / std::sqrt(static_cast<double>(d + 1));
+  solver_options.gradient_tolerance =
+      0.1 * options.gradient_tolerance / std::sqrt(static_cast<double>(d + 1));
 
   Vec parameters = Vec::Zero(d + 1);
   LogisticModel model;
@@ -194,7 +198,8 @@ std::vector<int> side_labels_from_coordinate(const Vec& signed_coordinate, doubl
 SideResult side_classifier(const std::vector<Mat>& descriptors_per_shape,
                            const std::vector<std::vector<int>>& side_labels, const SideOptions& options) {
   const std::size_t shapes = descriptors_per_shape.size();
-  if (shapes < 2) throw InvalidInputError("side_classifier: need at least 2 shapes, got " + std::to_string(shapes));
+  if (shapes < 2)
+    throw InvalidInputError("side_classifier: need at least 2 shapes, got " + std::to_string(shapes));
   if (side_labels.size() != shapes)
     throw InvalidInputError("side_classifier: " + std::to_string(side_labels.size()) + " label sets for " +
                             std::to_string(shapes) + " shapes");
@@ -204,26 +209,30 @@ SideResult side_classifier(const std::vector<Mat>& descriptors_per_shape,
   for (std::size_t s = 0; s < shapes; ++s) {
     const Mat& D = descriptors_per_shape[s];
     if (D.cols() != d)
-      throw InvalidInputError("side_classifier: shape " + std::to_string(s) + " has " + std::to_string(D.cols()) +
-                              " descriptor channels, shape 0 has " + std::to_string(d));
+      throw InvalidInputError("side_classifier: shape " + std::to_string(s) + " has " +
+                              std::to_string(D.cols()) + " descriptor channels, shape 0 has " +
+                              std::to_string(d));
     if (static_cast<Eigen::Index>(side_labels[s].size()) != D.rows())
       throw InvalidInputError("side_classifier: shape " + std::to_string(s) + " has " +
-                              std::to_string(side_labels[s].size()) + " side labels for " + std::to_string(D.rows()) +
-                              " vertices");
-    if (!D.allFinite()) throw InvalidInputError("side_classifier: shape " + std::to_string(s) + " descriptors contain NaN/Inf");
+                              std::to_string(side_labels[s].size()) + " side labels for " +
+                              std::to_string(D.rows()) + " vertices");
+    if (!D.allFinite())
+      throw InvalidInputError("side_classifier: shape " + std::to_string(s) + " descriptors contain NaN/Inf");
     for (std::size_t v = 0; v < side_labels[s].size(); ++v) {
       const int label = side_labels[s][v];
       if (label == 0) continue;
       if (label != 1 && label != -1)
-        throw InvalidInputError("side_classifier: shape " + std::to_string(s) + " vertex " + std::to_string(v) +
-                                " has side label " + std::to_string(label) + ", expected -1, 0 or +1");
+        throw InvalidInputError("side_classifier: shape " + std::to_string(s) + " vertex " +
+                                std::to_string(v) + " has side label " + std::to_string(label) +
+                                ", expected -1, 0 or +1");
       rows[s].push_back(static_cast<int>(v));
       labels01[s].push_back(label > 0 ? 1 : 0);
     }
     const bool both = std::count(labels01[s].begin(), labels01[s].end(), 1) > 0 &&
                       std::count(labels01[s].begin(), labels01[s].end(), 0) > 0;
     if (!both)
-      throw InvalidInputError("side_classifier: shape " + std::to_string(s) + " needs vertices labelled on both sides");
+      throw InvalidInputError("side_classifier: shape " + std::to_string(s) +
+                              " needs vertices labelled on both sides");
     std::vector<int> sample(rows[s].size());
     std::iota(sample.begin(), sample.end(), 0);
     const int cap = options.max_train_rows_per_shape;
@@ -243,7 +252,8 @@ SideResult side_classifier(const std::vector<Mat>& descriptors_per_shape,
   if (leave_one_out) {
     std::iota(result.fold_of_shape.begin(), result.fold_of_shape.end(), 0);
   } else {
-    if (options.folds < 2) throw InvalidInputError("side_classifier: folds must be 0 (leave-one-shape-out) or ≥ 2");
+    if (options.folds < 2)
+      throw InvalidInputError("side_classifier: folds must be 0 (leave-one-shape-out) or ≥ 2");
     Rng rng(options.seed);
     const std::vector<int> perm = random_permutation(static_cast<int>(shapes), rng);
     for (std::size_t r = 0; r < shapes; ++r)
@@ -277,7 +287,8 @@ SideResult side_classifier(const std::vector<Mat>& descriptors_per_shape,
         T.row(static_cast<Eigen::Index>(i)) = descriptors_per_shape[s].row(rows[s][i]);
       const Vec scores = decision_scores(model, standardize(z, T));
       std::vector<int> predicted(rows[s].size());
-      for (std::size_t i = 0; i < predicted.size(); ++i) predicted[i] = scores(static_cast<Eigen::Index>(i)) > 0.0 ? 1 : 0;
+      for (std::size_t i = 0; i < predicted.size(); ++i)
+        predicted[i] = scores(static_cast<Eigen::Index>(i)) > 0.0 ? 1 : 0;
       result.balanced_accuracy(static_cast<Eigen::Index>(s)) = balanced_accuracy(predicted, labels01[s]);
       result.auc(static_cast<Eigen::Index>(s)) = roc_auc(scores, labels01[s]);
       result.test_vertices[s] = static_cast<int>(rows[s].size());

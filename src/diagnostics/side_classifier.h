@@ -32,7 +32,8 @@ struct LogisticModel {
 // Minimises Σ ω_i log(1 + exp(−s_i (x_iᵀw + b))) / Σ ω_i + λ‖w‖² with s_i = ±1 from labels (0 → −1,
 // 1 → +1) by Ceres L-BFGS with the analytic gradient. Needs both classes; throws NumericalError if the
 // gradient tolerance is not reached.
-LogisticModel fit_logistic(const Mat& X, const std::vector<int>& labels01, const LogisticOptions& options = {});
+LogisticModel fit_logistic(const Mat& X, const std::vector<int>& labels01,
+                           const LogisticOptions& options = {});
 Vec decision_scores(const LogisticModel& model, const Mat& X);  // x_iᵀw + b (> 0 predicts class 1)
 
 // Rank-based ROC-AUC (Mann–Whitney U / (n₁ n₀), tied scores get their average rank). Labels 0/1;
@@ -62,7 +63,7 @@ struct SideResult {
   double balanced_accuracy_mean = 0.0, balanced_accuracy_std = 0.0;
   double auc_mean = 0.0, auc_std = 0.0;  // std: population (÷ #shapes, numpy's default)
   std::vector<int> fold_of_shape;
-  std::vector<int> test_vertices;        // labelled (±1) vertices scored per shape
+  std::vector<int> test_vertices;  // labelled (±1) vertices scored per shape
 };
 
 // descriptors_per_shape[s]: #V_s × d (same d for all shapes); side_labels[s]: −1/0/+1 per vertex,

@@ -19,7 +19,8 @@ using CgalMesh = CGAL::Surface_mesh<Kernel::Point_3>;
 using VertexIndex = CgalMesh::Vertex_index;
 using IntrinsicSolver =
     CGAL::Heat_method_3::Surface_mesh_geodesic_distances_3<CgalMesh, CGAL::Heat_method_3::Intrinsic_Delaunay>;
-using DirectSolver = CGAL::Heat_method_3::Surface_mesh_geodesic_distances_3<CgalMesh, CGAL::Heat_method_3::Direct>;
+using DirectSolver =
+    CGAL::Heat_method_3::Surface_mesh_geodesic_distances_3<CgalMesh, CGAL::Heat_method_3::Direct>;
 
 // Vertex i of the TriMesh is Vertex_index(i) of the Surface_mesh (added in order, none removed).
 CgalMesh to_surface_mesh(const TriMesh& mesh) {
@@ -29,7 +30,8 @@ CgalMesh to_surface_mesh(const TriMesh& mesh) {
   CgalMesh out;
   out.reserve(static_cast<CgalMesh::size_type>(mesh.num_vertices()), 0,
               static_cast<CgalMesh::size_type>(mesh.num_faces()));
-  for (int v = 0; v < mesh.num_vertices(); ++v) out.add_vertex(Kernel::Point_3(mesh.V(v, 0), mesh.V(v, 1), mesh.V(v, 2)));
+  for (int v = 0; v < mesh.num_vertices(); ++v)
+    out.add_vertex(Kernel::Point_3(mesh.V(v, 0), mesh.V(v, 1), mesh.V(v, 2)));
   std::vector<bool> referenced(static_cast<std::size_t>(mesh.num_vertices()), false);
   for (int f = 0; f < mesh.num_faces(); ++f) {
     for (int c = 0; c < 3; ++c) {
@@ -50,7 +52,8 @@ CgalMesh to_surface_mesh(const TriMesh& mesh) {
   }
   for (std::size_t v = 0; v < referenced.size(); ++v) {
     // An isolated vertex has zero mass and zero stiffness: the heat system would be singular.
-    if (!referenced[v]) throw InvalidInputError("HeatMethodSolver: vertex " + std::to_string(v) + " is unreferenced");
+    if (!referenced[v])
+      throw InvalidInputError("HeatMethodSolver: vertex " + std::to_string(v) + " is unreferenced");
   }
   return out;
 }
@@ -59,8 +62,10 @@ CgalMesh to_surface_mesh(const TriMesh& mesh) {
 
 std::string to_string(HeatMethodMode mode) {
   switch (mode) {
-    case HeatMethodMode::intrinsic_delaunay: return "intrinsic_delaunay";
-    case HeatMethodMode::direct: return "direct";
+    case HeatMethodMode::intrinsic_delaunay:
+      return "intrinsic_delaunay";
+    case HeatMethodMode::direct:
+      return "direct";
   }
   return "unknown";
 }
@@ -87,7 +92,8 @@ struct HeatMethodSolver::Impl {
   }
 };
 
-HeatMethodSolver::HeatMethodSolver(const TriMesh& mesh, HeatMethodMode mode) : impl_(std::make_unique<Impl>()) {
+HeatMethodSolver::HeatMethodSolver(const TriMesh& mesh, HeatMethodMode mode)
+    : impl_(std::make_unique<Impl>()) {
   impl_->mode = mode;
   impl_->mesh = to_surface_mesh(mesh);
   impl_->distance_map = impl_->mesh.add_property_map<VertexIndex, double>("v:pr_distance", 0.0).first;
@@ -113,8 +119,8 @@ int HeatMethodSolver::num_vertices() const { return static_cast<int>(impl_->mesh
 Vec HeatMethodSolver::distances(int source) {
   const int n = num_vertices();
   if (source < 0 || source >= n) {
-    throw InvalidInputError("HeatMethodSolver::distances: source " + std::to_string(source) + " outside [0, " +
-                            std::to_string(n) + ")");
+    throw InvalidInputError("HeatMethodSolver::distances: source " + std::to_string(source) +
+                            " outside [0, " + std::to_string(n) + ")");
   }
   const VertexIndex vertex(static_cast<CgalMesh::size_type>(source));
   try {
@@ -139,7 +145,8 @@ Vec HeatMethodSolver::distances(int source) {
 
 Mat HeatMethodSolver::distances(const std::vector<int>& sources) {
   Mat out(num_vertices(), static_cast<Eigen::Index>(sources.size()));
-  for (std::size_t i = 0; i < sources.size(); ++i) out.col(static_cast<Eigen::Index>(i)) = distances(sources[i]);
+  for (std::size_t i = 0; i < sources.size(); ++i)
+    out.col(static_cast<Eigen::Index>(i)) = distances(sources[i]);
   return out;
 }
 

@@ -36,8 +36,10 @@ struct FactoredScale {
 
 std::string to_string(HeatSystem system) {
   switch (system) {
-    case HeatSystem::as_written: return "as_written";
-    case HeatSystem::paper: return "paper";
+    case HeatSystem::as_written:
+      return "as_written";
+    case HeatSystem::paper:
+      return "paper";
   }
   return "unknown";
 }

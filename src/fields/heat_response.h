@@ -22,7 +22,7 @@ HeatSystem heat_system_from_string(const std::string& name);
 
 struct HeatResponseOptions {
   std::vector<double> scales{0.01, 0.03, 0.07, 0.15};  // paper: four DGM scales
-  double epsilon = 1e-8;                                // paper: ε = 1e-8
+  double epsilon = 1e-8;                               // paper: ε = 1e-8
   HeatSystem system = HeatSystem::as_written;
   int steps = 1;  // >1: sequential implicit steps u_{j+1} = A⁻¹ (M u_j), u_1 = A⁻¹ e_s
   // The factorisation each system uses. The indefinite system is still symmetric: LDLᵀ without

@@ -63,8 +63,8 @@ void lower_distances(const EdgeGraph& graph, const std::vector<int>& sources, Ve
     const auto [d, u] = queue.top();
     queue.pop();
     if (d > distance(u)) continue;  // stale entry
-    for (int e = graph.offsets[static_cast<std::size_t>(u)]; e < graph.offsets[static_cast<std::size_t>(u) + 1];
-         ++e) {
+    for (int e = graph.offsets[static_cast<std::size_t>(u)];
+         e < graph.offsets[static_cast<std::size_t>(u) + 1]; ++e) {
       const int v = graph.neighbors[static_cast<std::size_t>(e)];
       const double candidate = d + graph.lengths[static_cast<std::size_t>(e)];
       if (candidate < distance(v)) {
@@ -93,9 +93,12 @@ Vec euclidean_distances_to(const TriMesh& mesh, int seed) {
 
 std::string to_string(SeedMode mode) {
   switch (mode) {
-    case SeedMode::euclidean_deterministic: return "euclidean_deterministic";
-    case SeedMode::geodesic_deterministic: return "geodesic_deterministic";
-    case SeedMode::euclidean_random: return "euclidean_random";
+    case SeedMode::euclidean_deterministic:
+      return "euclidean_deterministic";
+    case SeedMode::geodesic_deterministic:
+      return "geodesic_deterministic";
+    case SeedMode::euclidean_random:
+      return "euclidean_random";
   }
   return "unknown";
 }

@@ -23,8 +23,8 @@ SeedMode seed_mode_from_string(const std::string& name);  // throws InvalidInput
 // (smaller x, then y, then z), so the deterministic modes do not depend on vertex numbering.
 // The double sweep starts at the lexicographically smallest vertex, goes to the graph-farthest
 // vertex a, then to the vertex b farthest from a; b is the first seed.
-std::vector<int> farthest_point_seeds(const TriMesh& mesh, const EdgeGraph& graph, int k,
-                                      SeedMode mode, std::uint64_t random_seed = 13);
+std::vector<int> farthest_point_seeds(const TriMesh& mesh, const EdgeGraph& graph, int k, SeedMode mode,
+                                      std::uint64_t random_seed = 13);
 
 // Multi-source Dijkstra distances along mesh edges (#V; +inf where unreachable).
 Vec dijkstra_distances(const EdgeGraph& graph, const std::vector<int>& sources);

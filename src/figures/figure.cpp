@@ -32,7 +32,9 @@ namespace fs = std::filesystem;
 
 std::atomic<unsigned> g_temp_counter{0};
 
-fs::path with_suffix(const fs::path& base, const std::string& extension) { return fs::path(base.string() + extension); }
+fs::path with_suffix(const fs::path& base, const std::string& extension) {
+  return fs::path(base.string() + extension);
+}
 
 fs::path temp_beside(const fs::path& target) {
   return fs::path(target.string() + ".tmp." + std::to_string(::getpid()) + "." +
@@ -58,7 +60,8 @@ using SurfacePtr = std::unique_ptr<cairo_surface_t, SurfaceDeleter>;
 using ContextPtr = std::unique_ptr<cairo_t, ContextDeleter>;
 
 void check_status(cairo_status_t status, const std::string& what) {
-  if (status != CAIRO_STATUS_SUCCESS) throw ExternalToolError(what + ": cairo: " + cairo_status_to_string(status));
+  if (status != CAIRO_STATUS_SUCCESS)
+    throw ExternalToolError(what + ": cairo: " + cairo_status_to_string(status));
 }
 
 SurfacePtr image_surface(const Image& image) {
@@ -79,7 +82,8 @@ SurfacePtr image_surface(const Image& image) {
 }
 
 // Draws `text` centred on x at baseline y, shrinking the font so it fits in max_width.
-void centred_text(cairo_t* cr, const std::string& text, double x, double y, double font_size, double max_width) {
+void centred_text(cairo_t* cr, const std::string& text, double x, double y, double font_size,
+                  double max_width) {
   if (text.empty()) return;
   cairo_set_font_size(cr, font_size);
   cairo_text_extents_t extents;
@@ -121,7 +125,8 @@ std::string tick_label(double value) {
 }
 
 void draw_grid(cairo_t* cr, const GridLayout& layout, const std::vector<Panel>& panels,
-               const std::vector<SurfacePtr>& images, const std::string& caption, const ColorbarSpec* colorbar) {
+               const std::vector<SurfacePtr>& images, const std::string& caption,
+               const ColorbarSpec* colorbar) {
   cairo_set_source_rgb(cr, 1, 1, 1);
   cairo_paint(cr);
   cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
@@ -130,7 +135,8 @@ void draw_grid(cairo_t* cr, const GridLayout& layout, const std::vector<Panel>& 
     const double x = kMargin + column * (layout.cell_width + kGap);
     const double y = kMargin + row * (kTitleHeight + layout.cell_height + kGap);
     cairo_set_source_rgb(cr, 0, 0, 0);
-    centred_text(cr, panels[i].title, x + layout.cell_width / 2, y + kTitleHeight - 9, kTitleFont, layout.cell_width);
+    centred_text(cr, panels[i].title, x + layout.cell_width / 2, y + kTitleHeight - 9, kTitleFont,
+                 layout.cell_width);
     const double image_x = x + std::floor((layout.cell_width - panels[i].image.width) / 2);
     const double image_y = y + kTitleHeight + std::floor((layout.cell_height - panels[i].image.height) / 2);
     cairo_set_source_surface(cr, images[i].get(), image_x, image_y);
@@ -138,8 +144,9 @@ void draw_grid(cairo_t* cr, const GridLayout& layout, const std::vector<Panel>& 
   }
   if (!caption.empty()) {
     cairo_set_source_rgb(cr, 0, 0, 0);
-    centred_text(cr, caption, kMargin + layout.grid_width / 2, kMargin + layout.grid_height + kCaptionHeight - 10,
-                 kCaptionFont, layout.page_width - 2 * kMargin);
+    centred_text(cr, caption, kMargin + layout.grid_width / 2,
+                 kMargin + layout.grid_height + kCaptionHeight - 10, kCaptionFont,
+                 layout.page_width - 2 * kMargin);
   }
   if (colorbar) {
     const double bar_x = kMargin + layout.grid_width + 24;
@@ -176,7 +183,8 @@ void draw_grid(cairo_t* cr, const GridLayout& layout, const std::vector<Panel>& 
       cairo_text_extents_t extents;
       cairo_text_extents(cr, label.c_str(), &extents);
       widest = std::max(widest, extents.x_advance);
-      cairo_move_to(cr, bar_x + kBarWidth + 8, y - extents.y_bearing - extents.height / 2);  // centred on the tick
+      cairo_move_to(cr, bar_x + kBarWidth + 8,
+                    y - extents.y_bearing - extents.height / 2);  // centred on the tick
       cairo_show_text(cr, label.c_str());
     }
     if (!colorbar->label.empty()) {
@@ -194,9 +202,12 @@ void draw_grid(cairo_t* cr, const GridLayout& layout, const std::vector<Panel>& 
 std::string gnuplot_quote(const std::string& text) {
   std::string quoted = "'";
   for (char c : text) {
-    if (c == '\'') quoted += "''";  // gnuplot single-quoted strings: '' is a literal quote
-    else if (c == '\n') quoted += ' ';
-    else quoted += c;
+    if (c == '\'')
+      quoted += "''";  // gnuplot single-quoted strings: '' is a literal quote
+    else if (c == '\n')
+      quoted += ' ';
+    else
+      quoted += c;
   }
   return quoted + "'";
 }
@@ -232,21 +243,26 @@ set grid lc rgb '#dddddd' lw 1
 )";
 
 std::string terminal_line(bool pdf, int width, int height) {
-  if (pdf) return fmt::format("set terminal pdfcairo size {:.3f}in,{:.3f}in font 'DejaVu Sans,9' noenhanced\n",
-                              width / 128.0, height / 128.0);
+  if (pdf)
+    return fmt::format("set terminal pdfcairo size {:.3f}in,{:.3f}in font 'DejaVu Sans,9' noenhanced\n",
+                       width / 128.0, height / 128.0);
   return fmt::format("set terminal pngcairo size {},{} font 'DejaVu Sans,10' noenhanced\n", width, height);
 }
 
 // Runs gnuplot on `script` (which writes to pdf_temp and png_temp), then moves both outputs to
 // base.pdf / base.png. gnuplot's stderr goes into the error message on failure.
 void run_gnuplot(const fs::path& base, const std::string& body, int width, int height) {
-  if (base.has_parent_path()) fs::create_directories(base.parent_path());  // the script is written beside the outputs
+  if (base.has_parent_path())
+    fs::create_directories(base.parent_path());  // the script is written beside the outputs
   const fs::path pdf = with_suffix(base, ".pdf"), png = with_suffix(base, ".png");
   const fs::path pdf_temp = temp_beside(pdf), png_temp = temp_beside(png);
-  const fs::path script_path = temp_beside(with_suffix(base, ".gp")), stderr_path = temp_beside(with_suffix(base, ".err"));
+  const fs::path script_path = temp_beside(with_suffix(base, ".gp")),
+                 stderr_path = temp_beside(with_suffix(base, ".err"));
   std::string script = kStyle;
-  script += terminal_line(true, width, height) + "set output " + gnuplot_quote(pdf_temp.string()) + "\n" + body;
-  script += terminal_line(false, width, height) + "set output " + gnuplot_quote(png_temp.string()) + "\n" + body;
+  script +=
+      terminal_line(true, width, height) + "set output " + gnuplot_quote(pdf_temp.string()) + "\n" + body;
+  script +=
+      terminal_line(false, width, height) + "set output " + gnuplot_quote(png_temp.string()) + "\n" + body;
   script += "unset output\n";
   {
     std::ofstream out(script_path);
@@ -269,7 +285,8 @@ void run_gnuplot(const fs::path& base, const std::string& body, int width, int h
   posix_spawn_file_actions_destroy(&actions);
   if (spawn_error != 0) {
     cleanup();
-    throw ExternalToolError("plots need gnuplot (apt-get install gnuplot-nox): " + std::string(std::strerror(spawn_error)));
+    throw ExternalToolError("plots need gnuplot (apt-get install gnuplot-nox): " +
+                            std::string(std::strerror(spawn_error)));
   }
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
@@ -288,7 +305,8 @@ void run_gnuplot(const fs::path& base, const std::string& body, int width, int h
       throw ExternalToolError("plots need gnuplot (apt-get install gnuplot-nox)");
     for (char& c : errors)
       if (c == '\n') c = ' ';
-    throw ExternalToolError(base.string() + ": gnuplot failed (status " + std::to_string(status) + "): " + errors);
+    throw ExternalToolError(base.string() + ": gnuplot failed (status " + std::to_string(status) +
+                            "): " + errors);
   }
   if (!errors.empty()) log_warning(base.string() + ": gnuplot: " + errors.substr(0, errors.find('\n')));
   fs::rename(pdf_temp, pdf);
@@ -319,7 +337,8 @@ Image decode_png(const std::string& bytes) {
   };
   SurfacePtr surface(cairo_image_surface_create_from_png_stream(read, &reader));
   if (cairo_surface_status(surface.get()) != CAIRO_STATUS_SUCCESS)
-    throw InvalidInputError(std::string("png: cannot decode: ") + cairo_status_to_string(cairo_surface_status(surface.get())));
+    throw InvalidInputError(std::string("png: cannot decode: ") +
+                            cairo_status_to_string(cairo_surface_status(surface.get())));
   cairo_surface_flush(surface.get());
   const cairo_format_t format = cairo_image_surface_get_format(surface.get());
   if (format != CAIRO_FORMAT_RGB24 && format != CAIRO_FORMAT_ARGB32)
@@ -344,7 +363,8 @@ Image decode_png(const std::string& bytes) {
 
 std::pair<int, int> panel_grid_size(const std::vector<Panel>& panels, int columns, bool has_caption,
                                     bool has_colorbar) {
-  if (panels.empty() || columns < 1) throw InvalidInputError("panel grid: needs panels and at least one column");
+  if (panels.empty() || columns < 1)
+    throw InvalidInputError("panel grid: needs panels and at least one column");
   const GridLayout layout = layout_grid(panels, columns, has_caption, has_colorbar);
   return {static_cast<int>(layout.page_width), static_cast<int>(layout.page_height)};
 }
@@ -352,7 +372,8 @@ std::pair<int, int> panel_grid_size(const std::vector<Panel>& panels, int column
 namespace {
 
 // Draws one page twice, as PDF (points) and PNG (pixels), and writes both atomically.
-void write_pdf_and_png(const fs::path& base, double width, double height, const std::function<void(cairo_t*)>& draw) {
+void write_pdf_and_png(const fs::path& base, double width, double height,
+                       const std::function<void(cairo_t*)>& draw) {
   std::string pdf_bytes;
   {
     SurfacePtr pdf(cairo_pdf_surface_create_for_stream(append_to_string, &pdf_bytes, width, height));
@@ -369,14 +390,16 @@ void write_pdf_and_png(const fs::path& base, double width, double height, const 
   }
   std::string png_bytes;
   {
-    SurfacePtr png(cairo_image_surface_create(CAIRO_FORMAT_RGB24, static_cast<int>(width), static_cast<int>(height)));
+    SurfacePtr png(
+        cairo_image_surface_create(CAIRO_FORMAT_RGB24, static_cast<int>(width), static_cast<int>(height)));
     check_status(cairo_surface_status(png.get()), base.string() + ".png");
     ContextPtr cr(cairo_create(png.get()));
     draw(cr.get());
     check_status(cairo_status(cr.get()), base.string() + ".png");
     cr.reset();
     cairo_surface_flush(png.get());
-    check_status(cairo_surface_write_to_png_stream(png.get(), append_to_string, &png_bytes), base.string() + ".png");
+    check_status(cairo_surface_write_to_png_stream(png.get(), append_to_string, &png_bytes),
+                 base.string() + ".png");
   }
   write_file_atomic(with_suffix(base, ".pdf"), pdf_bytes);
   write_file_atomic(with_suffix(base, ".png"), png_bytes);
@@ -402,9 +425,11 @@ void write_panel_grid(const fs::path& base, const std::vector<Panel>& panels, in
                     [&](cairo_t* cr) { draw_grid(cr, layout, panels, images, caption_line, colorbar); });
 }
 
-void write_flow_diagram(const fs::path& base, const std::vector<FlowStage>& stages, const std::string& caption_line) {
+void write_flow_diagram(const fs::path& base, const std::vector<FlowStage>& stages,
+                        const std::string& caption_line) {
   if (stages.empty()) throw InvalidInputError(base.string() + ": diagram has no stages");
-  constexpr double kMargin = 24, kBoxWidth = 168, kGap = 34, kTitleFont = 15, kLineFont = 10.5, kNoteFont = 11;
+  constexpr double kMargin = 24, kBoxWidth = 168, kGap = 34, kTitleFont = 15, kLineFont = 10.5,
+                   kNoteFont = 11;
   constexpr double kLine = 15, kTop = 20;
   std::size_t max_lines = 0, max_notes = 0;
   for (const auto& stage : stages) {
@@ -433,12 +458,13 @@ void write_flow_diagram(const fs::path& base, const std::vector<FlowStage>& stag
       centred_text(cr, stages[i].title, x + kBoxWidth / 2, kTop + 22, kTitleFont, kBoxWidth - 10);
       cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
       for (std::size_t l = 0; l < stages[i].lines.size(); ++l)
-        centred_text(cr, stages[i].lines[l], x + kBoxWidth / 2, kTop + 40 + kLine * static_cast<double>(l), kLineFont,
-                     kBoxWidth - 10);
+        centred_text(cr, stages[i].lines[l], x + kBoxWidth / 2, kTop + 40 + kLine * static_cast<double>(l),
+                     kLineFont, kBoxWidth - 10);
       cairo_set_source_rgb(cr, 0.55, 0.1, 0.1);
       for (std::size_t n = 0; n < stages[i].notes.size(); ++n)
-        centred_text(cr, stages[i].notes[n], x + kBoxWidth / 2, kTop + box_height + 18 + kLine * static_cast<double>(n),
-                     kNoteFont, kBoxWidth + kGap - 6);
+        centred_text(cr, stages[i].notes[n], x + kBoxWidth / 2,
+                     kTop + box_height + 18 + kLine * static_cast<double>(n), kNoteFont,
+                     kBoxWidth + kGap - 6);
       if (i + 1 < stages.size()) {  // arrow to the next stage
         const double y = kTop + box_height / 2, x0 = x + kBoxWidth + 3, x1 = x + kBoxWidth + kGap - 3;
         cairo_set_source_rgb(cr, 0.15, 0.2, 0.35);
@@ -464,19 +490,21 @@ namespace {
 // gnuplot data blocks and commands of one line plot; data block names carry `prefix` so several
 // plots can share one script (multiplot). Appends the plotted numbers to `csv` (with `panel` first
 // when not empty).
-void line_plot_script(const fs::path& base, const PlotSpec& spec, const std::string& prefix, const std::string& panel,
-                      std::string& data, std::string& body, std::string& csv) {
-  if (spec.series.empty()) throw InvalidInputError(base.string() + ": plot '" + spec.title + "' has no series");
+void line_plot_script(const fs::path& base, const PlotSpec& spec, const std::string& prefix,
+                      const std::string& panel, std::string& data, std::string& body, std::string& csv) {
+  if (spec.series.empty())
+    throw InvalidInputError(base.string() + ": plot '" + spec.title + "' has no series");
   std::string plot;
   int index = 0;
   for (const auto& series : spec.series) {
     if (series.x.size() != series.y.size())
-      throw InvalidInputError(base.string() + ": series '" + series.name + "' has " + std::to_string(series.x.size()) +
-                              " x and " + std::to_string(series.y.size()) + " y values");
+      throw InvalidInputError(base.string() + ": series '" + series.name + "' has " +
+                              std::to_string(series.x.size()) + " x and " + std::to_string(series.y.size()) +
+                              " y values");
     std::string block;
     for (std::size_t i = 0; i < series.x.size(); ++i) {
-      csv += (panel.empty() ? "" : csv_field(panel) + ",") + csv_field(series.name) + "," + number(series.x[i]) + "," +
-             number(series.y[i]) + "\n";
+      csv += (panel.empty() ? "" : csv_field(panel) + ",") + csv_field(series.name) + "," +
+             number(series.x[i]) + "," + number(series.y[i]) + "\n";
       const bool plottable = std::isfinite(series.x[i]) && std::isfinite(series.y[i]) &&
                              (!spec.log_x || series.x[i] > 0) && (!spec.log_y || series.y[i] > 0);
       if (plottable) block += number(series.x[i]) + " " + number(series.y[i]) + "\n";
@@ -491,9 +519,10 @@ void line_plot_script(const fs::path& base, const PlotSpec& spec, const std::str
             std::to_string(index + 1) + " title " + gnuplot_quote(series.name);
     ++index;
   }
-  if (plot.empty()) throw InvalidInputError(base.string() + ": no series of '" + spec.title + "' has plottable points");
-  body += "set title " + gnuplot_quote(spec.title) + "\nset xlabel " + gnuplot_quote(spec.x_label) + "\nset ylabel " +
-          gnuplot_quote(spec.y_label) + "\nset key below\n";
+  if (plot.empty())
+    throw InvalidInputError(base.string() + ": no series of '" + spec.title + "' has plottable points");
+  body += "set title " + gnuplot_quote(spec.title) + "\nset xlabel " + gnuplot_quote(spec.x_label) +
+          "\nset ylabel " + gnuplot_quote(spec.y_label) + "\nset key below\n";
   body += spec.log_x ? "set logscale x\n" : "unset logscale x\n";
   body += spec.log_y ? "set logscale y\n" : "unset logscale y\n";
   body += "set yrange [" + (std::isnan(spec.y_min) ? std::string("*") : number(spec.y_min)) + ":" +
@@ -511,7 +540,8 @@ void write_line_plot(const fs::path& base, const PlotSpec& spec) {
   write_file_atomic(with_suffix(base, ".csv"), csv);
 }
 
-void write_line_plot_grid(const fs::path& base, const std::vector<PlotSpec>& panels, int columns, int width, int height) {
+void write_line_plot_grid(const fs::path& base, const std::vector<PlotSpec>& panels, int columns, int width,
+                          int height) {
   if (panels.empty()) throw InvalidInputError(base.string() + ": plot grid has no panels");
   if (columns < 1) throw InvalidInputError(base.string() + ": columns must be at least 1");
   if (width < 64 || height < 64) throw InvalidInputError(base.string() + ": plot size too small");
@@ -532,24 +562,25 @@ void write_bar_plot(const fs::path& base, const BarPlotSpec& spec) {
   for (std::size_t p = 0; p < spec.panels.size(); ++p) {
     const BarPanel& panel = spec.panels[p];
     if (panel.categories.empty() || panel.series.empty())
-      throw InvalidInputError(base.string() + ": bar panel '" + panel.title + "' has no categories or series");
+      throw InvalidInputError(base.string() + ": bar panel '" + panel.title +
+                              "' has no categories or series");
     if (panel.values.size() != panel.series.size())
       throw InvalidInputError(base.string() + ": bar panel '" + panel.title + "' has " +
                               std::to_string(panel.values.size()) + " value rows for " +
                               std::to_string(panel.series.size()) + " series");
     for (std::size_t s = 0; s < panel.series.size(); ++s)
       if (panel.values[s].size() != panel.categories.size())
-        throw InvalidInputError(base.string() + ": bar panel '" + panel.title + "' series '" + panel.series[s] +
-                                "' has " + std::to_string(panel.values[s].size()) + " values for " +
-                                std::to_string(panel.categories.size()) + " categories");
+        throw InvalidInputError(base.string() + ": bar panel '" + panel.title + "' series '" +
+                                panel.series[s] + "' has " + std::to_string(panel.values[s].size()) +
+                                " values for " + std::to_string(panel.categories.size()) + " categories");
     data += "$p" + std::to_string(p) + " << EOD\n";
     for (std::size_t c = 0; c < panel.categories.size(); ++c) {
       data += data_word(panel.categories[c]);
       for (std::size_t s = 0; s < panel.series.size(); ++s) {
         const double value = panel.values[s][c];
         data += " " + number(value);
-        csv += csv_field(panel.title) + "," + csv_field(panel.categories[c]) + "," + csv_field(panel.series[s]) + "," +
-               number(value) + "\n";
+        csv += csv_field(panel.title) + "," + csv_field(panel.categories[c]) + "," +
+               csv_field(panel.series[s]) + "," + number(value) + "\n";
         if (std::isfinite(value)) {
           lowest = std::min(lowest, value);
           highest = std::max(highest, value);
@@ -561,27 +592,32 @@ void write_bar_plot(const fs::path& base, const BarPlotSpec& spec) {
   }
   if (!std::isfinite(highest)) throw InvalidInputError(base.string() + ": bar plot has no finite values");
   const double y_min = std::isnan(spec.y_min) ? lowest : spec.y_min;
-  const double y_max = std::isnan(spec.y_max) ? highest + 0.05 * std::max(highest - y_min, 1e-12) : spec.y_max;
+  const double y_max =
+      std::isnan(spec.y_max) ? highest + 0.05 * std::max(highest - y_min, 1e-12) : spec.y_max;
   if (!(y_max > y_min)) throw InvalidInputError(base.string() + ": bar plot y range is empty");
 
   const int panels = static_cast<int>(spec.panels.size());
   const int width = spec.width > 0 ? spec.width : 420 * panels;
-  std::string body = "set datafile missing NaN\nset style data histograms\nset style histogram clustered gap 1\n"
-                     "set style fill solid 0.9 border rgb '#333333'\nset boxwidth 0.95\nset grid noxtics ytics\n"
-                     "set xtics nomirror scale 0\nset yrange [" + number(y_min) + ":" + number(y_max) + "]\n";
+  std::string body =
+      "set datafile missing NaN\nset style data histograms\nset style histogram clustered gap 1\n"
+      "set style fill solid 0.9 border rgb '#333333'\nset boxwidth 0.95\nset grid noxtics ytics\n"
+      "set xtics nomirror scale 0\nset yrange [" +
+      number(y_min) + ":" + number(y_max) + "]\n";
   body += "set multiplot layout 1," + std::to_string(panels) + " title " + gnuplot_quote(spec.title) + "\n";
   for (int p = 0; p < panels; ++p) {
     const BarPanel& panel = spec.panels[static_cast<std::size_t>(p)];
     std::size_t longest = 0;
     for (const auto& c : panel.categories) longest = std::max(longest, c.size());
-    body += (longest * panel.categories.size() > 40) ? "set xtics rotate by 35 right\n" : "set xtics norotate\n";
+    body +=
+        (longest * panel.categories.size() > 40) ? "set xtics rotate by 35 right\n" : "set xtics norotate\n";
     body += "set title " + gnuplot_quote(panel.title) + "\n";
     body += "set ylabel " + gnuplot_quote(p == 0 ? spec.y_label : std::string()) + "\n";
     body += p == 0 ? "set key top left opaque box\n" : "unset key\n";
     const std::string block = "$p" + std::to_string(p);
     for (std::size_t s = 0; s < panel.series.size(); ++s) {
       body += std::string(s == 0 ? "plot " : ", ") + block + " using " + std::to_string(s + 2) +
-              (s == 0 ? ":xtic(1)" : "") + " lt " + std::to_string(s + 1) + " title " + gnuplot_quote(panel.series[s]);
+              (s == 0 ? ":xtic(1)" : "") + " lt " + std::to_string(s + 1) + " title " +
+              gnuplot_quote(panel.series[s]);
     }
     body += "\n";
   }

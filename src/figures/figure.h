@@ -84,8 +84,9 @@ struct BarPanel {
 struct BarPlotSpec {
   std::string title, y_label;
   std::vector<BarPanel> panels;  // drawn side by side, sharing the y range and the legend
-  double y_min = NAN, y_max = NAN;  // NAN = from 0 (or the data minimum if negative) to 5% above the data maximum
-  int width = 0, height = 440;      // PNG pixels; width 0 = 420 per panel
+  double y_min = NAN,
+         y_max = NAN;           // NAN = from 0 (or the data minimum if negative) to 5% above the data maximum
+  int width = 0, height = 440;  // PNG pixels; width 0 = 420 per panel
 };
 
 // Grouped bars (fig:native-fair: methods × {native, fair}, one panel per dataset). Writes

@@ -45,14 +45,31 @@ struct Colormap {
 const std::vector<Colormap>& colormaps() {
   static const std::vector<Colormap> maps = {
       {"viridis",
-       {{0x44, 0x01, 0x54}, {0x48, 0x24, 0x75}, {0x41, 0x44, 0x87}, {0x35, 0x5f, 0x8d}, {0x2a, 0x78, 0x8e},
-        {0x21, 0x91, 0x8c}, {0x22, 0xa8, 0x84}, {0x44, 0xbf, 0x70}, {0x7a, 0xd1, 0x51}, {0xbd, 0xdf, 0x26},
+       {{0x44, 0x01, 0x54},
+        {0x48, 0x24, 0x75},
+        {0x41, 0x44, 0x87},
+        {0x35, 0x5f, 0x8d},
+        {0x2a, 0x78, 0x8e},
+        {0x21, 0x91, 0x8c},
+        {0x22, 0xa8, 0x84},
+        {0x44, 0xbf, 0x70},
+        {0x7a, 0xd1, 0x51},
+        {0xbd, 0xdf, 0x26},
         {0xfd, 0xe7, 0x25}}},
       {"plasma",
-       {{0x0d, 0x08, 0x87}, {0x41, 0x04, 0x9d}, {0x6a, 0x00, 0xa8}, {0x8f, 0x0d, 0xa4}, {0xb1, 0x2a, 0x90},
-        {0xcc, 0x47, 0x78}, {0xe1, 0x64, 0x62}, {0xf2, 0x84, 0x4b}, {0xfc, 0xa6, 0x36}, {0xfc, 0xce, 0x25},
+       {{0x0d, 0x08, 0x87},
+        {0x41, 0x04, 0x9d},
+        {0x6a, 0x00, 0xa8},
+        {0x8f, 0x0d, 0xa4},
+        {0xb1, 0x2a, 0x90},
+        {0xcc, 0x47, 0x78},
+        {0xe1, 0x64, 0x62},
+        {0xf2, 0x84, 0x4b},
+        {0xfc, 0xa6, 0x36},
+        {0xfc, 0xce, 0x25},
         {0xf0, 0xf9, 0x21}}},
-      {"coolwarm", {{0x3b, 0x4c, 0xc0}, {0x8d, 0xb0, 0xfe}, {0xdd, 0xdd, 0xdd}, {0xf4, 0x9a, 0x7b}, {0xb4, 0x04, 0x26}}},
+      {"coolwarm",
+       {{0x3b, 0x4c, 0xc0}, {0x8d, 0xb0, 0xfe}, {0xdd, 0xdd, 0xdd}, {0xf4, 0x9a, 0x7b}, {0xb4, 0x04, 0x26}}},
       {"gray", {{0x20, 0x20, 0x20}, {0xf0, 0xf0, 0xf0}}},
   };
   return maps;
@@ -128,7 +145,8 @@ int start_xvfb() {
   if (xvfb.empty())
     throw ExternalToolError("figure rendering needs Xvfb (apt-get install xvfb) or a DISPLAY");
   int pipe_fds[2];
-  if (::pipe(pipe_fds) != 0) throw ExternalToolError(std::string("Xvfb: pipe failed: ") + std::strerror(errno));
+  if (::pipe(pipe_fds) != 0)
+    throw ExternalToolError(std::string("Xvfb: pipe failed: ") + std::strerror(errno));
   char log_path[] = "/tmp/pr_xvfb_XXXXXX";
   const int log_fd = ::mkstemp(log_path);
   const bool on_main_thread = ::getpid() == static_cast<pid_t>(::syscall(SYS_gettid));
@@ -149,8 +167,8 @@ int start_xvfb() {
     ::dup2(log_fd >= 0 ? log_fd : devnull, 2);
     ::setsid();  // own process group: a terminal's Ctrl-C reaches us, and we stop it at exit
     const std::string fd_arg = std::to_string(pipe_fds[1]);
-    ::execl(xvfb.c_str(), "Xvfb", "-displayfd", fd_arg.c_str(), "-screen", "0", "1280x1024x24", "-nolisten", "tcp",
-            static_cast<char*>(nullptr));
+    ::execl(xvfb.c_str(), "Xvfb", "-displayfd", fd_arg.c_str(), "-screen", "0", "1280x1024x24", "-nolisten",
+            "tcp", static_cast<char*>(nullptr));
     ::_exit(127);
   }
   ::close(pipe_fds[1]);
@@ -158,7 +176,8 @@ int start_xvfb() {
   std::string reply;
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
   while (reply.find('\n') == std::string::npos) {
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    const auto left =
+        std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
     if (left.count() <= 0) break;
     pollfd pfd{pipe_fds[0], POLLIN, 0};
     const int ready = ::poll(&pfd, 1, static_cast<int>(left.count()));
@@ -177,7 +196,8 @@ int start_xvfb() {
     ::kill(pid, SIGTERM);
     int status = 0;
     ::waitpid(pid, &status, 0);
-    throw ExternalToolError("Xvfb (" + xvfb.string() + ") did not start: " + (log.empty() ? "no output" : log));
+    throw ExternalToolError("Xvfb (" + xvfb.string() +
+                            ") did not start: " + (log.empty() ? "no output" : log));
   }
   g_xvfb_pid = pid;
   return std::stoi(reply);
@@ -206,7 +226,9 @@ std::vector<std::string> colormap_names() {
   return names;
 }
 
-Eigen::Vector3d colormap_color(const std::string& colormap, double t) { return sample(find_colormap(colormap), t); }
+Eigen::Vector3d colormap_color(const std::string& colormap, double t) {
+  return sample(find_colormap(colormap), t);
+}
 
 void resolve_value_range(const Vec& values, const RenderOptions& options, double& vmin, double& vmax) {
   if (values.size() == 0) throw InvalidInputError("render: empty field");
@@ -280,14 +302,16 @@ Image render_scalar_field(const TriMesh& mesh, const Vec& values, const RenderOp
   const Eigen::Vector3d lookat = u_mid * right + v_mid * up + w_mid * front;
   const double aspect = static_cast<double>(options.width) / options.height;
   const double half_u = 0.5 * (u.maxCoeff() - u.minCoeff()), half_v = 0.5 * (v.maxCoeff() - v.minCoeff());
-  const double fill_side = options.width >= options.height ? 1.0 : aspect;  // fill applies to the shorter side
+  const double fill_side =
+      options.width >= options.height ? 1.0 : aspect;  // fill applies to the shorter side
   double half_height = std::max(half_u / aspect, half_v) / (options.fill * fill_side);
   if (!(half_height > 0)) half_height = 1.0;  // a degenerate (point-like) projection
 
   std::lock_guard<std::mutex> lock(g_render_mutex);
   ensure_display();
   const auto verbosity = open3d::utility::GetVerbosityLevel();
-  if (!std::getenv("PR_OPEN3D_VERBOSE")) open3d::utility::SetVerbosityLevel(open3d::utility::VerbosityLevel::Error);
+  if (!std::getenv("PR_OPEN3D_VERBOSE"))
+    open3d::utility::SetVerbosityLevel(open3d::utility::VerbosityLevel::Error);
   struct RestoreVerbosity {
     open3d::utility::VerbosityLevel level;
     ~RestoreVerbosity() { open3d::utility::SetVerbosityLevel(level); }
@@ -300,13 +324,14 @@ Image render_scalar_field(const TriMesh& mesh, const Vec& values, const RenderOp
   for (int attempt = 0; attempt < 8 && !window; ++attempt) {
     if (attempt > 0) std::this_thread::sleep_for(std::chrono::milliseconds(25 << std::min(attempt, 5)));
     auto candidate = std::make_unique<vis::Visualizer>();
-    if (candidate->CreateVisualizerWindow("paper_repro", options.width, options.height, 0, 0, /*visible=*/false))
+    if (candidate->CreateVisualizerWindow("paper_repro", options.width, options.height, 0, 0,
+                                          /*visible=*/false))
       window = std::move(candidate);
   }
   if (!window)
     throw ExternalToolError(std::string("render: Open3D could not create an OpenGL window on DISPLAY=") +
-                             (std::getenv("DISPLAY") ? std::getenv("DISPLAY") : "") +
-                             " (needs GLX; under Xvfb Mesa's llvmpipe provides it)");
+                            (std::getenv("DISPLAY") ? std::getenv("DISPLAY") : "") +
+                            " (needs GLX; under Xvfb Mesa's llvmpipe provides it)");
   vis::Visualizer& visualizer = *window;
   struct DestroyWindow {
     vis::Visualizer& v;
@@ -331,7 +356,8 @@ Image render_scalar_field(const TriMesh& mesh, const Vec& values, const RenderOp
   }
 
   vis::ViewControl& view = visualizer.GetViewControl();
-  view.ChangeFieldOfView(-180.0);  // clamps to the minimum field of view, where Open3D switches to orthographic
+  view.ChangeFieldOfView(
+      -180.0);  // clamps to the minimum field of view, where Open3D switches to orthographic
   view.SetFront(front);
   view.SetUp(up);
   view.SetLookat(lookat);

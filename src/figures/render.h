@@ -33,7 +33,7 @@ struct RenderOptions {
   int width = 480, height = 480;
   // Direction from the mesh towards the camera: {0,0,1} looks at the mesh from +z down the -z axis.
   Eigen::Vector3d view_direction{0, 0, 1};
-  Eigen::Vector3d up{0, 1, 0};  // screen-up; made orthogonal to view_direction
+  Eigen::Vector3d up{0, 1, 0};       // screen-up; made orthogonal to view_direction
   std::string colormap = "viridis";  // see colormap_names()
   // Colour range; NAN = robust data range (1st and 99th percentile of the values).
   double vmin = NAN, vmax = NAN;

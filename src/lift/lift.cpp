@@ -13,11 +13,14 @@ namespace pr {
 namespace {
 
 void check_options(const LiftOptions& options) {
-  if (options.views < 1) throw InvalidInputError("lift: views must be at least 1, got " + std::to_string(options.views));
+  if (options.views < 1)
+    throw InvalidInputError("lift: views must be at least 1, got " + std::to_string(options.views));
   if (options.resolution < 8 || options.resolution > 4096)
     throw InvalidInputError("lift: resolution must be in 8..4096, got " + std::to_string(options.resolution));
-  if (!(options.margin >= 1)) throw InvalidInputError("lift: margin must be >= 1 so the whole mesh is framed");
-  if (!(std::abs(options.elevation_degrees) < 90)) throw InvalidInputError("lift: elevation must be in (-90, 90) degrees");
+  if (!(options.margin >= 1))
+    throw InvalidInputError("lift: margin must be >= 1 so the whole mesh is framed");
+  if (!(std::abs(options.elevation_degrees) < 90))
+    throw InvalidInputError("lift: elevation must be in (-90, 90) degrees");
 }
 
 }  // namespace
@@ -31,7 +34,8 @@ std::vector<LiftCamera> lift_cameras(const TriMesh& mesh, const LiftOptions& opt
   if (mesh.num_vertices() == 0 || mesh.num_faces() == 0) throw InvalidInputError("lift: empty mesh");
   const Eigen::Vector3d centre = area_weighted_centroid(mesh).transpose();
   double radius = 0;
-  for (int v = 0; v < mesh.num_vertices(); ++v) radius = std::max(radius, (mesh.V.row(v).transpose() - centre).norm());
+  for (int v = 0; v < mesh.num_vertices(); ++v)
+    radius = std::max(radius, (mesh.V.row(v).transpose() - centre).norm());
   if (!(radius > 0)) throw InvalidInputError("lift: mesh has zero extent");
   const double pi = std::numbers::pi;
   const double elevation = options.elevation_degrees * pi / 180;
@@ -94,7 +98,8 @@ ViewRaster rasterize(const TriMesh& mesh, const LiftCamera& camera) {
         const double wc = 1 - wa - wb;
         if (wa < 0 || wb < 0 || wc < 0) continue;
         const double z = wa * screen(a, 2) + wb * screen(b, 2) + wc * screen(c, 2);
-        const auto p = static_cast<std::size_t>(y) * static_cast<std::size_t>(n) + static_cast<std::size_t>(x);
+        const auto p =
+            static_cast<std::size_t>(y) * static_cast<std::size_t>(n) + static_cast<std::size_t>(x);
         if (!(z > raster.depth[p])) continue;  // strict: a tie keeps the lower face index
         raster.depth[p] = z;
         raster.face[p] = f;
@@ -107,7 +112,8 @@ ViewRaster rasterize(const TriMesh& mesh, const LiftCamera& camera) {
 Eigen::MatrixX3d vertex_normals(const TriMesh& mesh) {
   Eigen::MatrixX3d normals = Eigen::MatrixX3d::Zero(mesh.num_vertices(), 3);
   for (int f = 0; f < mesh.num_faces(); ++f) {
-    const Eigen::RowVector3d a = mesh.V.row(mesh.F(f, 0)), b = mesh.V.row(mesh.F(f, 1)), c = mesh.V.row(mesh.F(f, 2));
+    const Eigen::RowVector3d a = mesh.V.row(mesh.F(f, 0)), b = mesh.V.row(mesh.F(f, 1)),
+                             c = mesh.V.row(mesh.F(f, 2));
     const Eigen::RowVector3d weighted = (b - a).cross(c - a);  // length = 2·area: area weighting
     for (int k = 0; k < 3; ++k) normals.row(mesh.F(f, k)) += weighted;
   }
@@ -136,8 +142,9 @@ Mat render_normals(const TriMesh& mesh, const LiftCamera& camera, const ViewRast
 Mat lift_pixel_features(const TriMesh& mesh, const std::vector<ViewRaster>& rasters,
                         const std::vector<Mat>& pixel_features, LiftStats* stats) {
   if (rasters.size() != pixel_features.size() || rasters.empty())
-    throw InvalidInputError("lift: need one pixel-feature image per view, got " + std::to_string(pixel_features.size()) +
-                            " for " + std::to_string(rasters.size()) + " views");
+    throw InvalidInputError("lift: need one pixel-feature image per view, got " +
+                            std::to_string(pixel_features.size()) + " for " + std::to_string(rasters.size()) +
+                            " views");
   const Eigen::Index channels = pixel_features.front().cols();
   const int nv = mesh.num_vertices();
   Mat sum = Mat::Zero(nv, channels);
@@ -146,9 +153,10 @@ Mat lift_pixel_features(const TriMesh& mesh, const std::vector<ViewRaster>& rast
     const ViewRaster& raster = rasters[k];
     const Mat& features = pixel_features[k];
     if (features.rows() != static_cast<Eigen::Index>(raster.face.size()) || features.cols() != channels)
-      throw InvalidInputError("lift: view " + std::to_string(k) + " feature image is " + std::to_string(features.rows()) +
-                              "×" + std::to_string(features.cols()) + ", expected " + std::to_string(raster.face.size()) +
-                              "×" + std::to_string(channels));
+      throw InvalidInputError("lift: view " + std::to_string(k) + " feature image is " +
+                              std::to_string(features.rows()) + "×" + std::to_string(features.cols()) +
+                              ", expected " + std::to_string(raster.face.size()) + "×" +
+                              std::to_string(channels));
     for (std::size_t p = 0; p < raster.face.size(); ++p) {
       const int f = raster.face[p];
       if (f < 0) continue;

@@ -39,9 +39,9 @@ struct LiftOptions {
 };
 
 struct LiftCamera {
-  Eigen::Matrix3d rotation;      // rows: right, up, back (towards the camera); p_cam = rotation (p - centre)
+  Eigen::Matrix3d rotation;  // rows: right, up, back (towards the camera); p_cam = rotation (p - centre)
   Eigen::Vector3d centre;
-  double half_extent = 1;        // world units from the image centre to its border
+  double half_extent = 1;  // world units from the image centre to its border
   int resolution = 224;
 };
 
@@ -51,9 +51,9 @@ std::vector<LiftCamera> lift_cameras(const TriMesh& mesh, const LiftOptions& opt
 // One rendered view. Pixel p = row · resolution + column, row 0 at the top.
 struct ViewRaster {
   int resolution = 0;
-  std::vector<int> face;        // hit face per pixel, -1 = background
-  Mat barycentric;              // #pixels×3 weights of the face's corners F(f, 0..2) (0 on background)
-  std::vector<double> depth;    // camera z of the hit (larger = nearer), -inf on background
+  std::vector<int> face;      // hit face per pixel, -1 = background
+  Mat barycentric;            // #pixels×3 weights of the face's corners F(f, 0..2) (0 on background)
+  std::vector<double> depth;  // camera z of the hit (larger = nearer), -inf on background
   int covered_pixels() const;
 };
 ViewRaster rasterize(const TriMesh& mesh, const LiftCamera& camera);
@@ -65,9 +65,9 @@ Eigen::MatrixX3d vertex_normals(const TriMesh& mesh);
 Mat render_normals(const TriMesh& mesh, const LiftCamera& camera, const ViewRaster& raster);
 
 struct LiftStats {
-  int seen_vertices = 0;        // received a pixel splat
-  int neighbour_filled = 0;     // filled by the mean of already-filled neighbours
-  int mean_filled = 0;          // no filled vertex reachable: the mean over seen vertices
+  int seen_vertices = 0;     // received a pixel splat
+  int neighbour_filled = 0;  // filled by the mean of already-filled neighbours
+  int mean_filled = 0;       // no filled vertex reachable: the mean over seen vertices
 };
 
 // Lifting: each covered pixel's feature row is splatted to its face's three vertices with the

@@ -25,7 +25,8 @@ constexpr std::size_t kMagicLength = 6;
 }
 
 // The value text of `'key': <value>` in a .npy header dict, up to the next top-level comma.
-std::string header_value(const std::filesystem::path& path, const std::string& header, const std::string& key) {
+std::string header_value(const std::filesystem::path& path, const std::string& header,
+                         const std::string& key) {
   const std::string quoted = "'" + key + "'";
   const auto at = header.find(quoted);
   if (at == std::string::npos) fail(path, "npy header has no '" + key + "' entry");
@@ -58,11 +59,13 @@ Mat read_npy_matrix(const std::filesystem::path& path, Eigen::Index expected_row
   const auto major = static_cast<unsigned char>(bytes[6]);
   std::size_t header_length = 0, header_start = 0;
   if (major == 1) {
-    header_length = static_cast<unsigned char>(bytes[8]) | (static_cast<std::size_t>(static_cast<unsigned char>(bytes[9])) << 8);
+    header_length = static_cast<unsigned char>(bytes[8]) |
+                    (static_cast<std::size_t>(static_cast<unsigned char>(bytes[9])) << 8);
     header_start = 10;
   } else if (major == 2 || major == 3) {
     if (bytes.size() < 12) fail(path, "truncated npy header");
-    for (int k = 0; k < 4; ++k) header_length |= static_cast<std::size_t>(static_cast<unsigned char>(bytes[8 + k])) << (8 * k);
+    for (int k = 0; k < 4; ++k)
+      header_length |= static_cast<std::size_t>(static_cast<unsigned char>(bytes[8 + k])) << (8 * k);
     header_start = 12;
   } else {
     fail(path, "unsupported npy format version " + std::to_string(major));
@@ -71,9 +74,12 @@ Mat read_npy_matrix(const std::filesystem::path& path, Eigen::Index expected_row
   const std::string header = bytes.substr(header_start, header_length);
   const std::string descr = header_value(path, header, "descr");
   std::size_t item = 0;
-  if (descr == "'<f4'") item = 4;
-  else if (descr == "'<f8'") item = 8;
-  else fail(path, "dtype " + descr + " is not little-endian float32 '<f4' or float64 '<f8'");
+  if (descr == "'<f4'")
+    item = 4;
+  else if (descr == "'<f8'")
+    item = 8;
+  else
+    fail(path, "dtype " + descr + " is not little-endian float32 '<f4' or float64 '<f8'");
   const std::string fortran = header_value(path, header, "fortran_order");
   if (fortran == "True") fail(path, "fortran_order True: save a C-order array (np.ascontiguousarray)");
   if (fortran != "False") fail(path, "npy header fortran_order is '" + fortran + "'");
@@ -91,13 +97,14 @@ Mat read_npy_matrix(const std::filesystem::path& path, Eigen::Index expected_row
   const std::size_t data_start = header_start + header_length;
   const std::size_t count = static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols);
   if (bytes.size() != data_start + count * item)
-    fail(path, "data has " + std::to_string(bytes.size() - data_start) + " bytes, shape " + shape_text + " needs " +
-                   std::to_string(count * item));
+    fail(path, "data has " + std::to_string(bytes.size() - data_start) + " bytes, shape " + shape_text +
+                   " needs " + std::to_string(count * item));
   Mat values(rows, cols);
   const char* data = bytes.data() + data_start;
   for (Eigen::Index r = 0; r < rows; ++r)
     for (Eigen::Index c = 0; c < cols; ++c) {
-      const std::size_t at = (static_cast<std::size_t>(r) * static_cast<std::size_t>(cols) + static_cast<std::size_t>(c)) * item;
+      const std::size_t at =
+          (static_cast<std::size_t>(r) * static_cast<std::size_t>(cols) + static_cast<std::size_t>(c)) * item;
       double value;
       if (item == 4) {
         float f;
@@ -114,8 +121,9 @@ Mat read_npy_matrix(const std::filesystem::path& path, Eigen::Index expected_row
 }
 
 void write_npy_matrix(const std::filesystem::path& path, const Mat& values, bool float32) {
-  std::string header = "{'descr': '" + std::string(float32 ? "<f4" : "<f8") + "', 'fortran_order': False, 'shape': (" +
-                       std::to_string(values.rows()) + ", " + std::to_string(values.cols()) + "), }";
+  std::string header = "{'descr': '" + std::string(float32 ? "<f4" : "<f8") +
+                       "', 'fortran_order': False, 'shape': (" + std::to_string(values.rows()) + ", " +
+                       std::to_string(values.cols()) + "), }";
   // NumPy pads the header with spaces and a final newline so the data starts 64-byte aligned.
   const std::size_t unpadded = 10 + header.size() + 1;
   header.append((64 - unpadded % 64) % 64, ' ');

@@ -7,26 +7,28 @@
 
 #include "core/errors.h"
 #include "matching/functional_map.h"
-#include "retrieval/nearest.h"
 #include "mesh/geometry.h"
+#include "retrieval/nearest.h"
 
 namespace pr {
 namespace {
 
 void check_map(const std::vector<int>& map, std::size_t num_targets, int num_sources, const char* what) {
   if (map.size() != num_targets)
-    throw InvalidInputError(std::string("geodesic_error: ") + what + " map has " + std::to_string(map.size()) +
-                            " entries, expected one per target vertex (" + std::to_string(num_targets) + ")");
+    throw InvalidInputError(std::string("geodesic_error: ") + what + " map has " +
+                            std::to_string(map.size()) + " entries, expected one per target vertex (" +
+                            std::to_string(num_targets) + ")");
   for (std::size_t t = 0; t < map.size(); ++t)
     if (map[t] < 0 || map[t] >= num_sources)
-      throw InvalidInputError(std::string("geodesic_error: ") + what + " map entry " + std::to_string(t) + " = " +
-                              std::to_string(map[t]) + " is not a source vertex (source has " +
+      throw InvalidInputError(std::string("geodesic_error: ") + what + " map entry " + std::to_string(t) +
+                              " = " + std::to_string(map[t]) + " is not a source vertex (source has " +
                               std::to_string(num_sources) + ")");
 }
 
 }  // namespace
 
-GeodesicErrorEvaluator::GeodesicErrorEvaluator(const TriMesh& source_mesh, const std::vector<int>& ground_truth,
+GeodesicErrorEvaluator::GeodesicErrorEvaluator(const TriMesh& source_mesh,
+                                               const std::vector<int>& ground_truth,
                                                const GeodesicErrorOptions& options)
     : options_(options), num_source_vertices_(source_mesh.num_vertices()), ground_truth_(ground_truth) {
   if (options.max_samples < 0) throw InvalidInputError("geodesic_error: max_samples must be ≥ 0");
@@ -38,11 +40,13 @@ GeodesicErrorEvaluator::GeodesicErrorEvaluator(const TriMesh& source_mesh, const
     const int s = ground_truth[t];
     if (s == -1) continue;
     if (s < 0 || s >= num_source_vertices_)
-      throw InvalidInputError("geodesic_error: ground-truth map entry " + std::to_string(t) + " = " + std::to_string(s) +
-                              " is not a source vertex (source has " + std::to_string(num_source_vertices_) + ")");
+      throw InvalidInputError("geodesic_error: ground-truth map entry " + std::to_string(t) + " = " +
+                              std::to_string(s) + " is not a source vertex (source has " +
+                              std::to_string(num_source_vertices_) + ")");
     valid_targets.push_back(static_cast<int>(t));
   }
-  if (valid_targets.empty()) throw InvalidInputError("geodesic_error: no target vertex has a ground-truth image");
+  if (valid_targets.empty())
+    throw InvalidInputError("geodesic_error: no target vertex has a ground-truth image");
 
   const int num_valid = static_cast<int>(valid_targets.size());
   if (options.max_samples == 0 || options.max_samples >= num_valid) {
@@ -51,20 +55,23 @@ GeodesicErrorEvaluator::GeodesicErrorEvaluator(const TriMesh& source_mesh, const
     Rng rng(options.seed);
     const std::vector<int> order = random_permutation(num_valid, rng);
     for (int i = 0; i < options.max_samples; ++i)
-      evaluated_targets_.push_back(valid_targets[static_cast<std::size_t>(order[static_cast<std::size_t>(i)])]);
+      evaluated_targets_.push_back(
+          valid_targets[static_cast<std::size_t>(order[static_cast<std::size_t>(i)])]);
     std::sort(evaluated_targets_.begin(), evaluated_targets_.end());
   }
 
   // One heat-method solve per distinct ground-truth image, in ascending vertex order.
   std::map<int, int> column_of_source;
-  for (const int t : evaluated_targets_) column_of_source.emplace(ground_truth[static_cast<std::size_t>(t)], 0);
+  for (const int t : evaluated_targets_)
+    column_of_source.emplace(ground_truth[static_cast<std::size_t>(t)], 0);
   std::vector<int> sources;
   for (auto& [vertex, column] : column_of_source) {
     column = static_cast<int>(sources.size());
     sources.push_back(vertex);
   }
   distance_column_.reserve(evaluated_targets_.size());
-  for (const int t : evaluated_targets_) distance_column_.push_back(column_of_source.at(ground_truth[static_cast<std::size_t>(t)]));
+  for (const int t : evaluated_targets_)
+    distance_column_.push_back(column_of_source.at(ground_truth[static_cast<std::size_t>(t)]));
 
   HeatMethodSolver solver(source_mesh, options.mode);
   distances_ = solver.distances(sources);
@@ -98,7 +105,8 @@ GeodesicErrorResult GeodesicErrorEvaluator::evaluate(const std::vector<int>& pre
 }
 
 GeodesicErrorResult geodesic_error(const TriMesh& source_mesh, const std::vector<int>& predicted,
-                                   const std::vector<int>& ground_truth, const GeodesicErrorOptions& options) {
+                                   const std::vector<int>& ground_truth,
+                                   const GeodesicErrorOptions& options) {
   return GeodesicErrorEvaluator(source_mesh, ground_truth, options).evaluate(predicted);
 }
 

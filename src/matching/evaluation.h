@@ -27,10 +27,10 @@ struct GeodesicErrorOptions {
 };
 
 struct GeodesicErrorResult {
-  double mean_error = 0.0;   // mean d_source(pred, gt) / √area_source over the evaluated targets
-  double hit_rate = 0.0;     // fraction of evaluated targets with d ≤ hit_fraction × diameter
-  double diameter = 0.0;     // max heat-method distance from the sampled ground-truth vertices
-  double sqrt_area = 0.0;    // √(surface area of the source mesh)
+  double mean_error = 0.0;             // mean d_source(pred, gt) / √area_source over the evaluated targets
+  double hit_rate = 0.0;               // fraction of evaluated targets with d ≤ hit_fraction × diameter
+  double diameter = 0.0;               // max heat-method distance from the sampled ground-truth vertices
+  double sqrt_area = 0.0;              // √(surface area of the source mesh)
   std::vector<int> evaluated_targets;  // the sampled target vertices, ascending
   std::vector<double> errors;          // unnormalised d_source(pred, gt), parallel to evaluated_targets
 };
@@ -63,7 +63,8 @@ class GeodesicErrorEvaluator {
 
 // One-shot form of GeodesicErrorEvaluator(source_mesh, ground_truth, options).evaluate(predicted).
 GeodesicErrorResult geodesic_error(const TriMesh& source_mesh, const std::vector<int>& predicted,
-                                   const std::vector<int>& ground_truth, const GeodesicErrorOptions& options = {});
+                                   const std::vector<int>& ground_truth,
+                                   const GeodesicErrorOptions& options = {});
 
 // NN baseline: for each target vertex the nearest source vertex in descriptor space (Euclidean,
 // rows are vertices, same column count; ties: lowest index). Returns #V_target entries.

@@ -29,15 +29,18 @@ int clamp_basis(int requested, const Spectrum& spectrum, const char* name) {
 void check_shape(const Spectrum& spectrum, const Vec& mass, const Mat& descriptors, const char* name) {
   const Eigen::Index n = spectrum.vectors.rows();
   if (mass.size() != n || descriptors.rows() != n)
-    throw InvalidInputError(std::string(kWhere) + ": " + name + " spectrum, mass and descriptors disagree on #V (" +
-                            std::to_string(n) + ", " + std::to_string(mass.size()) + ", " +
-                            std::to_string(descriptors.rows()) + ")");
-  if (descriptors.cols() < 1) throw InvalidInputError(std::string(kWhere) + ": " + name + " descriptors have no column");
-  if (!descriptors.allFinite()) throw InvalidInputError(std::string(kWhere) + ": " + name + " descriptors are not finite");
+    throw InvalidInputError(std::string(kWhere) + ": " + name +
+                            " spectrum, mass and descriptors disagree on #V (" + std::to_string(n) + ", " +
+                            std::to_string(mass.size()) + ", " + std::to_string(descriptors.rows()) + ")");
+  if (descriptors.cols() < 1)
+    throw InvalidInputError(std::string(kWhere) + ": " + name + " descriptors have no column");
+  if (!descriptors.allFinite())
+    throw InvalidInputError(std::string(kWhere) + ": " + name + " descriptors are not finite");
 }
 
 // Columns 0, step, 2·step, ... and, optionally, each divided by its M-norm √(dᵀ M d) (pyFM preprocess).
-Mat prepare_descriptors(const Mat& descriptors, const Vec& mass, const FunctionalMapOptions& options, const char* name) {
+Mat prepare_descriptors(const Mat& descriptors, const Vec& mass, const FunctionalMapOptions& options,
+                        const char* name) {
   const int step = options.descriptor_subsample;
   const int kept = static_cast<int>((descriptors.cols() + step - 1) / step);
   Mat out(descriptors.rows(), kept);
@@ -85,8 +88,9 @@ class FreeColumnsFunction final : public ceres::FirstOrderFunction {
 
 }  // namespace
 
-FunctionalMapEnergy::FunctionalMapEnergy(const Spectrum& source, const Vec& source_mass, const Mat& source_descriptors,
-                                         const Spectrum& target, const Vec& target_mass, const Mat& target_descriptors,
+FunctionalMapEnergy::FunctionalMapEnergy(const Spectrum& source, const Vec& source_mass,
+                                         const Mat& source_descriptors, const Spectrum& target,
+                                         const Vec& target_mass, const Mat& target_descriptors,
                                          const FunctionalMapOptions& options)
     : options_(options) {
   if (options.w_orient > 0.0)
@@ -140,7 +144,8 @@ FunctionalMapEnergy::FunctionalMapEnergy(const Spectrum& source, const Vec& sour
   }
 
   const double area_s = source_mass.sum(), area_t = target_mass.sum();
-  if (!(area_s > 0.0) || !(area_t > 0.0)) throw InvalidInputError(std::string(kWhere) + ": mass must sum to a positive area");
+  if (!(area_s > 0.0) || !(area_t > 0.0))
+    throw InvalidInputError(std::string(kWhere) + ": mass must sum to a positive area");
   const double sign_product = source.vectors(0, 0) * target.vectors(0, 0);
   constant_coefficient_ = (sign_product < 0.0 ? -1.0 : 1.0) * std::sqrt(area_t / area_s);
 }
@@ -162,7 +167,8 @@ double FunctionalMapEnergy::evaluate(const Mat& C, Mat* gradient) const {
   if (options_.w_descriptor > 0.0) {
     const Mat residual = C * projected_source_ - projected_target_;
     energy += options_.w_descriptor * 0.5 * residual.squaredNorm();
-    if (gradient != nullptr) gradient->noalias() += options_.w_descriptor * residual * projected_source_.transpose();
+    if (gradient != nullptr)
+      gradient->noalias() += options_.w_descriptor * residual * projected_source_.transpose();
   }
   if (options_.w_laplacian > 0.0) {
     const Mat weighted = C.cwiseProduct(eigen_sqdiff_);
@@ -187,10 +193,11 @@ double FunctionalMapEnergy::evaluate(const Mat& C, Mat* gradient) const {
 Mat fit_functional_map(const Spectrum& source, const Vec& source_mass, const Mat& source_descriptors,
                        const Spectrum& target, const Vec& target_mass, const Mat& target_descriptors,
                        const FunctionalMapOptions& options, FunctionalMapFitSummary* summary) {
-  if (options.max_iterations < 0) throw InvalidInputError(std::string(kWhere) + ": max_iterations must be ≥ 0");
+  if (options.max_iterations < 0)
+    throw InvalidInputError(std::string(kWhere) + ": max_iterations must be ≥ 0");
   if (options.lbfgs_rank < 1) throw InvalidInputError(std::string(kWhere) + ": lbfgs_rank must be ≥ 1");
-  const FunctionalMapEnergy energy(source, source_mass, source_descriptors, target, target_mass, target_descriptors,
-                                   options);
+  const FunctionalMapEnergy energy(source, source_mass, source_descriptors, target, target_mass,
+                                   target_descriptors, options);
   const int kt = energy.k_target(), ks = energy.k_source();
   Mat C = options.init == FunctionalMapInit::identity ? Mat(Mat::Identity(kt, ks)) : Mat(Mat::Zero(kt, ks));
   C.col(0).setZero();
@@ -200,7 +207,8 @@ Mat fit_functional_map(const Spectrum& source, const Vec& source_mass, const Mat
     summary->initial_energy = summary->final_energy = energy.evaluate(C);
   }
   if (ks == 1 || options.max_iterations == 0) {
-    if (summary != nullptr) summary->message = ks == 1 ? "1-column map: nothing to optimise" : "max_iterations = 0";
+    if (summary != nullptr)
+      summary->message = ks == 1 ? "1-column map: nothing to optimise" : "max_iterations = 0";
     return C;
   }
 
@@ -220,13 +228,14 @@ Mat fit_functional_map(const Spectrum& source, const Vec& source_mass, const Mat
   const ceres::GradientProblem problem(new FreeColumnsFunction(energy, C.col(0)));  // takes ownership
   ceres::GradientProblemSolver::Summary ceres_summary;
   ceres::Solve(solver_options, problem, parameters.data(), &ceres_summary);
-  if (ceres_summary.termination_type == ceres::FAILURE || ceres_summary.termination_type == ceres::USER_FAILURE ||
-      !parameters.allFinite())
+  if (ceres_summary.termination_type == ceres::FAILURE ||
+      ceres_summary.termination_type == ceres::USER_FAILURE || !parameters.allFinite())
     throw NumericalError(std::string(kWhere) + ": Ceres LBFGS failed: " + ceres_summary.message);
   std::copy(parameters.data(), parameters.data() + parameters.size(), C.data() + kt);
   if (summary != nullptr) {
     summary->final_energy = energy.evaluate(C);
-    summary->iterations = static_cast<int>(ceres_summary.iterations.size()) - 1;  // entry 0 is the start point
+    summary->iterations =
+        static_cast<int>(ceres_summary.iterations.size()) - 1;  // entry 0 is the start point
     summary->converged = ceres_summary.termination_type == ceres::CONVERGENCE;
     summary->message = ceres_summary.message;
   }
@@ -237,8 +246,9 @@ std::vector<int> point_map_from_fmap(const Mat& C, const Spectrum& source, const
   const Eigen::Index kt = C.rows(), ks = C.cols();
   if (kt < 1 || ks < 1 || ks > source.vectors.cols() || kt > target.vectors.cols())
     throw InvalidInputError("point_map_from_fmap: C is " + std::to_string(kt) + "×" + std::to_string(ks) +
-                            " (k_target×k_source) but the bases have " + std::to_string(target.vectors.cols()) +
-                            " (target) and " + std::to_string(source.vectors.cols()) + " (source) vectors");
+                            " (k_target×k_source) but the bases have " +
+                            std::to_string(target.vectors.cols()) + " (target) and " +
+                            std::to_string(source.vectors.cols()) + " (source) vectors");
   // Rows of Φ_s Cᵀ are the source delta functions carried into the target basis (pyFM FM_to_p2p).
   const Mat embedded_source = source.vectors.leftCols(ks) * C.transpose();  // #V_s × k_t
   return exact_nearest_rows(target.vectors.leftCols(kt), embedded_source);
@@ -254,9 +264,10 @@ Mat fmap_from_point_map(const std::vector<int>& p2p, const Spectrum& source, con
     throw InvalidInputError("fmap_from_point_map: target mass has " + std::to_string(target_mass.size()) +
                             " entries, target has " + std::to_string(nt) + " vertices");
   if (k_source < 1 || k_target < 1 || k_source > source.vectors.cols() || k_target > target.vectors.cols())
-    throw InvalidInputError("fmap_from_point_map: k_source=" + std::to_string(k_source) + ", k_target=" +
-                            std::to_string(k_target) + " outside the bases (" + std::to_string(source.vectors.cols()) +
-                            ", " + std::to_string(target.vectors.cols()) + ")");
+    throw InvalidInputError("fmap_from_point_map: k_source=" + std::to_string(k_source) +
+                            ", k_target=" + std::to_string(k_target) + " outside the bases (" +
+                            std::to_string(source.vectors.cols()) + ", " +
+                            std::to_string(target.vectors.cols()) + ")");
   Mat pulled(nt, k_source);  // Π Φ_s: row t is source row p2p[t]
   for (Eigen::Index t = 0; t < nt; ++t) {
     const int s = p2p[static_cast<std::size_t>(t)];
@@ -265,7 +276,8 @@ Mat fmap_from_point_map(const std::vector<int>& p2p, const Spectrum& source, con
                               " is not a source vertex (source has " + std::to_string(ns) + ")");
     pulled.row(t) = source.vectors.row(s).head(k_source);
   }
-  return target.vectors.leftCols(k_target).transpose() * (pulled.array().colwise() * target_mass.array()).matrix();
+  return target.vectors.leftCols(k_target).transpose() *
+         (pulled.array().colwise() * target_mass.array()).matrix();
 }
 
 }  // namespace pr

@@ -27,20 +27,21 @@ enum class FunctionalMapInit {
 };
 
 struct FunctionalMapOptions {
-  int k_source = 35;              // basis size on the source; clamped to the computed eigenpairs
-  int k_target = 35;              // basis size on the target; clamped likewise
-  double w_descriptor = 1.0;      // ½‖C A − B‖² (pyFM fit default 0.1, its notebook uses 1)
-  double w_laplacian = 1e-3;      // ½ Σ_ij C_ij² (λ_s,j − λ_t,i)² / Σ_ij (λ_s,j − λ_t,i)² (pyFM's normalisation)
-  double w_dcomm = 1.0;           // ½ Σ_d ‖C D_s,d − D_t,d C‖², D = Φᵀ M diag(d) Φ per descriptor column
-  double w_orient = 0.0;          // orientation term: NOT implemented; any value > 0 throws InvalidInputError
-  int descriptor_subsample = 1;   // keep descriptor columns 0, s, 2s, ... (pyFM subsample_step)
-  bool normalize_descriptors = true;  // divide each kept column by √(dᵀ M d) on its own shape (pyFM preprocess)
+  int k_source = 35;          // basis size on the source; clamped to the computed eigenpairs
+  int k_target = 35;          // basis size on the target; clamped likewise
+  double w_descriptor = 1.0;  // ½‖C A − B‖² (pyFM fit default 0.1, its notebook uses 1)
+  double w_laplacian = 1e-3;  // ½ Σ_ij C_ij² (λ_s,j − λ_t,i)² / Σ_ij (λ_s,j − λ_t,i)² (pyFM's normalisation)
+  double w_dcomm = 1.0;   // ½ Σ_d ‖C D_s,d − D_t,d C‖², D = Φᵀ M diag(d) Φ per descriptor column
+  double w_orient = 0.0;  // orientation term: NOT implemented; any value > 0 throws InvalidInputError
+  int descriptor_subsample = 1;  // keep descriptor columns 0, s, 2s, ... (pyFM subsample_step)
+  bool normalize_descriptors =
+      true;  // divide each kept column by √(dᵀ M d) on its own shape (pyFM preprocess)
   FunctionalMapInit init = FunctionalMapInit::zeros;
   // Ceres LBFGS stopping rules, set to the scipy fmin_l_bfgs_b defaults pyFM runs with.
-  int max_iterations = 15000;         // maxiter
+  int max_iterations = 15000;                         // maxiter
   double function_tolerance = 2.220446049250313e-09;  // factr·eps = 1e7·2.2e-16 (relative decrease)
-  double gradient_tolerance = 1e-5;   // pgtol (max-norm of the gradient)
-  int lbfgs_rank = 10;                // m
+  double gradient_tolerance = 1e-5;                   // pgtol (max-norm of the gradient)
+  int lbfgs_rank = 10;                                // m
 };
 
 // The energy of fit_functional_map in closed form, exposed so that callers can report it and tests
@@ -66,10 +67,10 @@ class FunctionalMapEnergy {
   FunctionalMapOptions options_;
   int k_source_ = 0, k_target_ = 0;
   double constant_coefficient_ = 1.0;
-  Mat projected_source_;  // A = Φ_sᵀ M_s D_s   (k_s × p)
-  Mat projected_target_;  // B = Φ_tᵀ M_t D_t   (k_t × p)
-  Mat eigen_sqdiff_;      // (λ_s,j − λ_t,i)² / Σ, k_t × k_s
-  std::vector<Mat> source_ops_, target_ops_;  // D_s,d (k_s×k_s), D_t,d (k_t×k_t); empty if w_dcomm = 0
+  Mat projected_source_;                         // A = Φ_sᵀ M_s D_s   (k_s × p)
+  Mat projected_target_;                         // B = Φ_tᵀ M_t D_t   (k_t × p)
+  Mat eigen_sqdiff_;                             // (λ_s,j − λ_t,i)² / Σ, k_t × k_s
+  std::vector<Mat> source_ops_, target_ops_;     // D_s,d (k_s×k_s), D_t,d (k_t×k_t); empty if w_dcomm = 0
   Mat source_ops_squared_, target_ops_squared_;  // Σ_d D_s,d², Σ_d D_t,d²
 };
 

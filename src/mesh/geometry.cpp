@@ -120,7 +120,8 @@ std::string mesh_hash(const TriMesh& mesh) {
     for (int c = 0; c < 3; ++c) {
       const auto index = static_cast<std::uint32_t>(mesh.F(f, c));
       const std::uint8_t le[4] = {static_cast<std::uint8_t>(index), static_cast<std::uint8_t>(index >> 8),
-                                  static_cast<std::uint8_t>(index >> 16), static_cast<std::uint8_t>(index >> 24)};
+                                  static_cast<std::uint8_t>(index >> 16),
+                                  static_cast<std::uint8_t>(index >> 24)};
       hasher.update(le, 4);
     }
   return hasher.hex_digest();

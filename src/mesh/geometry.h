@@ -8,11 +8,11 @@
 
 namespace pr {
 
-Eigen::VectorXd face_areas(const TriMesh& mesh);              // #F, non-negative
+Eigen::VectorXd face_areas(const TriMesh& mesh);  // #F, non-negative
 double surface_area(const TriMesh& mesh);
 Eigen::RowVector3d area_weighted_centroid(const TriMesh& mesh);
-double mean_edge_length(const TriMesh& mesh);                 // each undirected edge once
-Eigen::MatrixX2i unique_edges(const TriMesh& mesh);           // #E×2, (min, max), sorted
+double mean_edge_length(const TriMesh& mesh);        // each undirected edge once
+Eigen::MatrixX2i unique_edges(const TriMesh& mesh);  // #E×2, (min, max), sorted
 // Component id per vertex (0..count-1, numbered by smallest vertex index), via shared faces.
 std::vector<int> connected_components(const TriMesh& mesh, int* count = nullptr);
 

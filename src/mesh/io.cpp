@@ -47,7 +47,8 @@ class RawImporter final : public OpenMesh::IO::BaseImporter {
   // header's face count even after its stream failed, so a corrupt count would otherwise make it
   // emit billions of empty faces; exceeding this limit aborts the read (the exception passes
   // through OpenMesh's reader, which holds its resources in RAII objects).
-  RawImporter(std::string source, std::size_t record_limit) : source_(std::move(source)), record_limit_(record_limit) {}
+  RawImporter(std::string source, std::size_t record_limit)
+      : source_(std::move(source)), record_limit_(record_limit) {}
 
   std::vector<std::array<double, 3>> points;
   std::vector<std::vector<int>> polygons;
@@ -119,7 +120,8 @@ class RawImporter final : public OpenMesh::IO::BaseImporter {
 
   void check_record_limit() const {
     if (points.size() + polygons.size() >= record_limit_)
-      throw MeshError(source_, "OpenMesh emitted more records than the file can hold (corrupt vertex or face count?)");
+      throw MeshError(source_,
+                      "OpenMesh emitted more records than the file can hold (corrupt vertex or face count?)");
   }
   VertexHandle push_point(double x, double y, double z) {
     check_record_limit();
@@ -189,45 +191,50 @@ double checked_coordinate(std::string_view token, int line, int vertex, const st
   if (token.empty())
     throw MeshError(source, line_prefix(line) + "unexpected end of file in vertex " + std::to_string(vertex));
   if (token[0] == '#')
-    throw MeshError(source, line_prefix(line) + "comment inside the vertex list (OpenMesh's reader cannot skip it)");
+    throw MeshError(source,
+                    line_prefix(line) + "comment inside the vertex list (OpenMesh's reader cannot skip it)");
   const std::optional<double> value = parse_number<double>(token);
   if (!value)
-    throw MeshError(source, line_prefix(line) + "cannot parse coordinate '" + std::string(token) + "' of vertex " +
-                                std::to_string(vertex));
+    throw MeshError(source, line_prefix(line) + "cannot parse coordinate '" + std::string(token) +
+                                "' of vertex " + std::to_string(vertex));
   if (!std::isfinite(*value))
-    throw MeshError(source, line_prefix(line) + "vertex " + std::to_string(vertex) + " has a non-finite coordinate '" +
-                                std::string(token) + "'");
+    throw MeshError(source, line_prefix(line) + "vertex " + std::to_string(vertex) +
+                                " has a non-finite coordinate '" + std::string(token) + "'");
   if (openmesh_value) {
     const float via_double = static_cast<float>(*value);
     const std::optional<float> direct = parse_number<float>(token);
     const auto seen = static_cast<float>(*openmesh_value);
-    const bool agrees = std::bit_cast<std::uint32_t>(seen) == std::bit_cast<std::uint32_t>(via_double) ||
-                        (direct && std::bit_cast<std::uint32_t>(seen) == std::bit_cast<std::uint32_t>(*direct));
+    const bool agrees =
+        std::bit_cast<std::uint32_t>(seen) == std::bit_cast<std::uint32_t>(via_double) ||
+        (direct && std::bit_cast<std::uint32_t>(seen) == std::bit_cast<std::uint32_t>(*direct));
     if (!agrees)
-      throw MeshError(source, line_prefix(line) + "OpenMesh read coordinate '" + std::string(token) + "' of vertex " +
-                                  std::to_string(vertex) + " as " + std::to_string(seen) + " (malformed file?)");
+      throw MeshError(source, line_prefix(line) + "OpenMesh read coordinate '" + std::string(token) +
+                                  "' of vertex " + std::to_string(vertex) + " as " + std::to_string(seen) +
+                                  " (malformed file?)");
   }
   return *value;
 }
 
 int checked_count(std::string_view token, int line, const std::string& what, const std::string& source) {
-  if (token.empty()) throw MeshError(source, line_prefix(line) + "unexpected end of file, expected the " + what);
+  if (token.empty())
+    throw MeshError(source, line_prefix(line) + "unexpected end of file, expected the " + what);
   const std::optional<long long> value = parse_number<long long>(token);
   if (!value || *value < 0 || *value > INT_MAX)
-    throw MeshError(source, line_prefix(line) + "expected the " + what + ", got '" + std::string(token) + "'");
+    throw MeshError(source,
+                    line_prefix(line) + "expected the " + what + ", got '" + std::string(token) + "'");
   return static_cast<int>(*value);
 }
 
 void require_vertex_count(const RawImporter& raw, int expected, const std::string& source) {
   if (raw.points.size() != static_cast<std::size_t>(expected))
-    throw MeshError(source, "OpenMesh read " + std::to_string(raw.points.size()) + " vertices but the file declares " +
-                                std::to_string(expected));
+    throw MeshError(source, "OpenMesh read " + std::to_string(raw.points.size()) +
+                                " vertices but the file declares " + std::to_string(expected));
 }
 
 void require_face_count(const RawImporter& raw, int expected, const std::string& source) {
   if (raw.polygons.size() != static_cast<std::size_t>(expected))
-    throw MeshError(source, "OpenMesh read " + std::to_string(raw.polygons.size()) + " faces but the file declares " +
-                                std::to_string(expected));
+    throw MeshError(source, "OpenMesh read " + std::to_string(raw.polygons.size()) +
+                                " faces but the file declares " + std::to_string(expected));
 }
 
 // ASCII OFF: "[ST][C][N]OFF", then "#V #F #E", #V vertex lines, #F lines "n i1 .. in [colour]".
@@ -258,8 +265,8 @@ void check_off_text(std::string_view text, RawImporter* raw, const std::string& 
     auto& point = raw ? raw->points[static_cast<std::size_t>(v)] : scratch;
     for (int c = 0; c < 3; ++c) {
       token = cursor.token();
-      point[static_cast<std::size_t>(c)] =
-          checked_coordinate(token, cursor.line, v, source, raw ? &point[static_cast<std::size_t>(c)] : nullptr);
+      point[static_cast<std::size_t>(c)] = checked_coordinate(
+          token, cursor.line, v, source, raw ? &point[static_cast<std::size_t>(c)] : nullptr);
     }
     if (has_normals)
       for (int c = 0; c < 3; ++c) cursor.token();
@@ -276,19 +283,21 @@ void check_off_text(std::string_view text, RawImporter* raw, const std::string& 
       token = cursor.token();
       const std::optional<long long> index = parse_number<long long>(token);
       if (!index || *index < 0 || *index > INT_MAX)
-        throw MeshError(source, line_prefix(cursor.line) + "face " + std::to_string(f) + " has an invalid vertex index '" +
-                                    std::string(token) + "'");
+        throw MeshError(source, line_prefix(cursor.line) + "face " + std::to_string(f) +
+                                    " has an invalid vertex index '" + std::string(token) + "'");
       polygon.push_back(static_cast<int>(*index));
     }
     if (!has_colours) {
       token = cursor.token_on_line();
       if (!token.empty() && token[0] != '#')
-        throw MeshError(source, line_prefix(cursor.line) + "unexpected value '" + std::string(token) + "' after face " +
-                                    std::to_string(f) + " (face colours need a COFF header)");
+        throw MeshError(source, line_prefix(cursor.line) + "unexpected value '" + std::string(token) +
+                                    "' after face " + std::to_string(f) +
+                                    " (face colours need a COFF header)");
     }
     cursor.skip_line();
     if (raw && polygon != raw->polygons[static_cast<std::size_t>(f)])
-      throw MeshError(source, line_prefix(line) + "OpenMesh read face " + std::to_string(f) + " differently (malformed file?)");
+      throw MeshError(source, line_prefix(line) + "OpenMesh read face " + std::to_string(f) +
+                                  " differently (malformed file?)");
   }
 }
 
@@ -296,8 +305,8 @@ std::size_t ply_type_size(std::string_view type);
 
 // OpenMesh's readers trust the counts a file declares (a 15-byte OFF made it reserve 1 GiB for
 // one face's corners), so before OpenMesh runs every count is bounded by what the bytes can hold.
-void require_fits(long long count, std::size_t min_bytes_each, std::size_t bytes_left, const std::string& what,
-                  const std::string& source) {
+void require_fits(long long count, std::size_t min_bytes_each, std::size_t bytes_left,
+                  const std::string& what, const std::string& source) {
   if (count > 0 && static_cast<std::size_t>(count) > bytes_left / min_bytes_each)
     throw MeshError(source, "declares " + std::to_string(count) + " " + what + ", more than its remaining " +
                                 std::to_string(bytes_left) + " bytes can hold (truncated or malformed file)");
@@ -307,10 +316,12 @@ void precheck_off_counts(std::string_view text, const std::string& source) {
   TextCursor cursor{text};
   const std::string_view header = cursor.token_on_line();
   if (header.find("OFF") == std::string_view::npos)
-    throw MeshError(source, "line 1: expected an OFF header, got '" + std::string(header.substr(0, 32)) + "'");
+    throw MeshError(source,
+                    "line 1: expected an OFF header, got '" + std::string(header.substr(0, 32)) + "'");
   const std::string_view after_header = cursor.token_on_line();
   if (after_header == "BINARY")
-    throw MeshError(source, "binary OFF is not supported (its counts cannot be checked; convert it to ASCII OFF)");
+    throw MeshError(source,
+                    "binary OFF is not supported (its counts cannot be checked; convert it to ASCII OFF)");
   if (!after_header.empty() && after_header[0] != '#')
     throw MeshError(source, "line 1: counts on the header line are not supported by OpenMesh's OFF reader");
   cursor.skip_line();
@@ -326,7 +337,8 @@ void precheck_off_counts(std::string_view text, const std::string& source) {
   for (int f = 0; f < num_faces; ++f) {
     const std::string_view token = cursor.token();
     if (token.empty()) return;  // the full check after OpenMesh reports the missing faces
-    const int corners = checked_count(token, cursor.line, "corner count of face " + std::to_string(f), source);
+    const int corners =
+        checked_count(token, cursor.line, "corner count of face " + std::to_string(f), source);
     require_fits(corners, 2, text.size() - cursor.pos, "corners in face " + std::to_string(f), source);
     cursor.skip_line();
   }
@@ -339,7 +351,7 @@ void precheck_ply_counts(std::string_view text, const std::string& source) {
   TextCursor cursor{text};
   if (cursor.token_on_line() != "ply") throw MeshError(source, "line 1: expected 'ply'");
   struct Field {
-    std::size_t size = 0;        // scalar, or a list's entry size
+    std::size_t size = 0;  // scalar, or a list's entry size
     bool is_list = false;
   };
   std::vector<long long> counts;
@@ -358,16 +370,19 @@ void precheck_ply_counts(std::string_view text, const std::string& source) {
     if (keyword == "format") {
       const std::string_view format = cursor.token_on_line();
       if (format != "ascii" && format != "binary_little_endian" && format != "binary_big_endian")
-        throw MeshError(source, line_prefix(cursor.line) + "unknown PLY format '" + std::string(format) + "'");
+        throw MeshError(source,
+                        line_prefix(cursor.line) + "unknown PLY format '" + std::string(format) + "'");
       ascii = format == "ascii";
       has_format = true;
-      if (cursor.token_on_line() != "1.0") throw MeshError(source, line_prefix(cursor.line) + "expected PLY version 1.0");
+      if (cursor.token_on_line() != "1.0")
+        throw MeshError(source, line_prefix(cursor.line) + "expected PLY version 1.0");
     } else if (keyword == "element") {
       element_names.emplace_back(cursor.token_on_line());
       const std::string_view count = cursor.token_on_line();
       const std::optional<long long> value = parse_number<long long>(count);
       if (!value || *value < 0 || *value > INT_MAX)
-        throw MeshError(source, line_prefix(cursor.line) + "invalid element count '" + std::string(count) + "'");
+        throw MeshError(source,
+                        line_prefix(cursor.line) + "invalid element count '" + std::string(count) + "'");
       counts.push_back(*value);
       fields.emplace_back();
     } else if (keyword == "property") {
@@ -376,14 +391,16 @@ void precheck_ply_counts(std::string_view text, const std::string& source) {
       if (type == "list") {
         const std::string_view count_type = cursor.token_on_line();
         if (ply_type_size(count_type) != 1)
-          throw MeshError(source, line_prefix(cursor.line) + "list property with a '" + std::string(count_type) +
+          throw MeshError(source, line_prefix(cursor.line) + "list property with a '" +
+                                      std::string(count_type) +
                                       "' length (only one-byte lengths such as uchar are supported)");
         const std::size_t entry_size = ply_type_size(cursor.token_on_line());
         if (entry_size == 0)
           throw MeshError(source, line_prefix(cursor.line) + "list property with an unknown entry type");
         fields.back().push_back({entry_size, true});
       } else if (ply_type_size(type) == 0) {
-        throw MeshError(source, line_prefix(cursor.line) + "property of unknown type '" + std::string(type) + "'");
+        throw MeshError(source,
+                        line_prefix(cursor.line) + "property of unknown type '" + std::string(type) + "'");
       } else {
         fields.back().push_back({ply_type_size(type), false});
       }
@@ -447,33 +464,37 @@ void check_obj_text(std::string_view text, RawImporter* raw, const std::string& 
       const int v = static_cast<int>(points.size());
       std::array<double, 3> point{};
       for (int c = 0; c < 3; ++c) {
-        const double* openmesh_value = raw && static_cast<std::size_t>(v) < raw->points.size()
-                                           ? &raw->points[static_cast<std::size_t>(v)][static_cast<std::size_t>(c)]
-                                           : nullptr;
-        point[static_cast<std::size_t>(c)] = checked_coordinate(cursor.token_on_line(), line, v, source, openmesh_value);
+        const double* openmesh_value =
+            raw && static_cast<std::size_t>(v) < raw->points.size()
+                ? &raw->points[static_cast<std::size_t>(v)][static_cast<std::size_t>(c)]
+                : nullptr;
+        point[static_cast<std::size_t>(c)] =
+            checked_coordinate(cursor.token_on_line(), line, v, source, openmesh_value);
       }
       points.push_back(point);
     } else if (keyword == "f") {
       const int f = static_cast<int>(polygons.size());
       std::vector<int> polygon;
-      for (std::string_view corner = cursor.token_on_line(); !corner.empty(); corner = cursor.token_on_line()) {
+      for (std::string_view corner = cursor.token_on_line(); !corner.empty();
+           corner = cursor.token_on_line()) {
         const std::string_view position = corner.substr(0, corner.find('/'));
         const std::optional<long long> index = parse_number<long long>(position);
         // Only vertices declared above: OpenMesh reads past its vertex list on a forward reference.
         if (!index || *index == 0 || *index > static_cast<long long>(points.size()) ||
             *index < -static_cast<long long>(points.size()))
-          throw MeshError(source, line_prefix(line) + "face " + std::to_string(f) + " has an invalid vertex reference '" +
-                                      std::string(corner) + "'");
+          throw MeshError(source, line_prefix(line) + "face " + std::to_string(f) +
+                                      " has an invalid vertex reference '" + std::string(corner) + "'");
         const long long zero_based = *index > 0 ? *index - 1 : static_cast<long long>(points.size()) + *index;
         const int vertex = static_cast<int>(zero_based);
         // OpenMesh would silently drop the repeated corner.
         if (std::find(polygon.begin(), polygon.end(), vertex) != polygon.end())
-          throw MeshError(source, line_prefix(line) + "face " + std::to_string(f) + " repeats vertex " + std::to_string(vertex));
+          throw MeshError(source, line_prefix(line) + "face " + std::to_string(f) + " repeats vertex " +
+                                      std::to_string(vertex));
         polygon.push_back(vertex);
       }
       if (polygon.size() < 3)
-        throw MeshError(source, line_prefix(line) + "face " + std::to_string(f) + " has " + std::to_string(polygon.size()) +
-                                    " corners (a face needs at least 3)");
+        throw MeshError(source, line_prefix(line) + "face " + std::to_string(f) + " has " +
+                                    std::to_string(polygon.size()) + " corners (a face needs at least 3)");
       polygons.push_back(std::move(polygon));
     }
     cursor.skip_line();
@@ -481,7 +502,8 @@ void check_obj_text(std::string_view text, RawImporter* raw, const std::string& 
   if (!raw) return;
   require_vertex_count(*raw, static_cast<int>(points.size()), source);
   require_face_count(*raw, static_cast<int>(polygons.size()), source);
-  if (polygons != raw->polygons) throw MeshError(source, "OpenMesh read the faces differently (malformed file?)");
+  if (polygons != raw->polygons)
+    throw MeshError(source, "OpenMesh read the faces differently (malformed file?)");
   raw->points = std::move(points);
 }
 
@@ -489,7 +511,8 @@ void check_obj_text(std::string_view text, RawImporter* raw, const std::string& 
 std::size_t ply_type_size(std::string_view type) {
   if (type == "char" || type == "uchar" || type == "int8" || type == "uint8") return 1;
   if (type == "short" || type == "ushort" || type == "int16" || type == "uint16") return 2;
-  if (type == "int" || type == "uint" || type == "int32" || type == "uint32" || type == "float" || type == "float32")
+  if (type == "int" || type == "uint" || type == "int32" || type == "uint32" || type == "float" ||
+      type == "float32")
     return 4;
   if (type == "double" || type == "float64") return 8;
   return 0;
@@ -553,7 +576,8 @@ void check_ply_text(std::string_view text, RawImporter& raw, const std::string& 
   for (std::size_t c = 0; c < 3; ++c) {
     const auto it = std::find_if(properties.begin(), properties.end(),
                                  [&](const Property& property) { return property.name == names[c]; });
-    if (it == properties.end()) throw MeshError(source, std::string("vertex element has no '") + names[c] + "' property");
+    if (it == properties.end())
+      throw MeshError(source, std::string("vertex element has no '") + names[c] + "' property");
     column[c] = static_cast<std::size_t>(it - properties.begin());
   }
 
@@ -563,7 +587,8 @@ void check_ply_text(std::string_view text, RawImporter& raw, const std::string& 
         const std::string_view token = cursor.token();
         for (std::size_t c = 0; c < 3; ++c)
           if (column[c] == p)
-            raw.points[v][c] = checked_coordinate(token, cursor.line, static_cast<int>(v), source, &raw.points[v][c]);
+            raw.points[v][c] =
+                checked_coordinate(token, cursor.line, static_cast<int>(v), source, &raw.points[v][c]);
       }
     return;
   }
@@ -585,7 +610,8 @@ void check_ply_text(std::string_view text, RawImporter& raw, const std::string& 
       const auto seen = static_cast<float>(raw.points[v][c]);
       if (std::isfinite(value) &&
           std::bit_cast<std::uint32_t>(seen) != std::bit_cast<std::uint32_t>(static_cast<float>(value)))
-        throw MeshError(source, "OpenMesh read coordinate " + std::to_string(c) + " of vertex " + std::to_string(v) +
+        throw MeshError(source, "OpenMesh read coordinate " + std::to_string(c) + " of vertex " +
+                                    std::to_string(v) +
                                     " differently from the binary data (malformed file?)");
       raw.points[v][c] = value;  // a NaN is kept for validate_mesh to reject
     }
@@ -633,7 +659,8 @@ TriMesh read_mesh(const std::filesystem::path& path) {
     const std::lock_guard<std::mutex> lock(openmesh_mutex);
     OpenMesh::IO::Options options;
     if (!OpenMesh::IO::IOManager().read(source, raw, options))
-      throw MeshError(source, "OpenMesh cannot read the file (malformed or unsupported " + extension.substr(1) + " content)");
+      throw MeshError(source, "OpenMesh cannot read the file (malformed or unsupported " +
+                                  extension.substr(1) + " content)");
   }
   if (extension == ".off") check_off_text(text, &raw, source);
   if (extension == ".obj") check_obj_text(text, &raw, source);
@@ -660,7 +687,8 @@ TriMesh read_mesh(const std::filesystem::path& path) {
   return mesh;
 }
 
-TriMesh load_mesh(const std::filesystem::path& path, const ValidationOptions& options, ValidationReport* report) {
+TriMesh load_mesh(const std::filesystem::path& path, const ValidationOptions& options,
+                  ValidationReport* report) {
   TriMesh mesh = read_mesh(path);
   ValidationReport local_report = validate_mesh(mesh, path.string(), options);
   for (const std::string& warning : local_report.warnings) log_warning(warning);
@@ -670,16 +698,19 @@ TriMesh load_mesh(const std::filesystem::path& path, const ValidationOptions& op
 
 void write_off(const std::filesystem::path& path, const TriMesh& mesh) {
   std::string out;
-  out.reserve(static_cast<std::size_t>(mesh.num_vertices()) * 72 + static_cast<std::size_t>(mesh.num_faces()) * 24 + 64);
+  out.reserve(static_cast<std::size_t>(mesh.num_vertices()) * 72 +
+              static_cast<std::size_t>(mesh.num_faces()) * 24 + 64);
   out += "OFF\n" + std::to_string(mesh.num_vertices()) + " " + std::to_string(mesh.num_faces()) + " 0\n";
   char buffer[128];
   for (int v = 0; v < mesh.num_vertices(); ++v) {
     // %.17g: 17 significant digits round-trip every double exactly.
-    const int n = std::snprintf(buffer, sizeof buffer, "%.17g %.17g %.17g\n", mesh.V(v, 0), mesh.V(v, 1), mesh.V(v, 2));
+    const int n =
+        std::snprintf(buffer, sizeof buffer, "%.17g %.17g %.17g\n", mesh.V(v, 0), mesh.V(v, 1), mesh.V(v, 2));
     out.append(buffer, static_cast<std::size_t>(n));
   }
   for (int f = 0; f < mesh.num_faces(); ++f) {
-    const int n = std::snprintf(buffer, sizeof buffer, "3 %d %d %d\n", mesh.F(f, 0), mesh.F(f, 1), mesh.F(f, 2));
+    const int n =
+        std::snprintf(buffer, sizeof buffer, "3 %d %d %d\n", mesh.F(f, 0), mesh.F(f, 1), mesh.F(f, 2));
     out.append(buffer, static_cast<std::size_t>(n));
   }
   write_file_atomic(path, out);

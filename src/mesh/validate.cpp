@@ -30,8 +30,8 @@ void check_coordinates_and_indices(const TriMesh& mesh, const std::string& sourc
   for (int f = 0; f < mesh.num_faces(); ++f) {
     for (int c = 0; c < 3; ++c)
       if (mesh.F(f, c) < 0 || mesh.F(f, c) >= n)
-        throw MeshError(source, face_name(f) + " has vertex index " + std::to_string(mesh.F(f, c)) + " out of range [0, " +
-                                    std::to_string(n) + ")");
+        throw MeshError(source, face_name(f) + " has vertex index " + std::to_string(mesh.F(f, c)) +
+                                    " out of range [0, " + std::to_string(n) + ")");
     for (int c = 0; c < 3; ++c)
       if (mesh.F(f, c) == mesh.F(f, (c + 1) % 3))
         throw MeshError(source, face_name(f) + " repeats vertex " + std::to_string(mesh.F(f, c)));
@@ -50,9 +50,10 @@ void check_duplicate_faces(const TriMesh& mesh, const std::string& source) {
   for (std::size_t i = 1; i < keyed.size(); ++i)
     if (keyed[i].first == keyed[i - 1].first) {
       const auto& k = keyed[i].first;
-      throw MeshError(source, "faces " + std::to_string(keyed[i - 1].second) + " and " + std::to_string(keyed[i].second) +
-                                  " are duplicates (vertices " + std::to_string(k[0]) + ", " + std::to_string(k[1]) +
-                                  ", " + std::to_string(k[2]) + ")");
+      throw MeshError(source, "faces " + std::to_string(keyed[i - 1].second) + " and " +
+                                  std::to_string(keyed[i].second) + " are duplicates (vertices " +
+                                  std::to_string(k[0]) + ", " + std::to_string(k[1]) + ", " +
+                                  std::to_string(k[2]) + ")");
     }
 }
 
@@ -62,8 +63,8 @@ void check_degenerate_faces(const TriMesh& mesh, const std::string& source, doub
   const double threshold = fraction * mean_area;
   for (int f = 0; f < mesh.num_faces(); ++f)
     if (areas(f) == 0.0 || areas(f) < threshold)
-      throw MeshError(source, face_name(f) + " is degenerate (area " + format_double(areas(f)) + ", mean face area " +
-                                  format_double(mean_area) + ")");
+      throw MeshError(source, face_name(f) + " is degenerate (area " + format_double(areas(f)) +
+                                  ", mean face area " + format_double(mean_area) + ")");
 }
 
 // Each undirected edge in at most two faces; the faces around each vertex form a single fan.
@@ -87,8 +88,8 @@ void check_manifold(const TriMesh& mesh, const std::string& source) {
     while (end < uses.size() && uses[end].low == uses[begin].low && uses[end].high == uses[begin].high) ++end;
     if (end - begin > 2)
       throw MeshError(source, "non-manifold edge (" + std::to_string(uses[begin].low) + ", " +
-                                  std::to_string(uses[begin].high) + ") shared by " + std::to_string(end - begin) +
-                                  " faces");
+                                  std::to_string(uses[begin].high) + ") shared by " +
+                                  std::to_string(end - begin) + " faces");
     begin = end;
   }
 
@@ -118,8 +119,8 @@ void check_manifold(const TriMesh& mesh, const std::string& source) {
     std::size_t end = i;
     while (end < vertex_fans.size() && vertex_fans[end].first == vertex_fans[i].first) ++end;
     if (end - i > 1)
-      throw MeshError(source, "non-manifold vertex " + std::to_string(vertex_fans[i].first) + ": its faces form " +
-                                  std::to_string(end - i) + " separate fans");
+      throw MeshError(source, "non-manifold vertex " + std::to_string(vertex_fans[i].first) +
+                                  ": its faces form " + std::to_string(end - i) + " separate fans");
     i = end;
   }
 }
@@ -139,13 +140,15 @@ void remove_unreferenced_vertices(TriMesh& mesh, const std::string& source, Vali
   report.warnings.push_back(source + ": removed " + std::to_string(removed) + " unreferenced vertices");
 }
 
-void handle_components(TriMesh& mesh, const std::string& source, ComponentPolicy policy, ValidationReport& report) {
+void handle_components(TriMesh& mesh, const std::string& source, ComponentPolicy policy,
+                       ValidationReport& report) {
   int count = 0;
   const std::vector<int> component = connected_components(mesh, &count);
   report.component_count = count;
   if (count <= 1) return;
   if (policy == ComponentPolicy::refuse)
-    throw MeshError(source, "mesh has " + std::to_string(count) + " connected components (component policy 'refuse')");
+    throw MeshError(
+        source, "mesh has " + std::to_string(count) + " connected components (component policy 'refuse')");
 
   const Eigen::VectorXd areas = face_areas(mesh);
   std::vector<double> component_area(static_cast<std::size_t>(count), 0.0);
@@ -153,7 +156,8 @@ void handle_components(TriMesh& mesh, const std::string& source, ComponentPolicy
     component_area[static_cast<std::size_t>(component[static_cast<std::size_t>(mesh.F(f, 0))])] += areas(f);
   int largest = 0;
   for (int c = 1; c < count; ++c)  // strict '>' keeps the lower id on ties
-    if (component_area[static_cast<std::size_t>(c)] > component_area[static_cast<std::size_t>(largest)]) largest = c;
+    if (component_area[static_cast<std::size_t>(c)] > component_area[static_cast<std::size_t>(largest)])
+      largest = c;
 
   std::vector<int> kept;
   for (int v = 0; v < mesh.num_vertices(); ++v)
@@ -163,11 +167,11 @@ void handle_components(TriMesh& mesh, const std::string& source, ComponentPolicy
   report.kept_vertices = std::move(kept);
   report.removed_component_vertices = mesh.num_vertices() - kept_mesh.num_vertices();
   report.removed_component_faces = mesh.num_faces() - kept_mesh.num_faces();
-  report.warnings.push_back(source + ": kept the largest of " + std::to_string(count) + " connected components (area " +
-                            format_double(component_area[static_cast<std::size_t>(largest)]) + " of " +
-                            format_double(areas.sum()) + "), removed " +
-                            std::to_string(report.removed_component_vertices) + " vertices and " +
-                            std::to_string(report.removed_component_faces) + " faces");
+  report.warnings.push_back(
+      source + ": kept the largest of " + std::to_string(count) + " connected components (area " +
+      format_double(component_area[static_cast<std::size_t>(largest)]) + " of " + format_double(areas.sum()) +
+      "), removed " + std::to_string(report.removed_component_vertices) + " vertices and " +
+      std::to_string(report.removed_component_faces) + " faces");
   mesh = std::move(kept_mesh);
 }
 

@@ -30,10 +30,14 @@ void limit_blas_threads() {
 
 std::string to_string(FactorizationKind kind) {
   switch (kind) {
-    case FactorizationKind::cholmod_supernodal: return "cholmod_supernodal";
-    case FactorizationKind::cholmod_ldlt: return "cholmod_ldlt";
-    case FactorizationKind::umfpack_lu: return "umfpack_lu";
-    case FactorizationKind::eigen_ldlt: return "eigen_ldlt";
+    case FactorizationKind::cholmod_supernodal:
+      return "cholmod_supernodal";
+    case FactorizationKind::cholmod_ldlt:
+      return "cholmod_ldlt";
+    case FactorizationKind::umfpack_lu:
+      return "umfpack_lu";
+    case FactorizationKind::eigen_ldlt:
+      return "eigen_ldlt";
   }
   return "unknown";
 }
@@ -42,8 +46,9 @@ FactorizationKind factorization_from_string(const std::string& name) {
   for (const auto kind : {FactorizationKind::cholmod_supernodal, FactorizationKind::cholmod_ldlt,
                           FactorizationKind::umfpack_lu, FactorizationKind::eigen_ldlt})
     if (to_string(kind) == name) return kind;
-  throw InvalidInputError("factorization '" + name +
-                          "': unknown kind (expected cholmod_supernodal, cholmod_ldlt, umfpack_lu or eigen_ldlt)");
+  throw InvalidInputError(
+      "factorization '" + name +
+      "': unknown kind (expected cholmod_supernodal, cholmod_ldlt, umfpack_lu or eigen_ldlt)");
 }
 
 namespace {
@@ -169,8 +174,8 @@ void check_symmetric_values(const SparseMatrix& A, const std::vector<int>& mirro
     asymmetry = std::max(asymmetry, std::abs(values[k] - transposed));
   }
   if (asymmetry > 1e-10 * largest)
-    throw InvalidInputError(to_string(kind) + ": matrix is not symmetric (max |A - Aᵀ| = " +
-                            std::to_string(asymmetry) + ")");
+    throw InvalidInputError(to_string(kind) +
+                            ": matrix is not symmetric (max |A - Aᵀ| = " + std::to_string(asymmetry) + ")");
 }
 
 std::string size_text(int n) { return std::to_string(n) + "x" + std::to_string(n); }

@@ -26,8 +26,8 @@ void check_face_indices(const TriMesh& mesh, const char* who) {
   for (int f = 0; f < mesh.num_faces(); ++f)
     for (int c = 0; c < 3; ++c)
       if (mesh.F(f, c) < 0 || mesh.F(f, c) >= n)
-        throw MeshError(who, "face " + std::to_string(f) + " references vertex " + std::to_string(mesh.F(f, c)) +
-                                 " outside 0.." + std::to_string(n - 1));
+        throw MeshError(who, "face " + std::to_string(f) + " references vertex " +
+                                 std::to_string(mesh.F(f, c)) + " outside 0.." + std::to_string(n - 1));
 }
 
 }  // namespace
@@ -67,8 +67,7 @@ Vec lumped_mass(const TriMesh& mesh, MassType type) {
     }
     // Meyer et al. 2003 mixed Voronoi: circumcentric areas unless the triangle is obtuse.
     double dots[3];  // dot of the two edge vectors at corner c: < 0 means obtuse there
-    for (int c = 0; c < 3; ++c)
-      dots[c] = (p[(c + 1) % 3] - p[c]).dot(p[(c + 2) % 3] - p[c]);
+    for (int c = 0; c < 3; ++c) dots[c] = (p[(c + 1) % 3] - p[c]).dot(p[(c + 2) % 3] - p[c]);
     const int obtuse = dots[0] < 0 ? 0 : dots[1] < 0 ? 1 : dots[2] < 0 ? 2 : -1;
     if (obtuse >= 0) {
       for (int c = 0; c < 3; ++c) mass(idx[c]) += (c == obtuse ? area / 2.0 : area / 4.0);
@@ -110,7 +109,8 @@ EdgeGraph edge_graph(const TriMesh& mesh) {
     graph.neighbors.push_back(b);
     graph.lengths.push_back((mesh.V.row(a) - mesh.V.row(b)).norm());
   }
-  for (int v = 0; v < n; ++v) graph.offsets[static_cast<std::size_t>(v) + 1] += graph.offsets[static_cast<std::size_t>(v)];
+  for (int v = 0; v < n; ++v)
+    graph.offsets[static_cast<std::size_t>(v) + 1] += graph.offsets[static_cast<std::size_t>(v)];
   return graph;
 }
 

@@ -1,8 +1,8 @@
 #include "operators/spectrum.h"
 
+#include <Spectra/SymEigsShiftSolver.h>
 #include <Eigen/Eigenvalues>
 #include <Eigen/QR>
-#include <Spectra/SymEigsShiftSolver.h>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -93,8 +93,9 @@ LanczosResult run_lanczos(const ShiftInvertOp& op_template, int nev, int ncv, co
 void check_inputs(const SparseMatrix& L, const Vec& mass, const SpectrumOptions& options, int ncv) {
   const auto n = L.rows();
   if (L.cols() != n || mass.size() != n)
-    throw InvalidInputError("compute_spectrum: L is " + std::to_string(L.rows()) + "x" + std::to_string(L.cols()) +
-                            " but the mass has " + std::to_string(mass.size()) + " entries");
+    throw InvalidInputError("compute_spectrum: L is " + std::to_string(L.rows()) + "x" +
+                            std::to_string(L.cols()) + " but the mass has " + std::to_string(mass.size()) +
+                            " entries");
   for (Eigen::Index i = 0; i < n; ++i)
     if (!(mass(i) > 0.0) || !std::isfinite(mass(i)))
       throw InvalidInputError("compute_spectrum: mass of vertex " + std::to_string(i) + " is not positive (" +
@@ -120,8 +121,8 @@ Spectrum compute_spectrum(const SparseMatrix& L, const Vec& mass, const Spectrum
   // single-vector solves (all Lanczos needs) are 2–3× faster too, up to at least 26k vertices.
   const SparseFactorization factor(shifted_matrix(L, mass, options.shift), FactorizationKind::cholmod_ldlt);
   const Vec sqrt_mass = mass.cwiseSqrt();
-  LanczosResult found = run_lanczos(ShiftInvertOp(factor, sqrt_mass, options.shift, nullptr), options.count, ncv,
-                                    options, 0);
+  LanczosResult found =
+      run_lanczos(ShiftInvertOp(factor, sqrt_mass, options.shift, nullptr), options.count, ncv, options, 0);
 
   // Krylov methods see one vector per exactly repeated eigenvalue (symmetric meshes: spheres, tori),
   // so a copy can be missing from a "converged" run. Verify on the deflated operator: any
@@ -151,7 +152,8 @@ Spectrum compute_spectrum(const SparseMatrix& L, const Vec& mass, const Spectrum
     const LanczosResult detected =
         run_lanczos(deflated, detect, probe_ncv, probe_options, static_cast<std::uint64_t>(round));
     if (missed_in(detected).empty()) break;
-    const LanczosResult extra = run_lanczos(deflated, probe, probe_ncv, options, static_cast<std::uint64_t>(round));
+    const LanczosResult extra =
+        run_lanczos(deflated, probe, probe_ncv, options, static_cast<std::uint64_t>(round));
     const std::vector<int> missed = missed_in(extra);
     if (missed.empty()) break;
     // Rayleigh–Ritz of S on span(found ∪ missed) gives orthonormal vectors and sorted values.

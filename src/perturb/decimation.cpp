@@ -29,11 +29,14 @@ TriMesh decimate_to_vertex_count(const TriMesh& mesh, int target_vertices) {
   OmMesh om;
   std::vector<OmMesh::VertexHandle> handles(static_cast<std::size_t>(mesh.num_vertices()));
   for (int v = 0; v < mesh.num_vertices(); ++v)
-    handles[static_cast<std::size_t>(v)] = om.add_vertex(OmMesh::Point(mesh.V(v, 0), mesh.V(v, 1), mesh.V(v, 2)));
+    handles[static_cast<std::size_t>(v)] =
+        om.add_vertex(OmMesh::Point(mesh.V(v, 0), mesh.V(v, 1), mesh.V(v, 2)));
   for (int f = 0; f < mesh.num_faces(); ++f) {
-    const auto face = om.add_face(handles[static_cast<std::size_t>(mesh.F(f, 0))], handles[static_cast<std::size_t>(mesh.F(f, 1))],
+    const auto face = om.add_face(handles[static_cast<std::size_t>(mesh.F(f, 0))],
+                                  handles[static_cast<std::size_t>(mesh.F(f, 1))],
                                   handles[static_cast<std::size_t>(mesh.F(f, 2))]);
-    if (!face.is_valid()) throw MeshError(source, "OpenMesh refused face " + std::to_string(f) + " (non-manifold input)");
+    if (!face.is_valid())
+      throw MeshError(source, "OpenMesh refused face " + std::to_string(f) + " (non-manifold input)");
   }
 
   om.request_vertex_status();
@@ -53,7 +56,8 @@ TriMesh decimate_to_vertex_count(const TriMesh& mesh, int target_vertices) {
   // The flip guard (or the topology checks) can leave no legal collapse before the target.
   const double miss = std::abs(static_cast<double>(om.n_vertices()) - target_vertices) / target_vertices;
   if (miss > 0.02)
-    log_warning(source + ": stopped at " + std::to_string(om.n_vertices()) + " vertices (no further legal collapse)");
+    log_warning(source + ": stopped at " + std::to_string(om.n_vertices()) +
+                " vertices (no further legal collapse)");
 
   TriMesh out;
   out.V.resize(static_cast<Eigen::Index>(om.n_vertices()), 3);

@@ -1,9 +1,9 @@
 // Noise: Gaussian displacement along PCL-estimated vertex normals.
 #include <pcl/features/normal_3d.h>
-#include <pcl/features/impl/normal_3d.hpp>  // header-only use: no pcl_features (which pulls VTK at configure time)
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 #include <pcl/search/kdtree.h>
+#include <pcl/features/impl/normal_3d.hpp>  // header-only use: no pcl_features (which pulls VTK at configure time)
 
 #include <cmath>
 
@@ -24,9 +24,10 @@ Eigen::MatrixX3d noise_normals(const TriMesh& mesh, const PerturbationOptions& o
   auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
   cloud->resize(static_cast<std::size_t>(n));
   for (int v = 0; v < n; ++v)
-    (*cloud)[static_cast<std::size_t>(v)] =
-        pcl::PointXYZ(static_cast<float>(mesh.V(v, 0)), static_cast<float>(mesh.V(v, 1)), static_cast<float>(mesh.V(v, 2)));
-  pcl::NormalEstimation<pcl::PointXYZ, pcl::Normal> estimator;  // serial (not the OMP variant): thread-count independent
+    (*cloud)[static_cast<std::size_t>(v)] = pcl::PointXYZ(
+        static_cast<float>(mesh.V(v, 0)), static_cast<float>(mesh.V(v, 1)), static_cast<float>(mesh.V(v, 2)));
+  pcl::NormalEstimation<pcl::PointXYZ, pcl::Normal>
+      estimator;  // serial (not the OMP variant): thread-count independent
   estimator.setInputCloud(cloud);
   estimator.setSearchMethod(std::make_shared<pcl::search::KdTree<pcl::PointXYZ>>());
   estimator.setKSearch(options.noise_normal_neighbours);
@@ -50,11 +51,13 @@ Eigen::MatrixX3d noise_normals(const TriMesh& mesh, const PerturbationOptions& o
   return normals;
 }
 
-TriMesh displace_along_normals(const TriMesh& mesh, double sigma, std::uint64_t seed, const PerturbationOptions& options) {
+TriMesh displace_along_normals(const TriMesh& mesh, double sigma, std::uint64_t seed,
+                               const PerturbationOptions& options) {
   const Eigen::MatrixX3d normals = noise_normals(mesh, options);
   Rng rng(seed);
   TriMesh out = mesh;
-  for (int v = 0; v < mesh.num_vertices(); ++v) out.V.row(v) += sigma * rng.normal() * normals.row(v);  // vertex order
+  for (int v = 0; v < mesh.num_vertices(); ++v)
+    out.V.row(v) += sigma * rng.normal() * normals.row(v);  // vertex order
   return out;
 }
 

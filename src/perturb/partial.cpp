@@ -19,7 +19,8 @@ namespace {
 
 int find_root(std::vector<int>& parent, int x) {
   while (parent[static_cast<std::size_t>(x)] != x) {
-    parent[static_cast<std::size_t>(x)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(x)])];
+    parent[static_cast<std::size_t>(x)] =
+        parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(x)])];
     x = parent[static_cast<std::size_t>(x)];
   }
   return x;
@@ -71,7 +72,8 @@ bool drop_pinched_fans(const TriMesh& mesh, const Eigen::VectorXd& areas, std::v
   corners.reserve(3 * n);
   for (std::size_t i = 0; i < n; ++i)
     for (int c = 0; c < 3; ++c)
-      corners.push_back({mesh.F(faces[i], c), find_root(parent, 3 * static_cast<int>(i) + c), static_cast<int>(i)});
+      corners.push_back(
+          {mesh.F(faces[i], c), find_root(parent, 3 * static_cast<int>(i) + c), static_cast<int>(i)});
   std::sort(corners.begin(), corners.end(), [](const CornerFan& x, const CornerFan& y) {
     return x.vertex != y.vertex ? x.vertex < y.vertex : x.fan != y.fan ? x.fan < y.fan : x.slot < y.slot;
   });
@@ -86,7 +88,8 @@ bool drop_pinched_fans(const TriMesh& mesh, const Eigen::VectorXd& areas, std::v
       for (std::size_t i = begin; i < end;) {
         std::size_t j = i;
         double fan_area = 0.0;
-        for (; j < end && corners[j].fan == corners[i].fan; ++j) fan_area += areas(faces[static_cast<std::size_t>(corners[j].slot)]);
+        for (; j < end && corners[j].fan == corners[i].fan; ++j)
+          fan_area += areas(faces[static_cast<std::size_t>(corners[j].slot)]);
         if (fan_area > best_area) {  // strict: the lowest fan root wins ties
           best_area = fan_area;
           best_fan = corners[i].fan;
@@ -111,10 +114,12 @@ bool drop_pinched_fans(const TriMesh& mesh, const Eigen::VectorXd& areas, std::v
 }
 
 // Faces with all three corners kept, pinch fans removed, then the largest component by area.
-std::vector<int> kept_faces(const TriMesh& mesh, const Eigen::VectorXd& areas, const std::vector<char>& vertex_kept) {
+std::vector<int> kept_faces(const TriMesh& mesh, const Eigen::VectorXd& areas,
+                            const std::vector<char>& vertex_kept) {
   std::vector<int> faces;
   for (int f = 0; f < mesh.num_faces(); ++f)
-    if (vertex_kept[static_cast<std::size_t>(mesh.F(f, 0))] && vertex_kept[static_cast<std::size_t>(mesh.F(f, 1))] &&
+    if (vertex_kept[static_cast<std::size_t>(mesh.F(f, 0))] &&
+        vertex_kept[static_cast<std::size_t>(mesh.F(f, 1))] &&
         vertex_kept[static_cast<std::size_t>(mesh.F(f, 2))])
       faces.push_back(f);
   for (int round = 0; round < 1000 && drop_pinched_fans(mesh, areas, faces); ++round) {
@@ -128,8 +133,10 @@ std::vector<int> kept_faces(const TriMesh& mesh, const Eigen::VectorXd& areas, c
     unite(parent, mesh.F(f, 0), mesh.F(f, 2));
   }
   std::vector<double> component_area(static_cast<std::size_t>(mesh.num_vertices()), 0.0);
-  for (const int f : faces) component_area[static_cast<std::size_t>(find_root(parent, mesh.F(f, 0)))] += areas(f);
-  const auto largest = static_cast<int>(std::max_element(component_area.begin(), component_area.end()) - component_area.begin());
+  for (const int f : faces)
+    component_area[static_cast<std::size_t>(find_root(parent, mesh.F(f, 0)))] += areas(f);
+  const auto largest = static_cast<int>(std::max_element(component_area.begin(), component_area.end()) -
+                                        component_area.begin());
   std::vector<int> result;
   for (const int f : faces)
     if (find_root(parent, mesh.F(f, 0)) == largest) result.push_back(f);
@@ -138,7 +145,8 @@ std::vector<int> kept_faces(const TriMesh& mesh, const Eigen::VectorXd& areas, c
 
 }  // namespace
 
-TriMesh cut_to_area_fraction(const TriMesh& mesh, double kept_area_fraction, std::uint64_t seed, int bisection_steps) {
+TriMesh cut_to_area_fraction(const TriMesh& mesh, double kept_area_fraction, std::uint64_t seed,
+                             int bisection_steps) {
   const Eigen::VectorXd areas = face_areas(mesh);
   const double target_area = kept_area_fraction * areas.sum();
 
@@ -151,14 +159,15 @@ TriMesh cut_to_area_fraction(const TriMesh& mesh, double kept_area_fraction, std
   pcl::PointCloud<pcl::PointXYZ> cloud;
   cloud.resize(static_cast<std::size_t>(mesh.num_vertices()));
   for (int v = 0; v < mesh.num_vertices(); ++v)
-    cloud[static_cast<std::size_t>(v)] = pcl::PointXYZ(static_cast<float>(mesh.V(v, 0)), static_cast<float>(mesh.V(v, 1)),
-                                                       static_cast<float>(mesh.V(v, 2)));
+    cloud[static_cast<std::size_t>(v)] = pcl::PointXYZ(
+        static_cast<float>(mesh.V(v, 0)), static_cast<float>(mesh.V(v, 1)), static_cast<float>(mesh.V(v, 2)));
   const Eigen::Vector3f normal_f = normal.cast<float>();
 
   // The kept half-space is {x : normal·x <= offset}; PlaneClipper3D keeps a·x + d >= 0, so the
   // plane is (-normal, offset). Returns the kept faces and their area.
   auto cut = [&](double offset, std::vector<int>& faces) {
-    const pcl::PlaneClipper3D<pcl::PointXYZ> clipper(Eigen::Vector4f(-normal_f.x(), -normal_f.y(), -normal_f.z(), static_cast<float>(offset)));
+    const pcl::PlaneClipper3D<pcl::PointXYZ> clipper(
+        Eigen::Vector4f(-normal_f.x(), -normal_f.y(), -normal_f.z(), static_cast<float>(offset)));
     pcl::Indices inside;
     clipper.clipPointCloud3D(cloud, inside);
     std::vector<char> vertex_kept(static_cast<std::size_t>(mesh.num_vertices()), 0);
@@ -184,7 +193,9 @@ TriMesh cut_to_area_fraction(const TriMesh& mesh, double kept_area_fraction, std
   for (int step = 0; step < bisection_steps; ++step) {
     const double mid = 0.5 * (lo + hi);
     // The clipper works in float: once the bracket is one float wide, further halvings change nothing.
-    if (static_cast<float>(mid) == static_cast<float>(lo) || static_cast<float>(mid) == static_cast<float>(hi)) break;
+    if (static_cast<float>(mid) == static_cast<float>(lo) ||
+        static_cast<float>(mid) == static_cast<float>(hi))
+      break;
     std::vector<int> faces;
     const double area = cut(mid, faces);
     if (area < target_area) {
@@ -211,13 +222,15 @@ TriMesh cut_to_area_fraction(const TriMesh& mesh, double kept_area_fraction, std
     if (index == 0) index = count++;
   out.V.resize(count, 3);
   for (int v = 0; v < mesh.num_vertices(); ++v)
-    if (new_index[static_cast<std::size_t>(v)] >= 0) out.V.row(new_index[static_cast<std::size_t>(v)]) = mesh.V.row(v);
+    if (new_index[static_cast<std::size_t>(v)] >= 0)
+      out.V.row(new_index[static_cast<std::size_t>(v)]) = mesh.V.row(v);
   std::vector<int> sorted_faces = faces;
   std::sort(sorted_faces.begin(), sorted_faces.end());  // input face order
   out.F.resize(static_cast<Eigen::Index>(sorted_faces.size()), 3);
   for (std::size_t i = 0; i < sorted_faces.size(); ++i)
     for (int c = 0; c < 3; ++c)
-      out.F(static_cast<Eigen::Index>(i), c) = new_index[static_cast<std::size_t>(mesh.F(sorted_faces[i], c))];
+      out.F(static_cast<Eigen::Index>(i), c) =
+          new_index[static_cast<std::size_t>(mesh.F(sorted_faces[i], c))];
   return out;
 }
 

@@ -24,7 +24,9 @@ std::string format_severity(double value) {
   return buffer;
 }
 
-std::string describe(const Perturbation& p) { return "perturbation " + to_string(p.kind) + "(" + format_severity(p.severity) + ")"; }
+std::string describe(const Perturbation& p) {
+  return "perturbation " + to_string(p.kind) + "(" + format_severity(p.severity) + ")";
+}
 
 // partial/decimation: a kept fraction in (0, 1]; remeshing/noise: a finite non-negative scale.
 void check_severity(const Perturbation& p) {
@@ -32,18 +34,22 @@ void check_severity(const Perturbation& p) {
   const bool fraction = p.kind == PerturbationKind::partial || p.kind == PerturbationKind::decimation;
   const bool valid = fraction ? (s > 0.0 && s <= 1.0) : (std::isfinite(s) && s >= 0.0);  // NaN fails both
   if (!valid)
-    throw InvalidInputError("perturbation '" + to_string(p.kind) + "': severity " + format_severity(s) + " is outside " +
-                            (fraction ? "(0, 1]" : "[0, inf)"));
+    throw InvalidInputError("perturbation '" + to_string(p.kind) + "': severity " + format_severity(s) +
+                            " is outside " + (fraction ? "(0, 1]" : "[0, inf)"));
 }
 
 }  // namespace
 
 std::string to_string(PerturbationKind kind) {
   switch (kind) {
-    case PerturbationKind::partial: return "partial";
-    case PerturbationKind::decimation: return "decimation";
-    case PerturbationKind::remeshing: return "remeshing";
-    case PerturbationKind::noise: return "noise";
+    case PerturbationKind::partial:
+      return "partial";
+    case PerturbationKind::decimation:
+      return "decimation";
+    case PerturbationKind::remeshing:
+      return "remeshing";
+    case PerturbationKind::noise:
+      return "noise";
   }
   return "unknown";
 }
@@ -60,9 +66,11 @@ PerturbationKind perturbation_kind_from_string(const std::string& name) {
 double identity_severity(PerturbationKind kind) {
   switch (kind) {
     case PerturbationKind::partial:
-    case PerturbationKind::decimation: return 1.0;
+    case PerturbationKind::decimation:
+      return 1.0;
     case PerturbationKind::remeshing:
-    case PerturbationKind::noise: return 0.0;
+    case PerturbationKind::noise:
+      return 0.0;
   }
   return 0.0;
 }
@@ -74,7 +82,8 @@ std::string severity_meaning(PerturbationKind kind) {
     case PerturbationKind::decimation:
       return "fraction of vertices kept by quadric edge-collapse decimation; 1 = identity";
     case PerturbationKind::remeshing:
-      return "isotropic remeshing to target edge length (1 + s) x input mean edge length, 3 iterations; 0 = identity";
+      return "isotropic remeshing to target edge length (1 + s) x input mean edge length, 3 iterations; 0 = "
+             "identity";
     case PerturbationKind::noise:
       return "Gaussian displacement along vertex normals, sigma = s x bounding-box diagonal; 0 = identity";
   }
@@ -89,8 +98,10 @@ double bounding_box_diagonal(const TriMesh& mesh) {
 Eigen::MatrixX3d area_weighted_vertex_normals(const TriMesh& mesh) {
   Eigen::MatrixX3d normals = Eigen::MatrixX3d::Zero(mesh.num_vertices(), 3);
   for (int f = 0; f < mesh.num_faces(); ++f) {
-    const Eigen::RowVector3d a = mesh.V.row(mesh.F(f, 0)), b = mesh.V.row(mesh.F(f, 1)), c = mesh.V.row(mesh.F(f, 2));
-    const Eigen::RowVector3d twice_area_normal = (b - a).cross(c - a);  // length = 2·area: area weighting for free
+    const Eigen::RowVector3d a = mesh.V.row(mesh.F(f, 0)), b = mesh.V.row(mesh.F(f, 1)),
+                             c = mesh.V.row(mesh.F(f, 2));
+    const Eigen::RowVector3d twice_area_normal =
+        (b - a).cross(c - a);  // length = 2·area: area weighting for free
     for (int k = 0; k < 3; ++k) normals.row(mesh.F(f, k)) += twice_area_normal;
   }
   for (int v = 0; v < mesh.num_vertices(); ++v) {
@@ -107,7 +118,8 @@ TriMesh apply_perturbations(const TriMesh& mesh, const std::vector<Perturbation>
   return out;
 }
 
-TriMesh apply_perturbation(const TriMesh& mesh, const Perturbation& perturbation, const PerturbationOptions& options) {
+TriMesh apply_perturbation(const TriMesh& mesh, const Perturbation& perturbation,
+                           const PerturbationOptions& options) {
   check_severity(perturbation);
   if (perturbation.severity == identity_severity(perturbation.kind)) return mesh;
   const std::string source = describe(perturbation);
@@ -134,7 +146,8 @@ TriMesh apply_perturbation(const TriMesh& mesh, const Perturbation& perturbation
       out = displace_along_normals(mesh, s * bounding_box_diagonal(mesh), perturbation.seed, options);
       break;
   }
-  if (out.num_vertices() == 0 || out.num_faces() == 0) throw MeshError(source, "the perturbation left an empty mesh");
+  if (out.num_vertices() == 0 || out.num_faces() == 0)
+    throw MeshError(source, "the perturbation left an empty mesh");
   // keep_largest: a split mesh keeps its largest component; clean-ups are expected, so info, not warnings.
   const ValidationReport report = validate_mesh(out, source, ValidationOptions{});
   for (const std::string& line : report.warnings) log_info(line);

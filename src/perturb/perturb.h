@@ -77,7 +77,8 @@ struct PerturbationOptions {
   int remeshing_iterations = 3;
   int noise_normal_neighbours = 12;  // k of the PCL normal estimation
   NoiseNormals noise_normals = NoiseNormals::pcl_knn;
-  int partial_bisection_steps = 60;  // max offset halvings; stops earlier at float resolution (PCL clips in float)
+  int partial_bisection_steps =
+      60;  // max offset halvings; stops earlier at float resolution (PCL clips in float)
 };
 
 // Returns the perturbed mesh, validated (see above). At identity_severity() it returns the input

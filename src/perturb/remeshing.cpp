@@ -20,17 +20,21 @@ TriMesh remesh_isotropic(const TriMesh& mesh, double target_edge_length, int ite
   SurfaceMesh sm;
   std::vector<SurfaceMesh::Vertex_index> handles(static_cast<std::size_t>(mesh.num_vertices()));
   for (int v = 0; v < mesh.num_vertices(); ++v)
-    handles[static_cast<std::size_t>(v)] = sm.add_vertex(Kernel::Point_3(mesh.V(v, 0), mesh.V(v, 1), mesh.V(v, 2)));
+    handles[static_cast<std::size_t>(v)] =
+        sm.add_vertex(Kernel::Point_3(mesh.V(v, 0), mesh.V(v, 1), mesh.V(v, 2)));
   for (int f = 0; f < mesh.num_faces(); ++f) {
-    const auto face = sm.add_face(handles[static_cast<std::size_t>(mesh.F(f, 0))], handles[static_cast<std::size_t>(mesh.F(f, 1))],
+    const auto face = sm.add_face(handles[static_cast<std::size_t>(mesh.F(f, 0))],
+                                  handles[static_cast<std::size_t>(mesh.F(f, 1))],
                                   handles[static_cast<std::size_t>(mesh.F(f, 2))]);
-    if (face == SurfaceMesh::null_face()) throw MeshError(source, "CGAL refused face " + std::to_string(f) + " (non-manifold input)");
+    if (face == SurfaceMesh::null_face())
+      throw MeshError(source, "CGAL refused face " + std::to_string(f) + " (non-manifold input)");
   }
 
   // Deterministic for a given input order: no random choices inside CGAL's remesher.
   CGAL::Polygon_mesh_processing::isotropic_remeshing(
       faces(sm), target_edge_length, sm,
-      CGAL::parameters::number_of_iterations(static_cast<unsigned int>(iterations)).protect_constraints(false));
+      CGAL::parameters::number_of_iterations(static_cast<unsigned int>(iterations))
+          .protect_constraints(false));
   sm.collect_garbage();
 
   TriMesh out;

@@ -3,8 +3,8 @@
 #include <signal.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <cctype>
+#include <cerrno>
 #include <charconv>
 #include <chrono>
 #include <cmath>
@@ -123,8 +123,7 @@ bool is_entry_file(const fs::directory_entry& entry) {
 
 std::string cache_key(const std::string& stage, int version, const nlohmann::json& config,
                       const std::vector<std::string>& upstream) {
-  const std::string canonical_config =
-      canonical(config).dump(-1, ' ', false, json::error_handler_t::replace);
+  const std::string canonical_config = canonical(config).dump(-1, ' ', false, json::error_handler_t::replace);
   // Length-prefixed fields, so ("ab","c") and ("a","bc") never collide.
   Sha256 hash;
   hash.update("paper_repro cache key v1");
@@ -274,8 +273,8 @@ void Cache::store_json(const std::string& stage, const std::string& key, const n
 nlohmann::json Cache::json(const std::string& stage, const std::string& key,
                            const std::function<nlohmann::json()>& compute) {
   if (auto cached = load_json(stage, key)) return std::move(*cached);
-  return compute_and_store<nlohmann::json>(stage, compute,
-                                           [&](const nlohmann::json& value) { store_json(stage, key, value); });
+  return compute_and_store<nlohmann::json>(
+      stage, compute, [&](const nlohmann::json& value) { store_json(stage, key, value); });
 }
 
 TriMesh Cache::mesh(const std::string& stage, const std::string& key,
@@ -436,7 +435,7 @@ PayloadWriter& PayloadWriter::add(const std::vector<int>& values) {
 std::string PayloadReader::part(char tag) {
   if (at_ + 9 > bytes_.size() || bytes_[at_] != tag)
     throw CacheCorruptionError(std::string("payload: expected a part of type '") + tag + "' at byte " +
-                             std::to_string(at_));
+                               std::to_string(at_));
   const std::uint64_t size = get_u64(bytes_.data() + at_ + 1);
   if (size > bytes_.size() - at_ - 9)
     throw CacheCorruptionError("payload: truncated part at byte " + std::to_string(at_));
@@ -485,7 +484,7 @@ Mat deserialize_matrix(const std::string& bytes) {
   const std::uint64_t available = (bytes.size() - 16) / 8;
   if ((bytes.size() - 16) % 8 != 0 || (cols != 0 && rows > available / cols) || rows * cols != available) {
     throw CacheCorruptionError("matrix payload of " + std::to_string(bytes.size()) + " bytes does not hold " +
-                             std::to_string(rows) + "x" + std::to_string(cols) + " doubles");
+                               std::to_string(rows) + "x" + std::to_string(cols) + " doubles");
   }
   Mat matrix(static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(cols));
   for (Eigen::Index i = 0; i < matrix.size(); ++i) {

@@ -63,14 +63,20 @@ class Cache {
 
   // Only stages for which `allow(stage)` is true are written from now on; the others still load.
   // A shard run (`--shard i/n`) keeps everything derived from stand-in data out of the cache.
-  void restrict_writes(std::function<bool(const std::string& stage)> allow) { write_allowed_ = std::move(allow); }
+  void restrict_writes(std::function<bool(const std::string& stage)> allow) {
+    write_allowed_ = std::move(allow);
+  }
 
   std::map<std::string, CacheStageStats> stats() const;
   const std::filesystem::path& root() const { return root_; }
   bool enabled() const { return enabled_; }
 
   // Maintenance for `paper_repro cache`: entry count/bytes per stage, verify all, clear.
-  struct Usage { std::string stage; std::size_t entries = 0; std::uintmax_t bytes = 0; };
+  struct Usage {
+    std::string stage;
+    std::size_t entries = 0;
+    std::uintmax_t bytes = 0;
+  };
   std::vector<Usage> usage() const;
   std::size_t verify_all(std::vector<std::string>* corrupt_paths = nullptr) const;  // returns #ok
   // Removes the temporary files (<entry>.bin.tmp.<pid>.<n>) of writers that no longer run, i.e.

@@ -58,11 +58,16 @@ std::string line_suffix(const YAML::Mark& mark) {
 
 std::string describe(const YAML::Node& node) {
   switch (node.Type()) {
-    case YAML::NodeType::Map: return "a mapping";
-    case YAML::NodeType::Sequence: return "a list";
-    case YAML::NodeType::Null: return "an empty value";
-    case YAML::NodeType::Undefined: return "nothing";
-    case YAML::NodeType::Scalar: break;
+    case YAML::NodeType::Map:
+      return "a mapping";
+    case YAML::NodeType::Sequence:
+      return "a list";
+    case YAML::NodeType::Null:
+      return "an empty value";
+    case YAML::NodeType::Undefined:
+      return "nothing";
+    case YAML::NodeType::Scalar:
+      break;
   }
   return "'" + node.Scalar() + "'";
 }
@@ -88,7 +93,8 @@ std::optional<double> parse_double(const std::string& raw) {
   if (low == "-.inf") return -std::numeric_limits<double>::infinity();
   if (low == ".nan") return std::numeric_limits<double>::quiet_NaN();
   const std::size_t first = !text.empty() && text[0] == '-' ? 1 : 0;
-  if (first >= text.size() || !(std::isdigit(static_cast<unsigned char>(text[first])) || text[first] == '.')) {
+  if (first >= text.size() ||
+      !(std::isdigit(static_cast<unsigned char>(text[first])) || text[first] == '.')) {
     return std::nullopt;
   }
   double value = 0;
@@ -122,7 +128,8 @@ void reject_duplicate_keys(const YAML::Node& node, const std::string& source, co
     for (auto it = node.begin(); it != node.end(); ++it) {
       const std::string key = it->first.IsScalar() ? it->first.Scalar() : "";
       if (!it->first.IsScalar()) throw_at(source, path, "mapping keys must be plain names", it->first.Mark());
-      if (!seen.insert(key).second) throw_at(source, child_path(path, key), "duplicate key", it->first.Mark());
+      if (!seen.insert(key).second)
+        throw_at(source, child_path(path, key), "duplicate key", it->first.Mark());
       reject_duplicate_keys(it->second, source, child_path(path, key));
     }
   } else if (node.IsSequence()) {
@@ -136,7 +143,8 @@ nlohmann::json node_to_json(const YAML::Node& node) {
   switch (node.Type()) {
     case YAML::NodeType::Map: {
       nlohmann::json object = nlohmann::json::object();
-      for (auto it = node.begin(); it != node.end(); ++it) object[it->first.Scalar()] = node_to_json(it->second);
+      for (auto it = node.begin(); it != node.end(); ++it)
+        object[it->first.Scalar()] = node_to_json(it->second);
       return object;
     }
     case YAML::NodeType::Sequence: {
@@ -153,7 +161,8 @@ nlohmann::json node_to_json(const YAML::Node& node) {
       return text;
     }
     case YAML::NodeType::Null:
-    case YAML::NodeType::Undefined: break;
+    case YAML::NodeType::Undefined:
+      break;
   }
   return nullptr;
 }
@@ -221,8 +230,8 @@ std::vector<PathSegment> parse_path(const std::string& path, const std::string& 
 
 // Applies `value` at segments[at..] below `node`; returns how many values were written. A part of
 // the path that does not exist is an error in Mode::set and skipped otherwise.
-int apply_segments(YAML::Node node, const std::vector<PathSegment>& segments, std::size_t at, const YAML::Node& value,
-                   ConfigOverride::Mode mode, const std::string& where) {
+int apply_segments(YAML::Node node, const std::vector<PathSegment>& segments, std::size_t at,
+                   const YAML::Node& value, ConfigOverride::Mode mode, const std::string& where) {
   const PathSegment& segment = segments[at];
   const bool last = at + 1 == segments.size();
   auto missing = [&](const std::string& why) -> int {
@@ -232,7 +241,8 @@ int apply_segments(YAML::Node node, const std::vector<PathSegment>& segments, st
   int written = 0;
   switch (segment.kind) {
     case PathSegment::Kind::key: {
-      if (!node.IsMap()) return missing("'" + segment.key + "' is looked up in " + describe(node) + ", not a mapping");
+      if (!node.IsMap())
+        return missing("'" + segment.key + "' is looked up in " + describe(node) + ", not a mapping");
       auto child = find_child(node, segment.key);
       if (last) {
         if (!child && mode == ConfigOverride::Mode::replace_existing) return 0;
@@ -243,10 +253,12 @@ int apply_segments(YAML::Node node, const std::vector<PathSegment>& segments, st
       return apply_segments(*child, segments, at + 1, value, mode, where);
     }
     case PathSegment::Kind::index: {
-      if (!node.IsSequence()) return missing("[" + std::to_string(segment.index) + "] is looked up in " + describe(node) + ", not a list");
+      if (!node.IsSequence())
+        return missing("[" + std::to_string(segment.index) + "] is looked up in " + describe(node) +
+                       ", not a list");
       if (segment.index >= node.size())
-        return missing("list index " + std::to_string(segment.index) + " is out of range (" + std::to_string(node.size()) +
-                       " entries)");
+        return missing("list index " + std::to_string(segment.index) + " is out of range (" +
+                       std::to_string(node.size()) + " entries)");
       if (last) {
         node[segment.index] = YAML::Clone(value);
         return 1;
@@ -268,8 +280,9 @@ int apply_segments(YAML::Node node, const std::vector<PathSegment>& segments, st
           ++written;
         } else {
           // Below a wildcard a child without the rest of the path is skipped, not an error.
-          written += apply_segments(child, segments, at + 1, value,
-                                    mode == ConfigOverride::Mode::set ? ConfigOverride::Mode::set_in_existing : mode, where);
+          written += apply_segments(
+              child, segments, at + 1, value,
+              mode == ConfigOverride::Mode::set ? ConfigOverride::Mode::set_in_existing : mode, where);
         }
       }
       if (written == 0) return missing("'*' matches nothing");
@@ -314,12 +327,15 @@ ConfigOverride parse_config_override(const std::string& text) {
   std::size_t equals = std::string::npos;
   bool quoted = false;
   for (std::size_t i = 0; i < text.size() && equals == std::string::npos; ++i) {
-    if (text[i] == '"') quoted = !quoted;
-    else if (text[i] == '=' && !quoted) equals = i;
+    if (text[i] == '"')
+      quoted = !quoted;
+    else if (text[i] == '=' && !quoted)
+      equals = i;
   }
   if (equals == std::string::npos || equals == 0)
-    throw ConfigError("--set", "'" + text + "': expected <path>=<yaml value>, e.g. aggregation.clusters=8 or "
-                               "descriptors:hks.grid=fixed");
+    throw ConfigError("--set", "'" + text +
+                                   "': expected <path>=<yaml value>, e.g. aggregation.clusters=8 or "
+                                   "descriptors:hks.grid=fixed");
   std::string path = text.substr(0, equals);
   override.value = text.substr(equals + 1);
   if (path.rfind("descriptors:", 0) == 0) {
@@ -347,7 +363,8 @@ ConfigNode ConfigNode::parse(const std::string& text, const std::string& source_
                              std::vector<int>* applied) {
   ConfigNode base = parse(text, source_name);
   if (applied) applied->clear();
-  const bool any = std::any_of(overrides.begin(), overrides.end(), [&](const ConfigOverride& o) { return o.file == file; });
+  const bool any = std::any_of(overrides.begin(), overrides.end(),
+                               [&](const ConfigOverride& o) { return o.file == file; });
   if (!any) {
     if (applied) applied->assign(overrides.size(), 0);
     return base;
@@ -357,8 +374,8 @@ ConfigNode ConfigNode::parse(const std::string& text, const std::string& source_
   return ConfigNode(base.state_, std::make_shared<YAML::Node>(root), "");
 }
 
-ConfigNode ConfigNode::load_file(const std::filesystem::path& path, const std::vector<ConfigOverride>& overrides,
-                                 ConfigOverride::File file) {
+ConfigNode ConfigNode::load_file(const std::filesystem::path& path,
+                                 const std::vector<ConfigOverride>& overrides, ConfigOverride::File file) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ConfigError(path.string(), "cannot read config file");
   std::ostringstream text;
@@ -385,7 +402,8 @@ ConfigNode ConfigNode::parse(const std::string& text, const std::string& source_
     root = YAML::Load(text);
   } catch (const YAML::Exception& error) {
     throw ConfigError(source_name, "YAML parse error at line " + std::to_string(error.mark.line + 1) +
-                                       ", column " + std::to_string(error.mark.column + 1) + ": " + error.msg);
+                                       ", column " + std::to_string(error.mark.column + 1) + ": " +
+                                       error.msg);
   }
   reject_duplicate_keys(root, source_name, "");
   return ConfigNode(std::move(state), std::make_shared<YAML::Node>(root), "");
@@ -400,7 +418,8 @@ bool ConfigNode::has(const std::string& key) const {
 }
 
 ConfigNode ConfigNode::operator[](const std::string& key) const {
-  if (!node_->IsMap() && !node_->IsNull()) fail("expected a mapping with key '" + key + "', got " + describe(*node_));
+  if (!node_->IsMap() && !node_->IsNull())
+    fail("expected a mapping with key '" + key + "', got " + describe(*node_));
   if (auto child = optional(key)) return *child;
   std::string reason = "required key is missing";
   const auto suggestions = close_matches(key, keys(), 1);
@@ -546,7 +565,9 @@ const std::string& ConfigNode::source() const { return state_->source; }
 
 const std::string& ConfigNode::path() const { return path_; }
 
-void ConfigNode::fail(const std::string& reason) const { throw_at(state_->source, path_, reason, node_->Mark()); }
+void ConfigNode::fail(const std::string& reason) const {
+  throw_at(state_->source, path_, reason, node_->Mark());
+}
 
 std::vector<std::string> close_matches(const std::string& word, const std::vector<std::string>& candidates,
                                        std::size_t max_results) {

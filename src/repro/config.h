@@ -13,7 +13,9 @@
 
 #include <nlohmann/json.hpp>
 
-namespace YAML { class Node; }
+namespace YAML {
+class Node;
+}
 
 namespace pr {
 
@@ -64,9 +66,9 @@ class ConfigNode {
   bool is_map() const;
   bool is_sequence() const;
   bool is_scalar() const;
-  std::size_t size() const;                   // sequence length
-  ConfigNode at(std::size_t index) const;     // sequence element
-  std::vector<std::string> keys() const;      // mapping keys in file order
+  std::size_t size() const;                // sequence length
+  ConfigNode at(std::size_t index) const;  // sequence element
+  std::vector<std::string> keys() const;   // mapping keys in file order
 
   // Typed reads with clear errors; the _or variants return the default when the key is absent.
   std::string as_string() const;
@@ -89,7 +91,7 @@ class ConfigNode {
   // Mark keys as known without reading them (e.g. documentation-only keys like `published`).
   void allow(const std::vector<std::string>& keys) const;
 
-  nlohmann::json to_json() const;    // canonical form for hashing (maps → sorted objects)
+  nlohmann::json to_json() const;     // canonical form for hashing (maps → sorted objects)
   const std::string& source() const;  // file name
   const std::string& path() const;    // dotted key path, "" at the root
   [[noreturn]] void fail(const std::string& reason) const;  // ConfigError "<file>: key '<path>': <reason>"

@@ -22,7 +22,8 @@ void parse_spectrum(const ConfigNode& node, SpectrumOptions& spectrum, SpectrumS
   spectrum.shift = s.get_double("shift", spectrum.shift);
   spectrum.tolerance = s.get_double("tolerance", spectrum.tolerance);
   if (sign)
-    *sign = spectrum_sign_from_string(s.get_choice("sign", {"psd", "libigl_pyfm", "libigl_signed"}, to_string(*sign)));
+    *sign = spectrum_sign_from_string(
+        s.get_choice("sign", {"psd", "libigl_pyfm", "libigl_signed"}, to_string(*sign)));
   if (spectrum.count < 2) s.fail("count must be at least 2");
   if (spectrum.shift >= 0) s.fail("shift must be negative so that L - shift*M is positive definite");
   s.reject_unknown();
@@ -39,15 +40,19 @@ NormalizationScope parse_normalization(const ConfigNode& node) {
 
 nlohmann::json spectrum_json(const SpectrumOptions& s, SpectrumSign sign = SpectrumSign::psd) {
   nlohmann::json j = {{"count", s.count}, {"shift", s.shift}, {"tolerance", s.tolerance}};
-  if (sign != SpectrumSign::psd) j["sign"] = to_string(sign);  // absent by default: older cache keys stay valid
+  if (sign != SpectrumSign::psd)
+    j["sign"] = to_string(sign);  // absent by default: older cache keys stay valid
   return j;
 }
 
 std::string hks_grid_name(HksTimeGrid grid) {
   switch (grid) {
-    case HksTimeGrid::pyfm: return "pyfm";
-    case HksTimeGrid::fixed: return "fixed";
-    case HksTimeGrid::sun: return "sun";
+    case HksTimeGrid::pyfm:
+      return "pyfm";
+    case HksTimeGrid::fixed:
+      return "fixed";
+    case HksTimeGrid::sun:
+      return "sun";
   }
   return "?";
 }
@@ -56,40 +61,62 @@ std::string hks_grid_name(HksTimeGrid grid) {
 
 std::string to_string(DescriptorFamily family) {
   switch (family) {
-    case DescriptorFamily::dgm: return "dgm";
-    case DescriptorFamily::hks: return "hks";
-    case DescriptorFamily::wks: return "wks";
-    case DescriptorFamily::sihks: return "sihks";
-    case DescriptorFamily::gmsd: return "gmsd";
-    case DescriptorFamily::hks_cheb: return "hks_cheb";
-    case DescriptorFamily::hks_pade: return "hks_pade";
-    case DescriptorFamily::hks_mr: return "hks_mr";
-    case DescriptorFamily::lift: return "lift";
+    case DescriptorFamily::dgm:
+      return "dgm";
+    case DescriptorFamily::hks:
+      return "hks";
+    case DescriptorFamily::wks:
+      return "wks";
+    case DescriptorFamily::sihks:
+      return "sihks";
+    case DescriptorFamily::gmsd:
+      return "gmsd";
+    case DescriptorFamily::hks_cheb:
+      return "hks_cheb";
+    case DescriptorFamily::hks_pade:
+      return "hks_pade";
+    case DescriptorFamily::hks_mr:
+      return "hks_mr";
+    case DescriptorFamily::lift:
+      return "lift";
   }
   return "?";
 }
 
 std::string to_string(NormalizationScope scope) {
   switch (scope) {
-    case NormalizationScope::none: return "none";
-    case NormalizationScope::per_shape: return "per_shape";
-    case NormalizationScope::dataset: return "dataset";
-    case NormalizationScope::pca_whiten: return "pca_whiten";
+    case NormalizationScope::none:
+      return "none";
+    case NormalizationScope::per_shape:
+      return "per_shape";
+    case NormalizationScope::dataset:
+      return "dataset";
+    case NormalizationScope::pca_whiten:
+      return "pca_whiten";
   }
   return "?";
 }
 
 int descriptor_stage_version(DescriptorFamily family) {
   switch (family) {
-    case DescriptorFamily::dgm: return 1;
-    case DescriptorFamily::hks: return 1;
-    case DescriptorFamily::wks: return 1;
-    case DescriptorFamily::sihks: return 1;
-    case DescriptorFamily::gmsd: return 1;
-    case DescriptorFamily::hks_cheb: return 1;
-    case DescriptorFamily::hks_pade: return 1;
-    case DescriptorFamily::hks_mr: return 1;
-    case DescriptorFamily::lift: return 1;
+    case DescriptorFamily::dgm:
+      return 1;
+    case DescriptorFamily::hks:
+      return 1;
+    case DescriptorFamily::wks:
+      return 1;
+    case DescriptorFamily::sihks:
+      return 1;
+    case DescriptorFamily::gmsd:
+      return 1;
+    case DescriptorFamily::hks_cheb:
+      return 1;
+    case DescriptorFamily::hks_pade:
+      return 1;
+    case DescriptorFamily::hks_mr:
+      return 1;
+    case DescriptorFamily::lift:
+      return 1;
   }
   return 0;
 }
@@ -109,10 +136,11 @@ DescriptorSpec parse_descriptor_spec(const ConfigNode& node) {
     if (node.has("seeds")) {
       const ConfigNode s = node["seeds"];
       o.seed_count = static_cast<int>(s.get_int("count", o.seed_count));
-      o.seed_mode = seed_mode_from_string(s.get_choice(
-          "mode", {"euclidean_deterministic", "geodesic_deterministic", "euclidean_random"},
-          to_string(o.seed_mode)));
-      o.random_seed = static_cast<std::uint64_t>(s.get_int("random_seed", static_cast<std::int64_t>(o.random_seed)));
+      o.seed_mode = seed_mode_from_string(
+          s.get_choice("mode", {"euclidean_deterministic", "geodesic_deterministic", "euclidean_random"},
+                       to_string(o.seed_mode)));
+      o.random_seed =
+          static_cast<std::uint64_t>(s.get_int("random_seed", static_cast<std::int64_t>(o.random_seed)));
       if (o.seed_count < 1) s.fail("count must be positive");
       s.reject_unknown();
     }
@@ -120,15 +148,18 @@ DescriptorSpec parse_descriptor_spec(const ConfigNode& node) {
       const ConfigNode h = node["heat"];
       if (h.has("scales")) o.heat.scales = h["scales"].as_doubles();
       o.heat.epsilon = h.get_double("epsilon", o.heat.epsilon);
-      o.heat.system = heat_system_from_string(h.get_choice("system", {"as_written", "paper"}, to_string(o.heat.system)));
+      o.heat.system =
+          heat_system_from_string(h.get_choice("system", {"as_written", "paper"}, to_string(o.heat.system)));
       o.heat.steps = static_cast<int>(h.get_int("steps", o.heat.steps));
       // Multistep: each of the `steps` solves at the full t (one factorisation per scale; the
       // diffusion time grows to steps·t) or at t/steps (total time t, as a time-split scheme would).
-      o.split_step_time = h.get_choice("step_time", {"full", "split"}, o.split_step_time ? "split" : "full") == "split";
+      o.split_step_time =
+          h.get_choice("step_time", {"full", "split"}, o.split_step_time ? "split" : "full") == "split";
       if (h.has("spd_factorization"))
         o.heat.spd_factorization = factorization_from_string(h["spd_factorization"].as_string());
       if (h.has("indefinite_factorization"))
-        o.heat.indefinite_factorization = factorization_from_string(h["indefinite_factorization"].as_string());
+        o.heat.indefinite_factorization =
+            factorization_from_string(h["indefinite_factorization"].as_string());
       // The LDLᵀ/LLᵀ check's thresholds (HeatResponseOptions): above them a scale is solved by LU.
       o.heat.pivot_tolerance = h.get_double("pivot_tolerance", o.heat.pivot_tolerance);
       o.heat.backward_error_tolerance =
@@ -141,14 +172,15 @@ DescriptorSpec parse_descriptor_spec(const ConfigNode& node) {
       if (o.heat.steps < 1) h.fail("steps must be at least 1");
       h.reject_unknown();
     }
-    o.field = dgm_field_from_string(
-        node.get_choice("field", {"implicit_heat", "graph_geodesic", "heat_method_geodesic"}, to_string(o.field)));
+    o.field = dgm_field_from_string(node.get_choice(
+        "field", {"implicit_heat", "graph_geodesic", "heat_method_geodesic"}, to_string(o.field)));
     if (node.has("heat_method_mode"))
       o.heat_method_mode = heat_method_mode_from_string(node["heat_method_mode"].as_string());
     o.scales_from_spectrum = node.get_bool("scales_from_spectrum", o.scales_from_spectrum);
     o.tensor_branch = node.get_bool("tensor_branch", o.tensor_branch);
     o.tensor_temperature = node.get_double("tensor_temperature", o.tensor_temperature);
-    if (node.has("noise")) {  // probes: Gaussian noise before the Eq. 2 / log transform (DgmOptions::noise_sigma)
+    if (node.has(
+            "noise")) {  // probes: Gaussian noise before the Eq. 2 / log transform (DgmOptions::noise_sigma)
       const ConfigNode n = node["noise"];
       o.noise_sigma = n.get_double("sigma", o.noise_sigma);
       o.noise_seed = static_cast<std::uint64_t>(n.get_int("seed", static_cast<std::int64_t>(o.noise_seed)));
@@ -166,7 +198,8 @@ DescriptorSpec parse_descriptor_spec(const ConfigNode& node) {
     // <dataset dir>/features/<feature_name>/<shape id>.npy (src/lift/npy.h).
     spec.family = DescriptorFamily::lift;
     LiftSpec& l = spec.lift;
-    l.source = node.get_choice("features", {"normals", "file"}, "normals") == "file" ? LiftSource::file : LiftSource::normals;
+    l.source = node.get_choice("features", {"normals", "file"}, "normals") == "file" ? LiftSource::file
+                                                                                     : LiftSource::normals;
     if (l.source == LiftSource::normals) {
       l.view.views = static_cast<int>(node.get_int("views", l.view.views));
       l.view.resolution = static_cast<int>(node.get_int("resolution", l.view.resolution));
@@ -182,7 +215,8 @@ DescriptorSpec parse_descriptor_spec(const ConfigNode& node) {
         node.fail("feature_name must name one folder under <dataset dir>/features/, e.g. dinov2_small");
       l.provider = node.get_string("provider", l.feature_name);
     }
-  } else if (spec.family_name == "hks_cheb" || spec.family_name == "hks_pade" || spec.family_name == "hks_mr") {
+  } else if (spec.family_name == "hks_cheb" || spec.family_name == "hks_pade" ||
+             spec.family_name == "hks_mr") {
     spec.family = spec.family_name == "hks_cheb"   ? DescriptorFamily::hks_cheb
                   : spec.family_name == "hks_pade" ? DescriptorFamily::hks_pade
                                                    : DescriptorFamily::hks_mr;
@@ -193,7 +227,8 @@ DescriptorSpec parse_descriptor_spec(const ConfigNode& node) {
     spec.cheb.degree = static_cast<int>(node.get_int("degree", spec.cheb.degree));
     const int probes = static_cast<int>(node.get_int("probes", spec.cheb.probes));
     spec.cheb.probes = spec.pade.probes = probes;
-    const auto seed = static_cast<std::uint64_t>(node.get_int("seed", static_cast<std::int64_t>(spec.cheb.seed)));
+    const auto seed =
+        static_cast<std::uint64_t>(node.get_int("seed", static_cast<std::int64_t>(spec.cheb.seed)));
     spec.cheb.seed = spec.pade.seed = seed;
     spec.pade.steps = static_cast<int>(node.get_int("steps", spec.pade.steps));
     spec.mr.landmarks = static_cast<int>(node.get_int("landmarks", spec.mr.landmarks));
@@ -215,9 +250,11 @@ DescriptorSpec parse_descriptor_spec(const ConfigNode& node) {
       GmsdOptions& g = spec.gmsd;
       g.log_signature = node.get_bool("log_signature", g.log_signature);
       g.uniform_in_log_scale = node.get_bool("uniform_in_log_scale", true);
-      if (!g.uniform_in_log_scale) node.fail("uniform_in_log_scale: false needs the time values; not supported from YAML");
+      if (!g.uniform_in_log_scale)
+        node.fail("uniform_in_log_scale: false needs the time values; not supported from YAML");
       g.ring_weighting = node.get_choice("ring_weighting", {"uniform", "area"}, "uniform") == "area"
-                             ? GmsdRingWeighting::area : GmsdRingWeighting::uniform;
+                             ? GmsdRingWeighting::area
+                             : GmsdRingWeighting::uniform;
       g.include_center = node.get_bool("include_center", g.include_center);
     } else if (spec.family_name == "hks") {
       spec.family = DescriptorFamily::hks;
@@ -233,8 +270,10 @@ DescriptorSpec parse_descriptor_spec(const ConfigNode& node) {
       spec.family = DescriptorFamily::wks;
       WksOptions& o = spec.wks;
       o.num_energies = static_cast<int>(node.get_int("count", o.num_energies));
-      o.grid = node.get_choice("grid", {"pyfm", "aubry"}, o.grid == WksEnergyGrid::pyfm ? "pyfm" : "aubry") == "pyfm"
-                   ? WksEnergyGrid::pyfm : WksEnergyGrid::aubry;
+      o.grid = node.get_choice("grid", {"pyfm", "aubry"}, o.grid == WksEnergyGrid::pyfm ? "pyfm" : "aubry") ==
+                       "pyfm"
+                   ? WksEnergyGrid::pyfm
+                   : WksEnergyGrid::aubry;
       o.variance_factor = node.get_double("variance_factor", o.variance_factor);
       o.zero_cutoff = node.get_double("zero_cutoff", o.zero_cutoff);
       o.scaled = node.get_bool("scaled", o.scaled);
@@ -249,8 +288,8 @@ DescriptorSpec parse_descriptor_spec(const ConfigNode& node) {
       o.num_frequencies = static_cast<int>(node.get_int("count", o.num_frequencies));
       o.drop_dc = node.get_bool("drop_dc", o.drop_dc);
       o.keep_zero_mode = node.get_bool("keep_zero_mode", o.keep_zero_mode);
-      const std::string derivative = node.get_choice("derivative", {"analytic", "finite_difference", "second_difference"},
-                                                     to_string(o.derivative));
+      const std::string derivative = node.get_choice(
+          "derivative", {"analytic", "finite_difference", "second_difference"}, to_string(o.derivative));
       o.derivative = derivative == "analytic"            ? SihksDerivative::analytic
                      : derivative == "finite_difference" ? SihksDerivative::finite_difference
                                                          : SihksDerivative::second_difference;
@@ -268,15 +307,18 @@ nlohmann::json DescriptorSpec::raw_key_json() const {
       const DgmOptions& o = dgm;
       std::vector<std::string> moments;
       for (Moment m : o.moments) moments.push_back(to_string(m));
-      j["seeds"] = {{"count", o.seed_count}, {"mode", to_string(o.seed_mode)}, {"random_seed", o.random_seed}};
+      j["seeds"] = {
+          {"count", o.seed_count}, {"mode", to_string(o.seed_mode)}, {"random_seed", o.random_seed}};
       j["heat"] = {{"scales", o.heat.scales},
                    {"epsilon", o.heat.epsilon},
                    {"system", to_string(o.heat.system)},
                    {"steps", o.heat.steps}};
-      if (o.split_step_time && o.heat.steps > 1) j["heat"]["step_time"] = "split";  // one step: the same solve
+      if (o.split_step_time && o.heat.steps > 1)
+        j["heat"]["step_time"] = "split";  // one step: the same solve
       // The factorisation changes round-off only; it is recorded but part of the key for honesty.
-      j["heat"]["factorization"] = o.heat.system == HeatSystem::as_written ? to_string(o.heat.spd_factorization)
-                                                                           : to_string(o.heat.indefinite_factorization);
+      j["heat"]["factorization"] = o.heat.system == HeatSystem::as_written
+                                       ? to_string(o.heat.spd_factorization)
+                                       : to_string(o.heat.indefinite_factorization);
       // The check's thresholds decide which factorisation a scale used; keyed only when not the
       // defaults, so the default keys do not change.
       const HeatResponseOptions defaults;

@@ -20,20 +20,23 @@ namespace pr {
 class ConfigNode;
 
 enum class DescriptorFamily {
-  dgm, hks, wks, sihks,
+  dgm,
+  hks,
+  wks,
+  sihks,
   gmsd,      // six GMSD moments over an HKS or WKS signature (gmsd_signature)
   hks_cheb,  // eigensolver-free heat-kernel diagonal approximations at `approx_times`
   hks_pade,
   hks_mr,
-  lift,      // per-vertex features lifted from rendered views, or read from .npy files (src/lift)
+  lift,  // per-vertex features lifted from rendered views, or read from .npy files (src/lift)
 };
 std::string to_string(DescriptorFamily family);
 
 enum class NormalizationScope {
-  none,       // raw local descriptor
-  per_shape,  // z-score statistics of the shape itself, then signed log
-  dataset,    // z-score statistics pooled over the fitting shapes of the dataset, then signed log
-  pca_whiten, // DGM-Linear (tab:dgm-linear): PCA whitening fitted on the fitting shapes' raw channels
+  none,        // raw local descriptor
+  per_shape,   // z-score statistics of the shape itself, then signed log
+  dataset,     // z-score statistics pooled over the fitting shapes of the dataset, then signed log
+  pca_whiten,  // DGM-Linear (tab:dgm-linear): PCA whitening fitted on the fitting shapes' raw channels
 };
 std::string to_string(NormalizationScope scope);
 
@@ -59,7 +62,7 @@ struct DescriptorSpec {
   SihksOptions sihks;
   GmsdOptions gmsd;
   DescriptorFamily gmsd_signature = DescriptorFamily::hks;  // hks or wks
-  std::vector<double> approx_times;  // hks_cheb / hks_pade / hks_mr target times
+  std::vector<double> approx_times;                         // hks_cheb / hks_pade / hks_mr target times
   HksChebyshevOptions cheb;
   HksPadeOptions pade;
   HksMultiresolutionOptions mr;
@@ -71,12 +74,16 @@ struct DescriptorSpec {
 
   bool needs_spectrum() const {
     switch (family) {
-      case DescriptorFamily::dgm: return dgm.scales_from_spectrum;
+      case DescriptorFamily::dgm:
+        return dgm.scales_from_spectrum;
       case DescriptorFamily::hks_cheb:
       case DescriptorFamily::hks_pade:
-      case DescriptorFamily::hks_mr: return false;  // the point of these baselines
-      case DescriptorFamily::lift: return false;
-      default: return true;
+      case DescriptorFamily::hks_mr:
+        return false;  // the point of these baselines
+      case DescriptorFamily::lift:
+        return false;
+      default:
+        return true;
     }
   }
   // Everything that determines the raw local descriptor (not the normalisation), for cache keys.

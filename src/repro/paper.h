@@ -23,6 +23,7 @@ struct PaperAssembly {
 // Throws InvalidInputError (naming `source_name`) on an unterminated environment.
 PaperAssembly assemble_paper(
     const std::string& paper_tex, const std::string& source_name,
-    const std::function<std::optional<std::string>(const std::string& label, const std::string& kind)>& generated);
+    const std::function<std::optional<std::string>(const std::string& label, const std::string& kind)>&
+        generated);
 
 }  // namespace pr

@@ -72,29 +72,34 @@ DescriptorSpec descriptor_from_method(ExperimentContext& context, const ConfigNo
   if (!library.has(name)) method.fail("unknown descriptor '" + name + "' (see descriptors.yaml)");
   nlohmann::json merged = library[name].to_json();
   merge_into(merged, method["with"].to_json());
-  const ConfigNode node =
-      ConfigNode::parse(merged.dump(), method.source() + ": " + method.path() + " (" + name + " with overrides)");
+  const ConfigNode node = ConfigNode::parse(
+      merged.dump(), method.source() + ": " + method.path() + " (" + name + " with overrides)");
   return parse_descriptor_spec(node);
 }
 
 AggregationProtocol parse_aggregation(const ConfigNode& node) {
   AggregationProtocol p;
   p.kind = node.get_choice("kind", {"pooling", "vlad"}, "vlad") == "vlad" ? AggregationKind::vlad
-                                                                         : AggregationKind::pooling;
+                                                                          : AggregationKind::pooling;
   p.kmeans.clusters = static_cast<int>(node.get_int("clusters", p.kmeans.clusters));
   p.kmeans.seed = static_cast<std::uint64_t>(node.get_int("seed", static_cast<std::int64_t>(p.kmeans.seed)));
   p.kmeans.max_iterations = static_cast<int>(node.get_int("max_iterations", p.kmeans.max_iterations));
   p.kmeans.restarts = static_cast<int>(node.get_int("restarts", p.kmeans.restarts));
   p.samples_per_shape = static_cast<int>(node.get_int("samples_per_shape", p.samples_per_shape));
-  p.sample_seed = static_cast<std::uint64_t>(node.get_int("sample_seed", static_cast<std::int64_t>(p.sample_seed)));
+  p.sample_seed =
+      static_cast<std::uint64_t>(node.get_int("sample_seed", static_cast<std::int64_t>(p.sample_seed)));
   if (node.has("normalization")) {
     const auto steps = node["normalization"].as_strings();
     p.vlad.signed_sqrt = p.vlad.intra_l2 = p.vlad.global_l2 = false;
     for (const auto& s : steps) {
-      if (s == "signed_sqrt") p.vlad.signed_sqrt = true;
-      else if (s == "intra_l2") p.vlad.intra_l2 = true;
-      else if (s == "l2") p.vlad.global_l2 = true;
-      else node["normalization"].fail("unknown VLAD normalisation step '" + s + "' (signed_sqrt, intra_l2, l2)");
+      if (s == "signed_sqrt")
+        p.vlad.signed_sqrt = true;
+      else if (s == "intra_l2")
+        p.vlad.intra_l2 = true;
+      else if (s == "l2")
+        p.vlad.global_l2 = true;
+      else
+        node["normalization"].fail("unknown VLAD normalisation step '" + s + "' (signed_sqrt, intra_l2, l2)");
     }
   }
   p.pca_dimensions = static_cast<int>(node.get_int("pca_dimensions", p.pca_dimensions));
@@ -109,7 +114,8 @@ nlohmann::json to_json(const AggregationProtocol& p) {
   if (p.vlad.signed_sqrt) norm.push_back("signed_sqrt");
   if (p.vlad.intra_l2) norm.push_back("intra_l2");
   if (p.vlad.global_l2) norm.push_back("l2");
-  nlohmann::json j = {{"kind", to_string(p.kind)}, {"pca_dimensions", p.pca_dimensions}, {"pca_whiten", p.pca_whiten}};
+  nlohmann::json j = {
+      {"kind", to_string(p.kind)}, {"pca_dimensions", p.pca_dimensions}, {"pca_whiten", p.pca_whiten}};
   if (p.kind == AggregationKind::vlad) {
     j["clusters"] = p.kmeans.clusters;
     j["seed"] = p.kmeans.seed;
@@ -124,8 +130,8 @@ nlohmann::json to_json(const AggregationProtocol& p) {
 
 std::string display_name(const std::string& name) {
   static const std::map<std::string, std::string> names = {
-      {"faust_reg", "FAUST-Reg"}, {"tosca", "TOSCA"},   {"kids", "Kids"},
-      {"shrec20b", "SHREC20B"},   {"scape", "SCAPE"},   {"synth_faust_reg", "Synth-FAUST-Reg"},
+      {"faust_reg", "FAUST-Reg"},    {"tosca", "TOSCA"}, {"kids", "Kids"},
+      {"shrec20b", "SHREC20B"},      {"scape", "SCAPE"}, {"synth_faust_reg", "Synth-FAUST-Reg"},
       {"synth_tosca", "Synth-TOSCA"}};
   auto it = names.find(name);
   return it == names.end() ? name : it->second;
@@ -151,8 +157,8 @@ std::vector<DatasetColumn> read_dataset_columns(ExperimentContext& context, cons
       const std::string& entry = context.dataset_override[i];
       DatasetColumn column;
       const auto equals = entry.find('=');
-      const bool names_a_role =
-          std::any_of(columns.begin(), columns.end(), [&](const DatasetColumn& c) { return c.role == entry; });
+      const bool names_a_role = std::any_of(columns.begin(), columns.end(),
+                                            [&](const DatasetColumn& c) { return c.role == entry; });
       if (equals != std::string::npos) {
         column.role = entry.substr(0, equals);
         column.name = entry.substr(equals + 1);
@@ -338,7 +344,8 @@ RetrievalRun run_retrieval(Workspace& workspace, const Manifest& dataset, const 
     return *loaded;
   };
   std::optional<StageTimer> timer;
-  if (workspace.record()) timer.emplace(*workspace.record(), "aggregate+retrieval:" + to_string(protocol.kind));
+  if (workspace.record())
+    timer.emplace(*workspace.record(), "aggregate+retrieval:" + to_string(protocol.kind));
   const std::vector<int> labels = dataset.label_indices();
   const RetrievalKeys keys = retrieval_keys(set.keys, labels, protocol, fit);
   Cache& cache = workspace.cache();
@@ -368,7 +375,8 @@ RetrievalRun run_retrieval(Workspace& workspace, const Manifest& dataset, const 
   return run_retrieval(workspace, dataset, local_set(workspace, dataset, spec, fit), protocol, fit);
 }
 
-nlohmann::json heat_resonance_report(Workspace& workspace, const Manifest& dataset, const DescriptorSpec& spec) {
+nlohmann::json heat_resonance_report(Workspace& workspace, const Manifest& dataset,
+                                     const DescriptorSpec& spec) {
   const std::vector<double>& scales = spec.dgm.heat.scales;
   const std::size_t n = dataset.shapes.size();
   std::vector<std::vector<double>> distance(scales.size(), std::vector<double>(n));
@@ -409,7 +417,8 @@ void describe_datasets(ExperimentContext& context, const std::vector<DatasetColu
     if (!column.manifest) {
       d["available"] = false;
       d["reason"] = column.unavailable;
-      output.header_lines.push_back(column.name + ": not available, column left empty: " + column.unavailable);
+      output.header_lines.push_back(column.name +
+                                    ": not available, column left empty: " + column.unavailable);
     } else {
       const Manifest& m = *column.manifest;
       d["available"] = true;
@@ -430,8 +439,7 @@ void describe_datasets(ExperimentContext& context, const std::vector<DatasetColu
                                   {"mean_vertices", summary->mean_vertices},
                                   {"mean_edge_length_distortion", summary->mean_edge_length_distortion}};
       if (m.synthetic)
-        output.header_lines.push_back(column.name +
-                                      ": built-in synthetic stand-in for " + column.role +
+        output.header_lines.push_back(column.name + ": built-in synthetic stand-in for " + column.role +
                                       " -- not the real dataset; no published value is compared");
       else
         output.header_lines.push_back(column.name + ": prepared dataset, manifest sha256 " +

@@ -34,9 +34,9 @@ AggregationProtocol parse_aggregation(const ConfigNode& node);
 nlohmann::json to_json(const AggregationProtocol& protocol);
 
 struct DatasetColumn {
-  std::string name;      // dataset name, e.g. synth_tosca
-  std::string role;      // what the config calls the column: faust_reg, tosca, ...
-  std::string display;   // header text, e.g. "FAUST-Reg" or "Synth. TOSCA"
+  std::string name;                    // dataset name, e.g. synth_tosca
+  std::string role;                    // what the config calls the column: faust_reg, tosca, ...
+  std::string display;                 // header text, e.g. "FAUST-Reg" or "Synth. TOSCA"
   const Manifest* manifest = nullptr;  // null when unavailable
   std::string unavailable;             // reason, when manifest is null
   bool requested = false;              // named by --datasets: unavailable is then an error, not n/a
@@ -44,7 +44,8 @@ struct DatasetColumn {
 };
 
 // Reads `datasets:` (a list of {role, name}) and applies --datasets (a list of names that replaces
-// the configured columns; column i keeps the role of the config's column i). No I/O, so a config error is reported before any data is touched.
+// the configured columns; column i keeps the role of the config's column i). No I/O, so a config error is
+// reported before any data is touched.
 std::vector<DatasetColumn> read_dataset_columns(ExperimentContext& context, const ConfigNode& list);
 // Opens each column's dataset (generating a synthetic view on first use). A dataset the config
 // names that is unavailable is kept with a reason (its cells print n/a); one the user named with
@@ -90,7 +91,8 @@ RetrievalKeys retrieval_keys(const std::vector<std::string>& local_keys, const s
 // docs/conventions.md#sign-of-l: per DGM scale t, the distance of 1/t to the nearest generalised eigenvalue
 // of (L, M) over the dataset's shapes (min / median / max, absolute and relative to 1/t). The
 // `paper` system is singular where the distance is 0. Uses the cached 48-eigenpair spectra.
-nlohmann::json heat_resonance_report(Workspace& workspace, const Manifest& dataset, const DescriptorSpec& spec);
+nlohmann::json heat_resonance_report(Workspace& workspace, const Manifest& dataset,
+                                     const DescriptorSpec& spec);
 
 // The protocol cascade the paper audits (fig:protocol-audit), in pipeline order. Each stage names
 // the config keys that choose it (paths in experiments/descriptors.yaml for descriptor stages, in a

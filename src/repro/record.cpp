@@ -84,9 +84,10 @@ void add_git_state(json& report) {
 // Libraries without a usable version macro (Spectra, yaml-cpp 0.7) and the ones pr_repro does
 // not link (PCL, Open3D) are reported by their Debian package version.
 void add_package_versions(json& libraries) {
-  const std::vector<std::pair<std::string, std::string>> packages = {
-      {"Spectra", "libspectra-dev"}, {"yaml-cpp", "libyaml-cpp-dev"},
-      {"PCL", "libpcl-dev"},         {"Open3D", "libopen3d-dev"}};
+  const std::vector<std::pair<std::string, std::string>> packages = {{"Spectra", "libspectra-dev"},
+                                                                     {"yaml-cpp", "libyaml-cpp-dev"},
+                                                                     {"PCL", "libpcl-dev"},
+                                                                     {"Open3D", "libopen3d-dev"}};
   std::string command = "dpkg-query -W -f='${Package}\\t${Version}\\n'";
   for (const auto& entry : packages) command += " " + entry.second;
   std::map<std::string, std::string> installed;
@@ -144,7 +145,8 @@ std::string distribution() {
   while (std::getline(release, line)) {
     if (line.rfind("PRETTY_NAME=", 0) == 0) {
       std::string value = line.substr(12);
-      if (value.size() >= 2 && value.front() == '"' && value.back() == '"') value = value.substr(1, value.size() - 2);
+      if (value.size() >= 2 && value.front() == '"' && value.back() == '"')
+        value = value.substr(1, value.size() - 2);
       return value;
     }
   }
@@ -167,15 +169,17 @@ json compute_environment_report() {
                        std::to_string(EIGEN_MINOR_VERSION);
   libraries["CGAL"] = CGAL_VERSION_STR;
   libraries["OpenMesh"] = std::to_string((OM_VERSION & 0xf0000) >> 16) + "." +
-                          std::to_string((OM_VERSION & 0x0ff00) >> 8) + "." + std::to_string(OM_VERSION & 0x000ff);
-  libraries["SuiteSparse"] = std::to_string(SUITESPARSE_MAIN_VERSION) + "." + std::to_string(SUITESPARSE_SUB_VERSION) +
-                             "." + std::to_string(SUITESPARSE_SUBSUB_VERSION);
-  libraries["CHOLMOD"] = std::to_string(CHOLMOD_MAIN_VERSION) + "." + std::to_string(CHOLMOD_SUB_VERSION) + "." +
-                         std::to_string(CHOLMOD_SUBSUB_VERSION);
+                          std::to_string((OM_VERSION & 0x0ff00) >> 8) + "." +
+                          std::to_string(OM_VERSION & 0x000ff);
+  libraries["SuiteSparse"] = std::to_string(SUITESPARSE_MAIN_VERSION) + "." +
+                             std::to_string(SUITESPARSE_SUB_VERSION) + "." +
+                             std::to_string(SUITESPARSE_SUBSUB_VERSION);
+  libraries["CHOLMOD"] = std::to_string(CHOLMOD_MAIN_VERSION) + "." + std::to_string(CHOLMOD_SUB_VERSION) +
+                         "." + std::to_string(CHOLMOD_SUBSUB_VERSION);
   libraries["Ceres"] = CERES_VERSION_STRING;
   libraries["TBB"] = TBB_VERSION_STRING;
-  libraries["fmt"] = std::to_string(FMT_VERSION / 10000) + "." + std::to_string(FMT_VERSION / 100 % 100) + "." +
-                     std::to_string(FMT_VERSION % 100);
+  libraries["fmt"] = std::to_string(FMT_VERSION / 10000) + "." + std::to_string(FMT_VERSION / 100 % 100) +
+                     "." + std::to_string(FMT_VERSION % 100);
   libraries["nlohmann_json"] = std::to_string(NLOHMANN_JSON_VERSION_MAJOR) + "." +
                                std::to_string(NLOHMANN_JSON_VERSION_MINOR) + "." +
                                std::to_string(NLOHMANN_JSON_VERSION_PATCH);
@@ -277,7 +281,8 @@ StageTimer::StageTimer(RunRecord& record, std::string stage)
 
 StageTimer::~StageTimer() {
   try {
-    record_.add_stage_time(stage_, std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count());
+    record_.add_stage_time(stage_,
+                           std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count());
   } catch (...) {
     // A destructor must not throw; losing one timing entry is better than terminating.
   }

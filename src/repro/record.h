@@ -31,8 +31,8 @@ class RunRecord {
   void add_stage_time(const std::string& stage, double seconds);  // accumulates, thread-safe
   // data_[group][key][field] += n (thread-safe), e.g. heat_solves.<dataset>.lu_fallbacks.
   void add_count(const std::string& group, const std::string& key, const std::string& field, std::int64_t n);
-  nlohmann::json to_json() const;                          // includes environment_report()
-  std::string dump() const;                                // pretty, stable key order
+  nlohmann::json to_json() const;  // includes environment_report()
+  std::string dump() const;        // pretty, stable key order
 
  private:
   nlohmann::json data_;
@@ -45,6 +45,7 @@ class StageTimer {
  public:
   StageTimer(RunRecord& record, std::string stage);
   ~StageTimer();
+
  private:
   RunRecord& record_;
   std::string stage_;

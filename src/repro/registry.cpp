@@ -8,12 +8,12 @@
 #include <set>
 #include <tuple>
 
-#include "repro/build_info.h"
 #include "core/errors.h"
 #include "core/fs.h"
 #include "core/library_log.h"
 #include "core/log.h"
 #include "core/sha256.h"
+#include "repro/build_info.h"
 #include "repro/record.h"
 #include "repro/verify.h"
 
@@ -43,7 +43,8 @@ const std::vector<CatalogueEntry>& paper_catalogue() {
       {"tab:datasets", "table", "datasets and protocols"},
       {"tab:native", "table", "native implementation retrieval mAP"},
       {"tab:fair-vlad", "table", "aggregation-matched VLAD retrieval (main fair comparison)"},
-      {"tab:extended-baselines", "table", "extended VLAD-cosine baselines (GMSD, heat-kernel approximations)"},
+      {"tab:extended-baselines", "table",
+       "extended VLAD-cosine baselines (GMSD, heat-kernel approximations)"},
       {"tab:robustness-fixed", "table", "fixed-severity robustness (mAP drop)"},
       {"tab:seed-stability", "table", "seed-count and seed-initialisation stability"},
       {"fig:native-fair", "figure", "native versus aggregation-matched retrieval"},
@@ -75,7 +76,8 @@ const std::vector<CatalogueEntry>& paper_catalogue() {
       {"tab:symmetry-side", "table", "left/right side proxy diagnostic"},
       {"tab:foundation-probe", "table", "foundation-feature probe"},
       // Not in the paper: the open conventions of docs/conventions.md, one at a time.
-      {"tab:conventions", "table", "open conventions of the text and their mAP effect (not in the paper)", false},
+      {"tab:conventions", "table", "open conventions of the text and their mAP effect (not in the paper)",
+       false},
   };
   return catalogue;
 }
@@ -103,7 +105,8 @@ bool is_implemented(const std::string& label) { return find_experiment(label) !=
 const CatalogueEntry& catalogue_entry(const std::string& label, const std::string& kind) {
   for (const auto& entry : paper_catalogue())
     if (entry.label == label && (kind.empty() || entry.kind == kind)) return entry;
-  std::string message = "unknown " + (kind.empty() ? std::string("table or figure") : kind) + " label '" + label + "'";
+  std::string message =
+      "unknown " + (kind.empty() ? std::string("table or figure") : kind) + " label '" + label + "'";
   const auto suggestions = close_matches(label, catalogue_labels(kind));
   if (!suggestions.empty()) {
     message += "; did you mean: ";
@@ -129,8 +132,8 @@ std::map<std::string, nlohmann::json>& dependency_memo() {
 }
 
 std::string memo_key(const std::string& label, const RunOptions& options, const Workspace& workspace) {
-  std::string key = label + "|" + options.output_dir.string() + "|" + workspace.options().cache_root.string() + "|" +
-                    options.experiments_dir.string();
+  std::string key = label + "|" + options.output_dir.string() + "|" +
+                    workspace.options().cache_root.string() + "|" + options.experiments_dir.string();
   for (const auto& d : options.datasets) key += "|" + d;
   if (!options.overrides.empty()) key += "|" + to_json(options.overrides).dump();
   return key;
@@ -257,7 +260,8 @@ RunResult run_experiment(const std::string& label, const RunOptions& options, Wo
   const CatalogueEntry& entry = catalogue_entry(label);
   const Experiment* experiment = find_experiment(label);
   if (!experiment)
-    throw UnknownNameError(entry.kind + " " + label + " has no experiment module yet (`paper_repro list` shows the status)");
+    throw UnknownNameError(entry.kind + " " + label +
+                           " has no experiment module yet (`paper_repro list` shows the status)");
   const auto start = std::chrono::steady_clock::now();
   const std::string module = module_name(label);
   const std::filesystem::path config_path =
@@ -270,8 +274,9 @@ RunResult run_experiment(const std::string& label, const RunOptions& options, Wo
     if (o.file == ConfigOverride::File::descriptors) descriptor_overrides.push_back(o);
   // The hash names what ran: the file, and the replaced keys if any.
   const std::string config_hash =
-      options.overrides.empty() ? sha256_hex(config_text)
-                                : sha256_hex(config_text + "\n# overrides " + to_json(options.overrides).dump());
+      options.overrides.empty()
+          ? sha256_hex(config_text)
+          : sha256_hex(config_text + "\n# overrides " + to_json(options.overrides).dump());
   const auto cache_before = workspace.cache().stats();
   const std::vector<LibraryLogEntry> library_log_before = library_log();
   log_info("[" + label + "] running " + module + " with " + config_path.string());
@@ -285,19 +290,19 @@ RunResult run_experiment(const std::string& label, const RunOptions& options, Wo
   while (true) {
     record = std::make_unique<RunRecord>(label, entry.kind);
     RunRecord& attempt_record = *record;
-    ExperimentContext context{label,
-                              workspace,
-                              attempt_record,
-                              ConfigNode::parse(config_text, config_path.string(), options.overrides,
-                                                ConfigOverride::File::table),
-                              config_path,
-                              options.experiments_dir,
-                              options.datasets,
-                              options.output_dir / "figures",
-                              {},
-                              descriptor_overrides,
-                              failed,
-                              {}};
+    ExperimentContext context{
+        label,
+        workspace,
+        attempt_record,
+        ConfigNode::parse(config_text, config_path.string(), options.overrides, ConfigOverride::File::table),
+        config_path,
+        options.experiments_dir,
+        options.datasets,
+        options.output_dir / "figures",
+        {},
+        descriptor_overrides,
+        failed,
+        {}};
     context.dependency_values = [&](const std::string& dependency) -> nlohmann::json {
       if (dependency == label) throw std::logic_error(label + " depends on itself");
       RunOptions dependency_options = options;

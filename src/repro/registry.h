@@ -21,9 +21,9 @@ namespace pr {
 class RunRecord;
 
 struct CatalogueEntry {
-  std::string label;  // "tab:fair-vlad"
-  std::string kind;   // "table" or "figure"
-  std::string title;  // short description
+  std::string label;     // "tab:fair-vlad"
+  std::string kind;      // "table" or "figure"
+  std::string title;     // short description
   bool in_paper = true;  // false: a table this project adds (tab:conventions)
 };
 // In the order they appear in paper.tex, then the project's own tables.
@@ -31,14 +31,14 @@ const std::vector<CatalogueEntry>& paper_catalogue();
 std::string module_name(const std::string& label);  // "tab:fair-vlad" -> "tab_fair_vlad"
 
 struct ExperimentContext {
-  std::string label;                       // the table/figure being made
+  std::string label;  // the table/figure being made
   Workspace& workspace;
   RunRecord& record;
-  ConfigNode config;                       // the experiment's literate YAML
+  ConfigNode config;  // the experiment's literate YAML
   std::filesystem::path config_path;
-  std::filesystem::path experiments_dir;   // for shared configs (descriptors.yaml)
+  std::filesystem::path experiments_dir;      // for shared configs (descriptors.yaml)
   std::vector<std::string> dataset_override;  // --datasets
-  std::filesystem::path output_dir;        // figures write here
+  std::filesystem::path output_dir;           // figures write here
   // The run-record `values` of another experiment (e.g. tab:protocol-cascade reads tab:heat-steps):
   // runs it with its own config, the same datasets and output folder, unless it already ran in this
   // process with the same options; its outputs are written as if the user had run it.
@@ -67,8 +67,8 @@ struct ExperimentContext {
 
 struct ExperimentOutput {
   std::optional<Table> table;
-  std::vector<std::filesystem::path> files;  // figure outputs (PDF, PNG, CSV)
-  std::vector<std::string> header_lines;     // extra "% ..." lines in the .tex header
+  std::vector<std::filesystem::path> files;          // figure outputs (PDF, PNG, CSV)
+  std::vector<std::string> header_lines;             // extra "% ..." lines in the .tex header
   nlohmann::json values = nlohmann::json::object();  // the numbers, for the run record and verify
 };
 
@@ -88,9 +88,9 @@ const CatalogueEntry& catalogue_entry(const std::string& label, const std::strin
 struct RunOptions {
   WorkspaceOptions workspace;
   std::filesystem::path output_dir = "results";
-  std::filesystem::path experiments_dir;         // where <module>.yaml live
-  std::optional<std::filesystem::path> config;   // --config override
-  std::vector<std::string> datasets;             // --datasets override
+  std::filesystem::path experiments_dir;        // where <module>.yaml live
+  std::optional<std::filesystem::path> config;  // --config override
+  std::vector<std::string> datasets;            // --datasets override
   // --set: replaced keys of the table's YAML and of descriptors.yaml (ConfigOverride). The run
   // record lists them and the config hash covers them; a dependency inherits only the
   // descriptors.yaml ones (the table ones name paths of this table's YAML).
@@ -99,7 +99,7 @@ struct RunOptions {
 
 struct RunResult {
   std::string label;
-  std::filesystem::path tex;   // tables
+  std::filesystem::path tex;  // tables
   std::filesystem::path json;
   std::vector<std::filesystem::path> files;
   double seconds = 0;

@@ -35,7 +35,8 @@ inline constexpr char kPermutationCheck[] = "permutation-check";
 inline constexpr char kCompressionSamples[] = "compression-samples";
 inline constexpr char kCompressibility[] = "compressibility";
 inline constexpr char kTotalPersistence[] = "total-persistence";
-inline constexpr char kProbeDecimatedMesh[] = "probe-decimated-mesh";  // tab:mechanism-probes' decimated meshes
+inline constexpr char kProbeDecimatedMesh[] =
+    "probe-decimated-mesh";  // tab:mechanism-probes' decimated meshes
 
 }  // namespace stages
 

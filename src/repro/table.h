@@ -26,12 +26,12 @@ struct CellValue {
   std::optional<double> value;   // empty → `text` is printed (e.g. "n/a", "synthetic")
   std::optional<double> spread;  // printed as " $\pm$ s" after the value
   int decimals = 3;
-  bool scientific = false;       // 5.08e+04 style
-  bool show_sign = false;        // +0.115
-  std::string text;              // used when value is empty; also a suffix like " clean" if set with value
-  std::string color;             // optional \textcolor{<color>}{...}
-  bool percent = false;          // value (and spread) is a fraction, printed as 100 × value with a % sign
-  std::optional<Mark> mark;      // set by the module (Table::mark): replaces the column's ranking here
+  bool scientific = false;   // 5.08e+04 style
+  bool show_sign = false;    // +0.115
+  std::string text;          // used when value is empty; also a suffix like " clean" if set with value
+  std::string color;         // optional \textcolor{<color>}{...}
+  bool percent = false;      // value (and spread) is a fraction, printed as 100 × value with a % sign
+  std::optional<Mark> mark;  // set by the module (Table::mark): replaces the column's ranking here
 };
 
 struct Cell {
@@ -49,8 +49,8 @@ struct Cell {
 struct Column {
   std::string prefix;
   std::vector<std::pair<std::string, Direction>> metrics;
-  std::string align = "c";   // the LaTeX spec when kind is raw (l, c, r, p{...})
-  bool ranked = true;        // bold/underline within each rank group
+  std::string align = "c";  // the LaTeX spec when kind is raw (l, c, r, p{...})
+  bool ranked = true;       // bold/underline within each rank group
   // Direction of part p of this column's cells: metrics[p].second (or none).
   ColumnKind kind = ColumnKind::raw;
   double width = 0;          // paragraph kinds: fraction of \linewidth, two decimals (0.30)
@@ -73,14 +73,14 @@ struct Row {
 enum class FontSize { normal, small, footnotesize };
 
 struct Table {
-  std::string label;       // "tab:fair-vlad"
+  std::string label;  // "tab:fair-vlad"
   std::string caption;
   FontSize size = FontSize::small;
   std::vector<Column> columns;
   std::vector<Row> rows;
-  std::vector<int> midrule_after;   // extra \midrule after these row indices
-  bool rank_across_rows = false;    // rank the ranked columns of each row instead of each column
-  std::vector<std::string> notes;   // emitted as % comment lines under the header
+  std::vector<int> midrule_after;  // extra \midrule after these row indices
+  bool rank_across_rows = false;   // rank the ranked columns of each row instead of each column
+  std::vector<std::string> notes;  // emitted as % comment lines under the header
   bool flush_sides = false;  // no padding outside the outer columns (@{}): paragraph widths fill the line
 
   // Marks part `part` of cell (row, column) by hand, for what the column ranking does not cover

@@ -31,7 +31,9 @@ constexpr int kExtractionTimingStageVersion = 1;
 constexpr std::size_t kRecentLocalsBytes = std::size_t{512} << 20;  // keeps peak memory well under 2 GiB
 
 std::string shape_spectrum_key(const ShapeGeometry& g, const SpectrumOptions& o, MassType mass) {
-  const nlohmann::json config = {{"count", o.count}, {"shift", o.shift}, {"tolerance", o.tolerance},
+  const nlohmann::json config = {{"count", o.count},
+                                 {"shift", o.shift},
+                                 {"tolerance", o.tolerance},
                                  {"mass", mass == MassType::voronoi ? "voronoi" : "barycentric"}};
   return cache_key(stages::kSpectrum, kSpectrumStageVersion, config, {g.hash});
 }
@@ -75,8 +77,10 @@ bool is_external_lift(const DescriptorSpec& spec) {
 
 // tab:foundation-probe: the per-vertex feature file of a dataset shape (src/lift/npy.h), or the
 // DatasetError tables print as "not available: needs <provider> features".
-std::filesystem::path external_lift_path(const Manifest& dataset, std::size_t index, const DescriptorSpec& spec) {
-  const std::filesystem::path path = external_feature_path(dataset.folder, spec.lift.feature_name, dataset.shapes.at(index).id);
+std::filesystem::path external_lift_path(const Manifest& dataset, std::size_t index,
+                                         const DescriptorSpec& spec) {
+  const std::filesystem::path path =
+      external_feature_path(dataset.folder, spec.lift.feature_name, dataset.shapes.at(index).id);
   if (!std::filesystem::exists(path))
     throw DatasetError("not available: needs " + spec.lift.provider + " features (" + path.string() + ")");
   return path;
@@ -86,8 +90,10 @@ std::filesystem::path external_lift_path(const Manifest& dataset, std::size_t in
 
 Mat normalize_shape_descriptor(const Mat& raw, NormalizationScope scope, const std::string& what) {
   switch (scope) {
-    case NormalizationScope::none: return raw;
-    case NormalizationScope::per_shape: return zscore_signed_log(raw);
+    case NormalizationScope::none:
+      return raw;
+    case NormalizationScope::per_shape:
+      return zscore_signed_log(raw);
     default:
       throw InvalidInputError(what + ": normalisation '" + to_string(scope) +
                               "' is fitted on a dataset; use none or per_shape");
@@ -117,40 +123,51 @@ Mat compute_local_descriptor(const ShapeGeometry& g, const DescriptorSpec& spec,
   }
   switch (spec.family) {
     case DescriptorFamily::dgm:
-      return spectrum ? compute_dgm(g.mesh, g.L, g.mass(spec.mass), g.graph, spec.dgm, spectrum->values).moments
-                      : compute_dgm(g.mesh, g.L, g.mass(spec.mass), g.graph, spec.dgm).moments;
+      return spectrum
+                 ? compute_dgm(g.mesh, g.L, g.mass(spec.mass), g.graph, spec.dgm, spectrum->values).moments
+                 : compute_dgm(g.mesh, g.L, g.mass(spec.mass), g.graph, spec.dgm).moments;
     // The signatures see the spectrum as the eigensolver would have returned it (spec.spectrum_sign).
-    case DescriptorFamily::hks: return hks(solver_spectrum(*spectrum, spec.spectrum_sign), spec.hks);
-    case DescriptorFamily::wks: return wks(solver_spectrum(*spectrum, spec.spectrum_sign), spec.wks);
-    case DescriptorFamily::sihks: return sihks(solver_spectrum(*spectrum, spec.spectrum_sign), spec.sihks);
+    case DescriptorFamily::hks:
+      return hks(solver_spectrum(*spectrum, spec.spectrum_sign), spec.hks);
+    case DescriptorFamily::wks:
+      return wks(solver_spectrum(*spectrum, spec.spectrum_sign), spec.wks);
+    case DescriptorFamily::sihks:
+      return sihks(solver_spectrum(*spectrum, spec.spectrum_sign), spec.sihks);
     case DescriptorFamily::gmsd: {
       const Spectrum solved = solver_spectrum(*spectrum, spec.spectrum_sign);
-      const Mat signature = spec.gmsd_signature == DescriptorFamily::hks ? hks(solved, spec.hks) : wks(solved, spec.wks);
+      const Mat signature =
+          spec.gmsd_signature == DescriptorFamily::hks ? hks(solved, spec.hks) : wks(solved, spec.wks);
       return gmsd(signature, g.graph, g.mass(spec.mass), spec.gmsd);
     }
     case DescriptorFamily::hks_cheb: {
-      const Vec times = Eigen::Map<const Vec>(spec.approx_times.data(), static_cast<Eigen::Index>(spec.approx_times.size()));
+      const Vec times = Eigen::Map<const Vec>(spec.approx_times.data(),
+                                              static_cast<Eigen::Index>(spec.approx_times.size()));
       return hks_chebyshev(g.L, g.mass(spec.mass), times, spec.cheb);
     }
     case DescriptorFamily::hks_pade: {
-      const Vec times = Eigen::Map<const Vec>(spec.approx_times.data(), static_cast<Eigen::Index>(spec.approx_times.size()));
+      const Vec times = Eigen::Map<const Vec>(spec.approx_times.data(),
+                                              static_cast<Eigen::Index>(spec.approx_times.size()));
       return hks_pade(g.L, g.mass(spec.mass), times, spec.pade);
     }
     case DescriptorFamily::hks_mr: {
-      const Vec times = Eigen::Map<const Vec>(spec.approx_times.data(), static_cast<Eigen::Index>(spec.approx_times.size()));
+      const Vec times = Eigen::Map<const Vec>(spec.approx_times.data(),
+                                              static_cast<Eigen::Index>(spec.approx_times.size()));
       return hks_multiresolution(g.mesh, g.graph, g.L, g.mass(spec.mass), times, spec.mr);
     }
     case DescriptorFamily::lift:
       if (spec.lift.source == LiftSource::normals) return lifted_normals(g.mesh, spec.lift.view);
       // External features exist only for the dataset shapes they were made for (raw_local_descriptor).
-      throw DatasetError("not available: needs " + spec.lift.provider + " features (no per-vertex file for a mesh " +
-                         "outside a dataset's features/" + spec.lift.feature_name + " folder, e.g. a perturbed shape)");
+      throw DatasetError("not available: needs " + spec.lift.provider +
+                         " features (no per-vertex file for a mesh " + "outside a dataset's features/" +
+                         spec.lift.feature_name + " folder, e.g. a perturbed shape)");
   }
   throw std::logic_error("unknown descriptor family");
 }
 
 Workspace::Workspace(WorkspaceOptions options, RunRecord* record)
-    : options_(std::move(options)), cache_(options_.cache_root / "entries", options_.use_cache), record_(record) {
+    : options_(std::move(options)),
+      cache_(options_.cache_root / "entries", options_.use_cache),
+      record_(record) {
   if (options_.shard_count < 1 || options_.shard_index < 0 || options_.shard_index >= options_.shard_count)
     throw InvalidInputError("--shard " + std::to_string(options_.shard_index) + "/" +
                             std::to_string(options_.shard_count) + ": expected i/n with 0 <= i < n");
@@ -179,8 +196,9 @@ void Workspace::fill_unowned(const Manifest& dataset, std::vector<Mat>& locals,
       continue;
     }
     const Mat& source = locals[*model];
-    const auto rows = static_cast<Eigen::Index>(dataset.shapes[i].vertices > 0 ? dataset.shapes[i].vertices
-                                                                              : geometry(dataset, i).mesh.num_vertices());
+    const auto rows =
+        static_cast<Eigen::Index>(dataset.shapes[i].vertices > 0 ? dataset.shapes[i].vertices
+                                                                 : geometry(dataset, i).mesh.num_vertices());
     Mat stand_in(rows, source.cols());
     for (Eigen::Index r = 0; r < rows; ++r) stand_in.row(r) = source.row(r % source.rows());
     locals[i] = std::move(stand_in);
@@ -229,7 +247,9 @@ const Manifest& Workspace::dataset(const std::string& name) {
   if (is_synthetic_name(name)) {
     const auto start = std::chrono::steady_clock::now();
     SyntheticSummary summary;
-    manifest_path = ensure_synthetic_view(options_.cache_root / "synthetic" / synthetic_options_tag(options_.synthetic), name, options_.synthetic, &summary);
+    manifest_path =
+        ensure_synthetic_view(options_.cache_root / "synthetic" / synthetic_options_tag(options_.synthetic),
+                              name, options_.synthetic, &summary);
     if (record_) record_->add_stage_time("synthetic:" + name, seconds_since(start));
     std::lock_guard lock(mutex_);
     synthetic_summaries_[name] = summary;
@@ -323,8 +343,9 @@ std::string Workspace::raw_descriptor_key(const ShapeGeometry& g, const Descript
 Mat Workspace::compute_raw(const ShapeGeometry& g, const Spectrum* spectrum, const DescriptorSpec& spec,
                            nlohmann::json* details) const {
   if (spec.family != DescriptorFamily::dgm) return compute_local_descriptor(g, spec, spectrum);
-  const DgmResult result = spectrum ? compute_dgm(g.mesh, g.L, g.mass(spec.mass), g.graph, spec.dgm, spectrum->values)
-                                    : compute_dgm(g.mesh, g.L, g.mass(spec.mass), g.graph, spec.dgm);
+  const DgmResult result =
+      spectrum ? compute_dgm(g.mesh, g.L, g.mass(spec.mass), g.graph, spec.dgm, spectrum->values)
+               : compute_dgm(g.mesh, g.L, g.mass(spec.mass), g.graph, spec.dgm);
   if (details) *details = dgm_details_of(result);  // the blob format of DgmDetails' to_json
   return result.moments;
 }
@@ -362,7 +383,8 @@ void count_heat_solves(RunRecord* record, const std::string& dataset, const nloh
 
 }  // namespace
 
-std::string Workspace::descriptor_key(const Manifest& dataset, std::size_t index, const DescriptorSpec& spec) {
+std::string Workspace::descriptor_key(const Manifest& dataset, std::size_t index,
+                                      const DescriptorSpec& spec) {
   if (is_external_lift(spec))  // fitted models downstream refresh when a feature file changes
     return cache_key(stages::kLiftDescriptor, descriptor_stage_version(spec.family), spec.raw_key_json(),
                      {geometry(dataset, index).hash, sha256_file(external_lift_path(dataset, index, spec))});
@@ -386,7 +408,8 @@ DescriptorSpec with_all_moments(const DescriptorSpec& spec) {
 
 Mat select_moments(const Mat& full, const DescriptorSpec& spec) {
   const auto all = static_cast<Eigen::Index>(kAllMoments.size());
-  const auto scales = static_cast<Eigen::Index>(spec.dgm.heat.scales.size());  // adaptive scales keep the count
+  const auto scales =
+      static_cast<Eigen::Index>(spec.dgm.heat.scales.size());  // adaptive scales keep the count
   const Eigen::Index tensor_columns = full.cols() - all * scales;
   Mat out(full.rows(), static_cast<Eigen::Index>(spec.dgm.moments.size()) * scales + tensor_columns);
   Eigen::Index at = 0;
@@ -402,10 +425,12 @@ Mat select_moments(const Mat& full, const DescriptorSpec& spec) {
 }  // namespace
 
 Mat Workspace::raw_local_descriptor(const Manifest& dataset, std::size_t index, const DescriptorSpec& spec) {
-  if (is_moment_subset(spec)) return select_moments(raw_local_descriptor(dataset, index, with_all_moments(spec)), spec);
+  if (is_moment_subset(spec))
+    return select_moments(raw_local_descriptor(dataset, index, with_all_moments(spec)), spec);
   const ShapeGeometry& g = geometry(dataset, index);
   // Feature files are read directly (not cached): cheap, and never stale when a file is replaced.
-  if (is_external_lift(spec)) return read_npy_matrix(external_lift_path(dataset, index, spec), g.mesh.num_vertices());
+  if (is_external_lift(spec))
+    return read_npy_matrix(external_lift_path(dataset, index, spec), g.mesh.num_vertices());
   return cached_raw_descriptor(g, spec, &dataset.name);
 }
 
@@ -439,7 +464,8 @@ DgmDetails Workspace::dgm_details(const Manifest& dataset, std::size_t index, co
   if (is_moment_subset(spec)) return dgm_details(dataset, index, with_all_moments(spec));  // same fields
   const ShapeGeometry& g = geometry(dataset, index);
   const std::string key = raw_descriptor_key(g, spec);
-  if (auto blob = cache_.load_blob(stages::kDgmDetails, key)) return nlohmann::json::parse(*blob).get<DgmDetails>();
+  if (auto blob = cache_.load_blob(stages::kDgmDetails, key))
+    return nlohmann::json::parse(*blob).get<DgmDetails>();
   // A missing descriptor is computed (and cached) with its details in one go.
   if (!cache_.load_matrix(descriptor_stage(spec.family), key)) {
     raw_local_descriptor(dataset, index, spec);
@@ -490,7 +516,8 @@ std::vector<Mat> Workspace::local_descriptors(const Manifest& dataset, const Des
         },
         [&](std::size_t i) { return raw_local_descriptor(dataset, i, spec); });
   switch (spec.normalization) {
-    case NormalizationScope::none: break;
+    case NormalizationScope::none:
+      break;
     case NormalizationScope::per_shape:
       for (Mat& X : locals) X = normalize_shape_descriptor(X, spec.normalization, dataset.name);
       break;
@@ -513,7 +540,8 @@ std::vector<Mat> Workspace::local_descriptors(const Manifest& dataset, const Des
     }
     case NormalizationScope::pca_whiten: {
       std::vector<Mat> blocks;
-      if (fit_indices.empty()) blocks = locals;
+      if (fit_indices.empty())
+        blocks = locals;
       else
         for (int i : fit_indices) blocks.push_back(locals[static_cast<std::size_t>(i)]);
       const PcaWhitener whitener = PcaWhitener::fit(blocks);
@@ -577,7 +605,8 @@ std::shared_ptr<const std::vector<Mat>> Workspace::recent_locals(
   return loaded;
 }
 
-TriMesh Workspace::perturbed_mesh(const Manifest& dataset, std::size_t index, const Perturbation& perturbation) {
+TriMesh Workspace::perturbed_mesh(const Manifest& dataset, std::size_t index,
+                                  const Perturbation& perturbation) {
   const ShapeGeometry& clean = geometry(dataset, index);
   // The identity severity is the clean shape itself, bit for bit (no re-normalisation round-off),
   // so a frozen encoder reproduces the clean scores exactly.
@@ -602,8 +631,9 @@ std::vector<Mat> Workspace::perturbed_local_descriptors(const Manifest& dataset,
   std::vector<Mat> locals(n);
   std::optional<StageTimer> timer;
   if (record_) timer.emplace(*record_, "perturbed:" + to_string(perturbation.kind) + ":" + dataset.name);
-  Progress progress("perturbed " + to_string(perturbation.kind) + " " + std::to_string(perturbation.severity).substr(0, 4) +
-                        " " + to_string(spec.family) + " " + dataset.name,
+  Progress progress("perturbed " + to_string(perturbation.kind) + " " +
+                        std::to_string(perturbation.severity).substr(0, 4) + " " + to_string(spec.family) +
+                        " " + dataset.name,
                     n, "shapes");
   auto key_of = [&](const TriMesh& mesh) {
     return cache_key(descriptor_stage(spec.family), descriptor_stage_version(spec.family),
@@ -646,7 +676,8 @@ double Workspace::time_extraction(const Manifest& dataset, std::size_t index, co
   nlohmann::json details;
   const Mat descriptor = compute_raw(g, spec.needs_spectrum() ? &spectrum : nullptr, spec, &details);
   const double seconds = seconds_since(start);
-  if (descriptor.rows() != g.mesh.num_vertices()) throw std::logic_error("descriptor has the wrong row count");
+  if (descriptor.rows() != g.mesh.num_vertices())
+    throw std::logic_error("descriptor has the wrong row count");
   // The timed computation is the same one the cache would run, so keep its result: a table that
   // both times and evaluates a method then extracts each timed shape once.
   const std::string key = raw_descriptor_key(g, spec);

@@ -30,8 +30,8 @@ class RunRecord;
 
 struct ShapeGeometry {
   TriMesh mesh;
-  std::string hash;    // mesh_hash(mesh)
-  SparseMatrix L;      // cotangent stiffness (PSD)
+  std::string hash;  // mesh_hash(mesh)
+  SparseMatrix L;    // cotangent stiffness (PSD)
   Vec mass_barycentric;
   Vec mass_voronoi;
   EdgeGraph graph;
@@ -81,9 +81,11 @@ class Workspace {
   // work; its tables are not kept. Shape `index` belongs to shard index mod shard_count.
   bool sharded() const { return options_.shard_count > 1; }
   bool owns(std::size_t index) const {
-    return !sharded() || static_cast<int>(index % static_cast<std::size_t>(options_.shard_count)) == options_.shard_index;
+    return !sharded() ||
+           static_cast<int>(index % static_cast<std::size_t>(options_.shard_count)) == options_.shard_index;
   }
-  // Why a dataset cannot be used ("" if it can): e.g. "not prepared: run `paper_repro data prepare kids --raw <dir>`".
+  // Why a dataset cannot be used ("" if it can): e.g. "not prepared: run `paper_repro data prepare kids --raw
+  // <dir>`".
   std::string unavailable_reason(const std::string& name) const;
   // The dataset's manifest (synthetic views are generated on first use). DatasetError if missing.
   // A prepared dataset's entries are checked first (check_manifest_files): every problem is one

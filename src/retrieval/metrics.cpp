@@ -27,7 +27,8 @@ Mat cosine_distance_matrix(const Mat& queries, const Mat& gallery) {
     throw InvalidInputError("cosine_distance_matrix: codes contain NaN or Inf");
   if (queries.cols() != gallery.cols())
     throw InvalidInputError("cosine_distance_matrix: query and gallery codes differ in dimension");
-  Mat distances = Mat::Ones(queries.rows(), gallery.rows()) - unit_rows(queries) * unit_rows(gallery).transpose();
+  Mat distances =
+      Mat::Ones(queries.rows(), gallery.rows()) - unit_rows(queries) * unit_rows(gallery).transpose();
   return distances.cwiseMax(0.0).cwiseMin(2.0);
 }
 
@@ -65,8 +66,8 @@ RetrievalScores evaluate_retrieval(const Mat& distances, const std::vector<int>&
   for (Eigen::Index i = 0; i < n; ++i)
     for (Eigen::Index j = 0; j < n; ++j)
       if (i != j && std::isnan(distances(i, j)))
-        throw InvalidInputError("evaluate_retrieval: distance (" + std::to_string(i) + ", " + std::to_string(j) +
-                                ") is NaN");
+        throw InvalidInputError("evaluate_retrieval: distance (" + std::to_string(i) + ", " +
+                                std::to_string(j) + ") is NaN");
 
   RetrievalScores scores;
   scores.average_precision.assign(static_cast<std::size_t>(n), std::numeric_limits<double>::quiet_NaN());
@@ -141,10 +142,11 @@ Mat fuse_distances(const std::vector<Mat>& distances, const std::vector<double>&
   for (std::size_t i = 0; i < distances.size(); ++i) {
     const Mat& d = distances[i];
     if (d.rows() != n || d.cols() != n)
-      throw InvalidInputError("fuse_distances: matrix " + std::to_string(i) + " is " + std::to_string(d.rows()) +
-                              "x" + std::to_string(d.cols()) + ", expected " + std::to_string(n) + "x" +
-                              std::to_string(n));
-    if (!d.allFinite()) throw InvalidInputError("fuse_distances: matrix " + std::to_string(i) + " has NaN or Inf");
+      throw InvalidInputError("fuse_distances: matrix " + std::to_string(i) + " is " +
+                              std::to_string(d.rows()) + "x" + std::to_string(d.cols()) + ", expected " +
+                              std::to_string(n) + "x" + std::to_string(n));
+    if (!d.allFinite())
+      throw InvalidInputError("fuse_distances: matrix " + std::to_string(i) + " has NaN or Inf");
     const double median = off_diagonal_median(d);
     // A zero median means most shapes coincide: the matrix has no scale to normalise by.
     if (!(median > 0))

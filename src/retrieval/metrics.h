@@ -14,8 +14,8 @@ Mat cosine_distance_matrix(const Mat& codes);
 Mat cosine_distance_matrix(const Mat& queries, const Mat& gallery);
 
 struct RetrievalScores {
-  double map = 0;           // mean average precision over all queries
-  double top1 = 0;          // fraction of queries whose nearest other shape shares its label
+  double map = 0;                         // mean average precision over all queries
+  double top1 = 0;                        // fraction of queries whose nearest other shape shares its label
   std::vector<double> average_precision;  // per query; NaN for a query with R = 0
 };
 

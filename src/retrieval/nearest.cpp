@@ -13,15 +13,16 @@
 namespace pr {
 namespace {
 
-constexpr Eigen::Index kQueryBlock = 64;          // fixed: results independent of thread count
+constexpr Eigen::Index kQueryBlock = 64;            // fixed: results independent of thread count
 constexpr Eigen::Index kMinClusteredPoints = 1024;  // below this the scan is cheaper than the tree
 
 void check_inputs(const Mat& queries, const Mat& points) {
   if (points.rows() == 0) throw InvalidInputError("nearest_rows: no reference points");
   if (queries.cols() != points.cols())
-    throw InvalidInputError("nearest_rows: queries have " + std::to_string(queries.cols()) + " columns, points " +
-                            std::to_string(points.cols()));
-  if (!queries.allFinite() || !points.allFinite()) throw InvalidInputError("nearest_rows: non-finite coordinates");
+    throw InvalidInputError("nearest_rows: queries have " + std::to_string(queries.cols()) +
+                            " columns, points " + std::to_string(points.cols()));
+  if (!queries.allFinite() || !points.allFinite())
+    throw InvalidInputError("nearest_rows: non-finite coordinates");
 }
 
 // Points grouped by cluster: columns [start[c], start[c+1]) of `sorted_t` are cluster c's members
@@ -29,8 +30,8 @@ void check_inputs(const Mat& queries, const Mat& points) {
 struct Clusters {
   Mat centers;  // n_c × k (rows of `points`)
   Vec center_sqnorms;
-  Vec radius;   // max member distance to its centre, computed from explicit differences
-  Mat sorted_t; // k × n_p
+  Vec radius;    // max member distance to its centre, computed from explicit differences
+  Mat sorted_t;  // k × n_p
   Vec sorted_sqnorms;
   std::vector<int> original;
   std::vector<Eigen::Index> start;
@@ -79,10 +80,11 @@ Clusters build_clusters(const Mat& points, int num_clusters) {
   clusters.original.assign(static_cast<std::size_t>(n), 0);
   std::vector<Eigen::Index> fill(count.begin(), count.end() - 1);
   for (Eigen::Index i = 0; i < n; ++i)  // ascending i: members stay in original order
-    clusters.original[static_cast<std::size_t>(fill[static_cast<std::size_t>(owner[static_cast<std::size_t>(i)])]++)] =
-        static_cast<int>(i);
+    clusters.original[static_cast<std::size_t>(
+        fill[static_cast<std::size_t>(owner[static_cast<std::size_t>(i)])]++)] = static_cast<int>(i);
   clusters.sorted_t.resize(points.cols(), n);
-  for (Eigen::Index j = 0; j < n; ++j) clusters.sorted_t.col(j) = points.row(clusters.original[static_cast<std::size_t>(j)]).transpose();
+  for (Eigen::Index j = 0; j < n; ++j)
+    clusters.sorted_t.col(j) = points.row(clusters.original[static_cast<std::size_t>(j)]).transpose();
   clusters.sorted_sqnorms = clusters.sorted_t.colwise().squaredNorm().transpose();
   return clusters;
 }
@@ -100,7 +102,8 @@ std::vector<int> brute_force_nearest_rows(const Mat& queries, const Mat& points)
     const Eigen::Index begin = static_cast<Eigen::Index>(b) * kBlock;
     const Eigen::Index rows = std::min(kBlock, nq - begin);
     // ‖q − p‖² − ‖q‖² = ‖p‖² − 2 p·q; ‖q‖² does not change the argmin. One column per query.
-    const Mat scores = (-2.0 * (points * queries.middleRows(begin, rows).transpose())).colwise() + point_sqnorms;
+    const Mat scores =
+        (-2.0 * (points * queries.middleRows(begin, rows).transpose())).colwise() + point_sqnorms;
     for (Eigen::Index q = 0; q < rows; ++q) {
       Eigen::Index best = 0;
       scores.col(q).minCoeff(&best);  // Eigen keeps the first minimum: lowest index wins ties
@@ -121,7 +124,8 @@ std::vector<int> exact_nearest_rows(const Mat& queries, const Mat& points, Neare
   }
 
   // ~√n_p clusters balance the centre scan (n_q·n_c) against the member scans (n_q·n_p/n_c each).
-  const int requested = static_cast<int>(std::clamp<double>(std::round(std::sqrt(static_cast<double>(np))), 8, 512));
+  const int requested =
+      static_cast<int>(std::clamp<double>(std::round(std::sqrt(static_cast<double>(np))), 8, 512));
   const Clusters clusters = build_clusters(points, requested);
   const auto nc = static_cast<Eigen::Index>(clusters.radius.size());
 
@@ -186,7 +190,8 @@ std::vector<int> exact_nearest_rows(const Mat& queries, const Mat& points, Neare
         for (Eigen::Index m = 0; m < members; ++m) {
           const double score = clusters.sorted_sqnorms(first + m) - 2.0 * dots(r, m);
           const int index = clusters.original[static_cast<std::size_t>(first + m)];
-          if (score < best_score(r) || (score == best_score(r) && index < best_index[static_cast<std::size_t>(r)])) {
+          if (score < best_score(r) ||
+              (score == best_score(r) && index < best_index[static_cast<std::size_t>(r)])) {
             best_score(r) = score;
             best_index[static_cast<std::size_t>(r)] = index;
             improved = true;
@@ -200,7 +205,8 @@ std::vector<int> exact_nearest_rows(const Mat& queries, const Mat& points, Neare
       }
     }
     for (Eigen::Index r = 0; r < rows; ++r)
-      nearest[static_cast<std::size_t>(order[static_cast<std::size_t>(begin + r)])] = best_index[static_cast<std::size_t>(r)];
+      nearest[static_cast<std::size_t>(order[static_cast<std::size_t>(begin + r)])] =
+          best_index[static_cast<std::size_t>(r)];
     evaluated += local_evaluated;
   });
   if (stats != nullptr) {

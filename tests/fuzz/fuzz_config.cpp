@@ -3,8 +3,8 @@
 #include <exception>
 #include <functional>
 
-#include "repro/config.h"
 #include "fuzz_input.h"
+#include "repro/config.h"
 
 namespace {
 void visit(const pr::ConfigNode& node, int depth) {
@@ -34,7 +34,8 @@ void visit(const pr::ConfigNode& node, int depth) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   try {
-    const pr::ConfigNode root = pr::ConfigNode::parse(std::string(pr::fuzz::as_view(data, size)), "fuzz.yaml");
+    const pr::ConfigNode root =
+        pr::ConfigNode::parse(std::string(pr::fuzz::as_view(data, size)), "fuzz.yaml");
     (void)root.to_json().dump();
     visit(root, 0);
   } catch (const std::exception& error) {

@@ -5,10 +5,10 @@
 #include <unistd.h>
 
 #include <cstddef>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
-#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <string>

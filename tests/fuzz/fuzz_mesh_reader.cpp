@@ -6,7 +6,8 @@
 #include "mesh/io.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  const auto path = pr::fuzz::write_input(std::string("input") + PR_FUZZ_MESH_EXTENSION, pr::fuzz::as_view(data, size));
+  const auto path =
+      pr::fuzz::write_input(std::string("input") + PR_FUZZ_MESH_EXTENSION, pr::fuzz::as_view(data, size));
   try {
     const pr::TriMesh mesh = pr::load_mesh(path);
     // A mesh that passed validation must index only its own vertices.

@@ -17,7 +17,8 @@ fs::path prepare_faust_reg(const fs::path& raw_dir, const PrepareOptions& option
   // Accept the MPI-FAUST root, its parent (the unpacked zip) or the registrations folder itself.
   const std::regex pattern(R"(tr_reg_(\d+)\.ply)", std::regex::icase);
   std::vector<std::pair<int, fs::path>> found;
-  for (const fs::path& candidate : {raw_dir / "training" / "registrations", raw_dir / "MPI-FAUST" / "training" / "registrations", raw_dir}) {
+  for (const fs::path& candidate : {raw_dir / "training" / "registrations",
+                                    raw_dir / "MPI-FAUST" / "training" / "registrations", raw_dir}) {
     if (!fs::is_directory(candidate)) continue;
     for (const auto& item : fs::directory_iterator(candidate)) {
       std::smatch match;
@@ -57,7 +58,8 @@ fs::path prepare_faust_reg(const fs::path& raw_dir, const PrepareOptions& option
   manifest.paper_dataset = "faust_reg";  // the paper's own dataset: verify compares its cells
   manifest.description =
       "MPI-FAUST registered training meshes (Bogo et al. 2014), labels = subject (index / 10); "
-      "ground truth = identity through the shared registration template, indexing " + reference_id;
+      "ground truth = identity through the shared registration template, indexing " +
+      reference_id;
   manifest.label_kind = "subject";
   manifest.reference_id = reference_id;
   manifest.generator = generator_string("prepare_faust_reg");

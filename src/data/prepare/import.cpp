@@ -14,7 +14,8 @@ fs::path import_dataset(const std::string& name, const fs::path& dir, const std:
                         const PrepareOptions& options) {
   static const std::regex valid_name(R"([A-Za-z0-9][A-Za-z0-9_.-]*)");
   if (!std::regex_match(name, valid_name) || name == "raw")
-    throw InvalidInputError("dataset name '" + name + "': expected letters, digits, '_', '-' or '.' (not 'raw')");
+    throw InvalidInputError("dataset name '" + name +
+                            "': expected letters, digits, '_', '-' or '.' (not 'raw')");
   std::regex label_pattern;
   try {
     label_pattern = std::regex(label_regex);
@@ -32,16 +33,19 @@ fs::path import_dataset(const std::string& name, const fs::path& dir, const std:
     if (ext != ".off" && ext != ".ply" && ext != ".obj") continue;
     // Never re-import our own output when the output folder lies inside the input folder.
     const fs::path canonical = fs::weakly_canonical(path);
-    const auto [mismatch, unused] = std::mismatch(output_dir.begin(), output_dir.end(), canonical.begin(), canonical.end());
+    const auto [mismatch, unused] =
+        std::mismatch(output_dir.begin(), output_dir.end(), canonical.begin(), canonical.end());
     if (mismatch == output_dir.end()) continue;
 
     const std::string stem = path.stem().string();
     std::smatch match;
     if (!std::regex_search(stem, match, label_pattern))
-      throw DatasetError(path.string() + ": file stem '" + stem + "' does not match label regex '" + label_regex + "'");
+      throw DatasetError(path.string() + ": file stem '" + stem + "' does not match label regex '" +
+                         label_regex + "'");
     const std::string label = match.size() > 1 ? match[1].str() : match[0].str();
     if (label.empty())
-      throw DatasetError(path.string() + ": label regex '" + label_regex + "' gives an empty label for '" + stem + "'");
+      throw DatasetError(path.string() + ": label regex '" + label_regex + "' gives an empty label for '" +
+                         stem + "'");
     RawShape raw;
     std::string id = fs::relative(path, dir).replace_extension().generic_string();
     std::replace(id.begin(), id.end(), '/', '_');

@@ -21,10 +21,10 @@ struct RawShape {
   std::string id;
   std::string label;
   RawFormat format = RawFormat::mesh_file;
-  fs::path source;     // mesh file, .mat, or .vert
-  fs::path triangles;  // .tri for the ASCII TOSCA release
+  fs::path source;           // mesh file, .mat, or .vert
+  fs::path triangles;        // .tri for the ASCII TOSCA release
   std::string reference_id;  // ground-truth target ("" = no ground truth)
-  fs::path vts;        // template correspondence of a remeshed shape ("" = none)
+  fs::path vts;              // template correspondence of a remeshed shape ("" = none)
 };
 
 // How a dataset's gt/<id>.txt files are obtained.

@@ -24,7 +24,8 @@ fs::path prepare_kids(const fs::path& raw_dir, const PrepareOptions& options) {
     folders.insert(path.parent_path());
     const StemParts parts = split_trailing_number(path.stem().string());
     prefixes.insert(trim_separators(parts.prefix));
-    if (parts.number >= 0 && (smallest_number < 0 || parts.number < smallest_number)) smallest_number = parts.number;
+    if (parts.number >= 0 && (smallest_number < 0 || parts.number < smallest_number))
+      smallest_number = parts.number;
   }
   // The label rule (prepare.h): folders, else stem prefixes, else the pose number's half.
   const bool by_folder = folders.size() > 1;
@@ -47,17 +48,18 @@ fs::path prepare_kids(const fs::path& raw_dir, const PrepareOptions& options) {
       raw.id = path.stem().string();
     } else {
       if (parts.number < 0)
-        throw DatasetError(path.string() + ": file stem has no trailing pose number (expected e.g. kid00 … kid31, "
+        throw DatasetError(path.string() +
+                           ": file stem has no trailing pose number (expected e.g. kid00 … kid31, "
                            "or the two subjects in separate folders)");
       raw.label = "subject_" + std::to_string((parts.number - first_number) / 16);
       raw.id = path.stem().string();
     }
-    if (raw.label.empty())
-      throw DatasetError(path.string() + ": no subject name before the trailing number");
+    if (raw.label.empty()) throw DatasetError(path.string() + ": no subject name before the trailing number");
     raws.push_back(std::move(raw));
   }
   sort_by_stem(raws);
-  std::stable_sort(raws.begin(), raws.end(), [](const RawShape& a, const RawShape& b) { return a.label < b.label; });
+  std::stable_sort(raws.begin(), raws.end(),
+                   [](const RawShape& a, const RawShape& b) { return a.label < b.label; });
   require_unique_ids(raws);
 
   Manifest manifest;
@@ -65,9 +67,9 @@ fs::path prepare_kids(const fs::path& raw_dir, const PrepareOptions& options) {
   manifest.paper_dataset = "kids";  // the paper's own dataset: verify compares its cells
   manifest.description =
       std::string("Kids (Rodola et al. 2014), labels = subject (") +
-      (by_folder ? "the mesh's folder" : by_prefix ? "file stem without its trailing number"
-                                                   : "subject_<n / 16>, n = trailing number counted from " +
-                                                         std::to_string(first_number)) +
+      (by_folder   ? "the mesh's folder"
+       : by_prefix ? "file stem without its trailing number"
+                   : "subject_<n / 16>, n = trailing number counted from " + std::to_string(first_number)) +
       "); no ground-truth correspondence";
   manifest.label_kind = "subject";
   manifest.generator = generator_string("prepare_kids");

@@ -40,9 +40,12 @@ struct PreparedShape {
 
 TriMesh read_raw(const RawShape& raw) {
   switch (raw.format) {
-    case RawFormat::tosca_mat: return read_tosca_mat(raw.source);
-    case RawFormat::tosca_ascii: return read_tosca_ascii(raw.source, raw.triangles);
-    case RawFormat::mesh_file: break;
+    case RawFormat::tosca_mat:
+      return read_tosca_mat(raw.source);
+    case RawFormat::tosca_ascii:
+      return read_tosca_ascii(raw.source, raw.triangles);
+    case RawFormat::mesh_file:
+      break;
   }
   return read_mesh(raw.source);
 }
@@ -73,14 +76,16 @@ PreparedMesh prepare_mesh_file(const fs::path& path, bool normalize) {
 namespace {
 
 // Template vertex → processed vertex, following the vertices validation kept.
-std::vector<int> template_map_after_validation(const PreparedShape& prepared, const std::vector<int>& raw_targets) {
+std::vector<int> template_map_after_validation(const PreparedShape& prepared,
+                                               const std::vector<int>& raw_targets) {
   std::vector<int> kept_of_raw(static_cast<std::size_t>(prepared.raw_vertex_count), -1);
   for (int v = 0; v < prepared.entry.vertices; ++v) {
     const int raw_index = raw_index_of(prepared, static_cast<std::size_t>(v));
     if (raw_index >= 0) kept_of_raw[static_cast<std::size_t>(raw_index)] = v;
   }
   std::vector<int> map(raw_targets.size());
-  for (std::size_t t = 0; t < raw_targets.size(); ++t) map[t] = kept_of_raw[static_cast<std::size_t>(raw_targets[t])];
+  for (std::size_t t = 0; t < raw_targets.size(); ++t)
+    map[t] = kept_of_raw[static_cast<std::size_t>(raw_targets[t])];
   return map;
 }
 
@@ -104,7 +109,8 @@ PreparedShape prepare_one(const RawShape& raw, const fs::path& dataset_dir) {
   entry.faces = mesh.num_faces();
   entry.source = raw.source.string();
   if (!raw.vts.empty())
-    prepared.template_map = template_map_after_validation(prepared, read_vts(raw.vts, prepared.raw_vertex_count, raw.source));
+    prepared.template_map =
+        template_map_after_validation(prepared, read_vts(raw.vts, prepared.raw_vertex_count, raw.source));
   return prepared;
 }
 
@@ -122,8 +128,8 @@ void write_shared_topology_gt(std::vector<PreparedShape>& shapes, const std::vec
     const auto ref = index_of_id.find(reference_id);
     if (ref == index_of_id.end()) {
       if (warned_missing.insert(reference_id).second)
-        log_warning("reference shape '" + reference_id + "' not found: no ground truth for shapes labelled '" +
-                    raws[i].label + "'");
+        log_warning("reference shape '" + reference_id +
+                    "' not found: no ground truth for shapes labelled '" + raws[i].label + "'");
       continue;
     }
     const PreparedShape& reference = shapes[ref->second];
@@ -167,12 +173,13 @@ void write_template_gt(std::vector<PreparedShape>& shapes, const std::vector<Raw
     if (shapes[i].template_map.size() != template_size)
       throw DatasetError(raws[i].vts.string() + ": " + std::to_string(shapes[i].template_map.size()) +
                          " vertex indices, but " + raws[example].vts.filename().string() + " and " +
-                         std::to_string(best - 1) + " other .vts files have " + std::to_string(template_size) +
-                         " (one line per template vertex)");
+                         std::to_string(best - 1) + " other .vts files have " +
+                         std::to_string(template_size) + " (one line per template vertex)");
   for (PreparedShape& shape : shapes) {
     std::vector<int> template_of_vertex(static_cast<std::size_t>(shape.entry.vertices), -1);
     for (std::size_t t = shape.template_map.size(); t-- > 0;)  // descending: the smallest t wins
-      if (shape.template_map[t] >= 0) template_of_vertex[static_cast<std::size_t>(shape.template_map[t])] = static_cast<int>(t);
+      if (shape.template_map[t] >= 0)
+        template_of_vertex[static_cast<std::size_t>(shape.template_map[t])] = static_cast<int>(t);
     write_vertex_ints(dataset_dir / ("vts/" + shape.entry.id + ".txt"), shape.template_map);
     shape.entry.correspondence_file = "gt/" + shape.entry.id + ".txt";
     write_vertex_ints(dataset_dir / shape.entry.correspondence_file, template_of_vertex);
@@ -241,7 +248,8 @@ void require_directory(const fs::path& dir, const std::string& expected) {
 
 std::vector<fs::path> files_under(const fs::path& dir) {
   std::vector<fs::path> files;
-  for (const auto& item : fs::recursive_directory_iterator(dir, fs::directory_options::follow_directory_symlink))
+  for (const auto& item :
+       fs::recursive_directory_iterator(dir, fs::directory_options::follow_directory_symlink))
     if (item.is_regular_file()) files.push_back(item.path());
   std::sort(files.begin(), files.end());
   return files;
@@ -254,7 +262,8 @@ std::vector<fs::path> mesh_files_under(const fs::path& dir, const fs::path& data
     const std::string ext = lowercase_extension(path);
     if (ext != ".off" && ext != ".ply" && ext != ".obj") continue;
     const fs::path canonical = fs::weakly_canonical(path);
-    const auto [mismatch, unused] = std::mismatch(output_dir.begin(), output_dir.end(), canonical.begin(), canonical.end());
+    const auto [mismatch, unused] =
+        std::mismatch(output_dir.begin(), output_dir.end(), canonical.begin(), canonical.end());
     if (mismatch != output_dir.end()) meshes.push_back(path);
   }
   return meshes;
@@ -265,8 +274,10 @@ StemParts split_trailing_number(const std::string& stem) {
   while (digits > 0 && std::isdigit(static_cast<unsigned char>(stem[digits - 1]))) --digits;
   StemParts parts{stem.substr(0, digits), -1};
   // More than 18 digits is no pose number; keep it in the prefix rather than overflow.
-  if (digits < stem.size() && stem.size() - digits <= 18) parts.number = std::stoll(stem.substr(digits));
-  else parts.prefix = stem;
+  if (digits < stem.size() && stem.size() - digits <= 18)
+    parts.number = std::stoll(stem.substr(digits));
+  else
+    parts.prefix = stem;
   return parts;
 }
 

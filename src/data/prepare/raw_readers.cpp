@@ -36,7 +36,8 @@ std::string read_raw_text(const fs::path& path, const std::string& what) {
 
 // Calls visit(line_number, line) for every line of `text` with something other than blanks
 // (line numbers are 1-based, so errors can point at the line).
-void for_each_nonblank_line(const std::string& text, const std::function<void(int, std::string_view)>& visit) {
+void for_each_nonblank_line(const std::string& text,
+                            const std::function<void(int, std::string_view)>& visit) {
   std::size_t pos = 0;
   int line_number = 0;
   while (pos < text.size()) {
@@ -142,17 +143,38 @@ std::vector<double> mat_numeric_values(const matvar_t* var, const fs::path& path
     for (std::size_t i = 0; i < count; ++i) values[i] = static_cast<double>(data[i]);
   };
   switch (var->class_type) {
-    case MAT_C_DOUBLE: convert(static_cast<const double*>(var->data)); break;
-    case MAT_C_SINGLE: convert(static_cast<const float*>(var->data)); break;
-    case MAT_C_INT8: convert(static_cast<const std::int8_t*>(var->data)); break;
-    case MAT_C_UINT8: convert(static_cast<const std::uint8_t*>(var->data)); break;
-    case MAT_C_INT16: convert(static_cast<const std::int16_t*>(var->data)); break;
-    case MAT_C_UINT16: convert(static_cast<const std::uint16_t*>(var->data)); break;
-    case MAT_C_INT32: convert(static_cast<const std::int32_t*>(var->data)); break;
-    case MAT_C_UINT32: convert(static_cast<const std::uint32_t*>(var->data)); break;
-    case MAT_C_INT64: convert(static_cast<const std::int64_t*>(var->data)); break;
-    case MAT_C_UINT64: convert(static_cast<const std::uint64_t*>(var->data)); break;
-    default: throw DatasetError(path.string() + ": " + what + ": expected a numeric array");
+    case MAT_C_DOUBLE:
+      convert(static_cast<const double*>(var->data));
+      break;
+    case MAT_C_SINGLE:
+      convert(static_cast<const float*>(var->data));
+      break;
+    case MAT_C_INT8:
+      convert(static_cast<const std::int8_t*>(var->data));
+      break;
+    case MAT_C_UINT8:
+      convert(static_cast<const std::uint8_t*>(var->data));
+      break;
+    case MAT_C_INT16:
+      convert(static_cast<const std::int16_t*>(var->data));
+      break;
+    case MAT_C_UINT16:
+      convert(static_cast<const std::uint16_t*>(var->data));
+      break;
+    case MAT_C_INT32:
+      convert(static_cast<const std::int32_t*>(var->data));
+      break;
+    case MAT_C_UINT32:
+      convert(static_cast<const std::uint32_t*>(var->data));
+      break;
+    case MAT_C_INT64:
+      convert(static_cast<const std::int64_t*>(var->data));
+      break;
+    case MAT_C_UINT64:
+      convert(static_cast<const std::uint64_t*>(var->data));
+      break;
+    default:
+      throw DatasetError(path.string() + ": " + what + ": expected a numeric array");
   }
   return values;
 }
@@ -176,7 +198,8 @@ void check_mat5_structure(const std::string& bytes, const fs::path& path) {
     return swap ? __builtin_bswap32(value) : value;
   };
   constexpr std::uint32_t kMatrix = 14, kCompressed = 15, kInt32 = 5;
-  std::function<void(std::size_t, std::size_t, int)> walk = [&](std::size_t begin, std::size_t end, int depth) {
+  std::function<void(std::size_t, std::size_t, int)> walk = [&](std::size_t begin, std::size_t end,
+                                                                int depth) {
     if (depth > 16) throw DatasetError(path.string() + ": arrays nested deeper than 16 levels");
     std::size_t at = begin;
     int sub_element = 0;
@@ -188,7 +211,8 @@ void check_mat5_structure(const std::string& bytes, const fs::path& path) {
         type = word & 0xffff;
         size = word >> 16;
         data = at + 4;
-        if (size > 4) throw DatasetError(path.string() + ": malformed small data element at byte " + std::to_string(at));
+        if (size > 4)
+          throw DatasetError(path.string() + ": malformed small data element at byte " + std::to_string(at));
         next = at + 8;
       } else {
         size = u32(at + 4);
@@ -197,7 +221,8 @@ void check_mat5_structure(const std::string& bytes, const fs::path& path) {
                              std::to_string(size) + " bytes, more than its container holds");
         next = data + (type == kCompressed ? size : (size + 7) / 8 * 8);
       }
-      if (depth > 0 && sub_element == 0 && (type != 6 || size != 8))  // array flags: two uint32, as matio reads them
+      if (depth > 0 && sub_element == 0 &&
+          (type != 6 || size != 8))  // array flags: two uint32, as matio reads them
         throw DatasetError(path.string() + ": malformed array flags at byte " + std::to_string(at));
       if (depth > 0 && sub_element == 1) {  // dimensions: their product is bounded by the array's bytes
         if (type != kInt32 || size % 4 != 0 || size < 8)
@@ -207,7 +232,8 @@ void check_mat5_structure(const std::string& bytes, const fs::path& path) {
           elements *= u32(data + 4 * d);
           if (elements > end - begin)
             throw DatasetError(path.string() + ": array at byte " + std::to_string(begin) +
-                               " declares more elements than its " + std::to_string(end - begin) + " bytes can hold");
+                               " declares more elements than its " + std::to_string(end - begin) +
+                               " bytes can hold");
         }
       }
       if (type == kMatrix) walk(data, data + size, depth + 1);

@@ -12,12 +12,14 @@ namespace pr {
 namespace fs = std::filesystem;
 using namespace prepare_detail;
 
-fs::path prepare_remeshed(const std::string& requested_name, const fs::path& raw_dir, const PrepareOptions& options) {
+fs::path prepare_remeshed(const std::string& requested_name, const fs::path& raw_dir,
+                          const PrepareOptions& options) {
   std::string name = lowercase(requested_name);
   std::replace(name.begin(), name.end(), '-', '_');
   if (name != "faust_r" && name != "scape_r" && name != "tosca_r")
     throw UnknownNameError("remeshed dataset '" + requested_name + "': expected faust_r, scape_r or tosca_r");
-  const std::string expected = "the " + name + " remeshed meshes (.off, e.g. under shapes/ or off/) with one .vts "
+  const std::string expected = "the " + name +
+                               " remeshed meshes (.off, e.g. under shapes/ or off/) with one .vts "
                                "file per shape (e.g. under corres/ or vts/)";
   require_directory(raw_dir, expected);
   std::map<std::string, fs::path> vts_by_stem;
@@ -41,7 +43,8 @@ fs::path prepare_remeshed(const std::string& requested_name, const fs::path& raw
     const StemParts parts = split_trailing_number(raw.id);
     if (name == "faust_r") {
       if (parts.number < 0)
-        throw DatasetError(path.string() + ": file stem has no trailing shape number (expected e.g. tr_reg_042)");
+        throw DatasetError(path.string() +
+                           ": file stem has no trailing shape number (expected e.g. tr_reg_042)");
       raw.label = "subject_" + std::to_string(parts.number / 10);  // 10 subjects × 10 poses, in order
     } else if (name == "scape_r") {
       raw.label = "scape";
@@ -63,8 +66,11 @@ fs::path prepare_remeshed(const std::string& requested_name, const fs::path& raw
   manifest.name = name;
   manifest.description =
       name + " (remeshed; labels = " +
-      (name == "faust_r" ? "subject_<n / 10>" : name == "scape_r" ? "one label 'scape'" : "class = stem without digits") +
-      "); gt/<id>.txt: per processed vertex, the 0-based template vertex (smallest t with vts[t] = v, -1 none); "
+      (name == "faust_r"   ? "subject_<n / 10>"
+       : name == "scape_r" ? "one label 'scape'"
+                           : "class = stem without digits") +
+      "); gt/<id>.txt: per processed vertex, the 0-based template vertex (smallest t with vts[t] = v, -1 "
+      "none); "
       "vts/<id>.txt: per template vertex t, the 0-based processed vertex (-1 = removed by validation)";
   manifest.label_kind = name == "tosca_r" ? "class" : "subject";
   manifest.generator = generator_string("prepare_remeshed " + name);
@@ -83,8 +89,8 @@ std::vector<int> read_template_correspondence(const Manifest& manifest, const Sh
   std::vector<int> map = read_vertex_ints(path, -1);
   for (std::size_t t = 0; t < map.size(); ++t)
     if (map[t] < -1 || map[t] >= shape.vertices)
-      throw DatasetError(path.string() + ": value " + std::to_string(t + 1) + ": vertex " + std::to_string(map[t]) +
-                         " out of range -1.." + std::to_string(shape.vertices - 1));
+      throw DatasetError(path.string() + ": value " + std::to_string(t + 1) + ": vertex " +
+                         std::to_string(map[t]) + " out of range -1.." + std::to_string(shape.vertices - 1));
   return map;
 }
 

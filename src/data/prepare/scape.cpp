@@ -29,11 +29,13 @@ fs::path prepare_scape(const fs::path& raw_dir, const PrepareOptions& options) {
     raws.push_back(std::move(raw));
   }
   if (raws.empty())
-    throw DatasetError(raw_dir.string() + ": no mesh###.ply / mesh###.off files found (expected " + expected + ")");
+    throw DatasetError(raw_dir.string() + ": no mesh###.ply / mesh###.off files found (expected " + expected +
+                       ")");
   sort_by_stem(raws);
   require_unique_ids(raws);
   if (raws.size() != 71)
-    log_warning(raw_dir.string() + ": found " + std::to_string(raws.size()) + " SCAPE meshes (the paper has 71)");
+    log_warning(raw_dir.string() + ": found " + std::to_string(raws.size()) +
+                " SCAPE meshes (the paper has 71)");
   const std::string reference_id = raws.front().id;
   for (RawShape& raw : raws) raw.reference_id = reference_id;
 
@@ -42,7 +44,8 @@ fs::path prepare_scape(const fs::path& raw_dir, const PrepareOptions& options) {
   manifest.paper_dataset = "scape";  // the paper's own dataset: verify compares its cells
   manifest.description =
       "SCAPE registered meshes (Anguelov et al. 2005), one label 'scape' (not used for class retrieval); "
-      "ground truth = identity through the shared template topology, indexing " + reference_id;
+      "ground truth = identity through the shared template topology, indexing " +
+      reference_id;
   manifest.label_kind = "subject";
   manifest.reference_id = reference_id;
   manifest.generator = generator_string("prepare_scape");

@@ -13,7 +13,8 @@ using namespace prepare_detail;
 
 fs::path prepare_shrec20b(const fs::path& raw_dir, const PrepareOptions& options) {
   const std::string expected =
-      "the SHREC'20 track B high-resolution models from http://robertodyke.com/shrec2020/ (<class>[_<letter>].obj)";
+      "the SHREC'20 track B high-resolution models from http://robertodyke.com/shrec2020/ "
+      "(<class>[_<letter>].obj)";
   require_directory(raw_dir, expected);
   const std::vector<fs::path> all_files = mesh_files_under(raw_dir, options.data_root / "shrec20b");
   auto low_resolution = [&](const fs::path& path) {
@@ -24,14 +25,16 @@ fs::path prepare_shrec20b(const fs::path& raw_dir, const PrepareOptions& options
   std::vector<fs::path> files;
   for (const fs::path& path : all_files)
     if (!low_resolution(path)) files.push_back(path);
-  if (files.empty()) files = all_files;  // only the low-resolution release: use it (warned below)
+  if (files.empty())
+    files = all_files;  // only the low-resolution release: use it (warned below)
   else if (files.size() < all_files.size())
     log_warning(raw_dir.string() + ": skipped " + std::to_string(all_files.size() - files.size()) +
                 " meshes under 'lores' folders (the paper uses the high-resolution models)");
   if (files.empty())
     throw DatasetError(raw_dir.string() + ": no .obj/.ply/.off meshes found (expected " + expected + ")");
   if (files.size() == all_files.size() && std::any_of(files.begin(), files.end(), low_resolution))
-    log_warning(raw_dir.string() + ": only low-resolution ('lores') models found; the paper uses the high-resolution ones");
+    log_warning(raw_dir.string() +
+                ": only low-resolution ('lores') models found; the paper uses the high-resolution ones");
 
   static const std::regex variant(R"((.+)_[a-z])");
   std::vector<RawShape> raws;

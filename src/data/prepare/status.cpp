@@ -15,9 +15,12 @@ fs::path default_data_root() {
 
 const char* to_string(DatasetState state) {
   switch (state) {
-    case DatasetState::missing: return "missing";
-    case DatasetState::raw_present: return "raw_present";
-    case DatasetState::prepared: return "prepared";
+    case DatasetState::missing:
+      return "missing";
+    case DatasetState::raw_present:
+      return "raw_present";
+    case DatasetState::prepared:
+      return "prepared";
   }
   return "unknown";
 }
@@ -29,28 +32,38 @@ std::vector<DatasetStatus> dataset_status(const fs::path& data_root) {
        "MPI-FAUST from http://faust.is.tue.mpg.de (registration required); unpack into raw/faust_reg, then "
        "`paper_repro data prepare faust-reg --raw <dir>`"},
       {"tosca",
-       "TOSCA high-resolution (.mat or ASCII .vert/.tri) from http://tosca.cs.technion.ac.il/book/resources_data.html; "
+       "TOSCA high-resolution (.mat or ASCII .vert/.tri) from "
+       "http://tosca.cs.technion.ac.il/book/resources_data.html; "
        "unpack into raw/tosca, then `paper_repro data prepare tosca --raw <dir>`"},
       {"kids",
-       "Kids (Rodola et al. 2014) from the TUM Computer Vision Group page https://cvg.cit.tum.de/data/datasets/kids "
-       "(OFF meshes); unpack into raw/kids, then `paper_repro data prepare kids --raw <dir>`; 32 shapes, 2 labels "
+       "Kids (Rodola et al. 2014) from the TUM Computer Vision Group page "
+       "https://cvg.cit.tum.de/data/datasets/kids "
+       "(OFF meshes); unpack into raw/kids, then `paper_repro data prepare kids --raw <dir>`; 32 shapes, 2 "
+       "labels "
        "(subjects) in the paper"},
       {"shrec20b",
        "SHREC'20 non-isometric correspondence benchmark, subset B, high-resolution models, from "
-       "http://robertodyke.com/shrec2020/; unpack into raw/shrec20b, then `paper_repro data prepare shrec20b --raw "
+       "http://robertodyke.com/shrec2020/; unpack into raw/shrec20b, then `paper_repro data prepare shrec20b "
+       "--raw "
        "<dir>`; 14 shapes, 11 labels in the paper"},
       {"scape",
-       "SCAPE registered meshes mesh000-mesh070 (Anguelov et al. 2005; the paper names no download site); unpack into "
-       "raw/scape, then `paper_repro data prepare scape --raw <dir>`; not used for class retrieval: a single label, "
+       "SCAPE registered meshes mesh000-mesh070 (Anguelov et al. 2005; the paper names no download site); "
+       "unpack into "
+       "raw/scape, then `paper_repro data prepare scape --raw <dir>`; not used for class retrieval: a single "
+       "label, "
        "correspondence-oriented use only"},
       {"faust_r",
-       "FAUST_r, remeshed FAUST with .vts template correspondences (functional-map literature, e.g. Ren et al. 2018; "
-       "not used by the paper); unpack into raw/faust_r, then `paper_repro data prepare faust_r --raw <dir>`"},
+       "FAUST_r, remeshed FAUST with .vts template correspondences (functional-map literature, e.g. Ren et "
+       "al. 2018; "
+       "not used by the paper); unpack into raw/faust_r, then `paper_repro data prepare faust_r --raw "
+       "<dir>`"},
       {"scape_r",
-       "SCAPE_r, remeshed SCAPE with .vts template correspondences (functional-map literature; not used by the "
+       "SCAPE_r, remeshed SCAPE with .vts template correspondences (functional-map literature; not used by "
+       "the "
        "paper); unpack into raw/scape_r, then `paper_repro data prepare scape_r --raw <dir>`"},
       {"tosca_r",
-       "TOSCA_r, remeshed TOSCA with .vts template correspondences (functional-map literature; not used by the "
+       "TOSCA_r, remeshed TOSCA with .vts template correspondences (functional-map literature; not used by "
+       "the "
        "paper); unpack into raw/tosca_r, then `paper_repro data prepare tosca_r --raw <dir>`"},
   };
   std::vector<DatasetStatus> result;

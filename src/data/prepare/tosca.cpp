@@ -26,7 +26,8 @@ fs::path prepare_tosca(const fs::path& raw_dir, const PrepareOptions& options) {
       raw.format = RawFormat::tosca_ascii;
       raw.triangles = fs::path(path).replace_extension(".tri");
       if (!fs::exists(raw.triangles))
-        throw DatasetError(path.string() + ": no matching " + raw.triangles.filename().string() + " beside it");
+        throw DatasetError(path.string() + ": no matching " + raw.triangles.filename().string() +
+                           " beside it");
     }
     const auto existing = by_stem.find(raw.id);
     if (existing != by_stem.end()) {
@@ -43,7 +44,8 @@ fs::path prepare_tosca(const fs::path& raw_dir, const PrepareOptions& options) {
   for (auto& [stem, raw] : by_stem) {
     std::size_t digits = stem.size();
     while (digits > 0 && std::isdigit(static_cast<unsigned char>(stem[digits - 1]))) --digits;
-    if (digits == 0) throw DatasetError(raw.source.string() + ": file name has no class prefix (expected e.g. cat0)");
+    if (digits == 0)
+      throw DatasetError(raw.source.string() + ": file name has no class prefix (expected e.g. cat0)");
     raw.label = stem.substr(0, digits);
     raw.reference_id = raw.label + "0";  // the class's null shape
     const long number = digits < stem.size() ? std::stol(stem.substr(digits)) : -1;

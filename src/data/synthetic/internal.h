@@ -70,9 +70,9 @@ struct ClassTemplate {
 };
 
 struct Subject {
-  std::vector<Vector3d> pivot;      // per part, subject rest pose
-  std::vector<Matrix3d> stretch;    // per part: along-bone length and radial scaling
-  std::vector<Vector3d> rest_pivot; // template pivots
+  std::vector<Vector3d> pivot;       // per part, subject rest pose
+  std::vector<Matrix3d> stretch;     // per part: along-bone length and radial scaling
+  std::vector<Vector3d> rest_pivot;  // template pivots
 };
 
 // Per proportion group: bone length and girth factors.
@@ -111,7 +111,8 @@ PoseParameters random_pose(const Skeleton& skeleton, Rng& rng);
 PoseParameters jitter_pose(PoseParameters pose, double jitter, Rng& rng);
 TriMesh apply_pose(const TriMesh& subject_mesh, const ClassTemplate& tpl, const Subject& subject,
                    const PoseParameters& pose, double pose_scale);
-double edge_distortion(const TriMesh& posed, const TriMesh& rest, const std::vector<std::pair<int, int>>& edges);
+double edge_distortion(const TriMesh& posed, const TriMesh& rest,
+                       const std::vector<std::pair<int, int>>& edges);
 void add_normal_noise(TriMesh& mesh, double amplitude, Rng& rng);
 void add_bumps(TriMesh& mesh, const ClassTemplate& tpl, double nuisance, Rng& rng);
 

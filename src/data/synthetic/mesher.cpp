@@ -5,24 +5,24 @@
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
 #include <CGAL/Complex_2_in_triangulation_3.h>
+#include <CGAL/Delaunay_triangulation_3.h>
+#include <CGAL/Delaunay_triangulation_cell_base_with_circumcenter_3.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/IO/facets_in_complex_2_to_triangle_mesh.h>
 #include <CGAL/Implicit_surface_3.h>
 #include <CGAL/Polygon_mesh_processing/remesh.h>
 #include <CGAL/Random.h>
-#include <CGAL/Surface_mesh.h>
-#include <CGAL/Surface_mesh_default_criteria_3.h>
-#include <CGAL/Delaunay_triangulation_3.h>
-#include <CGAL/Delaunay_triangulation_cell_base_with_circumcenter_3.h>
 #include <CGAL/Robust_circumcenter_traits_3.h>
+#include <CGAL/Surface_mesh.h>
 #include <CGAL/Surface_mesh_cell_base_3.h>
+#include <CGAL/Surface_mesh_default_criteria_3.h>
 #include <CGAL/Surface_mesh_vertex_base_3.h>
 #include <CGAL/Triangulation_data_structure_3.h>
 #include <CGAL/make_surface_mesh.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <functional>
-#include <Eigen/Geometry>
 #include <string>
 #include <vector>
 
@@ -61,7 +61,8 @@ using MesherVertex = TimeStamped<CGAL::Surface_mesh_vertex_base_3<MesherTraits>>
 using MesherCell = TimeStamped<CGAL::Delaunay_triangulation_cell_base_with_circumcenter_3<
     MesherTraits, CGAL::Surface_mesh_cell_base_3<MesherTraits>>>;
 using MesherTriangulation =
-    CGAL::Delaunay_triangulation_3<MesherTraits, CGAL::Triangulation_data_structure_3<MesherVertex, MesherCell>>;
+    CGAL::Delaunay_triangulation_3<MesherTraits,
+                                   CGAL::Triangulation_data_structure_3<MesherVertex, MesherCell>>;
 
 SurfaceMesh to_surface_mesh(const TriMesh& mesh) {
   SurfaceMesh sm;
@@ -134,9 +135,7 @@ TriMesh mesh_implicit_surface(const SignedDistance& sdf, const ImplicitMeshingOp
 
   Triangulation triangulation;
   C2t3 complex(triangulation);
-  const Function function = [&sdf](GT::Point_3 p) {
-    return sdf(Eigen::Vector3d(p.x(), p.y(), p.z()));
-  };
+  const Function function = [&sdf](GT::Point_3 p) { return sdf(Eigen::Vector3d(p.x(), p.y(), p.z())); };
   const GT::Point_3 center(options.inside_point.x(), options.inside_point.y(), options.inside_point.z());
   const Surface surface(function, GT::Sphere_3(center, options.bounding_radius * options.bounding_radius),
                         1e-6);
@@ -199,7 +198,8 @@ std::vector<int> nearest_corner_of_closest_face(const TriMesh& surface, const Ei
       }
     }
     corners[static_cast<std::size_t>(i)] = best;
-    if (distances) (*distances)[static_cast<std::size_t>(i)] = std::sqrt(CGAL::squared_distance(query, closest));
+    if (distances)
+      (*distances)[static_cast<std::size_t>(i)] = std::sqrt(CGAL::squared_distance(query, closest));
   }
   return corners;
 }

@@ -42,7 +42,8 @@ double sdf_ellipsoid(const Vector3d& p, const Vector3d& center, const Vector3d& 
 }
 
 double part_sdf(const Part& part, const Vector3d& p) {
-  return part.ellipsoid ? sdf_ellipsoid(p, part.a, part.radii) : sdf_round_cone(p, part.a, part.b, part.ra, part.rb);
+  return part.ellipsoid ? sdf_ellipsoid(p, part.a, part.radii)
+                        : sdf_round_cone(p, part.a, part.b, part.ra, part.rb);
 }
 
 double smooth_min(double a, double b, double k) {
@@ -120,8 +121,10 @@ class SkeletonBuilder {
       part.joints = side ? mirror_joints(joints) : joints;
       part.group = group;
       const int index = add(part);
-      if (side == 0) last_left_ = index;
-      else mirror_of_[last_left_] = index;
+      if (side == 0)
+        last_left_ = index;
+      else
+        mirror_of_[last_left_] = index;
     }
   }
 
@@ -158,12 +161,15 @@ class SkeletonBuilder {
       part.rb = radii[i + 1];
       part.pivot = part.a;
       part.parent = previous;
-      const auto& segment_joints = joints.empty() ? std::vector<JointAxis>{} : joints[std::min(i, joints.size() - 1)];
+      const auto& segment_joints =
+          joints.empty() ? std::vector<JointAxis>{} : joints[std::min(i, joints.size() - 1)];
       part.joints = mirrored ? mirror_joints(segment_joints) : segment_joints;
       part.group = first_group + static_cast<int>(i);
       const int index = add(part, i > 0);
-      if (!mirrored) left_chain_.push_back(index);
-      else mirror_of_[left_chain_[left_chain_.size() - (points.size() - 1) + i]] = index;
+      if (!mirrored)
+        left_chain_.push_back(index);
+      else
+        mirror_of_[left_chain_[left_chain_.size() - (points.size() - 1) + i]] = index;
       previous = index;
     }
     return previous;
@@ -184,35 +190,36 @@ const Vector3d kX(1, 0, 0), kY(0, 1, 0), kZ(0, 0, 1);
 Skeleton make_human() {
   SkeletonBuilder b("human", 0.05);
   const int pelvis = b.ellipsoid({0, 1.0, 0}, {0.16, 0.15, 0.11}, -1, {0, 1.0, 0});
-  const int chest = b.ellipsoid({0, 1.29, 0}, {0.18, 0.23, 0.115}, pelvis, {0, 1.1, 0},
-                                {{kX, -12, 25}, {kY, -25, 25}});
+  const int chest =
+      b.ellipsoid({0, 1.29, 0}, {0.18, 0.23, 0.115}, pelvis, {0, 1.1, 0}, {{kX, -12, 25}, {kY, -25, 25}});
   const int neck = b.chain({{0, 1.48, 0}, {0, 1.6, 0.01}}, {0.06, 0.055}, chest, {{{kX, -10, 15}}}, false);
   b.ellipsoid({0, 1.7, 0.02}, {0.09, 0.115, 0.1}, neck, {0, 1.6, 0.01}, {{kX, -25, 25}, {kY, -45, 45}});
   const std::vector<std::vector<JointAxis>> arm_joints = {
       {{kZ, -5, 55}, {-kX, -30, 70}}, {{-kX, 0, 80}, {kY, -20, 20}}, {{kZ, -25, 25}}};
-  b.chain({{0.19, 1.43, 0}, {0.33, 1.17, 0}, {0.43, 0.93, 0.02}, {0.48, 0.82, 0.03}}, {0.052, 0.043, 0.034, 0.032},
-          chest, arm_joints, true);
+  b.chain({{0.19, 1.43, 0}, {0.33, 1.17, 0}, {0.43, 0.93, 0.02}, {0.48, 0.82, 0.03}},
+          {0.052, 0.043, 0.034, 0.032}, chest, arm_joints, true);
   const std::vector<std::vector<JointAxis>> leg_joints = {
       {{-kX, -25, 50}, {kZ, -2, 25}}, {{kX, 0, 70}}, {{kX, -20, 20}}};
-  b.chain({{0.09, 0.93, 0}, {0.11, 0.52, 0}, {0.12, 0.1, 0}, {0.12, 0.05, 0.15}}, {0.085, 0.058, 0.042, 0.036},
-          pelvis, leg_joints, true);
+  b.chain({{0.09, 0.93, 0}, {0.11, 0.52, 0}, {0.12, 0.1, 0}, {0.12, 0.05, 0.15}},
+          {0.085, 0.058, 0.042, 0.036}, pelvis, leg_joints, true);
   return b.build();
 }
 
 Skeleton make_gorilla() {
   SkeletonBuilder b("gorilla", 0.05);
   const int pelvis = b.ellipsoid({0, 0.75, 0}, {0.2, 0.14, 0.15}, -1, {0, 0.75, 0});
-  const int chest = b.ellipsoid({0, 1.08, 0.06}, {0.3, 0.28, 0.2}, pelvis, {0, 0.85, 0.02},
-                                {{kX, -15, 20}, {kY, -20, 20}});
+  const int chest =
+      b.ellipsoid({0, 1.08, 0.06}, {0.3, 0.28, 0.2}, pelvis, {0, 0.85, 0.02}, {{kX, -15, 20}, {kY, -20, 20}});
   const int neck = b.chain({{0, 1.3, 0.1}, {0, 1.4, 0.15}}, {0.1, 0.09}, chest, {{{kX, -10, 15}}}, false);
   b.ellipsoid({0, 1.46, 0.2}, {0.12, 0.13, 0.13}, neck, {0, 1.4, 0.15}, {{kX, -20, 20}, {kY, -40, 40}});
   const std::vector<std::vector<JointAxis>> arm_joints = {
       {{kZ, -20, 40}, {-kX, -35, 55}}, {{-kX, 0, 60}}, {{-kX, -20, 20}}};
-  b.chain({{0.3, 1.22, 0.05}, {0.45, 0.82, 0.1}, {0.5, 0.4, 0.15}, {0.52, 0.24, 0.2}}, {0.085, 0.07, 0.058, 0.06},
-          chest, arm_joints, true);
-  const std::vector<std::vector<JointAxis>> leg_joints = {{{-kX, -20, 40}, {kZ, -5, 20}}, {{kX, 0, 50}}, {{kX, -15, 15}}};
-  b.chain({{0.13, 0.68, 0}, {0.21, 0.4, 0.08}, {0.21, 0.08, 0}, {0.21, 0.05, 0.15}}, {0.095, 0.07, 0.055, 0.05},
-          pelvis, leg_joints, true);
+  b.chain({{0.3, 1.22, 0.05}, {0.45, 0.82, 0.1}, {0.5, 0.4, 0.15}, {0.52, 0.24, 0.2}},
+          {0.085, 0.07, 0.058, 0.06}, chest, arm_joints, true);
+  const std::vector<std::vector<JointAxis>> leg_joints = {
+      {{-kX, -20, 40}, {kZ, -5, 20}}, {{kX, 0, 50}}, {{kX, -15, 15}}};
+  b.chain({{0.13, 0.68, 0}, {0.21, 0.4, 0.08}, {0.21, 0.08, 0}, {0.21, 0.05, 0.15}},
+          {0.095, 0.07, 0.055, 0.05}, pelvis, leg_joints, true);
   return b.build();
 }
 
@@ -227,8 +234,8 @@ struct QuadrupedShape {
 int add_quadruped(SkeletonBuilder& b, const QuadrupedShape& s, bool with_head) {
   const double H = s.height, L = s.length;
   const int hind = b.ellipsoid({0, H, -L * 0.2}, {s.body_rx, s.body_ry, L * 0.38}, -1, {0, H, -L * 0.2});
-  const int chest = b.ellipsoid({0, H, L * 0.2}, {s.body_rx * 1.05, s.body_ry * 1.08, L * 0.38}, hind, {0, H, 0},
-                                {{kX, -10, 10}, {kY, -14, 14}});
+  const int chest = b.ellipsoid({0, H, L * 0.2}, {s.body_rx * 1.05, s.body_ry * 1.08, L * 0.38}, hind,
+                                {0, H, 0}, {{kX, -10, 10}, {kY, -14, 14}});
   const double paw = s.leg_radius * 0.9;
   const double top = H - 0.35 * s.body_ry;
   const double drop = top - paw;
@@ -238,9 +245,14 @@ int add_quadruped(SkeletonBuilder& b, const QuadrupedShape& s, bool with_head) {
       {{-kX, -25, 30}, {kZ, -8, 12}}, {{kX, -40, 10}}, {{-kX, -25, 25}}};
   const double xf = s.body_rx * 0.6;
   const double zf = L * 0.4, zh = -L * 0.4;
-  b.chain({{xf, top, zf}, {xf, top - 0.5 * drop, zf + 0.02 * L}, {xf, paw + 0.12 * drop, zf}, {xf, paw, zf + 0.09 * L}},
+  b.chain({{xf, top, zf},
+           {xf, top - 0.5 * drop, zf + 0.02 * L},
+           {xf, paw + 0.12 * drop, zf},
+           {xf, paw, zf + 0.09 * L}},
           {s.leg_radius * 1.35, s.leg_radius, s.leg_radius * 0.8, paw}, chest, front_joints, true);
-  b.chain({{xf, top, zh}, {xf, top - 0.45 * drop, zh - 0.06 * L}, {xf, paw + 0.15 * drop, zh - 0.01 * L},
+  b.chain({{xf, top, zh},
+           {xf, top - 0.45 * drop, zh - 0.06 * L},
+           {xf, paw + 0.15 * drop, zh - 0.01 * L},
            {xf, paw, zh + 0.08 * L}},
           {s.leg_radius * 1.5, s.leg_radius * 1.05, s.leg_radius * 0.8, paw}, hind, hind_joints, true);
   if (with_head) {
@@ -251,8 +263,8 @@ int add_quadruped(SkeletonBuilder& b, const QuadrupedShape& s, bool with_head) {
     const int neck = b.chain({neck_start, neck_end}, {s.neck_radius * 1.25, s.neck_radius}, chest,
                              {{{kX, -25, 20}, {kY, -30, 30}}}, false);
     const Vector3d head_center = neck_end + Vector3d(0, 0.2, 0.8).normalized() * s.head_radius * 0.7;
-    const int head = b.ellipsoid(head_center, {0.8 * s.head_radius, 0.85 * s.head_radius, s.head_radius}, neck,
-                                 neck_end, {{kX, -20, 25}, {kY, -30, 30}});
+    const int head = b.ellipsoid(head_center, {0.8 * s.head_radius, 0.85 * s.head_radius, s.head_radius},
+                                 neck, neck_end, {{kX, -20, 25}, {kY, -30, 30}});
     if (s.snout_length > 0) {
       const Vector3d snout_start = head_center + Vector3d(0, -0.15, 0.6) * s.head_radius;
       b.chain({snout_start, snout_start + Vector3d(0, -0.25, 1).normalized() * s.snout_length},
@@ -313,26 +325,31 @@ Skeleton make_centaur() {
                                 {{kX, -10, 20}, {kY, -25, 25}});
   const double y0 = H + 0.62 - 1.31;  // the human arm and head layout, shifted onto the chest
   const double z0 = L * 0.48;
-  const int neck = b.chain({{0, 1.48 + y0, z0}, {0, 1.6 + y0, z0 + 0.01}}, {0.06, 0.055}, chest,
-                           {{{kX, -10, 15}}}, false);
+  const int neck =
+      b.chain({{0, 1.48 + y0, z0}, {0, 1.6 + y0, z0 + 0.01}}, {0.06, 0.055}, chest, {{{kX, -10, 15}}}, false);
   b.ellipsoid({0, 1.7 + y0, z0 + 0.02}, {0.09, 0.115, 0.1}, neck, {0, 1.6 + y0, z0 + 0.01},
               {{kX, -25, 25}, {kY, -45, 45}});
-  b.chain({{0.2, 1.43 + y0, z0}, {0.34, 1.17 + y0, z0}, {0.44, 0.93 + y0, z0 + 0.02}, {0.49, 0.82 + y0, z0 + 0.03}},
-          {0.052, 0.043, 0.034, 0.032}, chest, {{{kZ, -5, 55}, {-kX, -30, 70}}, {{-kX, 0, 80}}, {{kZ, -25, 25}}},
-          true);
+  b.chain({{0.2, 1.43 + y0, z0},
+           {0.34, 1.17 + y0, z0},
+           {0.44, 0.93 + y0, z0 + 0.02},
+           {0.49, 0.82 + y0, z0 + 0.03}},
+          {0.052, 0.043, 0.034, 0.032}, chest,
+          {{{kZ, -5, 55}, {-kX, -30, 70}}, {{-kX, 0, 80}}, {{kZ, -25, 25}}}, true);
   return b.build();
 }
 
 Skeleton make_dinosaur() {
   SkeletonBuilder b("dinosaur", 0.07);
   const int hips = b.ellipsoid({0, 1.1, 0}, {0.22, 0.25, 0.36}, -1, {0, 1.1, 0});
-  const int chest = b.ellipsoid({0, 1.2, 0.45}, {0.2, 0.24, 0.3}, hips, {0, 1.15, 0.2}, {{kX, -12, 12}, {kY, -15, 15}});
-  const int neck = b.chain({{0, 1.32, 0.68}, {0, 1.58, 0.92}}, {0.13, 0.1}, chest, {{{kX, -25, 20}, {kY, -30, 30}}},
-                           false);
+  const int chest =
+      b.ellipsoid({0, 1.2, 0.45}, {0.2, 0.24, 0.3}, hips, {0, 1.15, 0.2}, {{kX, -12, 12}, {kY, -15, 15}});
+  const int neck = b.chain({{0, 1.32, 0.68}, {0, 1.58, 0.92}}, {0.13, 0.1}, chest,
+                           {{{kX, -25, 20}, {kY, -30, 30}}}, false);
   b.ellipsoid({0, 1.68, 1.08}, {0.13, 0.14, 0.25}, neck, {0, 1.58, 0.92}, {{kX, -20, 20}, {kY, -30, 30}});
   b.chain({{0.16, 1.1, 0.66}, {0.25, 0.92, 0.75}, {0.27, 0.8, 0.86}}, {0.05, 0.04, 0.035}, chest,
           {{{-kX, -30, 40}, {kZ, -10, 20}}, {{-kX, 0, 50}}}, true);
-  b.chain({{0.2, 0.98, 0}, {0.26, 0.6, 0.16}, {0.26, 0.2, -0.05}, {0.26, 0.06, 0.17}}, {0.13, 0.09, 0.065, 0.06}, hips,
+  b.chain({{0.2, 0.98, 0}, {0.26, 0.6, 0.16}, {0.26, 0.2, -0.05}, {0.26, 0.06, 0.17}},
+          {0.13, 0.09, 0.065, 0.06}, hips,
           {{{-kX, -25, 40}, {kZ, -8, 15}}, {{kX, -15, 40}}, {{-kX, -20, 20}}}, true);
   b.chain({{0, 1.15, -0.3}, {0, 1.1, -0.8}, {0, 1.0, -1.3}, {0, 0.9, -1.75}, {0, 0.82, -2.1}},
           {0.2, 0.14, 0.095, 0.06, 0.04}, hips, {{{kX, -15, 15}, {kY, -25, 25}}}, false);
@@ -342,21 +359,25 @@ Skeleton make_dinosaur() {
 Skeleton make_bird() {
   SkeletonBuilder b("bird", 0.03);
   const int body = b.ellipsoid({0, 0.5, 0}, {0.13, 0.13, 0.22}, -1, {0, 0.5, 0});
-  const int neck = b.chain({{0, 0.58, 0.16}, {0, 0.72, 0.25}}, {0.07, 0.06}, body, {{{kX, -20, 20}, {kY, -25, 25}}},
-                           false);
+  const int neck = b.chain({{0, 0.58, 0.16}, {0, 0.72, 0.25}}, {0.07, 0.06}, body,
+                           {{{kX, -20, 20}, {kY, -25, 25}}}, false);
   const int head = b.ellipsoid({0, 0.78, 0.28}, {0.075, 0.075, 0.085}, neck, {0, 0.72, 0.25},
                                {{kX, -25, 25}, {kY, -40, 40}});
   b.chain({{0, 0.77, 0.34}, {0, 0.75, 0.45}}, {0.036, 0.016}, head, {}, false);
-  b.mirrored_ellipsoid({0.27, 0.58, 0}, {0.17, 0.04, 0.11}, body, {0.1, 0.58, 0}, {{kZ, -35, 35}, {kX, -12, 12}});
+  b.mirrored_ellipsoid({0.27, 0.58, 0}, {0.17, 0.04, 0.11}, body, {0.1, 0.58, 0},
+                       {{kZ, -35, 35}, {kX, -12, 12}});
   b.mirrored_ellipsoid({0.58, 0.58, -0.03}, {0.17, 0.035, 0.085}, b.last_left(), {0.42, 0.58, -0.01},
                        {{kZ, -30, 30}, {kY, -12, 12}});
-  b.chain({{0.06, 0.41, 0.02}, {0.08, 0.23, 0.07}, {0.08, 0.06, 0.0}, {0.08, 0.035, 0.1}}, {0.035, 0.027, 0.023, 0.021},
-          body, {{{-kX, -25, 30}, {kZ, -8, 12}}, {{kX, -10, 40}}, {{-kX, -20, 20}}}, true);
+  b.chain({{0.06, 0.41, 0.02}, {0.08, 0.23, 0.07}, {0.08, 0.06, 0.0}, {0.08, 0.035, 0.1}},
+          {0.035, 0.027, 0.023, 0.021}, body,
+          {{{-kX, -25, 30}, {kZ, -8, 12}}, {{kX, -10, 40}}, {{-kX, -20, 20}}}, true);
   b.ellipsoid({0, 0.52, -0.3}, {0.1, 0.035, 0.13}, body, {0, 0.5, -0.18}, {{kX, -20, 20}, {kY, -15, 15}});
   return b.build();
 }
 
-double part_thickness(const Part& part) { return part.ellipsoid ? part.radii.minCoeff() : std::min(part.ra, part.rb); }
+double part_thickness(const Part& part) {
+  return part.ellipsoid ? part.radii.minCoeff() : std::min(part.ra, part.rb);
+}
 
 Bounds skeleton_bounds(const Skeleton& skeleton) {
   Vector3d lo = Vector3d::Constant(1e300), hi = Vector3d::Constant(-1e300);
@@ -378,7 +399,8 @@ double summed_part_area(const Skeleton& skeleton) {
     if (part.ellipsoid) {
       // Knud Thomsen's approximation of an ellipsoid's area (within about 1 %).
       const double p = 1.6075;
-      const double a = std::pow(part.radii.x(), p), b = std::pow(part.radii.y(), p), c = std::pow(part.radii.z(), p);
+      const double a = std::pow(part.radii.x(), p), b = std::pow(part.radii.y(), p),
+                   c = std::pow(part.radii.z(), p);
       area += 4 * kPi * std::pow((a * b + a * c + b * c) / 3, 1 / p);
     } else {
       const double mean_radius = 0.5 * (part.ra + part.rb);
@@ -428,14 +450,18 @@ Skeleton proportioned(Skeleton skeleton, std::string name, const Proportions& pr
     const Matrix3d stretch = part_axis_scaling(old_part, proportions.along[g], proportions.radial[g]);
     if (old_part.parent >= 0) {
       const auto p = static_cast<std::size_t>(old_part.parent);
-      const Matrix3d parent_stretch = part_axis_scaling(rest[p], proportions.along[static_cast<std::size_t>(rest[p].group)],
-                                                        proportions.radial[static_cast<std::size_t>(rest[p].group)]);
+      const Matrix3d parent_stretch =
+          part_axis_scaling(rest[p], proportions.along[static_cast<std::size_t>(rest[p].group)],
+                            proportions.radial[static_cast<std::size_t>(rest[p].group)]);
       part.pivot = skeleton.parts[p].pivot + parent_stretch * (old_part.pivot - rest[p].pivot);
     }
-    const auto map = [&](const Vector3d& x) -> Vector3d { return part.pivot + stretch * (x - old_part.pivot); };
+    const auto map = [&](const Vector3d& x) -> Vector3d {
+      return part.pivot + stretch * (x - old_part.pivot);
+    };
     part.a = map(old_part.a);
     if (old_part.ellipsoid) {
-      part.radii = (stretch * old_part.radii.asDiagonal()).colwise().norm().transpose();  // axis-aligned stretch
+      part.radii =
+          (stretch * old_part.radii.asDiagonal()).colwise().norm().transpose();  // axis-aligned stretch
     } else {
       part.b = map(old_part.b);
       part.ra = old_part.ra * proportions.radial[g];

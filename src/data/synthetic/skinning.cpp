@@ -30,7 +30,9 @@ SkinWeights skinning_weights(const Skeleton& skeleton, const TriMesh& mesh) {
         total += w;
       }
     }
-    if (list.empty()) throw NumericalError("synthetic: vertex " + std::to_string(v) + " of " + skeleton.name + " has no skinning weight");
+    if (list.empty())
+      throw NumericalError("synthetic: vertex " + std::to_string(v) + " of " + skeleton.name +
+                           " has no skinning weight");
     for (auto& entry : list) entry.second /= total;
     weights.per_vertex[static_cast<std::size_t>(v)] = std::move(list);
   }
@@ -40,7 +42,8 @@ SkinWeights skinning_weights(const Skeleton& skeleton, const TriMesh& mesh) {
 std::vector<std::pair<int, int>> edge_list(const TriMesh& mesh) {
   const Eigen::MatrixX2i edges = unique_edges(mesh);
   std::vector<std::pair<int, int>> out(static_cast<std::size_t>(edges.rows()));
-  for (Eigen::Index e = 0; e < edges.rows(); ++e) out[static_cast<std::size_t>(e)] = {edges(e, 0), edges(e, 1)};
+  for (Eigen::Index e = 0; e < edges.rows(); ++e)
+    out[static_cast<std::size_t>(e)] = {edges(e, 0), edges(e, 1)};
   return out;
 }
 
@@ -54,8 +57,9 @@ void require_closed(const TriMesh& mesh, const std::string& source) {
     }
   for (const auto& [edge, n] : count)
     if (n != 2)
-      throw MeshError(source, "edge (" + std::to_string(edge.first) + ", " + std::to_string(edge.second) + ") is shared by " +
-                                  std::to_string(n) + " faces, expected a closed surface");
+      throw MeshError(source, "edge (" + std::to_string(edge.first) + ", " + std::to_string(edge.second) +
+                                  ") is shared by " + std::to_string(n) +
+                                  " faces, expected a closed surface");
 }
 
 // validate_mesh without any clean-up allowed: the generator must produce a usable mesh as is.
@@ -82,11 +86,14 @@ TriMesh mesh_skeleton_dense(const Skeleton& skeleton, double edge_fraction, std:
   const Vector3d inside = skeleton.parts[0].ellipsoid ? skeleton.parts[0].a : skeleton.parts[0].pivot;
   double radius = 0;
   for (int corner = 0; corner < 8; ++corner) {
-    const Vector3d p((corner & 1) ? bounds.hi.x() : bounds.lo.x(), (corner & 2) ? bounds.hi.y() : bounds.lo.y(),
+    const Vector3d p((corner & 1) ? bounds.hi.x() : bounds.lo.x(),
+                     (corner & 2) ? bounds.hi.y() : bounds.lo.y(),
                      (corner & 4) ? bounds.hi.z() : bounds.lo.z());
     radius = std::max(radius, (p - inside).norm());
   }
-  const synthetic_detail::SignedDistance sdf = [&skeleton](const Vector3d& p) { return skeleton_sdf(skeleton, p); };
+  const synthetic_detail::SignedDistance sdf = [&skeleton](const Vector3d& p) {
+    return skeleton_sdf(skeleton, p);
+  };
   ImplicitMeshingOptions mesher;
   mesher.inside_point = inside;
   mesher.bounding_radius = radius * 1.05;
@@ -217,7 +224,8 @@ TriMesh apply_pose(const TriMesh& subject_mesh, const ClassTemplate& tpl, const 
   return mesh;
 }
 
-double edge_distortion(const TriMesh& posed, const TriMesh& rest, const std::vector<std::pair<int, int>>& edges) {
+double edge_distortion(const TriMesh& posed, const TriMesh& rest,
+                       const std::vector<std::pair<int, int>>& edges) {
   double total = 0;
   for (const auto& [a, b] : edges) {
     const double l0 = (rest.V.row(a) - rest.V.row(b)).norm();
@@ -245,7 +253,8 @@ Eigen::MatrixX3d vertex_normals(const TriMesh& mesh) {
 void add_normal_noise(TriMesh& mesh, double amplitude, Rng& rng) {
   if (amplitude <= 0) return;
   const Eigen::MatrixX3d normals = vertex_normals(mesh);
-  for (int v = 0; v < mesh.num_vertices(); ++v) mesh.V.row(v) += amplitude * rng.uniform(-1, 1) * normals.row(v);
+  for (int v = 0; v < mesh.num_vertices(); ++v)
+    mesh.V.row(v) += amplitude * rng.uniform(-1, 1) * normals.row(v);
 }
 
 // Smooth low-frequency bumps (bulging or flattened soft tissue): kBumps Gaussian blobs centred
@@ -264,7 +273,8 @@ void add_bumps(TriMesh& mesh, const ClassTemplate& tpl, double nuisance, Rng& rn
   for (int k = 0; k < kBumps; ++k) {
     const auto v = static_cast<Eigen::Index>(rng.below(static_cast<std::uint64_t>(n)));
     centre[static_cast<std::size_t>(k)] = tpl.rest.V.row(v).transpose();
-    height[static_cast<std::size_t>(k)] = nuisance * tpl.thickness[static_cast<std::size_t>(v)] * rng.uniform(-1, 1);
+    height[static_cast<std::size_t>(k)] =
+        nuisance * tpl.thickness[static_cast<std::size_t>(v)] * rng.uniform(-1, 1);
   }
   const Eigen::MatrixX3d normals = vertex_normals(mesh);
   for (int v = 0; v < n; ++v) {

@@ -1,6 +1,7 @@
 // The two views of the synthetic benchmark (synth_faust_reg, synth_tosca): shapes generated from
 // the class templates, written with their manifests, ground truth and side labels into a staging
 // folder that is renamed into place once complete; and the bench's single humanoid mesh.
+#include <unistd.h>
 #include <algorithm>
 #include <array>
 #include <cerrno>
@@ -9,7 +10,6 @@
 #include <cstdio>
 #include <numeric>
 #include <sstream>
-#include <unistd.h>
 
 #include "core/errors.h"
 #include "core/fs.h"
@@ -38,7 +38,8 @@ std::string options_hash(const std::string& view, const SyntheticOptions& o) {
   Sha256 h;
   h.update(kGeneratorVersion).update(view);
   h.update_u64(o.seed).update_f64(target_edge(o));
-  h.update_u64(static_cast<std::uint64_t>(o.faust_subjects)).update_u64(static_cast<std::uint64_t>(o.faust_poses));
+  h.update_u64(static_cast<std::uint64_t>(o.faust_subjects))
+      .update_u64(static_cast<std::uint64_t>(o.faust_poses));
   h.update_u64(static_cast<std::uint64_t>(o.tosca_shapes));
   h.update_f64(o.subject_variation).update_f64(o.pose_variation).update_f64(o.pose_subject_jitter);
   h.update_f64(o.noise_fraction).update_f64(o.tosca_edge_jitter);
@@ -115,8 +116,8 @@ void write_template(const std::filesystem::path& folder, const ClassTemplate& tp
   write_off(folder / ("meshes/template_" + tpl.skeleton.name + ".off"), mesh);
 }
 
-std::vector<ClassTemplate> build_templates(const std::vector<Skeleton>& classes, const SyntheticOptions& options,
-                                           const std::string& view) {
+std::vector<ClassTemplate> build_templates(const std::vector<Skeleton>& classes,
+                                           const SyntheticOptions& options, const std::string& view) {
   std::vector<ClassTemplate> templates(classes.size());
   Progress progress("synthetic:templates " + view, classes.size(), "classes");
   parallel_for(classes.size(), [&](std::size_t i) {
@@ -126,7 +127,8 @@ std::vector<ClassTemplate> build_templates(const std::vector<Skeleton>& classes,
   return templates;
 }
 
-void generate_faust(const std::filesystem::path& folder, const SyntheticOptions& options, SyntheticSummary& summary) {
+void generate_faust(const std::filesystem::path& folder, const SyntheticOptions& options,
+                    SyntheticSummary& summary) {
   const std::vector<ClassTemplate> templates = build_templates({make_human()}, options, "synth_faust_reg");
   const ClassTemplate& tpl = templates[0];
   write_template(folder, tpl);
@@ -154,27 +156,31 @@ void generate_faust(const std::filesystem::path& folder, const SyntheticOptions&
   parallel_for(total, [&](std::size_t index) {
     const int s = static_cast<int>(index) / poses, p = static_cast<int>(index) % poses;
     Rng rng = base.split(kStreamFaustShape + index);
-    const PoseParameters pose = jitter_pose(shared_poses[static_cast<std::size_t>(p)], options.pose_subject_jitter, rng);
+    const PoseParameters pose =
+        jitter_pose(shared_poses[static_cast<std::size_t>(p)], options.pose_subject_jitter, rng);
     // This scan's subject: the subject's build times this shape's nuisance, then bumps.
-    const Subject subject =
-        make_subject(tpl.skeleton, with_nuisance(subject_proportions[static_cast<std::size_t>(s)], options.shape_nuisance, rng));
+    const Subject subject = make_subject(
+        tpl.skeleton,
+        with_nuisance(subject_proportions[static_cast<std::size_t>(s)], options.shape_nuisance, rng));
     TriMesh shaped = apply_subject(tpl, subject);
     add_bumps(shaped, tpl, options.shape_nuisance, rng);
     TriMesh posed = apply_pose(shaped, tpl, subject, pose, options.pose_variation);
     written[index].distortion = edge_distortion(posed, subject_meshes[static_cast<std::size_t>(s)], edges);
     add_normal_noise(posed, options.noise_fraction * mean_edge_length(posed), rng);
     const std::string id = "s" + two_digits(s) + "_p" + two_digits(p);
-    written[index].entry = write_shape(folder, id, "subject_" + two_digits(s), std::move(posed), identity, tpl.side);
+    written[index].entry =
+        write_shape(folder, id, "subject_" + two_digits(s), std::move(posed), identity, tpl.side);
     progress.tick();
   });
 
   Manifest manifest;
   manifest.name = "synth_faust_reg";
   manifest.description =
-      "Built-in synthetic stand-in for FAUST-Reg: one humanoid template topology, " + std::to_string(subjects) +
-      " subjects x " + std::to_string(poses) +
-      " poses (subject proportions by per-bone scaling, variation " + format_number(options.subject_variation) +
-      "; per-shape non-isometric nuisance " + format_number(options.shape_nuisance) +
+      "Built-in synthetic stand-in for FAUST-Reg: one humanoid template topology, " +
+      std::to_string(subjects) + " subjects x " + std::to_string(poses) +
+      " poses (subject proportions by per-bone scaling, variation " +
+      format_number(options.subject_variation) + "; per-shape non-isometric nuisance " +
+      format_number(options.shape_nuisance) +
       " on girth, bone length and smooth bumps; poses by linear blend skinning); labels are subjects; "
       "correspondence is the identity onto meshes/template_human.off.";
   manifest.label_kind = "subject";
@@ -211,11 +217,13 @@ std::vector<int> tosca_class_sizes(int total) {
     remainders.emplace_back(-(share - whole), c);
   }
   std::sort(remainders.begin(), remainders.end());
-  for (int k = 0; k < extra - assigned; ++k) ++sizes[static_cast<std::size_t>(remainders[static_cast<std::size_t>(k)].second)];
+  for (int k = 0; k < extra - assigned; ++k)
+    ++sizes[static_cast<std::size_t>(remainders[static_cast<std::size_t>(k)].second)];
   return sizes;
 }
 
-void generate_tosca(const std::filesystem::path& folder, const SyntheticOptions& options, SyntheticSummary& summary) {
+void generate_tosca(const std::filesystem::path& folder, const SyntheticOptions& options,
+                    SyntheticSummary& summary) {
   const std::vector<int> sizes = tosca_class_sizes(options.tosca_shapes);
   const std::vector<Skeleton> all = tosca_classes(options.tosca_variant_variation, options.seed);
   const std::vector<Skeleton> classes(all.begin(), all.begin() + static_cast<std::ptrdiff_t>(sizes.size()));
@@ -238,7 +246,8 @@ void generate_tosca(const std::filesystem::path& folder, const SyntheticOptions&
   parallel_for(jobs.size(), [&](std::size_t index) {
     const Job& job = jobs[index];
     const ClassTemplate& tpl = templates[job.class_slot];
-    Rng rng = base.split(kStreamToscaShape + 1000 * job.class_slot + static_cast<std::uint64_t>(job.index_in_class));
+    Rng rng = base.split(kStreamToscaShape + 1000 * job.class_slot +
+                         static_cast<std::uint64_t>(job.index_in_class));
     // A TOSCA class is one character: a small per-shape build spread, then the per-shape nuisance.
     const Proportions build = random_proportions(tpl.skeleton, options.tosca_shape_variation, rng);
     const Subject subject = make_subject(tpl.skeleton, with_nuisance(build, options.shape_nuisance, rng));
@@ -253,9 +262,11 @@ void generate_tosca(const std::filesystem::path& folder, const SyntheticOptions&
     const double edge = target_edge(options) * jitter * std::sqrt(surface_area(posed));
     TriMesh remeshed = synthetic_detail::isotropic_remesh(posed, edge, kRemeshIterations);
     // Ground truth by projection onto the posed class template (indices into the template).
-    const std::vector<int> correspondence = synthetic_detail::nearest_corner_of_closest_face(posed, remeshed.V);
+    const std::vector<int> correspondence =
+        synthetic_detail::nearest_corner_of_closest_face(posed, remeshed.V);
     std::vector<int> side(correspondence.size());
-    for (std::size_t v = 0; v < side.size(); ++v) side[v] = tpl.side[static_cast<std::size_t>(correspondence[v])];
+    for (std::size_t v = 0; v < side.size(); ++v)
+      side[v] = tpl.side[static_cast<std::size_t>(correspondence[v])];
     add_normal_noise(remeshed, options.noise_fraction * mean_edge_length(remeshed), rng);
     const std::string id = tpl.skeleton.name + "_" + two_digits(job.index_in_class);
     if (options.write_posed_templates) {
@@ -266,7 +277,8 @@ void generate_tosca(const std::filesystem::path& folder, const SyntheticOptions&
       posed_copy.V = (posed.V.rowwise() - centroid) * scale;
       write_off(folder / ("posed/" + id + ".off"), posed_copy);
     }
-    written[index].entry = write_shape(folder, id, tpl.skeleton.name, std::move(remeshed), correspondence, side);
+    written[index].entry =
+        write_shape(folder, id, tpl.skeleton.name, std::move(remeshed), correspondence, side);
     progress.tick();
   });
 
@@ -276,8 +288,11 @@ void generate_tosca(const std::filesystem::path& folder, const SyntheticOptions&
       "Built-in synthetic stand-in for TOSCA: " + std::to_string(jobs.size()) + " articulated shapes in " +
       std::to_string(sizes.size()) +
       " classes (8 limb structures; near-duplicate classes: human_a/b/c differ by class-level proportions, "
-      "variation " + format_number(options.tosca_variant_variation) + ", dog/wolf by a hand-set build; per-shape build spread " +
-      format_number(options.tosca_shape_variation) + " and non-isometric nuisance " + format_number(options.shape_nuisance) +
+      "variation " +
+      format_number(options.tosca_variant_variation) +
+      ", dog/wolf by a hand-set build; per-shape build spread " +
+      format_number(options.tosca_shape_variation) + " and non-isometric nuisance " +
+      format_number(options.shape_nuisance) +
       "), each independently remeshed; labels are classes. The correspondence file of a shape "
       "indexes the vertices of its class template meshes/template_<label>.off (ground truth by "
       "projection onto the posed template); there is no single reference shape.";
@@ -307,16 +322,18 @@ std::string summary_line(const SyntheticSummary& s) {
 
 void check_options(const SyntheticOptions& o) {
   if (o.faust_subjects < 1 || o.faust_poses < 1 || o.tosca_shapes < 1)
-    throw InvalidInputError("synthetic options: faust_subjects, faust_poses and tosca_shapes must be positive");
+    throw InvalidInputError(
+        "synthetic options: faust_subjects, faust_poses and tosca_shapes must be positive");
   if (o.target_edge_length < 0 || o.target_edge_length > 0.2)
-    throw InvalidInputError("synthetic options: target_edge_length must be in [0, 0.2] (area-normalised units)");
-  if (o.subject_variation < 0 || o.subject_variation > 0.5 || o.pose_variation < 0 || o.pose_variation > 1.5 ||
-      o.pose_subject_jitter < 0 || o.noise_fraction < 0 || o.noise_fraction > 0.05 || o.tosca_edge_jitter < 0 ||
-      o.tosca_edge_jitter > 0.5 || o.shape_nuisance < 0 || o.shape_nuisance > 0.3 || o.tosca_shape_variation < 0 ||
+    throw InvalidInputError(
+        "synthetic options: target_edge_length must be in [0, 0.2] (area-normalised units)");
+  if (o.subject_variation < 0 || o.subject_variation > 0.5 || o.pose_variation < 0 ||
+      o.pose_variation > 1.5 || o.pose_subject_jitter < 0 || o.noise_fraction < 0 ||
+      o.noise_fraction > 0.05 || o.tosca_edge_jitter < 0 || o.tosca_edge_jitter > 0.5 ||
+      o.shape_nuisance < 0 || o.shape_nuisance > 0.3 || o.tosca_shape_variation < 0 ||
       o.tosca_shape_variation > 0.5 || o.tosca_variant_variation < 0 || o.tosca_variant_variation > 0.5)
     throw InvalidInputError("synthetic options: a variation level is out of its range");
 }
-
 
 }  // namespace synthetic_detail
 
@@ -341,7 +358,9 @@ bool complete_with_hash(const std::filesystem::path& folder, const std::string& 
 
 }  // namespace
 
-std::string synthetic_options_tag(const SyntheticOptions& options) { return options_hash("options", options).substr(0, 12); }
+std::string synthetic_options_tag(const SyntheticOptions& options) {
+  return options_hash("options", options).substr(0, 12);
+}
 
 std::filesystem::path ensure_synthetic_view(const std::filesystem::path& root, const std::string& view,
                                             const SyntheticOptions& options, SyntheticSummary* summary) {
@@ -358,7 +377,8 @@ std::filesystem::path ensure_synthetic_view(const std::filesystem::path& root, c
   if (std::filesystem::exists(stamp) && std::filesystem::exists(manifest_path)) {
     std::istringstream in(read_file(stamp));
     std::string stored_hash;
-    in >> stored_hash >> result.shapes >> result.classes >> result.mean_vertices >> result.mean_edge_length_distortion;
+    in >> stored_hash >> result.shapes >> result.classes >> result.mean_vertices >>
+        result.mean_edge_length_distortion;
     if (stored_hash == hash && in) {
       result.seconds = 0;  // reused, nothing generated
       if (summary) *summary = result;
@@ -367,8 +387,7 @@ std::filesystem::path ensure_synthetic_view(const std::filesystem::path& root, c
   }
   // Missing, stale or partial (no stamp): generate from scratch into a private folder and rename
   // it into place, so concurrent processes (sharded runs) never see or delete a half-written view.
-  const std::filesystem::path staging =
-      root / fmt_staging_name(view);
+  const std::filesystem::path staging = root / fmt_staging_name(view);
   std::filesystem::remove_all(staging);
   const auto start = std::chrono::steady_clock::now();
   try {
@@ -409,9 +428,10 @@ std::filesystem::path ensure_synthetic_view(const std::filesystem::path& root, c
     std::filesystem::remove_all(folder);
     std::filesystem::rename(staging, folder);
   }
-  log_info("synthetic " + view + ": " + std::to_string(result.shapes) + " shapes, " + std::to_string(result.classes) +
-           " labels, " + std::to_string(static_cast<int>(result.mean_vertices)) + " vertices on average, mean edge distortion " +
-           std::to_string(result.mean_edge_length_distortion));
+  log_info(
+      "synthetic " + view + ": " + std::to_string(result.shapes) + " shapes, " +
+      std::to_string(result.classes) + " labels, " + std::to_string(static_cast<int>(result.mean_vertices)) +
+      " vertices on average, mean edge distortion " + std::to_string(result.mean_edge_length_distortion));
   if (summary) *summary = result;
   return manifest_path;
 }
@@ -431,7 +451,8 @@ TriMesh synthetic_benchmark_mesh(int target_vertices, std::uint64_t seed) {
   for (int attempt = 0; attempt < 6; ++attempt) {
     TriMesh mesh = synthetic_detail::isotropic_remesh(dense, edge, kRemeshIterations);
     const double count = mesh.num_vertices();
-    if (best.num_vertices() == 0 || std::abs(count - target) < std::abs(best.num_vertices() - target)) best = std::move(mesh);
+    if (best.num_vertices() == 0 || std::abs(count - target) < std::abs(best.num_vertices() - target))
+      best = std::move(mesh);
     if (std::abs(count - target) <= 0.01 * target) break;
     edge *= std::sqrt(count / target);  // vertex count scales as 1 / l²
   }
