@@ -8,11 +8,12 @@ PACKAGES=(
   libeigen3-dev libspectra-dev libsuitesparse-dev libopenblas0-pthread
   libopenmesh-dev libcgal-dev libcgal-demo libpcl-dev libopen3d-dev open3d-gui-data
   libyaml-cpp-dev libceres-dev doctest-dev libcli11-dev libfmt-dev nlohmann-json3-dev
-  libtbb-dev libmatio-dev libbenchmark-dev libssl-dev
+  libtbb-dev libmatio-dev libbenchmark-dev libssl-dev clang-format
   gnuplot-nox xvfb xauth libcairo2-dev
   latexmk texlive-latex-recommended texlive-latex-extra
   pybind11-dev python3-dev python3-numpy python3-scipy python3-pytest
 )
+# clang-format: the suite's format:check test (scripts/format.sh --check).
 # latexmk and TeX: `paper_repro paper` compiles the paper with the generated tables (placeins is
 # in texlive-latex-extra). pybind11 and Debian's Python with NumPy/SciPy/pytest: the Python module
 # (build/python/) and its tests. clang (for scripts/fuzz.sh) is installed by that script when used.

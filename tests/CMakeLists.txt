@@ -53,5 +53,7 @@ endif()
 add_test(NAME docs:references COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docs_references_test.sh ${PROJECT_SOURCE_DIR})
 add_test(NAME docs:references_self_test
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docs_references_test.sh --self-test ${CMAKE_BINARY_DIR}/test-scratch/docs)
+# Every C++ file is formatted as .clang-format says (scripts/format.sh rewrites them).
+add_test(NAME format:check COMMAND ${PROJECT_SOURCE_DIR}/scripts/format.sh --check)
 # Fuzz harnesses: corpus/regression replays as ctests (libFuzzer binaries with -DPR_FUZZ=ON).
 add_subdirectory(fuzz)
