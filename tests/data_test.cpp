@@ -358,6 +358,13 @@ TEST_CASE("import_dataset: recursive, sorted, labels from the regex's first grou
   CHECK(whole.shapes[0].label == "c");
   CHECK(whole.shapes[2].label == "t");
 
+  // A data root inside the input folder: a second import must not re-import the first one's output.
+  const pr::PrepareOptions inside{raw / "data", true};
+  REQUIRE(pr::read_manifest(pr::import_dataset("nested", raw, "^([a-z]+)_[0-9]+$", inside)).shapes.size() ==
+          3);
+  CHECK(pr::read_manifest(pr::import_dataset("nested", raw, "^([a-z]+)_[0-9]+$", inside)).shapes.size() == 3);
+  fs::remove_all(raw / "data");
+
   write_text(raw / "zzz.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
   const std::string message =
       error_message([&] { pr::import_dataset("other", raw, "^([a-z]+)_[0-9]+$", options); });

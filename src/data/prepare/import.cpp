@@ -24,19 +24,11 @@ fs::path import_dataset(const std::string& name, const fs::path& dir, const std:
   }
   require_directory(dir, "a folder of .off/.ply/.obj meshes");
   const fs::path dataset_dir = options.data_root / name;
-  const fs::path output_dir = fs::weakly_canonical(dataset_dir);
 
   std::vector<RawShape> raws;
   std::map<std::string, fs::path> seen_ids;
-  for (const fs::path& path : files_under(dir)) {
-    const std::string ext = lowercase_extension(path);
-    if (ext != ".off" && ext != ".ply" && ext != ".obj") continue;
-    // Never re-import our own output when the output folder lies inside the input folder.
-    const fs::path canonical = fs::weakly_canonical(path);
-    const auto [mismatch, unused] =
-        std::mismatch(output_dir.begin(), output_dir.end(), canonical.begin(), canonical.end());
-    if (mismatch == output_dir.end()) continue;
-
+  // mesh_files_under skips the output folder: our own output inside the input is never re-imported.
+  for (const fs::path& path : mesh_files_under(dir, dataset_dir)) {
     const std::string stem = path.stem().string();
     std::smatch match;
     if (!std::regex_search(stem, match, label_pattern))
