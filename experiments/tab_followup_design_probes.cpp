@@ -15,13 +15,13 @@ namespace pr::experiments {
 
 namespace {
 
-// "0.361 clean; \best{0.377} best": the larger displayed value is bold (both on a tie), as in the paper.
+// "0.361 clean; 0.377 best" with the larger displayed value marked best (both on a tie), as in the paper.
 Cell pair_cell(double first, const std::string& first_label, double second, const std::string& second_label) {
-  const std::string a = format_number(first), b = format_number(second);
-  const double shown_a = std::stod(a), shown_b = std::stod(b);
-  const auto mark = [](const std::string& text, bool best) { return best ? "\\best{" + text + "}" : text; };
-  return Cell::text(mark(a, shown_a >= shown_b) + " " + first_label + "; " + mark(b, shown_b >= shown_a) +
-                    " " + second_label);
+  Cell cell = Cell::labelled({{first, first_label}, {second, second_label}}, "; ");
+  const double shown_first = std::stod(format_number(first)), shown_second = std::stod(format_number(second));
+  if (shown_first >= shown_second) cell.parts[0].mark = Mark::best;
+  if (shown_second >= shown_first) cell.parts[1].mark = Mark::best;
+  return cell;
 }
 
 enum class BlockScaling { none, unit_rms };
@@ -211,8 +211,9 @@ std::vector<std::string> interpretations(const std::vector<Effects>& effects, co
   const auto all_of = [&](const std::function<bool(const Effects&)>& test) {
     return std::all_of(effects.begin(), effects.end(), test);
   };
-  return {setup.noise_reading.say(all_of([&](const Effects& e) { return e.noise_gain < setup.small_gain; }),
-                                  {{"effect", "best-$\\sigma$ change " + quote(&Effects::noise_gain)}}),
+  return {setup.noise_reading.say(
+              all_of([&](const Effects& e) { return e.noise_gain < setup.small_gain; }),
+              {{"effect", "best-" + inline_math("\\sigma") + " change " + quote(&Effects::noise_gain)}}),
           setup.concat_reading.say(all_of([](const Effects& e) { return e.concat_change < 0; }),
                                    {{"effect", "change " + quote(&Effects::concat_change)}}),
           setup.fusion_reading.say(
@@ -243,11 +244,13 @@ ExperimentOutput run_tab_followup_design_probes(ExperimentContext& context) {
                                  {"fusion_auxiliary", methods_json(setup.auxiliary)}});
 
   Table table = paper_table(context);
-  table.columns.push_back(Column{"probe", {}, "p{0.24\\linewidth}", false});
-  for (const auto& column : columns)
-    table.columns.push_back(
-        Column{column.display, {{"mAP", Direction::higher}}, "p{0.20\\linewidth}", false});
-  table.columns.push_back(Column{"interpretation", {}, "p{0.25\\linewidth}", false});
+  table.columns.push_back(Column::paragraph("probe", 0.24));
+  for (const auto& column : columns) {
+    Column values = Column::paragraph(column.display, 0.20);  // two labelled values each, marked by hand
+    values.metrics = {{"mAP", Direction::higher}};
+    table.columns.push_back(std::move(values));
+  }
+  table.columns.push_back(Column::paragraph("interpretation", 0.25));
 
   std::vector<Row> rows(3);
   rows[0].cells.push_back(Cell::text("Raw-response DGM noise, VLAD"));

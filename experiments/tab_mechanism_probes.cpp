@@ -31,7 +31,6 @@ namespace pr::experiments {
 
 namespace {
 
-std::string percent(double fraction) { return fmt::format("{:.1f}\\%", 100.0 * fraction); }
 std::string sigma_text(double sigma) { return fmt::format("{:g}", sigma); }
 
 const DatasetColumn* column_of_role(const std::vector<DatasetColumn>& columns, const std::string& role) {
@@ -222,12 +221,12 @@ ProbeRow noisy_heat_method_probe(ProbeRun& run, const ProbeSetup& setup) {
       if (map > best) best = map, best_sigma = sigma;
       if (map_pooled > best_pooled) best_pooled = map_pooled, best_pooled_sigma = sigma;
     }
-    result += fmt::format(
-        "{}{} heat-method VLAD {} from ${}$ to ${}$ mAP at $\\sigma={}$ (pooled ${}$ to ${}$ at "
-        "$\\sigma={}$).",
-        result.empty() ? "" : " ", column->display, best > clean ? "improves" : "changes",
-        format_number(clean), format_number(best), sigma_text(best_sigma), format_number(clean_pooled),
-        format_number(best_pooled), sigma_text(best_pooled_sigma));
+    result +=
+        fmt::format("{}{} heat-method VLAD {} from {} to {} mAP at {} (pooled {} to {} at {}).",
+                    result.empty() ? "" : " ", column->display, best > clean ? "improves" : "changes",
+                    inline_number(clean), inline_number(best),
+                    inline_math("\\sigma=" + sigma_text(best_sigma)), inline_number(clean_pooled),
+                    inline_number(best_pooled), inline_math("\\sigma=" + sigma_text(best_pooled_sigma)));
     // The implicit DGM under the same protocol: the gap the paper compares the noise gain with.
     const double implicit_map = map_of(setup.negative.implicit, setup.protocol);
     const double gain = best - clean, gap = implicit_map - clean;
@@ -243,8 +242,8 @@ ProbeRow noisy_heat_method_probe(ProbeRun& run, const ProbeSetup& setup) {
                   {"implicit_gap", gap},
                   {"map_by_sigma", per_sigma}});
     gain_smaller_than_gap = gain_smaller_than_gap && gain < gap;
-    comparison += fmt::format("{}{}: gain ${}$ vs implicit-DGM gap ${}$", comparison.empty() ? "" : "; ",
-                              column->display, format_number(gain), format_number(gap));
+    comparison += fmt::format("{}{}: gain {} vs implicit-DGM gap {}", comparison.empty() ? "" : "; ",
+                              column->display, inline_number(gain), inline_number(gap));
   }
   if (run.available.empty()) return {"no dataset available"};
   return {result, noisy.reading.say(gain_smaller_than_gap, {{"comparison", comparison}})};
@@ -269,7 +268,7 @@ ProbeRow cross_shape_alignment_probe(ProbeRun& run, const ProbeSetup& setup) {
     std::string result;
     nlohmann::json recorded = nlohmann::json::object();
     for (const auto& [value, name] : order) {
-      result += (result.empty() ? "" : ", ") + name + " $" + format_number(value) + "$";
+      result += (result.empty() ? "" : ", ") + name + " " + inline_number(value);
       recorded[name] = value;
     }
     const auto dgm =
@@ -278,7 +277,8 @@ ProbeRow cross_shape_alignment_probe(ProbeRun& run, const ProbeSetup& setup) {
         dgm != order.end() && dgm - order.begin() >= static_cast<long>(order.size()) / 2;
     run.output.values[alignment.role]["cross_shape_alignment"] = {
         {"dataset", alignment.role}, {"reproduced", recorded}, {"source", alignment.table}};
-    return {"Linear CSAS $R^2$, highest first: " + result + ".", alignment.reading.say(dgm_less_aligned, {})};
+    return {"Linear CSAS " + inline_math("R^2") + ", highest first: " + result + ".",
+            alignment.reading.say(dgm_less_aligned, {})};
   } catch (const StorageError&) {
     throw;  // a full disk ends the run, not just this row
   } catch (const std::exception& error) {
@@ -356,19 +356,20 @@ ProbeRow symmetry_seed_curve_probe(ProbeRun& run, const ProbeSetup& setup, Table
   SeedCurve accuracy = side_accuracy_curve(run, symmetry, *column->manifest, sides, curve);
   record_value(run.output, run.published, *column, "symmetry_seed_curve", curve);
   const std::size_t last = ks.size() - 1;
-  const auto at = [&](const std::string& mode, std::size_t i) { return format_number(accuracy[mode][i]); };
+  const auto at = [&](const std::string& mode, std::size_t i) { return inline_number(accuracy[mode][i]); };
+  const auto k_is = [](int k) { return inline_math("k=" + std::to_string(k)); };
   // The k closest to 16 (the paper's "by k = 16" point), for the geodesic rise.
   std::size_t mid = 0;
   for (std::size_t i = 0; i < ks.size(); ++i)
     if (std::abs(ks[i] - 16) < std::abs(ks[mid] - 16)) mid = i;
   const std::string result = fmt::format(
-      "Side balanced accuracy at $k={}$ / $k={}$: Euclidean deterministic ${}$ / ${}$, Euclidean random "
-      "(mean of {}) ${}$ / ${}$; "
-      "geodesic seeds ${}$ at $k={}$, ${}$ at $k={}$ and ${}$ at $k={}$.",
-      ks[0], ks[last], at("euclidean_deterministic", 0), at("euclidean_deterministic", last),
+      "Side balanced accuracy at {} / {}: Euclidean deterministic {} / {}, Euclidean random (mean of {}) {} "
+      "/ "
+      "{}; geodesic seeds {} at {}, {} at {} and {} at {}.",
+      k_is(ks[0]), k_is(ks[last]), at("euclidean_deterministic", 0), at("euclidean_deterministic", last),
       symmetry.random_seeds.size(), at("euclidean_random", 0), at("euclidean_random", last),
-      at("geodesic_deterministic", 0), ks[0], at("geodesic_deterministic", mid), ks[mid],
-      at("geodesic_deterministic", last), ks[last]);
+      at("geodesic_deterministic", 0), k_is(ks[0]), at("geodesic_deterministic", mid), k_is(ks[mid]),
+      at("geodesic_deterministic", last), k_is(ks[last]));
   // Seed-frame effect (largest spread across modes at one k) against the k effect (largest spread
   // over k within one mode).
   double mode_spread = 0, k_spread = 0;
@@ -384,8 +385,8 @@ ProbeRow symmetry_seed_curve_probe(ProbeRun& run, const ProbeSetup& setup, Table
   reproduced["mode_spread"] = mode_spread;
   reproduced["k_spread"] = k_spread;
   const std::string spreads =
-      fmt::format("the seed mode moves it by up to ${}$ at fixed $k$, $k$ by up to ${}$ within a mode",
-                  format_number(mode_spread), format_number(k_spread));
+      fmt::format("the seed mode moves it by up to {} at fixed {}, {} by up to {} within a mode",
+                  inline_number(mode_spread), inline_math("k"), inline_math("k"), inline_number(k_spread));
   return {result, symmetry.reading.say(mode_spread > symmetry.seed_frame_effect, {{"spreads", spreads}})};
 }
 
@@ -443,11 +444,11 @@ ProbeRow negative_heat_probe(ProbeRun& run, const ProbeSetup& setup) {
       reproduced["correlation"][names[p]] = mean;
       reproduced["correlation_per_shape"][names[p]] = correlation[p];
       largest_correlation = std::max(largest_correlation, std::abs(mean));
-      shown += fmt::format("{}${}$", p ? ", " : "", format_number(mean));
+      shown += (p ? ", " : "") + inline_number(mean);
     }
     record_value(run.output, run.published, *column, "negative_heat", reproduced);
-    result += fmt::format("{}Raw implicit responses are negative for ${}$ of {} samples",
-                          result.empty() ? "" : " ", percent(fraction), column->display);
+    result += fmt::format("{}Raw implicit responses are negative for {} of {} samples",
+                          result.empty() ? "" : " ", inline_percent(fraction), column->display);
     result +=
         "; vertexwise correlations with valence deviation, edge-length CV, aspect ratio and vertex area: " +
         shown + ".";
@@ -456,7 +457,7 @@ ProbeRow negative_heat_probe(ProbeRun& run, const ProbeSetup& setup) {
     run.output.values[column->role]["negative_heat"]["reproduced"]["largest_abs_correlation"] =
         largest_correlation;
   if (run.available.empty()) return {"no dataset available"};
-  const std::string largest = fmt::format("largest $|r| = {}$", format_number(largest_correlation));
+  const std::string largest = "largest " + inline_math("|r| = " + format_number(largest_correlation));
   return {result, negative.reading.say(largest_correlation < negative.near_zero, {{"largest", largest}})};
 }
 
@@ -545,11 +546,10 @@ ProbeRow decimation_probe(ProbeRun& run, const ProbeSetup& setup) {
                 {"shapes", meshes.size()},
                 {"mean_vertex_ratio", vertex_ratio}});
   const std::string result = fmt::format(
-      "After {}\\% simplification with random geometric jitter, implicit DGM-VLAD is ${}$ mAP while "
-      "heat-method VLAD is ${}$; "
-      "the simplified meshes have {} distinct topology hashes (clean: {}).",
-      static_cast<int>(std::lround(100 * (1 - decimation.vertex_fraction))), format_number(implicit_map),
-      format_number(heat_method_map), topologies.size(), clean_topologies.size());
+      "After {} simplification with random geometric jitter, implicit DGM-VLAD is {} mAP while heat-method "
+      "VLAD is {}; the simplified meshes have {} distinct topology hashes (clean: {}).",
+      format_percent(1 - decimation.vertex_fraction, 0), inline_number(implicit_map),
+      inline_number(heat_method_map), topologies.size(), clean_topologies.size());
   return {result, decimation.reading.say(implicit_map > heat_method_map, {})};
 }
 
@@ -564,9 +564,8 @@ ExperimentOutput run_tab_mechanism_probes(ExperimentContext& context) {
   context.record.set("pooled_aggregation", to_json(setup.pooled));
 
   Table table = paper_table(context);
-  table.columns = {Column{"Probe", {}, "p{0.20\\linewidth}", false},
-                   Column{"Result", {}, "p{0.27\\linewidth}", false},
-                   Column{"Interpretation", {}, "p{0.41\\linewidth}", false}};
+  table.columns = {Column::paragraph("Probe", 0.20), Column::paragraph("Result", 0.27),
+                   Column::paragraph("Interpretation", 0.41)};
   ProbeRun run{context, output, published, columns, {}};
   for (const auto& column : columns)
     if (column.manifest) run.available.push_back(&column);

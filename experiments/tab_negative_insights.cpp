@@ -291,9 +291,8 @@ ExperimentOutput run_tab_negative_insights(ExperimentContext& context) {
     if (column.manifest) roles.push_back(column.role);
 
   Table table = paper_table(context);
-  table.columns = {Column{"Question tested", {}, "p{0.25\\linewidth}", false},
-                   Column{"Observation", {}, "p{0.31\\linewidth}", false},
-                   Column{"Design lesson", {}, "p{0.32\\linewidth}", false}};
+  table.columns = {Column::paragraph("Question tested", 0.25), Column::paragraph("Observation", 0.31),
+                   Column::paragraph("Design lesson", 0.32)};
   for (const std::string& key : rows.keys()) {
     const ConfigNode row = rows[key];
     const std::vector<std::string> sources = row["source"].as_strings();

@@ -188,3 +188,33 @@ TEST_CASE("render_text: label and paragraph columns are left-aligned, centred on
   CHECK(contains(text, "a      |     1\n"));
   CHECK(contains(text, "longer |   100\n"));
 }
+
+TEST_CASE("labelled cells: a number's mark and colour wrap the number, its label follows outside") {
+  Table table;
+  table.columns = {Column::label("probe"), Column::paragraph("FAUST mAP", 0.20)};
+  Cell pair = Cell::labelled({{0.361, "clean"}, {0.3771, "best"}}, "; ");
+  pair.parts[1].mark = Mark::best;
+  Cell colored = Cell::labelled({{-0.2, "change"}}, "");
+  colored.parts[0].color = "red";
+  table.rows = {row({Cell::text("noise"), pair}), row({Cell::text("concat"), colored})};
+  const std::string tex = render_latex(table, {});
+  CHECK(contains(tex, "noise & 0.361 clean; \\best{0.377} best \\\\\n"));
+  CHECK(contains(tex, "concat & \\textcolor{red}{-0.200} change \\\\\n"));
+  CHECK(contains(render_text(table), "0.361 clean; 0.377 best"));
+}
+
+TEST_CASE("inline quantities: prose numbers and percents are inline math, a % is escaped inside math too") {
+  CHECK(inline_math("k=4") == "$k=4$");
+  CHECK(inline_number(0.36) == "$0.360$");
+  CHECK(inline_number(-0.0001) == "$0.000$");  // never $-0.000$
+  CHECK(inline_number(0.1154, 3, true) == "$+0.115$");
+  CHECK(inline_percent(0.4781) == "$47.8%$");
+  Table table;
+  table.columns = {Column::paragraph("Result", 0.27)};
+  table.rows = {row({Cell::text("negative for " + inline_percent(0.4781) + " of samples, " +
+                                format_percent(0.5, 0) + " kept, " + inline_math("x_1 \\& y #2"))})};
+  const std::string tex = render_latex(table, {});
+  // A bare % inside $...$ would comment out the rest of the row; _ stays a subscript there.
+  CHECK(contains(tex, "negative for $47.8\\%$ of samples, 50\\% kept, $x_1 \\& y \\#2$ \\\\\n"));
+  CHECK(contains(render_text(table), "negative for $47.8%$ of samples, 50% kept"));
+}

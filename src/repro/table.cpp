@@ -37,6 +37,20 @@ Cell Cell::percent(double fraction, int decimals) {
   return cell;
 }
 
+Cell Cell::labelled(const std::vector<std::pair<double, std::string>>& values, std::string separator,
+                    int decimals) {
+  Cell cell;
+  for (const auto& [value, label] : values) {
+    CellValue part;
+    part.value = value;
+    part.decimals = decimals;
+    part.text = " " + label;
+    cell.parts.push_back(std::move(part));
+  }
+  cell.separator = std::move(separator);
+  return cell;
+}
+
 namespace {
 
 Column unranked(std::string header, ColumnKind kind) {
@@ -105,6 +119,7 @@ namespace {
 
 // Escape the LaTeX specials a dataset or method name may carry (faust_reg → faust\_reg), but
 // leave math ($...$), already escaped characters and commands alone so callers can pass markup.
+// Inside math only _ is kept: a % there would still start a comment, a & end the cell.
 std::string escape_latex(const std::string& text) {
   std::string out;
   out.reserve(text.size() + 8);
@@ -113,7 +128,7 @@ std::string escape_latex(const std::string& text) {
     const char c = text[i];
     const bool escaped = i > 0 && text[i - 1] == '\\';
     if (c == '$' && !escaped) in_math = !in_math;
-    if (!in_math && !escaped && (c == '_' || c == '&' || c == '%' || c == '#')) out += '\\';
+    if (!escaped && (c == '&' || c == '%' || c == '#' || (c == '_' && !in_math))) out += '\\';
     out += c;
   }
   return out;
@@ -154,6 +169,16 @@ std::string format_number(double value, int decimals, bool show_sign) {
 
 std::string format_percent(double fraction, int decimals) {
   return format_number(100.0 * fraction, decimals) + "%";
+}
+
+std::string inline_math(const std::string& expression) { return "$" + expression + "$"; }
+
+std::string inline_number(double value, int decimals, bool show_sign) {
+  return inline_math(format_number(value, decimals, show_sign));
+}
+
+std::string inline_percent(double fraction, int decimals) {
+  return inline_math(format_percent(fraction, decimals));
 }
 
 namespace {
@@ -290,18 +315,22 @@ std::string header_text(const Column& column, bool latex) {
   return text(column.prefix) + " " + metrics;
 }
 
+// The number (or, without one, the text) takes the colour and the mark; a label after a number
+// stays outside them.
 std::string part_latex(const CellValue& part, Mark mark) {
-  std::string body;
+  std::string body, label;
   if (part.value) {
     body = format_value(part);
     if (part.spread) body += " $\\pm$ " + format_spread(part);
     if (part.percent) body += "\\%";
+    label = escape_latex(part.text);
+  } else {
+    body = escape_latex(part.text);
   }
-  body += escape_latex(part.text);
   if (!part.color.empty()) body = "\\textcolor{" + part.color + "}{" + body + "}";
-  if (mark == Mark::best) return "\\best{" + body + "}";
-  if (mark == Mark::second) return "\\second{" + body + "}";
-  return body;
+  if (mark == Mark::best) body = "\\best{" + body + "}";
+  if (mark == Mark::second) body = "\\second{" + body + "}";
+  return body + label;
 }
 
 std::string part_text(const CellValue& part) {

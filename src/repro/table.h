@@ -26,9 +26,11 @@ struct CellValue {
   std::optional<double> value;   // empty → `text` is printed (e.g. "n/a", "synthetic")
   std::optional<double> spread;  // printed as " $\pm$ s" after the value
   int decimals = 3;
-  bool scientific = false;   // 5.08e+04 style
-  bool show_sign = false;    // +0.115
-  std::string text;          // used when value is empty; also a suffix like " clean" if set with value
+  bool scientific = false;  // 5.08e+04 style
+  bool show_sign = false;   // +0.115
+  // Printed when value is empty; with a value, a label after it, outside its mark and colour
+  // (" best" in "\\best{0.377} best").
+  std::string text;
   std::string color;         // optional \textcolor{<color>}{...}
   bool percent = false;      // value (and spread) is a fraction, printed as 100 × value with a % sign
   std::optional<Mark> mark;  // set by the module (Table::mark): replaces the column's ranking here
@@ -40,6 +42,9 @@ struct Cell {
   static Cell text(std::string s);
   static Cell number(double v, int decimals = 3);
   static Cell percent(double fraction, int decimals = 1);  // 0.123 → "12.3\%"
+  // Numbers each followed by its label, "0.361 clean; 0.377 best" ({{0.361, "clean"}, {0.377, "best"}}).
+  static Cell labelled(const std::vector<std::pair<double, std::string>>& values, std::string separator,
+                       int decimals = 3);
 };
 
 // A column header: plain text, or a prefix plus metric names each followed by its arrow,
@@ -103,6 +108,12 @@ struct TexHeader {
 std::string format_number(double value, int decimals = 3, bool show_sign = false);
 // A fraction as a percentage for text cells, "12.3%" (the writer escapes the % in LaTeX).
 std::string format_percent(double fraction, int decimals = 1);
+// Quantities quoted in running text (the prose cells of tab:mechanism-probes) are set as inline math:
+// inline_math("k=4") is "$k=4$", inline_number(0.36) "$0.360$", inline_percent(0.478) "$47.8%$" (the
+// writer escapes that % in LaTeX, inside math too).
+std::string inline_math(const std::string& expression);
+std::string inline_number(double value, int decimals = 3, bool show_sign = false);
+std::string inline_percent(double fraction, int decimals = 1);
 
 // Ranking: for every ranked column and every part p with a direction, among rows of one rank
 // group, the best displayed value (after rounding to the printed decimals) is bold and the
