@@ -64,8 +64,8 @@ ExperimentOutput run_fig_native_fair(ExperimentContext& context) {
 
   // Each table runs with its own YAML, the same --datasets and output folder (or is reused if it
   // already ran in this process), and writes its own .tex/.json as if run by hand.
-  std::vector<nlohmann::json> tables;
-  for (const auto& s : series) tables.push_back(context.dependency_values(s.experiment));
+  std::vector<RecordView> tables;
+  for (const auto& s : series) tables.emplace_back(context.dependency_values(s.experiment));
 
   ExperimentOutput output;
   const nlohmann::json published = published_values(context);
@@ -77,10 +77,9 @@ ExperimentOutput run_fig_native_fair(ExperimentContext& context) {
   for (const std::string& role : roles) {
     // The dataset behind a role is whatever the tables used for it (their config, or --datasets).
     std::string dataset_name;
-    for (const auto& values : tables)
-      if (values.contains(role))
-        for (const auto& [row, entry] : values[role].items())
-          if (dataset_name.empty()) dataset_name = entry.at("dataset").get<std::string>();
+    for (const RecordView& values : tables)
+      for (const std::string& row : values.rows(role))
+        if (dataset_name.empty()) dataset_name = values.dataset(role, row);
     if (dataset_name.empty()) {
       log_warning(context.label + ": no table has values for dataset role '" + role + "'; panel left out");
       continue;
@@ -99,15 +98,18 @@ ExperimentOutput run_fig_native_fair(ExperimentContext& context) {
       std::vector<double> bars;
       for (const auto& category : categories) {
         const std::string& row = category.rows.at(series[s].key);
-        const nlohmann::json& values = tables[s];
+        const RecordView& values = tables[s];
         double value = NAN;
-        if (values.contains(role) && values[role].contains(row)) {
-          const nlohmann::json& entry = values[role][row];
-          if (entry.at("dataset").get<std::string>() != dataset_name)
+        if (values.has(role, row)) {
+          if (values.dataset(role, row) != dataset_name)
             throw std::logic_error(context.label + ": " + series[s].experiment + " used " +
-                                   entry.at("dataset").get<std::string>() + " for role " + role +
-                                   ", another table used " + dataset_name);
-          value = entry.at("reproduced").at(metric).get<double>();
+                                   values.dataset(role, row) + " for role " + role + ", another table used " +
+                                   dataset_name);
+          const std::optional<RetrievalCell> cell = values.retrieval(role, row);
+          if (!cell)
+            throw DatasetError(context.label + ": " + series[s].experiment + " row '" + row + "' for " +
+                               role + " holds no mAP/top-1 cell");
+          value = metric == "top1" ? cell->top1 : cell->map;
         } else {
           log_warning(context.label + ": " + series[s].experiment + " has no row '" + row + "' for " + role);
         }

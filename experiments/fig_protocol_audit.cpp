@@ -33,7 +33,7 @@ ExperimentOutput run_fig_protocol_audit(ExperimentContext& context) {
 
   ExperimentOutput output;
   describe_datasets(context, columns, output);
-  const nlohmann::json cascade = context.dependency_values("tab:protocol-cascade");
+  const RecordView cascade(context.dependency_values("tab:protocol-cascade"));
 
   // What the paper configs choose at each stage, read from the parsed specs, not restated.
   const nlohmann::json descriptor = dgm.to_json();
@@ -69,8 +69,9 @@ ExperimentOutput run_fig_protocol_audit(ExperimentContext& context) {
     FlowStage flow{stage.name, settings[stage.name], {}};
     for (const auto& [factor, label] : stage_effects[stage.name]) {
       for (const auto& column : columns) {
-        if (!cascade.contains(column.role) || !cascade[column.role].contains(factor)) continue;
-        const double effect = cascade[column.role][factor]["reproduced"]["effect"].get<double>();
+        const std::optional<EffectCell> cell = cascade.effect(column.role, factor);
+        if (!cell) continue;
+        const double effect = cell->effect;
         const bool spread = factor.find("std") != std::string::npos;
         flow.notes.push_back(
             fmt::format("{} {}: {}", column.display, label,

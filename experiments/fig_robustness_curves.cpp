@@ -32,11 +32,11 @@ ExperimentOutput run_fig_robustness_curves(ExperimentContext& context) {
 
   ExperimentOutput output;
   describe_datasets(context, columns, output);
-  const nlohmann::json grid = context.dependency_values("tab:robustness-full-grid");
+  const RecordView grid(context.dependency_values("tab:robustness-full-grid"));
 
   std::vector<PlotSpec> panels;
   for (const auto& column : columns) {
-    if (!grid.contains(column.role)) continue;
+    if (!grid.has(column.role)) continue;
     for (const PerturbationKind kind : kinds) {
       PlotSpec panel;
       panel.title = column.display + ": " + to_string(kind);
@@ -44,12 +44,10 @@ ExperimentOutput run_fig_robustness_curves(ExperimentContext& context) {
       panel.y_label = "mAP drop (clean - perturbed)";
       for (const auto& method : methods) {
         std::vector<std::pair<double, double>> points = {{identity_severity(kind), 0.0}};
-        for (const auto& [row, entry] : grid[column.role].items()) {
+        for (const std::string& row : grid.rows(column.role)) {
           if (row.rfind(to_string(kind) + " / ", 0) != 0) continue;
-          const auto& reproduced = entry.at("reproduced");
-          if (!reproduced.contains(method)) continue;
-          points.emplace_back(reproduced[method]["severity"].get<double>(),
-                              reproduced[method]["drop"].get<double>());
+          if (const auto cell = grid.robustness(column.role, row, method))
+            points.emplace_back(cell->severity, cell->drop);
         }
         std::sort(points.begin(), points.end());
         PlotSeries series{method, {}, {}};

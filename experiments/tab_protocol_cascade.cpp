@@ -15,13 +15,8 @@ namespace pr::experiments {
 
 namespace {
 
-// A reference to one reproduced number of another table: values[role][row].reproduced[key].
-struct ValueRef {
-  std::string table, row, key;
-};
-
-ValueRef read_ref(const ConfigNode& node) {
-  ValueRef ref{node["table"].as_string(), node["row"].as_string(), node["value"].as_string()};
+CellSource read_ref(const ConfigNode& node) {
+  CellSource ref{node["table"].as_string(), node["row"].as_string(), node["value"].as_string()};
   node.reject_unknown();
   return ref;
 }
@@ -29,7 +24,7 @@ ValueRef read_ref(const ConfigNode& node) {
 struct Factor {
   std::string name;
   std::string kind;  // difference | best_minus | value | negated
-  std::vector<ValueRef>
+  std::vector<CellSource>
       terms;  // difference: [a, b]; best_minus: [baseline, candidates...]; value/negated: [v]
   std::vector<std::string> roles;  // empty = every dataset
   bool signed_effect = true;
@@ -68,16 +63,17 @@ ExperimentOutput run_tab_protocol_cascade(ExperimentContext& context) {
   colors.reject_unknown();
   ExperimentOutput output = open_table_run(context, columns);
   const nlohmann::json published = published_values(context);
-  std::map<std::string, nlohmann::json> records;  // table label -> values
-  const auto lookup = [&](const ValueRef& ref, const std::string& role) -> std::optional<double> {
-    if (!records.count(ref.table)) records[ref.table] = context.dependency_values(ref.table);
-    const nlohmann::json& values = records[ref.table];
-    if (!values.contains(role) || !values[role].contains(ref.row)) return std::nullopt;
-    const nlohmann::json& reproduced = values[role][ref.row]["reproduced"];
-    if (!reproduced.contains(ref.key))
+  std::map<std::string, RecordView> records;  // table label -> its values
+  const auto lookup = [&](const CellSource& ref, const std::string& role) -> std::optional<double> {
+    if (!records.count(ref.table))
+      records.emplace(ref.table, RecordView(context.dependency_values(ref.table)));
+    const RecordView& values = records.at(ref.table);
+    if (!values.has(role, ref.row)) return std::nullopt;
+    const std::optional<double> value = values.number(role, ref.row, {ref.value});
+    if (!value)
       throw ConfigError(context.config_path.string(),
-                        ref.table + " row '" + ref.row + "' has no value '" + ref.key + "'");
-    return reproduced[ref.key].get<double>();
+                        ref.table + " row '" + ref.row + "' has no value '" + ref.value + "'");
+    return value;
   };
 
   Table table = paper_table(context);
@@ -120,10 +116,7 @@ ExperimentOutput run_tab_protocol_cascade(ExperimentContext& context) {
         const double printed = std::round(*effect * 1000.0) / 1000.0;
         if (factor.signed_effect && printed != 0.0) value.color = printed > 0 ? positive : negative;
         row.cells.push_back(Cell{{value}});
-        nlohmann::json sources = nlohmann::json::array();
-        for (const auto& ref : factor.terms)
-          sources.push_back({{"table", ref.table}, {"row", ref.row}, {"value", ref.key}});
-        record_value(output, published, column, factor.name, {{"effect", *effect}, {"from", sources}});
+        record_value(output, published, column, factor.name, EffectCell{*effect, factor.terms});
       }
       table.rows.push_back(std::move(row));
     }

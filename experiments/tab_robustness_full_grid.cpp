@@ -61,12 +61,9 @@ ExperimentOutput run_robustness_table(ExperimentContext& context, bool severity_
         const RobustnessResult r = frozen_codebook_drop(context, *column.manifest, method.spec, protocol,
                                                         perturbation, retrieval, perturbed_normalization);
         row.cells.push_back(Cell::number(r.drop));
-        reproduced[method.name] = {{"drop", r.drop},
-                                   {"clean_map", r.clean_map},
-                                   {"perturbed_map", r.perturbed_map},
-                                   {"perturbed_top1", r.perturbed_top1},
-                                   {"mean_vertex_ratio", r.mean_vertex_ratio},
-                                   {"severity", perturbation.severity}};
+        reproduced[method.name] =
+            RobustnessCell{r.drop,           r.clean_map,         r.perturbed_map,
+                           r.perturbed_top1, r.mean_vertex_ratio, perturbation.severity};
       }
       if (column.manifest) record_value(output, published, column, key, reproduced);
       table.rows.push_back(std::move(row));

@@ -119,3 +119,64 @@ TEST_CASE("RecordView: rows in record order and the brief reason of a cell witho
   CHECK(view.unavailable_reason("tosca", "DGM").empty());
   CHECK(brief_reason("plain") == "plain");
 }
+
+TEST_CASE("cells: EffectCell and RobustnessCell round-trip through the record's JSON, key for key") {
+  // As tab:protocol-cascade and tab:robustness-full-grid record them (ref run, faust_reg).
+  const nlohmann::json effect_json = {
+      {"effect", -0.0638},
+      {"from",
+       {{{"row", "vlad / 1"}, {"table", "tab:heat-steps"}, {"value", "map"}},
+        {{"row", "pooled / 1"}, {"table", "tab:heat-steps"}, {"value", "map"}}}}};
+  const EffectCell effect = effect_json.get<EffectCell>();
+  CHECK(effect.effect == -0.0638);
+  REQUIRE(effect.from.size() == 2);
+  CHECK(effect.from[1] == CellSource{"tab:heat-steps", "pooled / 1", "map"});
+  CHECK(nlohmann::json(effect) == effect_json);
+  CHECK(nlohmann::json(effect).dump() == effect_json.dump());
+  CHECK_THROWS(nlohmann::json({{"effect", 0.1}}).get<EffectCell>());
+  CHECK_THROWS(nlohmann::json({{"effect", nullptr}, {"from", nlohmann::json::array()}}).get<EffectCell>());
+
+  const nlohmann::json robust_json = {{"clean_map", 0.43},        {"drop", -0.09},
+                                      {"mean_vertex_ratio", 0.6}, {"perturbed_map", 0.52},
+                                      {"perturbed_top1", 0.44},   {"severity", 0.6}};
+  const RobustnessCell robust = robust_json.get<RobustnessCell>();
+  CHECK(robust.drop == -0.09);
+  CHECK(robust.severity == 0.6);
+  CHECK(robust.mean_vertex_ratio == 0.6);
+  CHECK(robust.perturbed_top1 == 0.44);
+  CHECK(nlohmann::json(robust).dump() == robust_json.dump());
+  nlohmann::json no_severity = robust_json;
+  no_severity.erase("severity");
+  CHECK_THROWS(no_severity.get<RobustnessCell>());
+}
+
+TEST_CASE("RecordView: effect, robustness and dataset accessors read their cells, nullopt otherwise") {
+  nlohmann::json values;
+  values["faust_reg"]["aggregation"] =
+      cell({{"effect", 0.25}, {"from", {{{"table", "t"}, {"row", "r"}, {"value", "map"}}}}});
+  values["faust_reg"]["noise / 0.010"] = cell({{"DGM-VLAD",
+                                                {{"drop", 0.1},
+                                                 {"clean_map", 0.5},
+                                                 {"perturbed_map", 0.4},
+                                                 {"perturbed_top1", 0.3},
+                                                 {"mean_vertex_ratio", 1.0},
+                                                 {"severity", 0.01}}},
+                                               {"HKS-VLAD", {{"drop", 0.2}}}});
+  values["faust_reg"]["text"] = cell("not available: x");
+  const RecordView view(values);
+  REQUIRE(view.effect("faust_reg", "aggregation"));
+  CHECK(view.effect("faust_reg", "aggregation")->effect == 0.25);
+  CHECK(view.effect("faust_reg", "aggregation")->from.at(0).table == "t");
+  CHECK_FALSE(view.effect("faust_reg", "text"));
+  CHECK_FALSE(view.effect("tosca", "aggregation"));
+  const auto dgm = view.robustness("faust_reg", "noise / 0.010", "DGM-VLAD");
+  REQUIRE(dgm);
+  CHECK(dgm->drop == 0.1);
+  CHECK(dgm->severity == 0.01);
+  CHECK_FALSE(view.robustness("faust_reg", "noise / 0.010", "HKS-VLAD"));  // incomplete cell
+  CHECK_FALSE(view.robustness("faust_reg", "noise / 0.010", "WKS-VLAD"));
+  CHECK_FALSE(view.robustness("faust_reg", "text", "DGM-VLAD"));
+  CHECK(view.dataset("faust_reg", "aggregation") == "synth_faust_reg");
+  CHECK(view.dataset("faust_reg", "missing").empty());
+  CHECK(view.dataset("tosca", "aggregation").empty());
+}

@@ -57,6 +57,40 @@ void from_json(const nlohmann::json& j, CorrespondenceCell& cell) {
   cell.pyfm_hit = number_field(j, "pyfm_hit");
 }
 
+void to_json(nlohmann::json& j, const CellSource& source) {
+  j = {{"table", source.table}, {"row", source.row}, {"value", source.value}};
+}
+void from_json(const nlohmann::json& j, CellSource& source) {
+  source.table = j.at("table").get<std::string>();
+  source.row = j.at("row").get<std::string>();
+  source.value = j.at("value").get<std::string>();
+}
+
+void to_json(nlohmann::json& j, const EffectCell& cell) {
+  j = {{"effect", cell.effect}, {"from", cell.from}};
+}
+void from_json(const nlohmann::json& j, EffectCell& cell) {
+  cell.effect = number_field(j, "effect");
+  cell.from = j.at("from").get<std::vector<CellSource>>();
+}
+
+void to_json(nlohmann::json& j, const RobustnessCell& cell) {
+  j = {{"drop", cell.drop},
+       {"clean_map", cell.clean_map},
+       {"perturbed_map", cell.perturbed_map},
+       {"perturbed_top1", cell.perturbed_top1},
+       {"mean_vertex_ratio", cell.mean_vertex_ratio},
+       {"severity", cell.severity}};
+}
+void from_json(const nlohmann::json& j, RobustnessCell& cell) {
+  cell.drop = number_field(j, "drop");
+  cell.clean_map = number_field(j, "clean_map");
+  cell.perturbed_map = number_field(j, "perturbed_map");
+  cell.perturbed_top1 = number_field(j, "perturbed_top1");
+  cell.mean_vertex_ratio = number_field(j, "mean_vertex_ratio");
+  cell.severity = number_field(j, "severity");
+}
+
 bool RecordView::has(const std::string& role) const { return values_.is_object() && values_.contains(role); }
 
 bool RecordView::has(const std::string& role, const std::string& row) const {
@@ -68,6 +102,13 @@ std::vector<std::string> RecordView::rows(const std::string& role) const {
   if (!has(role) || !values_[role].is_object()) return names;
   for (const auto& [row, entry] : values_[role].items()) names.push_back(row);
   return names;
+}
+
+std::string RecordView::dataset(const std::string& role, const std::string& row) const {
+  if (!has(role, row)) return "";
+  const nlohmann::json& entry = values_[role][row];
+  if (!entry.is_object() || !entry.contains("dataset") || !entry["dataset"].is_string()) return "";
+  return entry["dataset"].get<std::string>();
 }
 
 const nlohmann::json* RecordView::reproduced(const std::string& role, const std::string& row) const {
@@ -107,6 +148,17 @@ std::optional<TimingCell> RecordView::timing(const std::string& role, const std:
 std::optional<CorrespondenceCell> RecordView::correspondence(const std::string& role,
                                                              const std::string& row) const {
   return cell_of<CorrespondenceCell>(reproduced(role, row));
+}
+
+std::optional<EffectCell> RecordView::effect(const std::string& role, const std::string& row) const {
+  return cell_of<EffectCell>(reproduced(role, row));
+}
+
+std::optional<RobustnessCell> RecordView::robustness(const std::string& role, const std::string& row,
+                                                     const std::string& method) const {
+  const nlohmann::json* node = reproduced(role, row);
+  if (node == nullptr || !node->is_object() || !node->contains(method)) return std::nullopt;
+  return cell_of<RobustnessCell>(&(*node)[method]);
 }
 
 std::string RecordView::unavailable_reason(const std::string& role, const std::string& row) const {
