@@ -12,15 +12,16 @@
 //   Matching: functional-map fit + ZoomOut between the mesh and a stretched, shuffled copy; ZoomOut
 //   and its nearest-neighbour searches against the brute-force scan; fits at k = 64 and 128.
 //   The tab:extended-timing methods, configured as in experiments/descriptors.yaml, vs that file's HKS.
+#include "mesh/openmesh.h"  // first: MeshIO.hh before OpenMesh's kernel and tool headers
+
 #include <cholmod.h>
 #include <dlfcn.h>
 #include <fmt/core.h>
 #include <sys/resource.h>
 #include <time.h>
+#include <OpenMesh/Tools/Subdivider/Uniform/LoopT.hh>
 
 #include <Eigen/UmfPackSupport>
-#include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
-#include <OpenMesh/Tools/Subdivider/Uniform/LoopT.hh>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -168,40 +169,12 @@ class BenchReport {
 
 // `levels` rounds of Loop subdivision (OpenMesh's LoopT): ×4 faces per round, for the scale runs.
 TriMesh loop_subdivide(const TriMesh& mesh, int levels) {
-  struct DoubleTraits : public OpenMesh::DefaultTraits {
-    using Point = OpenMesh::Vec3d;
-    using Normal = OpenMesh::Vec3d;
-  };
-  using OmMesh = OpenMesh::TriMesh_ArrayKernelT<DoubleTraits>;
-  OmMesh om;
-  std::vector<OmMesh::VertexHandle> handles(static_cast<std::size_t>(mesh.num_vertices()));
-  for (int v = 0; v < mesh.num_vertices(); ++v)
-    handles[static_cast<std::size_t>(v)] =
-        om.add_vertex(OmMesh::Point(mesh.V(v, 0), mesh.V(v, 1), mesh.V(v, 2)));
-  for (int f = 0; f < mesh.num_faces(); ++f) {
-    const auto face = om.add_face(handles[static_cast<std::size_t>(mesh.F(f, 0))],
-                                  handles[static_cast<std::size_t>(mesh.F(f, 1))],
-                                  handles[static_cast<std::size_t>(mesh.F(f, 2))]);
-    if (!face.is_valid())
-      throw MeshError("bench --subdivide",
-                      "OpenMesh refused face " + std::to_string(f) + " (non-manifold input)");
-  }
-  OpenMesh::Subdivider::Uniform::LoopT<OmMesh, double> loop;
+  OpenMeshTriMesh om = to_openmesh(mesh, "bench --subdivide");
+  OpenMesh::Subdivider::Uniform::LoopT<OpenMeshTriMesh, double> loop;
   const bool subdivided = loop.attach(om) && loop(static_cast<std::size_t>(levels));
   loop.detach();
   if (!subdivided) throw MeshError("bench --subdivide", "OpenMesh Loop subdivision failed");
-  TriMesh out;
-  out.V.resize(static_cast<Eigen::Index>(om.n_vertices()), 3);
-  for (const auto vh : om.vertices()) {
-    const auto& p = om.point(vh);
-    out.V.row(vh.idx()) << p[0], p[1], p[2];
-  }
-  out.F.resize(static_cast<Eigen::Index>(om.n_faces()), 3);
-  for (const auto fh : om.faces()) {
-    int c = 0;
-    for (const auto vh : om.fv_range(fh)) out.F(fh.idx(), c++) = vh.idx();
-  }
-  return out;
+  return from_openmesh(om);
 }
 
 // The Eq. 1 matrices of every DGM scale, assembled outside the timed bounds.

@@ -12,6 +12,7 @@
 #include "core/parallel.h"
 #include "mesh/geometry.h"
 #include "mesh/io.h"
+#include "mesh/openmesh.h"
 #include "mesh/validate.h"
 #include "test_meshes.h"
 
@@ -406,4 +407,27 @@ TEST_CASE("concurrent reads give the same meshes as serial reads") {
   pr::parallel_for(parallel.size(), [&](std::size_t i) { parallel[i] = pr::read_mesh(path); });
   pr::set_thread_count(0);
   for (const TriMesh& mesh : parallel) CHECK(bitwise_equal(mesh, serial));
+}
+
+TEST_CASE("to_openmesh then from_openmesh gives the same mesh: vertex order, faces and their corner order") {
+  // A closed sphere and a grid with a boundary, whose faces start at varied corners.
+  TriMesh grid = pr::test::grid(5, 4);
+  for (int f = 0; f < grid.num_faces(); f += 3) {
+    const Eigen::RowVector3i face = grid.F.row(f);
+    grid.F.row(f) << face(1), face(2), face(0);  // same orientation, another first corner
+  }
+  for (const TriMesh& mesh : {pr::test::icosphere(2), grid}) {
+    const pr::OpenMeshTriMesh om = pr::to_openmesh(mesh, "round trip");
+    CHECK(om.n_vertices() == static_cast<std::size_t>(mesh.num_vertices()));
+    CHECK(om.n_faces() == static_cast<std::size_t>(mesh.num_faces()));
+    const TriMesh back = pr::from_openmesh(om);
+    CHECK(back.V == mesh.V);  // bitwise: double-precision points
+    CHECK(back.F == mesh.F);
+  }
+  // A face OpenMesh refuses names the caller and the face.
+  TriMesh bad = pr::test::grid(2, 2);
+  bad.F.conservativeResize(bad.num_faces() + 1, 3);
+  bad.F.row(bad.num_faces() - 1) = bad.F.row(0);  // the same face twice: a non-manifold edge
+  CHECK_THROWS_WITH_AS(pr::to_openmesh(bad, "unit test"),
+                       "unit test: OpenMesh refused face 8 (non-manifold input)", MeshError);
 }
