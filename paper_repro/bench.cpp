@@ -191,22 +191,6 @@ Mat seed_rhs(int n, const std::vector<int>& seeds) {
   return rhs;
 }
 
-cholmod_sparse cholmod_lower_view(const SparseMatrix& A) {
-  cholmod_sparse view;
-  std::memset(&view, 0, sizeof view);
-  view.nrow = view.ncol = static_cast<std::size_t>(A.rows());
-  view.nzmax = static_cast<std::size_t>(A.nonZeros());
-  view.p = const_cast<int*>(A.outerIndexPtr());
-  view.i = const_cast<int*>(A.innerIndexPtr());
-  view.x = const_cast<double*>(A.valuePtr());
-  view.stype = -1;
-  view.itype = CHOLMOD_INT;
-  view.xtype = CHOLMOD_REAL;
-  view.dtype = CHOLMOD_DOUBLE;
-  view.sorted = view.packed = 1;
-  return view;
-}
-
 void start_common(cholmod_common& common, bool supernodal) {
   cholmod_start(&common);
   common.nmethods = 1;

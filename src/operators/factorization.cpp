@@ -51,6 +51,24 @@ FactorizationKind factorization_from_string(const std::string& name) {
       "': unknown kind (expected cholmod_supernodal, cholmod_ldlt, umfpack_lu or eigen_ldlt)");
 }
 
+cholmod_sparse cholmod_lower_view(const SparseMatrix& A) {
+  cholmod_sparse view;
+  std::memset(&view, 0, sizeof view);
+  view.nrow = static_cast<std::size_t>(A.rows());
+  view.ncol = static_cast<std::size_t>(A.cols());
+  view.nzmax = static_cast<std::size_t>(A.nonZeros());
+  view.p = const_cast<int*>(A.outerIndexPtr());
+  view.i = const_cast<int*>(A.innerIndexPtr());
+  view.x = const_cast<double*>(A.valuePtr());
+  view.stype = -1;
+  view.itype = CHOLMOD_INT;
+  view.xtype = CHOLMOD_REAL;
+  view.dtype = CHOLMOD_DOUBLE;
+  view.sorted = 1;
+  view.packed = 1;
+  return view;
+}
+
 namespace {
 
 using UmfpackLU = Eigen::UmfPackLU<SparseMatrix>;
@@ -82,25 +100,6 @@ void start_cholmod(cholmod_common& common, FactorizationKind kind) {
   common.supernodal = kind == FactorizationKind::cholmod_supernodal ? CHOLMOD_SUPERNODAL : CHOLMOD_SIMPLICIAL;
   common.final_asis = 1;
   common.final_ll = 0;  // simplicial: LDLᵀ (supernodal is always LLᵀ in CHOLMOD)
-}
-
-// A CHOLMOD view of A (no copy) that reads the lower triangle only.
-cholmod_sparse lower_view(const SparseMatrix& A) {
-  cholmod_sparse view;
-  std::memset(&view, 0, sizeof view);
-  view.nrow = static_cast<std::size_t>(A.rows());
-  view.ncol = static_cast<std::size_t>(A.cols());
-  view.nzmax = static_cast<std::size_t>(A.nonZeros());
-  view.p = const_cast<int*>(A.outerIndexPtr());
-  view.i = const_cast<int*>(A.innerIndexPtr());
-  view.x = const_cast<double*>(A.valuePtr());
-  view.stype = -1;
-  view.itype = CHOLMOD_INT;
-  view.xtype = CHOLMOD_REAL;
-  view.dtype = CHOLMOD_DOUBLE;
-  view.sorted = 1;
-  view.packed = 1;
-  return view;
 }
 
 cholmod_dense dense_view(const Mat& B) {
@@ -213,7 +212,7 @@ SymbolicAnalysis::SymbolicAnalysis(const SparseMatrix& pattern, FactorizationKin
   impl->outer.assign(pattern.outerIndexPtr(), pattern.outerIndexPtr() + pattern.outerSize() + 1);
   impl->inner.assign(pattern.innerIndexPtr(), pattern.innerIndexPtr() + pattern.nonZeros());
   impl->mirror = mirror_positions(pattern);
-  cholmod_sparse view = lower_view(pattern);
+  cholmod_sparse view = cholmod_lower_view(pattern);
   impl->symbolic = cholmod_analyze(&view, &impl->common);
   if (impl->symbolic == nullptr || impl->common.status < CHOLMOD_OK)
     throw NumericalError(to_string(kind) + ": symbolic analysis failed (CHOLMOD status " +
@@ -270,7 +269,7 @@ struct SparseFactorization::Impl {
     cholmod_started = true;
     factor = cholmod_copy_factor(analysis.symbolic, &common);
     if (factor == nullptr) throw NumericalError(to_string(kind) + ": out of memory copying the analysis");
-    cholmod_sparse view = lower_view(A);
+    cholmod_sparse view = cholmod_lower_view(A);
     cholmod_factorize(&view, factor, &common);
     if (common.status == CHOLMOD_NOT_POSDEF || factor->minor < factor->n) {
       throw NumericalError(to_string(kind) + ": " +

@@ -6,6 +6,8 @@
 
 #include "core/types.h"
 
+struct cholmod_sparse_struct;  // CHOLMOD's cholmod_sparse (cholmod.h), complete where a view is used
+
 namespace pr {
 
 enum class FactorizationKind {
@@ -21,6 +23,10 @@ enum class FactorizationKind {
 // The CLI calls it at start-up; every supernodal factorisation calls it once more (idempotent),
 // so library users and tests get single-threaded BLAS too. A no-op when the BLAS is not OpenBLAS.
 void limit_blas_threads();
+
+// A CHOLMOD view of the square matrix A (no copy) that reads its lower triangle only; valid while A
+// lives. Callers include <cholmod.h> (and link CHOLMOD) to use it, as the CLI's bench bounds do.
+cholmod_sparse_struct cholmod_lower_view(const SparseMatrix& A);
 
 std::string to_string(FactorizationKind kind);
 FactorizationKind factorization_from_string(const std::string& name);  // throws InvalidInputError
