@@ -58,6 +58,7 @@ struct DgmOptions {
   // implicit response (before clipping) or the geodesic distance (then clipped at 0). 0 = off.
   double noise_sigma = 0.0;
   std::uint64_t noise_seed = 13;
+  bool operator==(const DgmOptions&) const = default;  // repro/descriptor_families.h round-trip
 };
 
 struct DgmResult {

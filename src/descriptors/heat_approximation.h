@@ -32,6 +32,7 @@ struct HksChebyshevOptions {
   int probes = 8;           // paper: 8 Hutchinson probes; 0 = exact diagonal (tests)
   std::uint64_t seed = 13;  // paper's runtime seed
   int lanczos_steps = 30;   // for λ_max
+  bool operator==(const HksChebyshevOptions&) const = default;  // repro/descriptor_families.h round-trip
 };
 // diag e^{−tS} ≈ (1/p) Σ_j z_j ⊙ p_t(S) z_j, divided by m_x. One Chebyshev recurrence serves all
 // times (the T_k(S)Z blocks are shared; only the coefficients depend on t). Degree needed grows
@@ -44,6 +45,7 @@ struct HksPadeOptions {
   int probes = 8;  // 0 = exact diagonal (tests)
   std::uint64_t seed = 13;
   FactorizationKind factorization = FactorizationKind::cholmod_supernodal;  // M + hL is SPD
+  bool operator==(const HksPadeOptions&) const = default;  // repro/descriptor_families.h round-trip
 };
 // k_t ≈ ((M + hL)^{-1} M)^{steps} M^{-1}, h = t/steps (one factorisation per time). The diagonal
 // is probed on the symmetric form M^{1/2} k_t M^{1/2} (same estimator as hks_chebyshev), then /m_x.
@@ -65,6 +67,8 @@ struct HksMultiresolutionOptions {
   int landmarks = 384;              // paper: 384 landmarks (capped at #V)
   int interpolation_neighbors = 3;  // inverse-square-distance over the nearest landmarks
   HksCoarseOperator coarse_operator = HksCoarseOperator::galerkin;
+  bool operator==(const HksMultiresolutionOptions&) const =
+      default;  // repro/descriptor_families.h round-trip
 };
 // Coarse landmark-graph proxy (after Vaxman et al. 2010, much simplified):
 //  1. landmarks by geodesic farthest point sampling (fields/seeds.h, deterministic mode);

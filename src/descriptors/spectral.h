@@ -50,6 +50,7 @@ struct HksOptions {
   bool scaled = true;          // divide by the heat trace Σ_k e^{−λ_k t} (pyFM scaled=True)
   double fixed_t0 = 1024.0;
   double fixed_base = 1.32;
+  bool operator==(const HksOptions&) const = default;  // repro/descriptor_families.h round-trip
 };
 Vec hks_times(const Vec& eigenvalues, const HksOptions& options);
 Mat hks(const Spectrum& spectrum, const HksOptions& options = {});  // #V×num_times
@@ -65,6 +66,7 @@ struct WksOptions {
   double variance_factor = 6.0;  // aubry grid: σ = 6·Δe (wks_variance = 6)
   double zero_cutoff = 1e-5;     // eigenvalues ≤ cutoff are dropped (pyFM)
   bool scaled = true;            // divide by C_e = Σ_k exp(−(e − log λ_k)²/2σ²)
+  bool operator==(const WksOptions&) const = default;  // repro/descriptor_families.h round-trip
 };
 Mat wks(const Spectrum& spectrum, const WksOptions& options = {});  // #V×num_energies
 
@@ -88,6 +90,7 @@ struct SihksOptions {
   bool drop_dc = true;          // skip the DC bin (1-based index 1 in Bronstein's Omega)
   bool keep_zero_mode = false;  // λ₀ contributes nothing to the derivative numerator
   SihksDerivative derivative = SihksDerivative::analytic;
+  bool operator==(const SihksOptions&) const = default;  // repro/descriptor_families.h round-trip
 };
 // τ = tau_min:tau_step:tau_max (MATLAB colon, 241 samples by default); |DFT| bins 1..F (0..F−1 with DC).
 Mat sihks(const Spectrum& spectrum, const SihksOptions& options = {});  // #V×num_frequencies

@@ -36,6 +36,7 @@ struct HeatResponseOptions {
   // 3e-15 and its smallest pivot ratio is above 3e-5.
   double pivot_tolerance = 1e-10;
   double backward_error_tolerance = 1e-12;
+  bool operator==(const HeatResponseOptions&) const = default;  // repro/descriptor_families.h round-trip
 };
 
 // How one scale's systems were solved (run records count the LU fallbacks per dataset).

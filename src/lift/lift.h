@@ -36,6 +36,7 @@ struct LiftOptions {
   int resolution = 224;           // pixels per side (DINOv2-small's 224×224 input)
   double elevation_degrees = 30;  // ± elevation of the zig-zag ring
   double margin = 1.05;           // half image width = margin · bounding radius
+  bool operator==(const LiftOptions&) const = default;  // repro/descriptor_families.h round-trip
 };
 
 struct LiftCamera {

@@ -13,6 +13,7 @@ struct SpectrumOptions {
   // Re-run Lanczos on the deflated operator to catch copies of exactly repeated eigenvalues that a
   // single Krylov run can miss (symmetric shapes); costs a small second run.
   bool verify_complete = true;
+  bool operator==(const SpectrumOptions&) const = default;  // repro/descriptor_families.h round-trip
 };
 
 struct Spectrum {
