@@ -97,7 +97,7 @@ Column dataset_metric_column(const DatasetColumn& column,
 void record_heat_resonance(ExperimentContext& context, const DatasetColumn& column,
                            const std::vector<NamedMethod>& methods) {
   for (const auto& method : methods) {
-    if (method.spec.family != DescriptorFamily::dgm) continue;
+    if (method.spec.family() != DescriptorFamily::dgm) continue;
     context.record.at("heat_resonance")[column.name][method.name] =
         heat_resonance_report(context.workspace, *column.manifest, method.spec);
   }

@@ -309,7 +309,7 @@ MapQuality evaluate_map(const PairData& pair, const std::vector<int>& target_to_
 Mat matching_descriptor(Workspace& workspace, const Manifest& dataset, std::size_t index,
                         const DescriptorSpec& spec) {
   return normalize_shape_descriptor(workspace.raw_local_descriptor(dataset, index, spec), spec.normalization,
-                                    spec.family_name + " descriptor of " + dataset.shapes[index].id);
+                                    spec.family_name() + " descriptor of " + dataset.shapes[index].id);
 }
 
 MapQuality evaluate_nn_map(const PairData& pair, const Mat& source_descriptor, const Mat& target_descriptor) {

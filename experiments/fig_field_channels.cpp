@@ -56,11 +56,11 @@ ExperimentOutput run_fig_field_channels(ExperimentContext& context) {
   const DescriptorSpec spec = descriptor_from_method(context, descriptor_node);
   descriptor_node.allow({"with"});
   descriptor_node.reject_unknown();
-  if (spec.family != DescriptorFamily::dgm) descriptor_node.fail("must be a DGM descriptor");
+  if (spec.family() != DescriptorFamily::dgm) descriptor_node.fail("must be a DGM descriptor");
   const std::vector<std::size_t> seed_positions =
-      read_positions(config["seeds"], static_cast<std::size_t>(spec.dgm.seed_count), "seeds");
+      read_positions(config["seeds"], static_cast<std::size_t>(spec.dgm().seed_count), "seeds");
   const std::vector<std::size_t> scale_positions =
-      read_positions(config["scale_indices"], spec.dgm.heat.scales.size(), "scales");
+      read_positions(config["scale_indices"], spec.dgm().heat.scales.size(), "scales");
   const ConfigNode render_node = config["render"];
   RenderOptions render;
   render.width = static_cast<int>(render_node["width"].as_int());
@@ -97,9 +97,9 @@ ExperimentOutput run_fig_field_channels(ExperimentContext& context) {
   const Vec& mass = geometry.mass(spec.mass);
   const DgmFields fields =
       spec.needs_spectrum()
-          ? compute_dgm_fields(geometry.mesh, geometry.L, mass, geometry.graph, spec.dgm,
-                               context.workspace.spectrum(dataset, index, spec.spectrum, spec.mass)->values)
-          : compute_dgm_fields(geometry.mesh, geometry.L, mass, geometry.graph, spec.dgm);
+          ? compute_dgm_fields(geometry.mesh, geometry.L, mass, geometry.graph, spec.dgm(),
+                               context.workspace.spectrum(dataset, index, spec.spectrum(), spec.mass)->values)
+          : compute_dgm_fields(geometry.mesh, geometry.L, mass, geometry.graph, spec.dgm());
 
   for (const std::size_t s : seed_positions)
     if (s >= fields.seeds.size())
@@ -145,15 +145,15 @@ ExperimentOutput run_fig_field_channels(ExperimentContext& context) {
   const std::size_t field_panels = panels.size();
   // Then one row per shown scale: the moment channels over all k seeds (Eq. after "z_t(x)").
   for (const std::size_t j : scale_positions) {
-    const Mat moments = seed_moments(fields.fields[j], spec.dgm.moments);
-    for (std::size_t c = 0; c < spec.dgm.moments.size(); ++c) {
-      const std::string name = to_string(spec.dgm.moments[c]);
+    const Mat moments = seed_moments(fields.fields[j], spec.dgm().moments);
+    for (std::size_t c = 0; c < spec.dgm().moments.size(); ++c) {
+      const std::string name = to_string(spec.dgm().moments[c]);
       add_panel(moments.col(static_cast<Eigen::Index>(c)), name + ", t=" + format_scale(fields.scales[j]),
                 {{"kind", "moment"}, {"moment", name}, {"scale", fields.scales[j]}});
     }
   }
   // The moment rows set the grid width; the field panels fill whole rows of it.
-  const int columns_count = static_cast<int>(std::max(spec.dgm.moments.size(), std::size_t{1}));
+  const int columns_count = static_cast<int>(std::max(spec.dgm().moments.size(), std::size_t{1}));
 
   const std::string caption_line = column.display + " shape " + std::to_string(index) + " (" +
                                    dataset.shapes[index].id + "): " + std::to_string(field_panels) +

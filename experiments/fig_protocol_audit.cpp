@@ -44,13 +44,13 @@ ExperimentOutput run_fig_protocol_audit(ExperimentContext& context) {
   };
   std::map<std::string, std::vector<std::string>> settings = {
       {"field",
-       {"implicit heat (Eq. 1-2), sign: " + to_string(dgm.dgm.heat.system),
-        "t = {" + join(dgm.dgm.heat.scales) + "}",
-        std::to_string(dgm.dgm.seed_count) + " seeds, " + to_string(dgm.dgm.seed_mode),
-        "steps = " + std::to_string(dgm.dgm.heat.steps)}},
+       {"implicit heat (Eq. 1-2), sign: " + to_string(dgm.dgm().heat.system),
+        "t = {" + join(dgm.dgm().heat.scales) + "}",
+        std::to_string(dgm.dgm().seed_count) + " seeds, " + to_string(dgm.dgm().seed_mode),
+        "steps = " + std::to_string(dgm.dgm().heat.steps)}},
       {"local descriptor",
-       {"DGM: " + std::to_string(dgm.dgm.moments.size()) + " moments x " +
-            std::to_string(dgm.dgm.heat.scales.size()) + " scales",
+       {"DGM: " + std::to_string(dgm.dgm().moments.size()) + " moments x " +
+            std::to_string(dgm.dgm().heat.scales.size()) + " scales",
         "vs HKS / WKS / SI-HKS / GMSD"}},
       {"normalisation", {"scope: " + to_string(dgm.normalization), "z-score + signed log"}},
       {"aggregation",

@@ -10,7 +10,7 @@ ExperimentOutput run_tab_dgm_linear(ExperimentContext& context) {
   auto columns = read_dataset_columns(context, config["datasets"]);
   const auto variants = read_variants(context, config["variants"], {"variant"});
   for (std::size_t i = 0; i < variants.size(); ++i)
-    if (variants[i].spec.family != DescriptorFamily::dgm)
+    if (variants[i].spec.family() != DescriptorFamily::dgm)
       config["variants"].at(i).fail("every variant must be a DGM descriptor");
   const auto aggregations = read_aggregations(config["aggregations"]);
   ExperimentOutput output = open_table_run(context, columns);

@@ -10,7 +10,7 @@ ExperimentOutput run_tab_field_mode_heat_method(ExperimentContext& context) {
   auto columns = read_dataset_columns(context, config["datasets"]);
   const auto variants = read_variants(context, config["variants"], {"field_mode"});
   for (const auto& variant : variants)
-    if (variant.spec.family != DescriptorFamily::dgm)
+    if (variant.spec.family() != DescriptorFamily::dgm)
       config["variants"].fail("every variant must be a DGM descriptor");
   const auto aggregations = read_aggregations(config["aggregations"]);
   const TimingOptions timing = read_timing(config["timing"]);

@@ -10,7 +10,7 @@ ExperimentOutput run_tab_field_time(ExperimentContext& context) {
   auto columns = read_dataset_columns(context, config["datasets"]);
   const auto variants = read_variants(context, config["variants"], {"field", "time_scales"});
   for (const auto& variant : variants)
-    if (variant.spec.family != DescriptorFamily::dgm)
+    if (variant.spec.family() != DescriptorFamily::dgm)
       config["variants"].fail("every variant must be a DGM descriptor");
   const AggregationProtocol protocol = parse_aggregation(config["aggregation"]);
   ExperimentOutput output = open_table_run(context, columns);

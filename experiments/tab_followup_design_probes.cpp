@@ -46,8 +46,8 @@ FollowupSetup read_setup(ExperimentContext& context, const ConfigNode& config) {
   const ConfigNode noise = config["noise"];
   setup.noisy_base = descriptor_from_method(context, noise["method"]);
   noise["method"].reject_unknown();
-  if (setup.noisy_base.family != DescriptorFamily::dgm ||
-      setup.noisy_base.dgm.field != DgmField::implicit_heat)
+  if (setup.noisy_base.family() != DescriptorFamily::dgm ||
+      setup.noisy_base.dgm().field != DgmField::implicit_heat)
     noise["method"].fail(
         "needs a DGM descriptor with the implicit heat field (the raw response is perturbed)");
   setup.sigmas = noise["sigmas"].as_doubles();
@@ -97,8 +97,8 @@ NoiseProbe noise_probe(Workspace& workspace, const Manifest& dataset, const Foll
   probe.clean = run_retrieval(workspace, dataset, setup.noisy_base, setup.protocol).scores.map;
   for (double sigma : setup.sigmas) {
     DescriptorSpec spec = setup.noisy_base;
-    spec.dgm.noise_sigma = sigma;
-    spec.dgm.noise_seed = setup.noise_seed;
+    spec.dgm().noise_sigma = sigma;
+    spec.dgm().noise_seed = setup.noise_seed;
     const double map = run_retrieval(workspace, dataset, spec, setup.protocol).scores.map;
     probe.map_by_sigma[fmt::format("{:g}", sigma)] = map;
     if (map > probe.best) probe.best = map, probe.best_sigma = sigma;

@@ -81,9 +81,10 @@ ExperimentOutput run_tab_foundation_probe(ExperimentContext& context) {
                                      {"top1", run.scores.top1},
                                      {"dim", run.codes.cols()},
                                      {"shapes", dataset.shapes.size()}};
-        if (method.spec.family == DescriptorFamily::lift && method.spec.lift.source == LiftSource::normals)
+        if (method.spec.family() == DescriptorFamily::lift &&
+            method.spec.lift().source == LiftSource::normals)
           reproduced["seen_vertex_fraction"] =
-              mean_seen_fraction(context, dataset, method.spec.lift.view, coverage_shapes);
+              mean_seen_fraction(context, dataset, method.spec.lift().view, coverage_shapes);
         record_value(output, published, column, method.name, reproduced);
       } catch (const DatasetError& error) {
         const std::string message = error.what();

@@ -12,7 +12,7 @@ ExperimentOutput run_tab_heat_response_diagnostics(ExperimentContext& context) {
   auto columns = read_dataset_columns(context, config["datasets"]);
   const auto systems = read_methods(context, config["systems"]);
   for (const auto& system : systems)
-    if (system.spec.family != DescriptorFamily::dgm)
+    if (system.spec.family() != DescriptorFamily::dgm)
       config["systems"].fail("every entry must be a DGM descriptor");
   config.allow({"caption", "published"});
   config.reject_unknown();
@@ -32,7 +32,7 @@ ExperimentOutput run_tab_heat_response_diagnostics(ExperimentContext& context) {
       Row row;
       row.cells.push_back(Cell::text(column.name));
       row.cells.push_back(Cell::text(system.name));
-      row.cells.push_back(Cell::number(system.spec.dgm.heat.steps, 0));
+      row.cells.push_back(Cell::number(system.spec.dgm().heat.steps, 0));
       if (!column.manifest) {
         pad_with_not_available(row, table);
         table.rows.push_back(row);

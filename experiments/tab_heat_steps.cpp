@@ -11,13 +11,13 @@ ExperimentOutput run_tab_heat_steps(ExperimentContext& context) {
   const auto variants = read_variants(context, config["variants"], {"steps"});
   for (std::size_t i = 0; i < variants.size(); ++i) {
     const auto& spec = variants[i].spec;
-    if (spec.family != DescriptorFamily::dgm || spec.dgm.field != DgmField::implicit_heat)
+    if (spec.family() != DescriptorFamily::dgm || spec.dgm().field != DgmField::implicit_heat)
       config["variants"].at(i).fail("every variant must be an implicit-heat DGM descriptor");
     // The printed label must be the computed one, so the table cannot disagree with its descriptor.
-    if (variants[i].labels[0] != std::to_string(spec.dgm.heat.steps))
+    if (variants[i].labels[0] != std::to_string(spec.dgm().heat.steps))
       config["variants"].at(i).fail("steps label " + variants[i].labels[0] +
                                     " differs from the descriptor's heat.steps " +
-                                    std::to_string(spec.dgm.heat.steps));
+                                    std::to_string(spec.dgm().heat.steps));
   }
   const auto aggregations = read_aggregations(config["aggregations"]);
   const TimingOptions timing = read_timing(config["timing"]);

@@ -40,7 +40,7 @@ ExperimentOutput run_tab_information_compression(ExperimentContext& context) {
   auto columns = read_dataset_columns(context, config["datasets"]);
   const DescriptorSpec spec = descriptor_from_method(context, config["descriptor"]);
   config["descriptor"].reject_unknown();
-  if (spec.family != DescriptorFamily::dgm || spec.dgm.scales_from_spectrum)
+  if (spec.family() != DescriptorFamily::dgm || spec.dgm().scales_from_spectrum)
     config["descriptor"].fail("needs a DGM descriptor with fixed scales");
   const ConfigNode sampling = config["sampling"];
   const int shapes = static_cast<int>(sampling.get_int("shapes", 10));
@@ -57,7 +57,7 @@ ExperimentOutput run_tab_information_compression(ExperimentContext& context) {
     config.fail("sampling/ridge/temperature values out of range");
   ExperimentOutput output = open_table_run(context, columns);
   const nlohmann::json published = published_values(context);
-  const std::size_t scales = spec.dgm.heat.scales.size();
+  const std::size_t scales = spec.dgm().heat.scales.size();
 
   Table table = paper_table(context);
   table.columns = {Column{"dataset", {}, "l", false},
@@ -70,7 +70,7 @@ ExperimentOutput run_tab_information_compression(ExperimentContext& context) {
     if (!column.manifest) {
       for (std::size_t j = 0; j < scales; ++j) {
         Row row;
-        row.cells = {Cell::text(column.name), Cell::number(spec.dgm.heat.scales[j], 2)};
+        row.cells = {Cell::text(column.name), Cell::number(spec.dgm().heat.scales[j], 2)};
         pad_with_not_available(row, table);
         table.rows.push_back(std::move(row));
       }
@@ -96,7 +96,7 @@ ExperimentOutput run_tab_information_compression(ExperimentContext& context) {
                                         {context.workspace.descriptor_key(dataset, index, spec)});
       const std::string blob = context.workspace.cache().blob(stages::kCompressionSamples, key, [&] {
         const ShapeGeometry& g = context.workspace.geometry(dataset, index);
-        const DgmFields fields = compute_dgm_fields(g.mesh, g.L, g.mass(spec.mass), g.graph, spec.dgm);
+        const DgmFields fields = compute_dgm_fields(g.mesh, g.L, g.mass(spec.mass), g.graph, spec.dgm());
         Rng rng = Rng(seed).split(index);
         const std::vector<int> order = random_permutation(g.mesh.num_vertices(), rng);
         const int count = std::min(vertices, g.mesh.num_vertices());
@@ -125,7 +125,7 @@ ExperimentOutput run_tab_information_compression(ExperimentContext& context) {
       for (std::size_t j = 0; j < scales; ++j) {
         sorted[j].push_back(shape_rows[s][j]);
         moments[j].push_back(
-            seed_moments(shape_rows[s][j], spec.dgm.moments));  // moments of the same k values
+            seed_moments(shape_rows[s][j], spec.dgm().moments));  // moments of the same k values
         entropy[j] += shape_soft[s](0, static_cast<Eigen::Index>(j)) / static_cast<double>(indices.size());
         margin[j] += shape_soft[s](1, static_cast<Eigen::Index>(j)) / static_cast<double>(indices.size());
       }
@@ -166,11 +166,11 @@ ExperimentOutput run_tab_information_compression(ExperimentContext& context) {
       const double r2 = r_squared(standardize(sy, y_test), predict(model, standardize(sx, x_test)));
       const double pca = pca_variance_fraction(responses, components);
       Row row;
-      row.cells = {Cell::text(column.name),  Cell::number(spec.dgm.heat.scales[j], 2),
+      row.cells = {Cell::text(column.name),  Cell::number(spec.dgm().heat.scales[j], 2),
                    Cell::number(pca),        Cell::number(r2),
                    Cell::number(entropy[j]), Cell::number(margin[j])};
       table.rows.push_back(std::move(row));
-      record_value(output, published, column, fmt::format("t={:g}", spec.dgm.heat.scales[j]),
+      record_value(output, published, column, fmt::format("t={:g}", spec.dgm().heat.scales[j]),
                    {{"pca_variance", pca},
                     {"moment_r2", r2},
                     {"soft_entropy", entropy[j]},

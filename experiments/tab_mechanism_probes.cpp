@@ -96,8 +96,8 @@ NoisySetup read_noisy(ExperimentContext& context, const ConfigNode& node) {
   NoisySetup s;
   s.heat_method = descriptor_from_method(context, node["method"]);
   node["method"].reject_unknown();
-  if (s.heat_method.family != DescriptorFamily::dgm ||
-      s.heat_method.dgm.field != DgmField::heat_method_geodesic)
+  if (s.heat_method.family() != DescriptorFamily::dgm ||
+      s.heat_method.dgm().field != DgmField::heat_method_geodesic)
     node["method"].fail("needs a DGM descriptor with field heat_method_geodesic");
   s.sigmas = node["sigmas"].as_doubles();
   if (s.sigmas.empty()) node["sigmas"].fail("needs at least one sigma");
@@ -124,7 +124,7 @@ SymmetrySetup read_symmetry(ExperimentContext& context, const ConfigNode& node) 
   s.role = node["role"].as_string();
   s.base = descriptor_from_method(context, node["method"]);
   node["method"].reject_unknown();
-  if (s.base.family != DescriptorFamily::dgm) node["method"].fail("needs a DGM descriptor");
+  if (s.base.family() != DescriptorFamily::dgm) node["method"].fail("needs a DGM descriptor");
   for (double k : node["seed_counts"].as_doubles()) s.seed_counts.push_back(static_cast<int>(k));
   if (s.seed_counts.size() < 2) node["seed_counts"].fail("needs at least two k values (a curve)");
   for (int k : s.seed_counts)
@@ -146,7 +146,7 @@ NegativeSetup read_negative(ExperimentContext& context, const ConfigNode& node) 
   NegativeSetup s;
   s.implicit = descriptor_from_method(context, node["method"]);
   node["method"].reject_unknown();
-  if (s.implicit.family != DescriptorFamily::dgm || s.implicit.dgm.field != DgmField::implicit_heat)
+  if (s.implicit.family() != DescriptorFamily::dgm || s.implicit.dgm().field != DgmField::implicit_heat)
     node["method"].fail("needs a DGM descriptor with the implicit heat field");
   s.correlation_shapes = static_cast<int>(node.get_int("correlation_shapes", 8));
   s.near_zero = node.get_double("near_zero", 0.2);
@@ -214,8 +214,8 @@ ProbeRow noisy_heat_method_probe(ProbeRun& run, const ProbeSetup& setup) {
     nlohmann::json per_sigma = nlohmann::json::object();
     for (double sigma : noisy.sigmas) {
       DescriptorSpec spec = noisy.heat_method;
-      spec.dgm.noise_sigma = sigma;
-      spec.dgm.noise_seed = noisy.seed;
+      spec.dgm().noise_sigma = sigma;
+      spec.dgm().noise_seed = noisy.seed;
       const double map = map_of(spec, setup.protocol);
       const double map_pooled = map_of(spec, setup.pooled);
       per_sigma[sigma_text(sigma)] = {{"vlad", map}, {"pooled", map_pooled}};
@@ -313,13 +313,13 @@ SeedCurve side_accuracy_curve(ProbeRun& run, const SymmetrySetup& symmetry, cons
   for (const auto& [name, mode] : modes) {
     for (int k : symmetry.seed_counts) {
       DescriptorSpec spec = symmetry.base;
-      spec.dgm.seed_mode = mode;
-      spec.dgm.seed_count = k;
+      spec.dgm().seed_mode = mode;
+      spec.dgm().seed_count = k;
       double value = 0;
       if (mode == SeedMode::euclidean_random) {
         nlohmann::json repeats = nlohmann::json::array();
         for (std::uint64_t seed : symmetry.random_seeds) {
-          spec.dgm.random_seed = seed;
+          spec.dgm().random_seed = seed;
           repeats.push_back(side_accuracy(spec));
           value += repeats.back().get<double>();
         }
@@ -400,7 +400,7 @@ Mat negative_fraction_correlations(Workspace& workspace, const Manifest& dataset
   return workspace.cache().matrix("probe-negative-correlation", key, [&] {
     const ShapeGeometry& g = workspace.geometry(dataset, index);
     const std::vector<int> seeds = workspace.dgm_details(dataset, index, implicit).seeds;
-    const HeatResponseSolver solver(g.L, g.mass(implicit.mass), implicit.dgm.heat);
+    const HeatResponseSolver solver(g.L, g.mass(implicit.mass), implicit.dgm().heat);
     Vec negative = Vec::Zero(g.mesh.num_vertices());
     for (int j = 0; j < solver.num_scales(); ++j)
       negative += (solver.raw_responses(j, seeds).array() < 0).cast<double>().rowwise().sum().matrix();
@@ -498,10 +498,10 @@ std::vector<Mat> mesh_local_descriptors(Workspace& workspace, const std::vector<
                                         const DescriptorSpec& spec, const std::string& label) {
   std::vector<Mat> locals(meshes.size());
   Progress progress(label, meshes.size(), "shapes");
-  const std::string stage = descriptor_stage(spec.family);
+  const std::string stage = descriptor_stage(spec.family());
   parallel_for(meshes.size(), [&](std::size_t i) {
-    const std::string key =
-        cache_key(stage, descriptor_stage_version(spec.family), spec.raw_key_json(), {mesh_hash(meshes[i])});
+    const std::string key = cache_key(stage, descriptor_stage_version(spec.family()), spec.raw_key_json(),
+                                      {mesh_hash(meshes[i])});
     const Mat raw = workspace.cache().matrix(stage, key, [&] {
       const ShapeGeometry g = make_geometry(meshes[i]);
       return compute_local_descriptor(g, spec);

@@ -10,7 +10,7 @@ ExperimentOutput run_tab_moment_tensor(ExperimentContext& context) {
   auto columns = read_dataset_columns(context, config["datasets"]);
   const auto variants = read_variants(context, config["variants"], {"moments"});
   for (std::size_t i = 0; i < variants.size(); ++i)
-    if (variants[i].spec.family != DescriptorFamily::dgm || variants[i].spec.dgm.tensor_branch)
+    if (variants[i].spec.family() != DescriptorFamily::dgm || variants[i].spec.dgm().tensor_branch)
       config["variants"].at(i).fail("every variant must be a DGM descriptor without the tensor branch");
   const AggregationProtocol vlad = parse_aggregation(config["vlad"]);
   const AggregationProtocol pooled = parse_aggregation(config["pooled"]);
@@ -39,8 +39,8 @@ ExperimentOutput run_tab_moment_tensor(ExperimentContext& context) {
         continue;
       }
       DescriptorSpec with_tensor = variant.spec;
-      with_tensor.dgm.tensor_branch = true;
-      with_tensor.dgm.tensor_temperature = temperature;
+      with_tensor.dgm().tensor_branch = true;
+      with_tensor.dgm().tensor_temperature = temperature;
       const Manifest& dataset = *column.manifest;
       const double vlad_map = run_retrieval(context.workspace, dataset, variant.spec, vlad).scores.map;
       const double pooled_map = run_retrieval(context.workspace, dataset, variant.spec, pooled).scores.map;

@@ -17,16 +17,16 @@ ExperimentOutput run_tab_ph_diagnostic(ExperimentContext& context) {
   auto columns = read_dataset_columns(context, config["datasets"]);
   const DescriptorSpec spec = descriptor_from_method(context, config["descriptor"]);
   config["descriptor"].reject_unknown();
-  if (spec.family != DescriptorFamily::dgm || spec.dgm.scales_from_spectrum ||
-      spec.dgm.moments != kAllMoments)
+  if (spec.family() != DescriptorFamily::dgm || spec.dgm().scales_from_spectrum ||
+      spec.dgm().moments != kAllMoments)
     config["descriptor"].fail("needs a DGM descriptor with fixed scales and all six moments");
   const std::vector<double> scales = config["scales"].as_doubles();
   std::vector<Eigen::Index> scale_index;
   for (double t : scales) {
-    const auto at = std::find(spec.dgm.heat.scales.begin(), spec.dgm.heat.scales.end(), t);
-    if (at == spec.dgm.heat.scales.end())
+    const auto at = std::find(spec.dgm().heat.scales.begin(), spec.dgm().heat.scales.end(), t);
+    if (at == spec.dgm().heat.scales.end())
       config["scales"].fail(fmt::format("{:g} is not a scale of the descriptor", t));
-    scale_index.push_back(at - spec.dgm.heat.scales.begin());
+    scale_index.push_back(at - spec.dgm().heat.scales.begin());
   }
   const int shapes = static_cast<int>(config.get_int("shapes", 8));
   std::map<std::string, std::vector<std::string>> class_filter;

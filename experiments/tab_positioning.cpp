@@ -9,7 +9,7 @@ namespace pr::experiments {
 
 namespace {
 
-bool conditioned_on_seeds(const DescriptorSpec& spec) { return spec.family == DescriptorFamily::dgm; }
+bool conditioned_on_seeds(const DescriptorSpec& spec) { return spec.family() == DescriptorFamily::dgm; }
 
 std::string yes_no(bool value) { return value ? "yes" : "no"; }
 

@@ -62,7 +62,7 @@ ExperimentOutput run_tab_pyfm_bandwidth(ExperimentContext& context) {
     report_ground_truth(context, table, dataset, evaluated);
     std::vector<Mat> source_desc(pairs.size()), target_desc(pairs.size());
     std::vector<double> nn_error(pairs.size()), nn_hit(pairs.size());
-    Progress descriptors("descriptors + NN maps " + spec.family_name + " " + dataset.name, pairs.size(),
+    Progress descriptors("descriptors + NN maps " + spec.family_name() + " " + dataset.name, pairs.size(),
                          "pairs");
     parallel_for(pairs.size(), [&](std::size_t i) {
       source_desc[i] = matching_descriptor(context.workspace, dataset, pairs[i].source, spec);

@@ -55,7 +55,7 @@ ExperimentOutput run_tab_seed_permutation(ExperimentContext& context) {
   const DescriptorSpec base_spec = descriptor_from_method(context, base);
   base.allow({"with"});
   base.reject_unknown();
-  if (base_spec.family != DescriptorFamily::dgm) base.fail("must be a DGM descriptor");
+  if (base_spec.family() != DescriptorFamily::dgm) base.fail("must be a DGM descriptor");
   if (base_spec.normalization != NormalizationScope::per_shape &&
       base_spec.normalization != NormalizationScope::none)
     base.fail(

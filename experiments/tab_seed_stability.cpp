@@ -83,7 +83,7 @@ ExperimentOutput run_tab_seed_stability(ExperimentContext& context) {
   const DescriptorSpec base_spec = descriptor_from_method(context, base);
   base.allow({"with"});
   base.reject_unknown();
-  if (base_spec.family != DescriptorFamily::dgm) base.fail("must be a DGM descriptor");
+  if (base_spec.family() != DescriptorFamily::dgm) base.fail("must be a DGM descriptor");
   const std::map<std::string, Sweep> sweeps = read_sweeps(config["sweeps"]);
   for (const auto& column : columns)
     if (!sweeps.count(column.role))

@@ -37,11 +37,11 @@ Mat dgm_with_seeds(Workspace& workspace, const Manifest& dataset, std::size_t in
       cache_key(stage, kSynchronizedStageVersion + 100 * descriptor_stage_version(DescriptorFamily::dgm),
                 {{"spec", spec.raw_key_json()}, {"seeds", seeds}}, {g.hash});
   const Mat raw = workspace.cache().matrix(stage, key, [&] {
-    DgmOptions options = spec.dgm;
+    DgmOptions options = spec.dgm();
     options.explicit_seeds = seeds;
     if (options.scales_from_spectrum)
       return compute_dgm(g.mesh, g.L, g.mass(spec.mass), g.graph, options,
-                         workspace.spectrum(dataset, index, spec.spectrum, spec.mass)->values)
+                         workspace.spectrum(dataset, index, spec.spectrum(), spec.mass)->values)
           .moments;
     return compute_dgm(g.mesh, g.L, g.mass(spec.mass), g.graph, options).moments;
   });
@@ -79,7 +79,7 @@ ExperimentOutput run_tab_synchronized_seed_dgm(ExperimentContext& context) {
   auto columns = read_dataset_columns(context, config["datasets"]);
   const std::vector<NamedMethod> frames = read_methods(context, config["seed_frames"]);
   for (const NamedMethod& frame : frames)
-    if (frame.spec.family != DescriptorFamily::dgm)
+    if (frame.spec.family() != DescriptorFamily::dgm)
       config["seed_frames"].fail(frame.name + " is not a DGM descriptor");
   const std::vector<std::string> policies = config["policies"].as_strings();
   for (const std::string& policy : policies)

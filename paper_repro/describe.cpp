@@ -115,7 +115,7 @@ int describe_command(const GlobalOptions& global, const DescribeOptions& options
   workspace_options.cache_root = global.cache_dir;
   workspace_options.use_cache = !global.no_cache;
   Workspace workspace(workspace_options);
-  const std::string stage = descriptor_stage(spec.family);
+  const std::string stage = descriptor_stage(spec.family());
   Progress progress("describe " + options.descriptor, meshes.size(), "meshes");
   for (std::size_t i = 0; i < meshes.size(); ++i) {
     const PreparedMesh& mesh = meshes[i];

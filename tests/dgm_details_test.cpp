@@ -105,12 +105,12 @@ TEST_CASE(
   for (const DgmField field : {DgmField::implicit_heat, DgmField::graph_geodesic}) {
     CAPTURE(static_cast<int>(field));
     DescriptorSpec spec;
-    spec.dgm.field = field;
-    spec.dgm.seed_count = 8;
+    spec.dgm().field = field;
+    spec.dgm().seed_count = 8;
     workspace.raw_local_descriptor(g, spec);  // computes the descriptor and stores its details
     const auto blob = workspace.cache().load_blob("dgm_details", workspace.descriptor_key(g, spec));
     REQUIRE(blob.has_value());
-    const DgmResult result = compute_dgm(g.mesh, g.L, g.mass(spec.mass), g.graph, spec.dgm);
+    const DgmResult result = compute_dgm(g.mesh, g.L, g.mass(spec.mass), g.graph, spec.dgm());
     CHECK(*blob == legacy_blob(result).dump());
     const DgmDetails details = nlohmann::json::parse(*blob).get<DgmDetails>();
     CHECK(nlohmann::json(details).dump() == *blob);

@@ -36,9 +36,9 @@ using namespace pr::test;
 
 TEST_CASE("descriptor specs: defaults are filled in, unknown keys are rejected with a hint") {
   const DescriptorSpec dgm = spec_from_yaml("family: dgm\nheat: {system: paper, scales: [0.01, 0.05]}\n");
-  CHECK(dgm.dgm.heat.system == HeatSystem::paper);
-  CHECK(dgm.dgm.heat.scales.size() == 2);
-  CHECK(dgm.dgm.seed_count == 24);
+  CHECK(dgm.dgm().heat.system == HeatSystem::paper);
+  CHECK(dgm.dgm().heat.scales.size() == 2);
+  CHECK(dgm.dgm().seed_count == 24);
   CHECK(dgm.raw_key_json()["heat"]["system"] == "paper");
   CHECK_THROWS_WITH_AS(spec_from_yaml("family: dgm\nheat: {sytem: paper}\n"), doctest::Contains("sytem"),
                        ConfigError);

@@ -47,9 +47,9 @@ const std::vector<std::string> kBranchSpecs = {
     "false\nring_weighting: area\ninclude_center: false\n",
     "family: gmsd\nsignature: wks\nmass: voronoi\nsignature_options: {count: 6, grid: pyfm, variance_factor: "
     "2.0, zero_cutoff: 1.0e-3, scaled: false}\nring_weighting: uniform\ninclude_center: true\n",
-    "family: hks_cheb\ntimes: [0.01, 0.1]\ndegree: 17\nprobes: 9\nseed: 3\nsteps: 5\nlandmarks: 20\n",
-    "family: hks_pade\ntimes: [0.02]\ndegree: 17\nprobes: 9\nseed: 3\nsteps: 5\nlandmarks: 20\n",
-    "family: hks_mr\nmass: voronoi\ntimes: [0.03, 0.3]\nprobes: 9\nseed: 3\nlandmarks: 20\n",
+    "family: hks_cheb\ntimes: [0.01, 0.1]\ndegree: 17\nprobes: 9\nseed: 3\n",
+    "family: hks_pade\ntimes: [0.02]\nprobes: 9\nseed: 3\nsteps: 5\n",
+    "family: hks_mr\nmass: voronoi\ntimes: [0.03, 0.3]\nlandmarks: 20\n",
     "family: lift\nfeatures: normals\nviews: 3\nresolution: 64\nelevation_degrees: 10.0\nmargin: 1.5\n",
     "family: lift\nfeatures: file\nfeature_name: dinov2_base\nprovider: DINOv2\nnormalization: per_shape\n",
     "family: lift\nfeatures: file\nfeature_name: some_features\n",
@@ -166,4 +166,120 @@ TEST_CASE("descriptor keys: every experiments/*.yaml spec keeps its raw_key_json
     INFO("line " << i + 1);
     CHECK(lines[i] == expected[i]);
   }
+}
+
+namespace {
+
+DescriptorSpec spec_of(const std::string& yaml) {
+  return parse_descriptor_spec(ConfigNode::parse(yaml, "test.yaml"));
+}
+
+// parse(to_json(s)): the key read back by the parser.
+DescriptorSpec reparsed(const DescriptorSpec& spec) {
+  return parse_descriptor_spec(ConfigNode::parse(spec.to_json().dump(), "to_json"));
+}
+
+std::string error_of(const std::string& yaml) {
+  try {
+    spec_of(yaml);
+  } catch (const ConfigError& error) {
+    return error.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+// Every field the parser reads that can change the descriptor is in to_json (the cache key): a
+// field to_json forgot would come back as its default. The specs set every field to a non-default
+// value; fields the key leaves out on purpose (the factorisation of the other heat system, the
+// fixed-grid times on another HKS grid, the lift provider label) keep their defaults here.
+TEST_CASE("descriptor specs: parse(to_json(s)) == s for every family") {
+  const std::vector<std::pair<DescriptorFamily, std::string>> cases = {
+      {DescriptorFamily::dgm,
+       "family: dgm\nmass: voronoi\nnormalization: dataset\nseeds: {count: 7, mode: euclidean_random, "
+       "random_seed: 5}\nheat: {scales: [0.1, 0.3], epsilon: 0.001, system: as_written, steps: 3, step_time: "
+       "split, spd_factorization: eigen_ldlt, pivot_tolerance: 1.0e-9, backward_error_tolerance: 1.0e-6}\n"
+       "tensor_branch: true\ntensor_temperature: 0.5\nnoise: {sigma: 0.2, seed: 4}\nmoments: [mean, max]\n"},
+      {DescriptorFamily::dgm,
+       "family: dgm\nheat: {system: paper, steps: 2, step_time: split, indefinite_factorization: umfpack_lu, "
+       "pivot_tolerance: 1.0e-9, backward_error_tolerance: 1.0e-6}\nfield: heat_method_geodesic\n"
+       "heat_method_mode: direct\nscales_from_spectrum: true\nspectrum: {count: 30, shift: -0.02, tolerance: "
+       "1.0e-8}\nnormalization: pca_whiten\n"},
+      {DescriptorFamily::hks, kBranchSpecs[4]},
+      {DescriptorFamily::wks, kBranchSpecs[7]},
+      {DescriptorFamily::sihks, kBranchSpecs[9]},
+      {DescriptorFamily::gmsd, kBranchSpecs[12]},
+      {DescriptorFamily::gmsd, kBranchSpecs[13]},
+      {DescriptorFamily::hks_cheb, kBranchSpecs[14]},
+      {DescriptorFamily::hks_pade, kBranchSpecs[15]},
+      {DescriptorFamily::hks_mr, kBranchSpecs[16]},
+      {DescriptorFamily::lift, kBranchSpecs[17]},
+      {DescriptorFamily::lift, kBranchSpecs[19]},
+  };
+  for (const auto& [family, yaml] : cases) {
+    INFO(yaml);
+    const DescriptorSpec spec = spec_of(yaml);
+    CHECK(spec.family() == family);
+    CHECK(spec != DescriptorSpec{});
+    const DescriptorSpec back = reparsed(spec);
+    CHECK(back == spec);
+    CHECK(back.to_json() == spec.to_json());
+  }
+  // Each non-default value matters to the comparison: one changed field makes the specs differ.
+  const DescriptorSpec dgm = spec_of(cases.front().second);
+  DescriptorSpec changed = dgm;
+  changed.dgm().noise_seed += 1;
+  CHECK(changed != dgm);
+  CHECK(changed.raw_key_json() != dgm.raw_key_json());
+}
+
+TEST_CASE("descriptor specs: the YAML spelling and the key's spelling of grouped options agree") {
+  CHECK(spec_of("family: hks\ngrid: fixed\nfixed: [0.5, 2.0]\n") ==
+        spec_of("family: hks\ngrid: fixed\nfixed_t0: 0.5\nfixed_base: 2.0\n"));
+  CHECK(spec_of("family: sihks\ntau: [1.0, 9.0, 0.5]\n") ==
+        spec_of("family: sihks\ntau_min: 1.0\ntau_max: 9.0\ntau_step: 0.5\n"));
+  CHECK(spec_of("family: dgm\ntensor: {temperature: 0.3}\n") ==
+        spec_of("family: dgm\ntensor_branch: true\ntensor_temperature: 0.3\n"));
+  CHECK(spec_of("family: dgm\nheat: {system: paper, factorization: umfpack_lu}\n").dgm().heat ==
+        spec_of("family: dgm\nheat: {system: paper, indefinite_factorization: umfpack_lu}\n").dgm().heat);
+  CHECK(spec_of("family: dgm\nheat: {check: {pivot_tolerance: 0.1}}\n") ==
+        spec_of("family: dgm\nheat: {pivot_tolerance: 0.1}\n"));
+  CHECK(error_of("family: hks\nfixed: [0.5, 2.0]\nfixed_t0: 0.5\n")
+            .find("give 'fixed' or 'fixed_t0', not both") != std::string::npos);
+  CHECK(error_of("family: sihks\ntau: [1.0, 9.0]\n").find("expected [tau_min, tau_max, tau_step]") !=
+        std::string::npos);
+  CHECK(error_of("family: gmsd\nmass: voronoi\nsignature: {family: hks, mass: barycentric}\n")
+            .find("mass must be the descriptor's mass (voronoi)") != std::string::npos);
+}
+
+TEST_CASE("descriptor specs: unknown keys and keys of another family are errors naming the key") {
+  const std::string unknown = error_of("family: hks\ncount: 8\nwks_sigma: 2\n");
+  CHECK(unknown.find("test.yaml") != std::string::npos);
+  CHECK(unknown.find("key 'wks_sigma': unknown key") != std::string::npos);
+  CHECK(error_of("family: hks\nvariance_factor: 3.0\n").find("key 'variance_factor': unknown key") !=
+        std::string::npos);  // a WKS option
+  CHECK(error_of("family: wks\nfixed_t0: 3.0\n").find("key 'fixed_t0': unknown key") != std::string::npos);
+  CHECK(error_of("family: hks_cheb\ntimes: [0.1]\nlandmarks: 20\n").find("key 'landmarks': unknown key") !=
+        std::string::npos);  // an hks_mr option
+  CHECK(error_of("family: dgm\nspectrum: {count: 30}\n").find("key 'spectrum': unknown key") !=
+        std::string::npos);  // only with scales_from_spectrum
+  CHECK(error_of("family: dgm\nscales_from_spectrum: true\nspectrum: {sign: libigl_pyfm}\n")
+            .find("key 'spectrum.sign': unknown key") != std::string::npos);
+  CHECK(error_of("family: gmsd\nsignature_options: {count: 4, spectrum: {count: 30}}\n")
+            .find("key 'signature_options.spectrum': unknown key") != std::string::npos);
+  CHECK(error_of("mass: voronoi\n").find("missing key 'family'") != std::string::npos);
+}
+
+TEST_CASE("descriptor specs: the accessors name the family a spec is not") {
+  const DescriptorSpec hks = spec_of("family: hks\n");
+  CHECK(hks.family() == DescriptorFamily::hks);
+  CHECK(hks.family_name() == "hks");
+  CHECK(hks.hks().num_times == 24);
+  CHECK_THROWS_WITH_AS(hks.dgm(), "descriptor of family 'hks' has no dgm options", InvalidInputError);
+  CHECK_THROWS_WITH_AS(spec_of("family: lift\n").spectrum(), "descriptor family 'lift' computes no spectrum",
+                       InvalidInputError);
+  CHECK(spec_of("family: gmsd\nsignature: wks\nspectrum: {sign: libigl_signed}\n").spectrum_sign() ==
+        SpectrumSign::libigl_signed);
+  CHECK(spec_of("family: dgm\n").spectrum_sign() == SpectrumSign::psd);
 }

@@ -1,36 +1,15 @@
 #pragma once
-// Descriptor methods as configured in YAML: one spec type for every local descriptor family, with
-// all options resolved (defaults filled in) so the canonical JSON is a complete cache key.
+// Descriptor methods as configured in YAML: the fields every local descriptor has (mass,
+// normalisation) and the family's own options (repro/descriptor_families.h), with all options
+// resolved (defaults filled in) so the canonical JSON is a complete cache key.
 #include <string>
-#include <vector>
+#include <variant>
 
 #include <nlohmann/json.hpp>
 
-#include "core/types.h"
-#include "descriptors/dgm.h"
-#include "descriptors/gmsd.h"
-#include "descriptors/heat_approximation.h"
-#include "descriptors/spectral.h"
-#include "lift/lift.h"
-#include "operators/laplacian.h"
-#include "operators/spectrum.h"
+#include "repro/descriptor_families.h"
 
 namespace pr {
-
-class ConfigNode;
-
-enum class DescriptorFamily {
-  dgm,
-  hks,
-  wks,
-  sihks,
-  gmsd,      // six GMSD moments over an HKS or WKS signature (gmsd_signature)
-  hks_cheb,  // eigensolver-free heat-kernel diagonal approximations at `approx_times`
-  hks_pade,
-  hks_mr,
-  lift,  // per-vertex features lifted from rendered views, or read from .npy files (src/lift)
-};
-std::string to_string(DescriptorFamily family);
 
 enum class NormalizationScope {
   none,        // raw local descriptor
@@ -40,55 +19,47 @@ enum class NormalizationScope {
 };
 std::string to_string(NormalizationScope scope);
 
-// The `lift` family (tab:foundation-probe): rendered normals lifted to the vertices here, or
-// per-vertex features lifted elsewhere (DINOv2) and read from
-// <dataset dir>/features/<feature_name>/<shape id>.npy (format: src/lift/npy.h).
-enum class LiftSource { normals, file };
-struct LiftSpec {
-  LiftSource source = LiftSource::normals;
-  LiftOptions view;          // cameras and resolution (normals only)
-  std::string feature_name;  // file: the features/ subfolder, e.g. dinov2_small
-  std::string provider;      // file: who makes them, for "not available: needs <provider> features"
-};
-
 struct DescriptorSpec {
-  std::string family_name;  // "dgm", ...
-  DescriptorFamily family = DescriptorFamily::dgm;
   MassType mass = MassType::barycentric;
-  DgmOptions dgm;
-  SpectrumOptions spectrum;
-  HksOptions hks;
-  WksOptions wks;
-  SihksOptions sihks;
-  GmsdOptions gmsd;
-  DescriptorFamily gmsd_signature = DescriptorFamily::hks;  // hks or wks
-  std::vector<double> approx_times;                         // hks_cheb / hks_pade / hks_mr target times
-  HksChebyshevOptions cheb;
-  HksPadeOptions pade;
-  HksMultiresolutionOptions mr;
-  LiftSpec lift;
   NormalizationScope normalization = NormalizationScope::none;
-  // `spectrum.sign` (hks, wks, sihks, gmsd): which stiffness sign the eigensolver was handed
-  // (descriptors/spectral.h SpectrumSign). The cached PSD spectrum is transformed, not recomputed.
-  SpectrumSign spectrum_sign = SpectrumSign::psd;
+  DescriptorFamilyOptions family_options;  // the family is the alternative held (DGM by default)
 
-  bool needs_spectrum() const {
-    switch (family) {
-      case DescriptorFamily::dgm:
-        return dgm.scales_from_spectrum;
-      case DescriptorFamily::hks_cheb:
-      case DescriptorFamily::hks_pade:
-      case DescriptorFamily::hks_mr:
-        return false;  // the point of these baselines
-      case DescriptorFamily::lift:
-        return false;
-      default:
-        return true;
-    }
-  }
-  // Everything that determines the raw local descriptor (not the normalisation), for cache keys.
+  DescriptorFamily family() const;
+  std::string family_name() const { return to_string(family()); }  // "dgm", ...
+  // The family's options; InvalidInputError naming both families when the spec is another family.
+  DgmSpec& dgm() { return options_of<DgmSpec>(); }
+  const DgmSpec& dgm() const { return options_of<DgmSpec>(); }
+  const HksSpec& hks() const { return options_of<HksSpec>(); }
+  const WksSpec& wks() const { return options_of<WksSpec>(); }
+  const SihksSpec& sihks() const { return options_of<SihksSpec>(); }
+  const GmsdSpec& gmsd() const { return options_of<GmsdSpec>(); }
+  const HksChebyshevSpec& hks_chebyshev() const { return options_of<HksChebyshevSpec>(); }
+  const HksPadeSpec& hks_pade() const { return options_of<HksPadeSpec>(); }
+  const HksMultiresolutionSpec& hks_multiresolution() const { return options_of<HksMultiresolutionSpec>(); }
+  const LiftSpec& lift() const { return options_of<LiftSpec>(); }
+
+  bool needs_spectrum() const;
+  // The eigen-solve (needs_spectrum() families and DGM); InvalidInputError for the others.
+  const SpectrumOptions& spectrum() const;
+  SpectrumSign spectrum_sign() const;  // psd where the family has no sign
+  // Everything that determines the raw local descriptor (not the normalisation), for cache keys:
+  // {family, mass} and the family's to_json().
   nlohmann::json raw_key_json() const;
   nlohmann::json to_json() const;  // raw_key_json + normalisation
+  bool operator==(const DescriptorSpec&) const = default;
+
+ private:
+  template <class Family>
+  Family& options_of() {
+    if (auto* options = std::get_if<Family>(&family_options)) return *options;
+    wrong_family(Family::kFamily);
+  }
+  template <class Family>
+  const Family& options_of() const {
+    if (const auto* options = std::get_if<Family>(&family_options)) return *options;
+    wrong_family(Family::kFamily);
+  }
+  [[noreturn]] void wrong_family(DescriptorFamily wanted) const;
 };
 
 // Parses a descriptor mapping (see experiments/descriptors.yaml); unknown keys are errors.

@@ -377,7 +377,7 @@ RetrievalRun run_retrieval(Workspace& workspace, const Manifest& dataset, const 
 
 nlohmann::json heat_resonance_report(Workspace& workspace, const Manifest& dataset,
                                      const DescriptorSpec& spec) {
-  const std::vector<double>& scales = spec.dgm.heat.scales;
+  const std::vector<double>& scales = spec.dgm().heat.scales;
   const std::size_t n = dataset.shapes.size();
   std::vector<std::vector<double>> distance(scales.size(), std::vector<double>(n));
   std::vector<int> beyond(scales.size(), 0);  // 1/t above the largest computed eigenvalue
@@ -390,7 +390,7 @@ nlohmann::json heat_resonance_report(Workspace& workspace, const Manifest& datas
       above[j][i] = inverse > values.maxCoeff();
     }
   });
-  nlohmann::json report = {{"system", to_string(spec.dgm.heat.system)},
+  nlohmann::json report = {{"system", to_string(spec.dgm().heat.system)},
                            {"eigenpairs", SpectrumOptions{}.count},
                            {"scales", nlohmann::json::array()}};
   for (std::size_t j = 0; j < scales.size(); ++j) {

@@ -72,7 +72,7 @@ std::string utc_now() {
 }
 
 bool is_external_lift(const DescriptorSpec& spec) {
-  return spec.family == DescriptorFamily::lift && spec.lift.source == LiftSource::file;
+  return spec.family() == DescriptorFamily::lift && spec.lift().source == LiftSource::file;
 }
 
 // tab:foundation-probe: the per-vertex feature file of a dataset shape (src/lift/npy.h), or the
@@ -80,9 +80,9 @@ bool is_external_lift(const DescriptorSpec& spec) {
 std::filesystem::path external_lift_path(const Manifest& dataset, std::size_t index,
                                          const DescriptorSpec& spec) {
   const std::filesystem::path path =
-      external_feature_path(dataset.folder, spec.lift.feature_name, dataset.shapes.at(index).id);
+      external_feature_path(dataset.folder, spec.lift().feature_name, dataset.shapes.at(index).id);
   if (!std::filesystem::exists(path))
-    throw DatasetError("not available: needs " + spec.lift.provider + " features (" + path.string() + ")");
+    throw DatasetError("not available: needs " + spec.lift().provider + " features (" + path.string() + ")");
   return path;
 }
 
@@ -115,51 +115,56 @@ Spectrum compute_shape_spectrum(const ShapeGeometry& g, const SpectrumOptions& o
   return compute_spectrum(g.L, g.mass(mass), options);
 }
 
+namespace {
+Vec as_vec(const std::vector<double>& values) {
+  return Eigen::Map<const Vec>(values.data(), static_cast<Eigen::Index>(values.size()));
+}
+}  // namespace
+
 Mat compute_local_descriptor(const ShapeGeometry& g, const DescriptorSpec& spec, const Spectrum* spectrum) {
   Spectrum owned;
   if (spec.needs_spectrum() && spectrum == nullptr) {
-    owned = compute_shape_spectrum(g, spec.spectrum, spec.mass);
+    owned = compute_shape_spectrum(g, spec.spectrum(), spec.mass);
     spectrum = &owned;
   }
-  switch (spec.family) {
+  switch (spec.family()) {
     case DescriptorFamily::dgm:
       return spectrum
-                 ? compute_dgm(g.mesh, g.L, g.mass(spec.mass), g.graph, spec.dgm, spectrum->values).moments
-                 : compute_dgm(g.mesh, g.L, g.mass(spec.mass), g.graph, spec.dgm).moments;
-    // The signatures see the spectrum as the eigensolver would have returned it (spec.spectrum_sign).
+                 ? compute_dgm(g.mesh, g.L, g.mass(spec.mass), g.graph, spec.dgm(), spectrum->values).moments
+                 : compute_dgm(g.mesh, g.L, g.mass(spec.mass), g.graph, spec.dgm()).moments;
+    // The signatures see the spectrum as the eigensolver would have returned it (spec.spectrum_sign()).
     case DescriptorFamily::hks:
-      return hks(solver_spectrum(*spectrum, spec.spectrum_sign), spec.hks);
+      return hks(solver_spectrum(*spectrum, spec.spectrum_sign()), spec.hks());
     case DescriptorFamily::wks:
-      return wks(solver_spectrum(*spectrum, spec.spectrum_sign), spec.wks);
+      return wks(solver_spectrum(*spectrum, spec.spectrum_sign()), spec.wks());
     case DescriptorFamily::sihks:
-      return sihks(solver_spectrum(*spectrum, spec.spectrum_sign), spec.sihks);
+      return sihks(solver_spectrum(*spectrum, spec.spectrum_sign()), spec.sihks());
     case DescriptorFamily::gmsd: {
-      const Spectrum solved = solver_spectrum(*spectrum, spec.spectrum_sign);
-      const Mat signature =
-          spec.gmsd_signature == DescriptorFamily::hks ? hks(solved, spec.hks) : wks(solved, spec.wks);
-      return gmsd(signature, g.graph, g.mass(spec.mass), spec.gmsd);
+      const Spectrum solved = solver_spectrum(*spectrum, spec.spectrum_sign());
+      const GmsdSpec& options = spec.gmsd();
+      const Mat signature = std::holds_alternative<HksSpec>(options.signature)
+                                ? hks(solved, std::get<HksSpec>(options.signature))
+                                : wks(solved, std::get<WksSpec>(options.signature));
+      return gmsd(signature, g.graph, g.mass(spec.mass), options.options());
     }
     case DescriptorFamily::hks_cheb: {
-      const Vec times = Eigen::Map<const Vec>(spec.approx_times.data(),
-                                              static_cast<Eigen::Index>(spec.approx_times.size()));
-      return hks_chebyshev(g.L, g.mass(spec.mass), times, spec.cheb);
+      const HksChebyshevSpec& options = spec.hks_chebyshev();
+      return hks_chebyshev(g.L, g.mass(spec.mass), as_vec(options.times), options);
     }
     case DescriptorFamily::hks_pade: {
-      const Vec times = Eigen::Map<const Vec>(spec.approx_times.data(),
-                                              static_cast<Eigen::Index>(spec.approx_times.size()));
-      return hks_pade(g.L, g.mass(spec.mass), times, spec.pade);
+      const HksPadeSpec& options = spec.hks_pade();
+      return hks_pade(g.L, g.mass(spec.mass), as_vec(options.times), options);
     }
     case DescriptorFamily::hks_mr: {
-      const Vec times = Eigen::Map<const Vec>(spec.approx_times.data(),
-                                              static_cast<Eigen::Index>(spec.approx_times.size()));
-      return hks_multiresolution(g.mesh, g.graph, g.L, g.mass(spec.mass), times, spec.mr);
+      const HksMultiresolutionSpec& options = spec.hks_multiresolution();
+      return hks_multiresolution(g.mesh, g.graph, g.L, g.mass(spec.mass), as_vec(options.times), options);
     }
     case DescriptorFamily::lift:
-      if (spec.lift.source == LiftSource::normals) return lifted_normals(g.mesh, spec.lift.view);
+      if (spec.lift().source == LiftSource::normals) return lifted_normals(g.mesh, spec.lift().view);
       // External features exist only for the dataset shapes they were made for (raw_local_descriptor).
-      throw DatasetError("not available: needs " + spec.lift.provider +
+      throw DatasetError("not available: needs " + spec.lift().provider +
                          " features (no per-vertex file for a mesh " + "outside a dataset's features/" +
-                         spec.lift.feature_name + " folder, e.g. a perturbed shape)");
+                         spec.lift().feature_name + " folder, e.g. a perturbed shape)");
   }
   throw std::logic_error("unknown descriptor family");
 }
@@ -336,16 +341,16 @@ Vec Workspace::eigenvalues(const Manifest& dataset, std::size_t index, const Spe
 }
 
 std::string Workspace::raw_descriptor_key(const ShapeGeometry& g, const DescriptorSpec& spec) const {
-  return cache_key(descriptor_stage(spec.family), descriptor_stage_version(spec.family), spec.raw_key_json(),
-                   {g.hash});
+  return cache_key(descriptor_stage(spec.family()), descriptor_stage_version(spec.family()),
+                   spec.raw_key_json(), {g.hash});
 }
 
 Mat Workspace::compute_raw(const ShapeGeometry& g, const Spectrum* spectrum, const DescriptorSpec& spec,
                            nlohmann::json* details) const {
-  if (spec.family != DescriptorFamily::dgm) return compute_local_descriptor(g, spec, spectrum);
+  if (spec.family() != DescriptorFamily::dgm) return compute_local_descriptor(g, spec, spectrum);
   const DgmResult result =
-      spectrum ? compute_dgm(g.mesh, g.L, g.mass(spec.mass), g.graph, spec.dgm, spectrum->values)
-               : compute_dgm(g.mesh, g.L, g.mass(spec.mass), g.graph, spec.dgm);
+      spectrum ? compute_dgm(g.mesh, g.L, g.mass(spec.mass), g.graph, spec.dgm(), spectrum->values)
+               : compute_dgm(g.mesh, g.L, g.mass(spec.mass), g.graph, spec.dgm());
   if (details) *details = dgm_details_of(result);  // the blob format of DgmDetails' to_json
   return result.moments;
 }
@@ -386,7 +391,7 @@ void count_heat_solves(RunRecord* record, const std::string& dataset, const nloh
 std::string Workspace::descriptor_key(const Manifest& dataset, std::size_t index,
                                       const DescriptorSpec& spec) {
   if (is_external_lift(spec))  // fitted models downstream refresh when a feature file changes
-    return cache_key(stages::kLiftDescriptor, descriptor_stage_version(spec.family), spec.raw_key_json(),
+    return cache_key(stages::kLiftDescriptor, descriptor_stage_version(spec.family()), spec.raw_key_json(),
                      {geometry(dataset, index).hash, sha256_file(external_lift_path(dataset, index, spec))});
   return raw_descriptor_key(geometry(dataset, index), spec);
 }
@@ -397,24 +402,24 @@ namespace {
 // each moment independently, so the selection is bit-identical): one field computation serves
 // every subset of tab:moment-tensor.
 bool is_moment_subset(const DescriptorSpec& spec) {
-  return spec.family == DescriptorFamily::dgm && spec.dgm.moments != kAllMoments;
+  return spec.family() == DescriptorFamily::dgm && spec.dgm().moments != kAllMoments;
 }
 
 DescriptorSpec with_all_moments(const DescriptorSpec& spec) {
   DescriptorSpec full = spec;
-  full.dgm.moments = kAllMoments;
+  full.dgm().moments = kAllMoments;
   return full;
 }
 
 Mat select_moments(const Mat& full, const DescriptorSpec& spec) {
   const auto all = static_cast<Eigen::Index>(kAllMoments.size());
   const auto scales =
-      static_cast<Eigen::Index>(spec.dgm.heat.scales.size());  // adaptive scales keep the count
+      static_cast<Eigen::Index>(spec.dgm().heat.scales.size());  // adaptive scales keep the count
   const Eigen::Index tensor_columns = full.cols() - all * scales;
-  Mat out(full.rows(), static_cast<Eigen::Index>(spec.dgm.moments.size()) * scales + tensor_columns);
+  Mat out(full.rows(), static_cast<Eigen::Index>(spec.dgm().moments.size()) * scales + tensor_columns);
   Eigen::Index at = 0;
   for (Eigen::Index s = 0; s < scales; ++s)
-    for (const Moment m : spec.dgm.moments) {
+    for (const Moment m : spec.dgm().moments) {
       const auto position = std::find(kAllMoments.begin(), kAllMoments.end(), m) - kAllMoments.begin();
       out.col(at++) = full.col(s * all + position);
     }
@@ -444,15 +449,15 @@ Mat Workspace::cached_raw_descriptor(const ShapeGeometry& g, const DescriptorSpe
     return select_moments(cached_raw_descriptor(g, with_all_moments(spec), heat_solves_dataset), spec);
   const std::string key = raw_descriptor_key(g, spec);
   nlohmann::json details;
-  Mat raw = cache_.matrix(descriptor_stage(spec.family), key, [&] {
+  Mat raw = cache_.matrix(descriptor_stage(spec.family()), key, [&] {
     std::shared_ptr<const Spectrum> spectrum;
-    if (spec.needs_spectrum()) spectrum = this->spectrum(g, spec.spectrum, spec.mass);
+    if (spec.needs_spectrum()) spectrum = this->spectrum(g, spec.spectrum(), spec.mass);
     Mat computed = compute_raw(g, spectrum.get(), spec, &details);
     // Details before the descriptor: a run killed in between must not leave a descriptor without them.
     if (!details.is_null()) cache_.store_blob(stages::kDgmDetails, key, details.dump());
     return computed;
   });
-  if (spec.family == DescriptorFamily::dgm && record_ && heat_solves_dataset) {
+  if (spec.family() == DescriptorFamily::dgm && record_ && heat_solves_dataset) {
     if (details.is_null())
       if (auto blob = cache_.load_blob(stages::kDgmDetails, key)) details = nlohmann::json::parse(*blob);
     count_heat_solves(record_, *heat_solves_dataset, details);
@@ -467,14 +472,14 @@ DgmDetails Workspace::dgm_details(const Manifest& dataset, std::size_t index, co
   if (auto blob = cache_.load_blob(stages::kDgmDetails, key))
     return nlohmann::json::parse(*blob).get<DgmDetails>();
   // A missing descriptor is computed (and cached) with its details in one go.
-  if (!cache_.load_matrix(descriptor_stage(spec.family), key)) {
+  if (!cache_.load_matrix(descriptor_stage(spec.family()), key)) {
     raw_local_descriptor(dataset, index, spec);
     if (auto blob = cache_.load_blob(stages::kDgmDetails, key))
       return nlohmann::json::parse(*blob).get<DgmDetails>();
   }
   nlohmann::json details;
   std::shared_ptr<const Spectrum> spectrum;
-  if (spec.needs_spectrum()) spectrum = this->spectrum(dataset, index, spec.spectrum, spec.mass);
+  if (spec.needs_spectrum()) spectrum = this->spectrum(dataset, index, spec.spectrum(), spec.mass);
   compute_raw(g, spectrum.get(), spec, &details);
   cache_.store_blob(stages::kDgmDetails, key, details.dump());
   return details.get<DgmDetails>();
@@ -495,9 +500,9 @@ std::vector<Mat> Workspace::local_descriptors(const Manifest& dataset, const Des
   const std::size_t n = dataset.shapes.size();
   std::vector<Mat> locals(n);
   std::optional<StageTimer> timer;
-  if (record_) timer.emplace(*record_, "descriptors:" + to_string(spec.family) + ":" + dataset.name);
+  if (record_) timer.emplace(*record_, "descriptors:" + to_string(spec.family()) + ":" + dataset.name);
   {
-    Progress progress("descriptors " + to_string(spec.family) + " " + dataset.name, n, "shapes");
+    Progress progress("descriptors " + to_string(spec.family()) + " " + dataset.name, n, "shapes");
     parallel_for(n, [&](std::size_t i) {
       if (owns(i)) locals[i] = raw_local_descriptor(dataset, i, spec);
       progress.tick();
@@ -510,7 +515,7 @@ std::vector<Mat> Workspace::local_descriptors(const Manifest& dataset, const Des
           if (is_external_lift(spec)) return raw_local_descriptor(dataset, i, spec);  // a file read, no work
           const DescriptorSpec base = is_moment_subset(spec) ? with_all_moments(spec) : spec;
           std::optional<Mat> hit =
-              cache_.load_matrix(descriptor_stage(base.family), descriptor_key(dataset, i, base));
+              cache_.load_matrix(descriptor_stage(base.family()), descriptor_key(dataset, i, base));
           if (hit && is_moment_subset(spec)) return select_moments(*hit, spec);
           return hit;
         },
@@ -570,7 +575,7 @@ std::vector<std::string> Workspace::perturbed_descriptor_keys(const Manifest& da
     const std::string mesh = perturbation.severity == identity_severity(perturbation.kind)
                                  ? clean.hash
                                  : perturbed_mesh_key(clean, perturbation);
-    keys[i] = cache_key(descriptor_stage(spec.family), descriptor_stage_version(spec.family),
+    keys[i] = cache_key(descriptor_stage(spec.family()), descriptor_stage_version(spec.family()),
                         spec.raw_key_json(), {mesh});
   });
   return keys;
@@ -632,20 +637,20 @@ std::vector<Mat> Workspace::perturbed_local_descriptors(const Manifest& dataset,
   std::optional<StageTimer> timer;
   if (record_) timer.emplace(*record_, "perturbed:" + to_string(perturbation.kind) + ":" + dataset.name);
   Progress progress("perturbed " + to_string(perturbation.kind) + " " +
-                        std::to_string(perturbation.severity).substr(0, 4) + " " + to_string(spec.family) +
+                        std::to_string(perturbation.severity).substr(0, 4) + " " + to_string(spec.family()) +
                         " " + dataset.name,
                     n, "shapes");
   auto key_of = [&](const TriMesh& mesh) {
-    return cache_key(descriptor_stage(spec.family), descriptor_stage_version(spec.family),
+    return cache_key(descriptor_stage(spec.family()), descriptor_stage_version(spec.family()),
                      spec.raw_key_json(), {mesh_hash(mesh)});
   };
   auto extract = [&](std::size_t i) {
     TriMesh mesh = perturbed_mesh(dataset, i, perturbation);
     const std::string key = key_of(mesh);
-    return cache_.matrix(descriptor_stage(spec.family), key, [&] {
+    return cache_.matrix(descriptor_stage(spec.family()), key, [&] {
       const ShapeGeometry g = make_geometry(std::move(mesh));
       Spectrum spectrum;
-      if (spec.needs_spectrum()) spectrum = compute_shape_spectrum(g, spec.spectrum, spec.mass);
+      if (spec.needs_spectrum()) spectrum = compute_shape_spectrum(g, spec.spectrum(), spec.mass);
       return compute_raw(g, spec.needs_spectrum() ? &spectrum : nullptr, spec, nullptr);
     });
   };
@@ -657,7 +662,7 @@ std::vector<Mat> Workspace::perturbed_local_descriptors(const Manifest& dataset,
     fill_unowned(
         dataset, locals,
         [&](std::size_t i) {
-          return cache_.load_matrix(descriptor_stage(spec.family),
+          return cache_.load_matrix(descriptor_stage(spec.family()),
                                     key_of(perturbed_mesh(dataset, i, perturbation)));
         },
         extract);
@@ -672,7 +677,7 @@ double Workspace::time_extraction(const Manifest& dataset, std::size_t index, co
   const auto start = std::chrono::steady_clock::now();
   const ShapeGeometry g = make_geometry(std::move(mesh));
   Spectrum spectrum;
-  if (spec.needs_spectrum()) spectrum = compute_shape_spectrum(g, spec.spectrum, spec.mass);
+  if (spec.needs_spectrum()) spectrum = compute_shape_spectrum(g, spec.spectrum(), spec.mass);
   nlohmann::json details;
   const Mat descriptor = compute_raw(g, spec.needs_spectrum() ? &spectrum : nullptr, spec, &details);
   const double seconds = seconds_since(start);
@@ -681,7 +686,7 @@ double Workspace::time_extraction(const Manifest& dataset, std::size_t index, co
   // The timed computation is the same one the cache would run, so keep its result: a table that
   // both times and evaluates a method then extracts each timed shape once.
   const std::string key = raw_descriptor_key(g, spec);
-  const std::string stage = descriptor_stage(spec.family);
+  const std::string stage = descriptor_stage(spec.family());
   if (!cache_.load_matrix(stage, key)) {
     if (!details.is_null())
       cache_.store_blob(stages::kDgmDetails, key, details.dump());  // details first, as above
