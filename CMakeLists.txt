@@ -79,6 +79,19 @@ target_link_libraries(pr_ceres INTERFACE ${SYSTEM_BLAS_LIBRARY} ${SYSTEM_LAPACK_
 find_path(UMFPACK_INCLUDE_DIR umfpack.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(UMFPACK_LIBRARY umfpack REQUIRED)
 find_library(AMD_LIBRARY amd REQUIRED)
+# MUMPS, sequential build (Debian libmumps-seq-dev: its own fake MPI, no MPI runtime): multifrontal
+# symmetric-indefinite LDLᵀ with pivoting (FactorizationKind::mumps_ldlt).
+find_path(MUMPS_INCLUDE_DIR dmumps_c.h PATH_SUFFIXES mumps)
+find_library(DMUMPS_SEQ_LIBRARY dmumps_seq)
+find_library(MUMPS_COMMON_SEQ_LIBRARY mumps_common_seq)
+if(NOT MUMPS_INCLUDE_DIR OR NOT DMUMPS_SEQ_LIBRARY OR NOT MUMPS_COMMON_SEQ_LIBRARY)
+  message(FATAL_ERROR "MUMPS (sequential) not found: dmumps_c.h='${MUMPS_INCLUDE_DIR}', libdmumps_seq="
+                      "'${DMUMPS_SEQ_LIBRARY}', libmumps_common_seq='${MUMPS_COMMON_SEQ_LIBRARY}'. Install "
+                      "libmumps-seq-dev (scripts/setup-debian.sh).")
+endif()
+add_library(pr_mumps INTERFACE)
+target_include_directories(pr_mumps INTERFACE ${MUMPS_INCLUDE_DIR})
+target_link_libraries(pr_mumps INTERFACE ${DMUMPS_SEQ_LIBRARY} ${MUMPS_COMMON_SEQ_LIBRARY})
 
 # Git commit and dirty flag, recorded in every .tex header and .json run record. The program asks git
 # at run time; these configure-time values are what it reports where the source tree is no git

@@ -5,7 +5,7 @@ set -euo pipefail
 
 PACKAGES=(
   build-essential cmake ninja-build git pkg-config ca-certificates
-  libeigen3-dev libspectra-dev libsuitesparse-dev libopenblas0-pthread
+  libeigen3-dev libspectra-dev libsuitesparse-dev libmumps-seq-dev libopenblas0-pthread
   libopenmesh-dev libcgal-dev libcgal-demo libpcl-dev libopen3d-dev open3d-gui-data
   libyaml-cpp-dev libceres-dev doctest-dev libcli11-dev libfmt-dev nlohmann-json3-dev
   libtbb-dev libmatio-dev libbenchmark-dev libssl-dev clang-format

@@ -191,6 +191,39 @@ TEST_CASE("DGM on the paper system: the checked LDLT path equals the UMFPACK pat
   }
 }
 
+TEST_CASE(
+    "DGM on the paper system: the mumps_ldlt path equals the cholmod_ldlt one to 1e-9, any thread count") {
+  std::vector<std::pair<std::string, TriMesh>> meshes = {{"icosphere(3)", test::icosphere(3)}};
+  for (const char* file : {"cow.off", "elk.off"}) meshes.emplace_back(file, read_mesh(test::cgal_mesh(file)));
+  const int threads = thread_count();
+  for (auto& [name, mesh] : meshes) {
+    CAPTURE(name);
+    center_and_normalize_area(mesh);
+    DgmOptions ldlt;
+    ldlt.heat.system = HeatSystem::paper;
+    ldlt.heat.indefinite_factorization = FactorizationKind::cholmod_ldlt;
+    DgmOptions mumps = ldlt;
+    mumps.heat.indefinite_factorization = FactorizationKind::mumps_ldlt;
+    set_thread_count(1);
+    const DgmResult one = dgm_of(mesh, mumps);
+    set_thread_count(2);
+    const DgmResult two = dgm_of(mesh, mumps);
+    set_thread_count(threads);
+    const DgmResult reference = dgm_of(mesh, ldlt);
+    REQUIRE(one.heat_solves.size() == 4);
+    for (const HeatSolveReport& solve : one.heat_solves) {
+      CHECK(solve.factorization == FactorizationKind::mumps_ldlt);
+      CHECK_FALSE(solve.lu_fallback);
+    }
+    CHECK((one.moments - two.moments).cwiseAbs().maxCoeff() == 0.0);  // bit for bit at 1 and 2 threads
+    for (Eigen::Index c = 0; c < one.moments.cols(); ++c) {
+      CAPTURE(c);
+      CHECK((one.moments.col(c) - reference.moments.col(c)).cwiseAbs().maxCoeff() <=
+            1e-9 * reference.moments.col(c).cwiseAbs().maxCoeff());
+    }
+  }
+}
+
 TEST_CASE("DGM at a near-resonant scale: that scale falls back to LU and its report says so") {
   TriMesh mesh = test::icosphere(2);
   center_and_normalize_area(mesh);

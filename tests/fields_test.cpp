@@ -322,6 +322,58 @@ TEST_CASE("near-resonant paper system: the LDLT pivot check falls back to UMFPAC
   CHECK(kept.lu_fallback);
 }
 
+TEST_CASE("paper system with mumps_ldlt: UMFPACK's responses to 1e-9, a near-resonant scale falls back") {
+  TriMesh mesh = read_mesh(test::cgal_mesh("elephant.off"));
+  center_and_normalize_area(mesh);
+  const SparseMatrix L = cotan_stiffness(mesh);
+  const Vec mass = lumped_mass(mesh);
+  const std::vector<int> seeds =
+      farthest_point_seeds(mesh, edge_graph(mesh), 24, SeedMode::euclidean_deterministic);
+  HeatResponseOptions mumps;
+  mumps.system = HeatSystem::paper;
+  mumps.indefinite_factorization = FactorizationKind::mumps_ldlt;
+  HeatResponseOptions lu = mumps;
+  lu.indefinite_factorization = FactorizationKind::umfpack_lu;
+  const HeatSystems systems(L, mass, mumps), lu_systems(L, mass, lu);
+  const HeatResponseSolver kept_solver(L, mass, mumps);
+  for (int j = 0; j < systems.num_scales(); ++j) {
+    CAPTURE(j);
+    HeatSolveReport report, kept_report;
+    const Mat u = systems.raw_responses(j, seeds, &report);
+    const Mat kept = kept_solver.raw_responses(j, seeds, &kept_report);
+    const Mat reference = lu_systems.raw_responses(j, seeds);
+    CHECK(report.factorization == FactorizationKind::mumps_ldlt);
+    CHECK_FALSE(report.lu_fallback);
+    CHECK(report.backward_error < 1e-14);
+    CHECK(report.smallest_pivot == -1.0);  // MUMPS's 1x1/2x2 pivots are not exposed
+    CHECK((kept - u).cwiseAbs().maxCoeff() == 0.0);
+    for (Eigen::Index c = 0; c < u.cols(); ++c)
+      CHECK((u.col(c) - reference.col(c)).cwiseAbs().maxCoeff() <=
+            1e-9 * reference.col(c).cwiseAbs().maxCoeff());
+  }
+  // Near resonance (as the LDLT test above): MUMPS's null-pivot detection sends the scale to LU.
+  TriMesh sphere = test::icosphere(2);
+  center_and_normalize_area(sphere);
+  const SparseMatrix Ls = cotan_stiffness(sphere);
+  const Vec ms = lumped_mass(sphere);
+  const Eigen::GeneralizedSelfAdjointEigenSolver<Mat> pencil(
+      Mat(Ls), Mat((ms.array() + mumps.epsilon).matrix().asDiagonal()));
+  mumps.scales = {0.05, (1.0 + 1e-13) / pencil.eigenvalues()(12)};
+  lu.scales = mumps.scales;
+  const std::vector<int> sphere_seeds = {0, 40, 99, 150};
+  HeatSolveReport safe, resonant;
+  const HeatSystems sphere_systems(Ls, ms, mumps);
+  sphere_systems.raw_responses(0, sphere_seeds, &safe);
+  const Mat resonant_u = sphere_systems.raw_responses(1, sphere_seeds, &resonant);
+  CHECK_FALSE(safe.lu_fallback);
+  CHECK(safe.factorization == FactorizationKind::mumps_ldlt);
+  CHECK(resonant.lu_fallback);
+  CHECK(resonant.factorization == FactorizationKind::umfpack_lu);
+  CHECK(resonant.fallback_reason.find("mumps_ldlt: ") == 0);
+  CHECK(resonant.fallback_reason.find("near-zero pivot") != std::string::npos);
+  CHECK((resonant_u - HeatSystems(Ls, ms, lu).raw_responses(1, sphere_seeds)).cwiseAbs().maxCoeff() == 0.0);
+}
+
 TEST_CASE("paper system: a block solve over the backward-error tolerance falls back to LU") {
   TriMesh mesh = test::icosphere(2);
   center_and_normalize_area(mesh);

@@ -327,7 +327,8 @@ TEST_CASE("factorisations solve the SPD heat system M + tL to 1e-10") {
     const SparseMatrix A = diagonal(pr::lumped_mass(mesh)) + 0.01 * pr::cotan_stiffness(mesh);
     const Mat B = random_block(mesh.num_vertices(), 24, 3);
     for (const auto kind : {pr::FactorizationKind::cholmod_supernodal, pr::FactorizationKind::cholmod_ldlt,
-                            pr::FactorizationKind::umfpack_lu, pr::FactorizationKind::eigen_ldlt}) {
+                            pr::FactorizationKind::umfpack_lu, pr::FactorizationKind::eigen_ldlt,
+                            pr::FactorizationKind::mumps_ldlt}) {
       CAPTURE(pr::to_string(kind));
       const pr::SparseFactorization factor(A, kind);
       CHECK(factor.kind() == kind);
@@ -347,7 +348,7 @@ TEST_CASE("indefinite system M - tL + eps I: pivoting kinds solve it, supernodal
   const SparseMatrix A = diagonal(pr::lumped_mass(sphere).array() + 1e-8) - t * L;
   const Mat B = random_block(sphere.num_vertices(), 8, 5);
   for (const auto kind : {pr::FactorizationKind::umfpack_lu, pr::FactorizationKind::eigen_ldlt,
-                          pr::FactorizationKind::cholmod_ldlt}) {
+                          pr::FactorizationKind::cholmod_ldlt, pr::FactorizationKind::mumps_ldlt}) {
     CAPTURE(pr::to_string(kind));
     const pr::SparseFactorization factor(A, kind);
     const Mat X = factor.solve(B);
@@ -364,7 +365,8 @@ TEST_CASE("indefinite system M - tL + eps I: pivoting kinds solve it, supernodal
 
 TEST_CASE("factorisation kinds: names round-trip, bad input is rejected") {
   for (const auto kind : {pr::FactorizationKind::cholmod_supernodal, pr::FactorizationKind::cholmod_ldlt,
-                          pr::FactorizationKind::umfpack_lu, pr::FactorizationKind::eigen_ldlt})
+                          pr::FactorizationKind::umfpack_lu, pr::FactorizationKind::eigen_ldlt,
+                          pr::FactorizationKind::mumps_ldlt})
     CHECK(pr::factorization_from_string(pr::to_string(kind)) == kind);
   CHECK_THROWS_AS(pr::factorization_from_string("cholesky"), pr::InvalidInputError);
   const SparseMatrix rectangular(4, 3);
@@ -401,7 +403,8 @@ TEST_CASE("one symbolic analysis serves every matrix of its pattern, bit for bit
   const Vec mass = pr::lumped_mass(mesh);
   const Mat B = random_block(mesh.num_vertices(), 24, 11);
   for (const auto& [kind, sign] : {std::pair{pr::FactorizationKind::cholmod_supernodal, 1.0},
-                                   std::pair{pr::FactorizationKind::cholmod_ldlt, -1.0}}) {
+                                   std::pair{pr::FactorizationKind::cholmod_ldlt, -1.0},
+                                   std::pair{pr::FactorizationKind::mumps_ldlt, -1.0}}) {
     CAPTURE(pr::to_string(kind));
     std::vector<SparseMatrix> matrices;
     for (const double t : {0.01, 0.03, 0.07, 0.15}) {
@@ -422,7 +425,9 @@ TEST_CASE("one symbolic analysis serves every matrix of its pattern, bit for bit
       CAPTURE(j);
       const Mat own = pr::SparseFactorization(matrices[j], kind).solve(B);
       CHECK((shared[j] - own).cwiseAbs().maxCoeff() == 0.0);
-      CHECK(pr::symmetric_backward_error(matrices[j], shared[j], B) < 1e-14);
+      // MUMPS's threshold pivoting (|pivot| ≥ 0.01 × its column) allows a little more growth.
+      CHECK(pr::symmetric_backward_error(matrices[j], shared[j], B) <
+            (kind == pr::FactorizationKind::mumps_ldlt ? 1e-13 : 1e-14));
     }
     // A matrix of another pattern is refused instead of being factorised on the wrong structure.
     SparseMatrix other = matrices.front();
@@ -453,8 +458,55 @@ TEST_CASE("LDLT pivots give the inertia of M - tL + eps I (Sylvester's law)") {
       REQUIRE(pivots.size() == mesh.num_vertices());
       CHECK((pivots.array() < 0.0).count() == expected);
     }
+    const pr::SparseFactorization mumps(A, pr::FactorizationKind::mumps_ldlt);  // 2x2 pivots: no D here
+    CHECK(mumps.negative_pivots() == expected);
+    CHECK(mumps.ldlt_pivots().size() == 0);
   }
   CHECK(pr::SparseFactorization(diagonal(mass), pr::FactorizationKind::umfpack_lu).ldlt_pivots().size() == 0);
+}
+
+TEST_CASE("mumps_ldlt solves DGM's paper systems M - tL + eps I as UMFPACK LU does, to 1e-9") {
+  for (const char* file : {"elephant.off", "homer.off"}) {
+    CAPTURE(file);
+    const TriMesh mesh = pr::read_mesh(pr::test::cgal_mesh(file));
+    const SparseMatrix L = pr::cotan_stiffness(mesh);
+    const Vec mass = pr::lumped_mass(mesh);
+    const double area = mass.sum();  // DGM's scales are for unit area: scale t by it instead
+    const Mat B = random_block(mesh.num_vertices(), 24, 21);
+    for (const double t : {0.01, 0.03, 0.07, 0.15}) {
+      CAPTURE(t);
+      SparseMatrix A = diagonal(mass.array() + 1e-8) - (t * area) * L;
+      A.makeCompressed();
+      const pr::SymbolicAnalysis analysis(A, pr::FactorizationKind::mumps_ldlt, 1e-10);
+      const pr::SparseFactorization mumps(analysis, A);
+      CHECK(mumps.null_pivots() == 0);
+      CHECK(mumps.negative_pivots() > 0);  // truly indefinite
+      const Mat X = mumps.solve(B);
+      const Mat reference = pr::SparseFactorization(A, pr::FactorizationKind::umfpack_lu).solve(B);
+      CHECK(pr::symmetric_backward_error(A, X, B) < 1e-13);  // the heat systems accept up to 1e-12
+      for (Eigen::Index c = 0; c < B.cols(); ++c)
+        CHECK((X.col(c) - reference.col(c)).cwiseAbs().maxCoeff() <=
+              1e-9 * reference.col(c).cwiseAbs().maxCoeff());
+    }
+  }
+}
+
+TEST_CASE("mumps_ldlt counts the null pivot of a resonant M - tL + eps I, and none off resonance") {
+  const TriMesh mesh = pr::test::icosphere(2);
+  const SparseMatrix L = pr::cotan_stiffness(mesh);
+  const Vec mass = pr::lumped_mass(mesh).array() + 1e-8;
+  const Eigen::GeneralizedSelfAdjointEigenSolver<Mat> pencil(Mat(L), Mat(mass.asDiagonal()));
+  const double mu = pencil.eigenvalues()(12);
+  for (const auto& [t, null_expected] : {std::pair{(1.0 + 1e-13) / mu, true}, std::pair{1.05 / mu, false}}) {
+    CAPTURE(t);
+    SparseMatrix A = diagonal(mass) - t * L;
+    A.makeCompressed();
+    const pr::SymbolicAnalysis checked(A, pr::FactorizationKind::mumps_ldlt, 1e-10);
+    CHECK((pr::SparseFactorization(checked, A).null_pivots() > 0) == null_expected);
+    // Detection off (the default): the count stays 0.
+    CHECK(pr::SparseFactorization(A, pr::FactorizationKind::mumps_ldlt).null_pivots() == 0);
+  }
+  CHECK(pr::SparseFactorization(diagonal(mass), pr::FactorizationKind::cholmod_ldlt).null_pivots() == -1);
 }
 
 TEST_CASE("symmetric_backward_error: zero for exact solutions, the Rigal-Gaches ratio otherwise") {

@@ -106,6 +106,10 @@ struct HeatSystems::Impl {
       if (!(ratio > options.pivot_tolerance))
         fall_back(scale, "near-zero pivot, min |d| / max |A_ii| = " + scientific(ratio) +
                              " <= " + scientific(options.pivot_tolerance));
+    } else if (kind == FactorizationKind::mumps_ldlt && scale.factor->null_pivots() > 0) {
+      fall_back(scale, std::to_string(scale.factor->null_pivots()) +
+                           " near-zero pivot(s), pivot row norm <= " + scientific(options.pivot_tolerance) +
+                           " ||A||_inf");
     }
     return scale;
   }
@@ -217,6 +221,8 @@ HeatSystems::HeatSystems(const SparseMatrix& L, const Vec& mass, HeatResponseOpt
 
   if (impl.kind == FactorizationKind::cholmod_supernodal || impl.kind == FactorizationKind::cholmod_ldlt)
     impl.analysis.emplace(impl.matrix(0), impl.kind);
+  else if (impl.kind == FactorizationKind::mumps_ldlt)
+    impl.analysis.emplace(impl.matrix(0), impl.kind, impl.options.pivot_tolerance);
 }
 
 HeatSystems::~HeatSystems() = default;

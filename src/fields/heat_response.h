@@ -31,8 +31,9 @@ struct HeatResponseOptions {
   FactorizationKind indefinite_factorization = FactorizationKind::cholmod_ldlt;
   // The check of every LDLᵀ/LLᵀ scale: it is solved with UMFPACK LU instead when its factorisation
   // fails, when an LDLᵀ pivot is near zero, |d_k| ≤ pivot_tolerance · max_i |A_ii| (without pivoting
-  // a tiny pivot means element growth), or when a block solve's normwise backward error
-  // (symmetric_backward_error) exceeds backward_error_tolerance. On the test meshes LDLᵀ gives 5e-17 to
+  // a tiny pivot means element growth; mumps_ldlt, which pivots, instead counts the pivots whose row
+  // has ∞-norm ≤ pivot_tolerance · ‖A‖∞ when it reaches them), or when a block solve's normwise backward
+  // error (symmetric_backward_error) exceeds backward_error_tolerance. On the test meshes LDLᵀ gives 5e-17 to
   // 3e-15 and its smallest pivot ratio is above 3e-5.
   double pivot_tolerance = 1e-10;
   double backward_error_tolerance = 1e-12;

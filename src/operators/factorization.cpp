@@ -2,6 +2,9 @@
 
 #include <cholmod.h>
 #include <dlfcn.h>
+#include <dmumps_c.h>
+
+#include <amd.h>
 
 #include <Eigen/SparseCholesky>
 #include <Eigen/UmfPackSupport>
@@ -38,17 +41,20 @@ std::string to_string(FactorizationKind kind) {
       return "umfpack_lu";
     case FactorizationKind::eigen_ldlt:
       return "eigen_ldlt";
+    case FactorizationKind::mumps_ldlt:
+      return "mumps_ldlt";
   }
   return "unknown";
 }
 
 FactorizationKind factorization_from_string(const std::string& name) {
-  for (const auto kind : {FactorizationKind::cholmod_supernodal, FactorizationKind::cholmod_ldlt,
-                          FactorizationKind::umfpack_lu, FactorizationKind::eigen_ldlt})
+  for (const auto kind :
+       {FactorizationKind::cholmod_supernodal, FactorizationKind::cholmod_ldlt, FactorizationKind::umfpack_lu,
+        FactorizationKind::eigen_ldlt, FactorizationKind::mumps_ldlt})
     if (to_string(kind) == name) return kind;
   throw InvalidInputError(
       "factorization '" + name +
-      "': unknown kind (expected cholmod_supernodal, cholmod_ldlt, umfpack_lu or eigen_ldlt)");
+      "': unknown kind (expected cholmod_supernodal, cholmod_ldlt, umfpack_lu, eigen_ldlt or mumps_ldlt)");
 }
 
 namespace {
@@ -180,6 +186,67 @@ void check_symmetric_values(const SparseMatrix& A, const std::vector<int>& mirro
 
 std::string size_text(int n) { return std::to_string(n) + "x" + std::to_string(n); }
 
+// MUMPS keeps its working state in Fortran module variables (no thread-local storage), so distinct
+// instances may not run at the same time: every dmumps_c call of the process holds this lock.
+std::mutex& mumps_mutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+
+// MUMPS's control arrays are 1-based in its documentation: ICNTL(i) is icntl[i - 1].
+int& icntl(DMUMPS_STRUC_C& id, int i) { return id.icntl[i - 1]; }
+int infog(const DMUMPS_STRUC_C& id, int i) { return id.infog[i - 1]; }
+
+// One MUMPS instance: sequential (the fake-MPI libmumps-seq), symmetric general (SYM = 2: LDLᵀ
+// with threshold 1×1/2×2 pivoting), silent, assembled centralised input, in core, no scaling (the
+// FE matrices are well scaled and the check below does not need it) and no compression of the
+// ordering, so a factorisation depends only on the matrix and the ordering.
+struct MumpsInstance {
+  DMUMPS_STRUC_C id;
+  bool active = false;
+
+  MumpsInstance() {
+    std::memset(&id, 0, sizeof id);
+    id.comm_fortran = -987654;  // USE_COMM_WORLD: ignored by the sequential library
+    id.par = 1;
+    id.sym = 2;
+    call(-1);
+    if (error() < 0)
+      throw NumericalError("mumps_ldlt: initialisation failed (INFO(1) = " + std::to_string(error()) + ")");
+    active = true;
+    for (const int stream : {1, 2, 3}) icntl(id, stream) = -1;  // errors, diagnostics, global info
+    icntl(id, 4) = 0;
+    icntl(id, 8) = 0;    // no scaling
+    icntl(id, 12) = 1;   // usual ordering of the full pattern (no 2×2 compression)
+    icntl(id, 14) = 50;  // workspace margin for delayed pivots (%), doubled on a workspace error
+    icntl(id, 22) = 0;   // in core
+    icntl(id, 35) = 0;   // full rank (no block low-rank)
+  }
+  MumpsInstance(const MumpsInstance&) = delete;
+  MumpsInstance& operator=(const MumpsInstance&) = delete;
+  ~MumpsInstance() {
+    if (active) call(-2);
+  }
+
+  void call(int job) {
+    const std::lock_guard<std::mutex> lock(mumps_mutex());
+    id.job = job;
+    dmumps_c(&id);
+  }
+  int error() const { return id.info[0]; }  // INFO(1): < 0 on failure
+};
+
+bool mumps_out_of_workspace(int info) {
+  return info == -8 || info == -9 || info == -14 || info == -15 || info == -17 || info == -20;
+}
+
+std::string mumps_error_text(int info, int info2) {
+  std::string text = "MUMPS INFO(1) = " + std::to_string(info) + ", INFO(2) = " + std::to_string(info2);
+  if (info == -10) text += ": numerically singular matrix";
+  if (info == -13) text += ": out of memory";
+  return text;
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
@@ -187,28 +254,126 @@ std::string size_text(int n) { return std::to_string(n) + "x" + std::to_string(n
 
 struct SymbolicAnalysis::Impl {
   mutable cholmod_common common;  // owns `symbolic`; only cholmod_free_factor touches it later
+  bool cholmod_started = false;
   cholmod_factor* symbolic = nullptr;
   int n = 0;
   std::vector<int> outer, inner;  // the analysed pattern, to check the matrices factorised on it
   std::vector<int> mirror;        // mirror_positions of the pattern, for the symmetry check
   double nonzeros = 0, flops = 0;
+  // mumps_ldlt: the lower triangle as 1-based coordinates, where each entry sits in A's value
+  // array, the ordering MUMPS chose, and the null-pivot tolerance.
+  std::vector<int> mumps_rows, mumps_cols, mumps_positions, mumps_ordering;
+  double null_pivot_tolerance = 0.0;
+  // Analysed MUMPS instances not holding a live factor: a factorisation takes one (or analyses a
+  // new one) and gives it back when it ends, so a shape analysed once per concurrent factorisation
+  // (once at one thread). Every instance is analysed alike (the same given ordering).
+  mutable std::mutex pool_mutex;
+  mutable std::vector<std::unique_ptr<MumpsInstance>> pool;
 
   Impl() = default;
   Impl(const Impl&) = delete;
   Impl& operator=(const Impl&) = delete;
   ~Impl() {
+    if (!cholmod_started) return;
     cholmod_free_factor(&symbolic, &common);
     cholmod_finish(&common);
   }
+
+  // The lower-triangle coordinates of the pattern, column by column.
+  void gather_lower_triangle() {
+    for (int j = 0; j < n; ++j)
+      for (int k = outer[static_cast<std::size_t>(j)]; k < outer[static_cast<std::size_t>(j) + 1]; ++k) {
+        const int i = inner[static_cast<std::size_t>(k)];
+        if (i < j) continue;
+        mumps_rows.push_back(i + 1);
+        mumps_cols.push_back(j + 1);
+        mumps_positions.push_back(k);
+      }
+  }
+
+  // Points `mumps` at the pattern (and the ordering, once known) and `values` (the lower
+  // triangle's values, one per coordinate) for an analysis or factorisation call.
+  void describe(MumpsInstance& mumps, double* values) const {
+    mumps.id.n = n;
+    mumps.id.nnz = static_cast<MUMPS_INT8>(mumps_rows.size());
+    mumps.id.irn = const_cast<int*>(mumps_rows.data());
+    mumps.id.jcn = const_cast<int*>(mumps_cols.data());
+    mumps.id.a = values;
+    icntl(mumps.id, 7) = 1;  // the given ordering
+    mumps.id.perm_in = const_cast<int*>(mumps_ordering.data());
+    if (null_pivot_tolerance > 0.0) {
+      icntl(mumps.id, 24) = 1;
+      mumps.id.cntl[2] = null_pivot_tolerance;  // CNTL(3) > 0: relative to ‖A‖∞
+    }
+  }
+
+  // A new MUMPS instance analysed on the pattern and ordering.
+  std::unique_ptr<MumpsInstance> analysed_instance() const {
+    auto mumps = std::make_unique<MumpsInstance>();
+    std::vector<double> values(mumps_rows.size(), 0.0);  // the analysis reads the pattern only
+    describe(*mumps, values.data());
+    mumps->call(1);
+    mumps->id.a = nullptr;
+    if (mumps->error() < 0)
+      throw NumericalError("mumps_ldlt: analysis failed (" +
+                           mumps_error_text(mumps->error(), mumps->id.info[1]) + ", " + size_text(n) + ")");
+    return mumps;
+  }
+
+  std::unique_ptr<MumpsInstance> take_instance() const {
+    {
+      const std::lock_guard<std::mutex> lock(pool_mutex);
+      if (!pool.empty()) {
+        std::unique_ptr<MumpsInstance> mumps = std::move(pool.back());
+        pool.pop_back();
+        return mumps;
+      }
+    }
+    return analysed_instance();
+  }
+
+  void give_back(std::unique_ptr<MumpsInstance> mumps) const {
+    const std::lock_guard<std::mutex> lock(pool_mutex);
+    pool.push_back(std::move(mumps));
+  }
 };
 
-SymbolicAnalysis::SymbolicAnalysis(const SparseMatrix& pattern, FactorizationKind kind) : kind_(kind) {
-  if (!is_cholmod(kind))
-    throw InvalidInputError("SymbolicAnalysis: " + to_string(kind) +
-                            " has no shared analysis (expected cholmod_supernodal or cholmod_ldlt)");
+SymbolicAnalysis::SymbolicAnalysis(const SparseMatrix& pattern, FactorizationKind kind,
+                                   double null_pivot_tolerance)
+    : kind_(kind) {
+  if (!is_cholmod(kind) && kind != FactorizationKind::mumps_ldlt)
+    throw InvalidInputError(
+        "SymbolicAnalysis: " + to_string(kind) +
+        " has no shared analysis (expected cholmod_supernodal, cholmod_ldlt or mumps_ldlt)");
   check_square(pattern, kind);
   auto impl = std::make_shared<Impl>();
+  if (kind == FactorizationKind::mumps_ldlt) {
+    impl->n = static_cast<int>(pattern.rows());
+    impl->outer.assign(pattern.outerIndexPtr(), pattern.outerIndexPtr() + pattern.outerSize() + 1);
+    impl->inner.assign(pattern.innerIndexPtr(), pattern.innerIndexPtr() + pattern.nonZeros());
+    impl->mirror = mirror_positions(pattern);
+    impl->null_pivot_tolerance = null_pivot_tolerance;
+    impl->gather_lower_triangle();
+    // SuiteSparse AMD on the full pattern (as CHOLMOD's analysis), given to every MUMPS instance
+    // as its ordering: all instances of a shape then analyse alike, whichever thread runs them.
+    std::vector<int> elimination(static_cast<std::size_t>(impl->n));
+    if (amd_order(impl->n, impl->outer.data(), impl->inner.data(), elimination.data(), nullptr, nullptr) <
+        AMD_OK)
+      throw NumericalError("mumps_ldlt: AMD ordering failed (" + size_text(impl->n) + ")");
+    impl->mumps_ordering.resize(elimination.size());
+    for (int k = 0; k < impl->n; ++k)  // MUMPS wants each variable's 1-based position in the order
+      impl->mumps_ordering[static_cast<std::size_t>(elimination[static_cast<std::size_t>(k)])] = k + 1;
+    std::unique_ptr<MumpsInstance> mumps = impl->analysed_instance();
+    // INFOG(20): estimated factor entries (negative: millions); RINFOG(1): estimated flops.
+    const int entries = infog(mumps->id, 20);
+    impl->nonzeros = entries >= 0 ? entries : -1e6 * entries;
+    impl->flops = mumps->id.rinfog[0];
+    impl->give_back(std::move(mumps));
+    impl_ = std::move(impl);
+    return;
+  }
   start_cholmod(impl->common, kind);
+  impl->cholmod_started = true;
   impl->n = static_cast<int>(pattern.rows());
   impl->outer.assign(pattern.outerIndexPtr(), pattern.outerIndexPtr() + pattern.outerSize() + 1);
   impl->inner.assign(pattern.innerIndexPtr(), pattern.innerIndexPtr() + pattern.nonZeros());
@@ -246,11 +411,14 @@ struct SparseFactorization::Impl {
   std::unique_ptr<UmfpackLU> umfpack;
   SparseMatrix umfpack_matrix;  // umfpack_di_solve reads A again, and Eigen's wrapper only points at it
   std::unique_ptr<EigenLDLT> eigen_ldlt;
+  std::unique_ptr<MumpsInstance> mumps;  // holds the factor between factorisation and solves
+  std::shared_ptr<const SymbolicAnalysis::Impl> mumps_home;  // whose pool `mumps` returns to
 
   Impl() = default;
   Impl(const Impl&) = delete;
   Impl& operator=(const Impl&) = delete;
   ~Impl() {
+    if (mumps && mumps->error() >= 0) mumps_home->give_back(std::move(mumps));
     if (!cholmod_started) return;
     cholmod_free_dense(&work_y, &common);
     cholmod_free_dense(&work_e, &common);
@@ -282,6 +450,29 @@ struct SparseFactorization::Impl {
     if (common.status < CHOLMOD_OK)
       throw NumericalError(to_string(kind) + ": factorisation failed (CHOLMOD status " +
                            std::to_string(common.status) + ", " + size_text(n) + ")");
+  }
+
+  // MUMPS: an analysed instance of the shape's pool, factorised; the workspace margin doubles while
+  // MUMPS reports it too small.
+  void factorize_mumps(const std::shared_ptr<const SymbolicAnalysis::Impl>& home, const SparseMatrix& A) {
+    const SymbolicAnalysis::Impl& analysis = *home;
+    static std::once_flag blas_once;
+    // Frontal kernels call BLAS: one thread, as CHOLMOD's (MUMPS-seq itself is built without OpenMP).
+    std::call_once(blas_once, limit_blas_threads);
+    std::vector<double> values(analysis.mumps_positions.size());
+    for (std::size_t p = 0; p < values.size(); ++p) values[p] = A.valuePtr()[analysis.mumps_positions[p]];
+    mumps = analysis.take_instance();
+    mumps_home = home;
+    analysis.describe(*mumps, values.data());
+    for (int attempt = 0; attempt < 4; ++attempt) {
+      mumps->call(2);
+      if (!mumps_out_of_workspace(mumps->error())) break;
+      icntl(mumps->id, 14) *= 2;
+    }
+    if (mumps->error() < 0)
+      throw NumericalError("mumps_ldlt: factorisation failed (" +
+                           mumps_error_text(mumps->error(), mumps->id.info[1]) + ", " + size_text(n) + ")");
+    mumps->id.a = nullptr;  // `values` goes out of scope: the solves do not read A
   }
 };
 
@@ -320,6 +511,11 @@ SparseFactorization::SparseFactorization(const SparseMatrix& matrix, Factorizati
         throw NumericalError("eigen_ldlt: zero pivot (matrix is singular or needs pivoting) (" +
                              size_text(impl_->n) + ")");
       break;
+    case FactorizationKind::mumps_ldlt: {
+      const SymbolicAnalysis analysis(A, kind);
+      impl_->factorize_mumps(analysis.impl_, A);
+      break;
+    }
   }
 }
 
@@ -333,7 +529,10 @@ SparseFactorization::SparseFactorization(const SymbolicAnalysis& analysis, const
     throw InvalidInputError(to_string(kind_) + ": matrix does not have the analysed sparsity pattern");
   check_symmetric_values(A, symbolic.mirror, kind_);
   impl_->n = symbolic.n;
-  impl_->factorize_cholmod(symbolic, A, kind_);
+  if (kind_ == FactorizationKind::mumps_ldlt)
+    impl_->factorize_mumps(analysis.impl_, A);
+  else
+    impl_->factorize_cholmod(symbolic, A, kind_);
 }
 
 SparseFactorization::~SparseFactorization() = default;
@@ -370,6 +569,17 @@ Mat SparseFactorization::solve(const Mat& B) const {
       X = impl_->eigen_ldlt->solve(B);
       ok = impl_->eigen_ldlt->info() == Eigen::Success;
       break;
+    case FactorizationKind::mumps_ldlt: {
+      X = B;  // MUMPS overwrites the right-hand sides with the solutions
+      DMUMPS_STRUC_C& id = impl_->mumps->id;
+      id.rhs = X.data();
+      id.nrhs = static_cast<int>(X.cols());
+      id.lrhs = static_cast<int>(X.rows());
+      impl_->mumps->call(3);
+      id.rhs = nullptr;
+      ok = impl_->mumps->error() >= 0;
+      break;
+    }
   }
   if (!ok || !X.allFinite()) throw NumericalError(to_string(kind_) + ": solve produced non-finite values");
   return X;
@@ -385,6 +595,14 @@ Vec SparseFactorization::ldlt_pivots() const {
   Vec pivots(impl_->n);
   for (int j = 0; j < impl_->n; ++j) pivots(j) = values[column_start[j]];
   return pivots;
+}
+
+int SparseFactorization::null_pivots() const {
+  return kind_ == FactorizationKind::mumps_ldlt ? infog(impl_->mumps->id, 28) : -1;
+}
+
+int SparseFactorization::negative_pivots() const {
+  return kind_ == FactorizationKind::mumps_ldlt ? infog(impl_->mumps->id, 12) : -1;
 }
 
 double symmetric_backward_error(const SparseMatrix& A, const Mat& X, const Mat& B) {

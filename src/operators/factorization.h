@@ -13,6 +13,7 @@ enum class FactorizationKind {
   cholmod_ldlt,        // simplicial LDLᵀ without pivoting: symmetric indefinite, no zero pivots
   umfpack_lu,          // LU with partial pivoting: robust for any nonsingular matrix
   eigen_ldlt,          // Eigen::SimplicialLDLT (reference implementation for tests)
+  mumps_ldlt,          // MUMPS multifrontal LDLᵀ with threshold (1×1/2×2) pivoting: symmetric indefinite
 };
 
 // Pins OpenBLAS (used by CHOLMOD's supernodal kernels) to one thread, so factorisations do not
@@ -32,9 +33,12 @@ FactorizationKind factorization_from_string(const std::string& name);  // throws
 // one analysis at the same time.
 class SymbolicAnalysis {
  public:
-  // kind: cholmod_supernodal or cholmod_ldlt (the others have no separable analysis here).
+  // kind: cholmod_supernodal, cholmod_ldlt or mumps_ldlt (the others have no separable analysis here).
   // Only the pattern of A is read (and its lower triangle only, A must be structurally symmetric).
-  SymbolicAnalysis(const SparseMatrix& pattern, FactorizationKind kind);
+  // mumps_ldlt: the analysis is MUMPS's AMD ordering, which every factorisation on it reuses
+  // (ICNTL(7) = 1) in its own MUMPS instance; null_pivot_tolerance > 0 turns on MUMPS's null-pivot
+  // detection (ICNTL(24)): a pivot row of ∞-norm ≤ null_pivot_tolerance · ‖A‖∞ counts as null.
+  SymbolicAnalysis(const SparseMatrix& pattern, FactorizationKind kind, double null_pivot_tolerance = 0.0);
   ~SymbolicAnalysis();
   SymbolicAnalysis(SymbolicAnalysis&&) noexcept;
   SymbolicAnalysis& operator=(SymbolicAnalysis&&) noexcept;
@@ -71,6 +75,11 @@ class SparseFactorization {
   // The pivots D of an LDLᵀ factorisation (cholmod_ldlt, eigen_ldlt) in elimination order; empty
   // for the other kinds. Their signs give the inertia of A (Sylvester's law of inertia).
   Vec ldlt_pivots() const;
+  // mumps_ldlt: the number of pivots MUMPS's null-pivot detection found (0 when it was off); −1 for
+  // the other kinds.
+  int null_pivots() const;
+  // mumps_ldlt: the number of negative pivots (the inertia); −1 for the other kinds.
+  int negative_pivots() const;
 
  private:
   struct Impl;
