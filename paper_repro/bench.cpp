@@ -7,13 +7,16 @@
 //   moments) for both heat systems of docs/conventions.md#sign-of-l against the bare bound of its
 //   factorisation, written straight on CHOLMOD's C API: analyse the shared pattern once, then
 //   4 × (numeric factorisation + one 24-column block solve); the LDLᵀ bound against the SPD one,
-//   and UMFPACK LU (4 × (LU + block solve), the indefinite system's fallback) against the LDLᵀ bound.
+//   and UMFPACK LU (4 × (LU + block solve), the indefinite system's fallback) against the LDLᵀ bound;
+//   the multifrontal MUMPS LDLᵀ bound (one analysis, 4 × (factorisation + block solve)) against the
+//   simplicial one, and DGM `paper` with mumps_ldlt against the MUMPS bound.
 //   HKS / WKS / SI-HKS (48-eigenpair spectrum + signature) vs the bare 48-eigenpair eigensolve.
 //   Matching: functional-map fit + ZoomOut between the mesh and a stretched, shuffled copy; ZoomOut
 //   and its nearest-neighbour searches against the brute-force scan; fits at k = 64 and 128.
 //   The tab:extended-timing methods, configured as in experiments/descriptors.yaml, vs that file's HKS.
 #include <cholmod.h>
 #include <dlfcn.h>
+#include <dmumps_c.h>
 #include <fmt/core.h>
 #include <sys/resource.h>
 #include <time.h>
@@ -300,6 +303,63 @@ void umfpack_bound(const std::vector<SparseMatrix>& matrices, const Mat& rhs) {
   });
 }
 
+// The bare bound of a multifrontal symmetric-indefinite LDLᵀ on MUMPS's C API (sequential MUMPS,
+// SYM = 2, AMD, no scaling, as SparseFactorization's mumps_ldlt): one instance, the pattern
+// analysed once, then per scale numeric factorisation + one block solve. Sequential over scales:
+// MUMPS instances may not run concurrently (Fortran module state), so this is the bound at any
+// thread count. One BLAS thread, as everywhere.
+void mumps_bound(const std::vector<SparseMatrix>& matrices, const Mat& rhs) {
+  limit_blas_threads();
+  const SparseMatrix& pattern = matrices.front();
+  std::vector<int> rows, cols, positions;
+  for (int j = 0; j < pattern.outerSize(); ++j)
+    for (int k = pattern.outerIndexPtr()[j]; k < pattern.outerIndexPtr()[j + 1]; ++k)
+      if (pattern.innerIndexPtr()[k] >= j) {
+        rows.push_back(pattern.innerIndexPtr()[k] + 1);
+        cols.push_back(j + 1);
+        positions.push_back(k);
+      }
+  std::vector<double> values(positions.size(), 0.0);
+  DMUMPS_STRUC_C id;
+  std::memset(&id, 0, sizeof id);
+  id.comm_fortran = -987654;
+  id.par = 1;
+  id.sym = 2;
+  id.job = -1;
+  dmumps_c(&id);
+  id.icntl[0] = id.icntl[1] = id.icntl[2] = -1;
+  id.icntl[3] = 0;
+  id.icntl[6] = 0;    // ICNTL(7): AMD
+  id.icntl[7] = 0;    // ICNTL(8): no scaling
+  id.icntl[11] = 1;   // ICNTL(12): plain ordering
+  id.icntl[13] = 50;  // ICNTL(14): workspace margin
+  id.n = static_cast<int>(pattern.rows());
+  id.nnz = static_cast<MUMPS_INT8>(rows.size());
+  id.irn = rows.data();
+  id.jcn = cols.data();
+  id.a = values.data();
+  id.job = 1;
+  dmumps_c(&id);
+  bool ok = id.info[0] >= 0;
+  Mat x;
+  for (std::size_t j = 0; j < matrices.size() && ok; ++j) {
+    for (std::size_t p = 0; p < values.size(); ++p) values[p] = matrices[j].valuePtr()[positions[p]];
+    id.job = 2;
+    dmumps_c(&id);
+    x = rhs;
+    id.rhs = x.data();
+    id.nrhs = static_cast<int>(x.cols());
+    id.lrhs = static_cast<int>(x.rows());
+    id.job = 3;
+    if (id.info[0] >= 0) dmumps_c(&id);
+    ok = id.info[0] >= 0 && x.allFinite();
+  }
+  const int info = id.info[0];
+  id.job = -2;
+  dmumps_c(&id);
+  if (!ok) throw NumericalError("bench: MUMPS bound failed (INFO(1) = " + std::to_string(info) + ")");
+}
+
 // DGM for both heat systems against their bounds.
 void bench_dgm(const ShapeGeometry& g, int repeats, BenchReport& report, nlohmann::json& json) {
   DgmOptions as_written, paper;
@@ -339,6 +399,20 @@ void bench_dgm(const ShapeGeometry& g, int repeats, BenchReport& report, nlohman
   report.stage("dgm_paper", "DGM complete, system=paper (checked LDL')", t_paper, "LDL' bound", ldlt_bound,
                fmt::format("(LU fallbacks {}/{}, max backward error {:.1e})", fallbacks, paper_solves.size(),
                            worst_error));
+  report.start_stage();
+  const Timing mumps_ldlt_bound = median_seconds(repeats, [&] { mumps_bound(indefinite, rhs); });
+  report.stage("mumps_bound", "MUMPS bound (analyse + 4 x (multifrontal LDL' + 24-col solve))",
+               mumps_ldlt_bound, "LDL' bound", ldlt_bound);
+  report.start_stage();
+  DgmOptions paper_mumps = paper;
+  paper_mumps.heat.indefinite_factorization = FactorizationKind::mumps_ldlt;
+  std::vector<HeatSolveReport> mumps_solves;
+  const Timing t_paper_mumps = time_dgm(paper_mumps, mumps_solves);
+  int mumps_fallbacks = 0;
+  for (const HeatSolveReport& s : mumps_solves) mumps_fallbacks += s.lu_fallback ? 1 : 0;
+  report.stage("dgm_paper_mumps", "DGM complete, system=paper (checked MUMPS LDL')", t_paper_mumps,
+               "MUMPS bound", mumps_ldlt_bound,
+               fmt::format("(LU fallbacks {}/{})", mumps_fallbacks, mumps_solves.size()));
   report.start_stage();
   const Timing lu_bound = median_seconds(repeats, [&] { umfpack_bound(indefinite, rhs); });
   report.stage("umfpack_bound", "LU bound (4 x (UMFPACK LU + 24-col solve))", lu_bound, "LDL' bound",
