@@ -33,6 +33,8 @@ dgm:
     # falls back to UMFPACK LU when a pivot is near zero or a backward error exceeds 1e-12 (run
     # records: heat_solves.<dataset>.lu_fallbacks). umfpack_lu is the alternative; both give the same
     # descriptor to round-off. (spd_factorization: cholmod_supernodal is used when system = as_written.)
+    # mumps_ldlt (MUMPS multifrontal LDL^T, opt-in) is faster above ~50k vertices (0.63-0.87x the
+    # simplicial bound at 110k) but 1.5-1.9x slower at 7k, and its calls are serialised process-wide.
     indefinite_factorization: cholmod_ldlt
     steps: 1                          # one implicit step; tab:heat-steps varies it
     # With steps > 1: every step solves at the full t (the paper's "sequential implicit smoothing":
