@@ -253,15 +253,24 @@ TEST_CASE("multistep responses: steps = 1 is Eq. 1, steps = 2 applies A⁻¹M on
   CHECK_THROWS_AS(HeatResponseSolver(L, Vec::Ones(3), one_step), InvalidInputError);
 }
 
+// A CGAL demo mesh at unit area with its operators and 24 deterministic seeds: the set-up of the
+// factorisation agreement tests.
+struct ScannedHeatCase {
+  SparseMatrix L;
+  Vec mass;
+  std::vector<int> seeds;
+};
+ScannedHeatCase scanned_heat_case(const char* file) {
+  TriMesh mesh = read_mesh(test::cgal_mesh(file));
+  center_and_normalize_area(mesh);
+  return {cotan_stiffness(mesh), lumped_mass(mesh),
+          farthest_point_seeds(mesh, edge_graph(mesh), 24, SeedMode::euclidean_deterministic)};
+}
+
 TEST_CASE("paper system: checked LDLT gives UMFPACK's responses to 1e-9 without a fallback") {
   for (const char* file : {"elephant.off", "homer.off"}) {
     CAPTURE(file);
-    TriMesh mesh = read_mesh(test::cgal_mesh(file));
-    center_and_normalize_area(mesh);
-    const SparseMatrix L = cotan_stiffness(mesh);
-    const Vec mass = lumped_mass(mesh);
-    const std::vector<int> seeds =
-        farthest_point_seeds(mesh, edge_graph(mesh), 24, SeedMode::euclidean_deterministic);
+    const auto [L, mass, seeds] = scanned_heat_case(file);
     HeatResponseOptions ldlt;
     ldlt.system = HeatSystem::paper;
     HeatResponseOptions lu = ldlt;
@@ -323,12 +332,7 @@ TEST_CASE("near-resonant paper system: the LDLT pivot check falls back to UMFPAC
 }
 
 TEST_CASE("paper system with mumps_ldlt: UMFPACK's responses to 1e-9, a near-resonant scale falls back") {
-  TriMesh mesh = read_mesh(test::cgal_mesh("elephant.off"));
-  center_and_normalize_area(mesh);
-  const SparseMatrix L = cotan_stiffness(mesh);
-  const Vec mass = lumped_mass(mesh);
-  const std::vector<int> seeds =
-      farthest_point_seeds(mesh, edge_graph(mesh), 24, SeedMode::euclidean_deterministic);
+  const auto [L, mass, seeds] = scanned_heat_case("elephant.off");
   HeatResponseOptions mumps;
   mumps.system = HeatSystem::paper;
   mumps.indefinite_factorization = FactorizationKind::mumps_ldlt;
