@@ -13,6 +13,7 @@
 #include <string>
 
 #include "core/library_log.h"
+#include "core/recent_cache.h"
 #include "core/rng.h"
 #include "core/sha256.h"
 #include "core/union_find.h"
@@ -143,4 +144,32 @@ TEST_CASE("UnionFind: components and deterministic roots") {
   CHECK(sets.find(1) != sets.find(3));
   sets.attach(sets.find(1), sets.find(3));
   CHECK(sets.find(1) == 3);
+}
+
+TEST_CASE(
+    "RecentCache: hits return the stored value, the least recent entry goes first past the byte bound") {
+  int computed = 0;
+  pr::RecentCache<std::string> memo(10, [](const std::string& value) { return value.size(); });
+  auto make = [&](const std::string& value) {
+    return [&computed, value] {
+      ++computed;
+      return value;
+    };
+  };
+  CHECK(*memo.get("a", make("aaaa")) == "aaaa");
+  CHECK(*memo.get("b", make("bbbb")) == "bbbb");
+  CHECK(*memo.get("a", make("xxxx")) == "aaaa");  // a hit: not recomputed, now most recent
+  CHECK(computed == 2);
+  CHECK(*memo.get("c", make("cccc")) == "cccc");  // 12 bytes > 10: "b", the least recent, goes
+  CHECK(memo.size() == 2);
+  CHECK(memo.total_bytes() == 8);
+  CHECK(*memo.get("a", make("xxxx")) == "aaaa");
+  CHECK(*memo.get("b", make("BBBB")) == "BBBB");  // recomputed after eviction
+  CHECK(computed == 4);
+  CHECK(memo.hits() == 2);
+  CHECK(memo.misses() == 4);
+  // A value larger than the bound is still kept (alone), so the caller's next use hits.
+  CHECK(*memo.get("big", make(std::string(64, 'z'))) == std::string(64, 'z'));
+  CHECK(memo.size() == 1);
+  CHECK(memo.get("big", make("no"))->size() == 64);
 }
