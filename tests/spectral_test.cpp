@@ -390,3 +390,11 @@ TEST_CASE("sihks derivative variants: |DFT| of diff(log h) and of diff of the an
   o.derivative = pr::SihksDerivative::analytic;
   CHECK(relative_difference(naive_sihks_row(s, 5, o), pr::sihks(s, o).row(5).transpose()) < 1e-10);
 }
+
+TEST_CASE("heat weights under 1e-200 are dropped before the products, subnormals included") {
+  CHECK(pr::drop_negligible_heat_weight(1.0) == 1.0);
+  CHECK(pr::drop_negligible_heat_weight(1e-199) == 1e-199);
+  CHECK(pr::drop_negligible_heat_weight(1e-201) == 0.0);
+  CHECK(pr::drop_negligible_heat_weight(std::exp(-720.0)) == 0.0);  // subnormal: ~10x slower products
+  CHECK(pr::drop_negligible_heat_weight(0.0) == 0.0);
+}

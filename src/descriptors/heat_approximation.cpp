@@ -12,6 +12,7 @@
 
 #include "core/errors.h"
 #include "core/rng.h"
+#include "descriptors/spectral.h"
 #include "fields/seeds.h"
 
 namespace pr {
@@ -316,7 +317,8 @@ Mat hks_multiresolution(const TriMesh& mesh, const EdgeGraph& graph, const Spars
     const Vec mu = solver.eigenvalues().cwiseMax(0.0);  // round-off negatives of the zero mode
     const Mat prolonged_squared = Mat(P * solver.eigenvectors()).array().square().matrix();
     for (Eigen::Index t = 0; t < times.size(); ++t) {
-      out.col(t) = prolonged_squared * (-times(t) * mu.array()).exp().matrix();
+      out.col(t) =
+          prolonged_squared * (-times(t) * mu.array()).exp().unaryExpr(&drop_negligible_heat_weight).matrix();
     }
     return out;
   }
@@ -331,7 +333,7 @@ Mat hks_multiresolution(const TriMesh& mesh, const EdgeGraph& graph, const Spars
   const Mat psi_squared = solver.eigenvectors().array().square().matrix();
   Mat coarse_hks(k, times.size());
   for (Eigen::Index t = 0; t < times.size(); ++t) {
-    const Vec decay = (-times(t) * mu.array()).exp().matrix();
+    const Vec decay = (-times(t) * mu.array()).exp().unaryExpr(&drop_negligible_heat_weight).matrix();
     coarse_hks.col(t) = (psi_squared * decay).cwiseQuotient(coarse_mass);
   }
   out = P * coarse_hks;

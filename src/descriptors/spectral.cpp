@@ -253,7 +253,10 @@ Mat sihks(const Spectrum& spectrum, const SihksOptions& options) {
   const double reference = values.minCoeff();
   Mat weights(
       K, 2 * samples);  // [e^{−(λ_k−λ_ref)t_i} | λ_k t_i e^{−(λ_k−λ_ref)t_i}]: one product gives both sums
-  weights.leftCols(samples) = (-(values.array() - reference).matrix() * times.transpose()).array().exp();
+  weights.leftCols(samples) = (-(values.array() - reference).matrix() * times.transpose())
+                                  .array()
+                                  .exp()
+                                  .unaryExpr(&drop_negligible_heat_weight);
   weights.rightCols(samples) = weights.leftCols(samples).array() * (values * times.transpose()).array();
 
   // |DFT over τ| of each row, bins first_bin … first_bin + F − 1, as one product with [cos | sin].

@@ -11,6 +11,14 @@ namespace pr {
 // A "zero mode" is an eigenpair with λ ≤ 1e-8·max|λ| (φ₀, one per connected component).
 // Ratios (scaled HKS, SI-HKS) factor out e^{−λ_min t} so that large times do not underflow to 0/0.
 
+// Heat weights e^{−λt} below this are set to 0 before they enter a product. Each sum they join
+// also holds a term of weight 1 (the reference mode), so they are far under half an ulp and no sum
+// changes; left in, their products are subnormal, which made SI-HKS 13× slower.
+inline constexpr double kNegligibleHeatWeight = 1e-200;
+inline double drop_negligible_heat_weight(double weight) {
+  return weight < kNegligibleHeatWeight ? 0.0 : weight;
+}
+
 // Which stiffness sign the eigensolver was handed ("sign of L in the spectrum", docs/conventions.md), and
 // so which (λ, φ) pairs the signature code receives. The paper's DGM numbers imply a libigl-sign
 // (negative semidefinite) cotangent matrix; if its spectral baselines used the same matrix, a

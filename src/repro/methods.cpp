@@ -47,7 +47,7 @@ int descriptor_stage_version(DescriptorFamily family) {
     case DescriptorFamily::wks:
       return 1;
     case DescriptorFamily::sihks:
-      return 1;
+      return 2;  // 2: negligible heat weights dropped (values change in the last bits)
     case DescriptorFamily::gmsd:
       return 1;
     case DescriptorFamily::hks_cheb:
@@ -55,7 +55,7 @@ int descriptor_stage_version(DescriptorFamily family) {
     case DescriptorFamily::hks_pade:
       return 1;
     case DescriptorFamily::hks_mr:
-      return 1;
+      return 2;  // 2: negligible heat weights dropped (values change in the last bits)
     case DescriptorFamily::lift:
       return 1;
   }
