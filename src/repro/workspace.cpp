@@ -29,6 +29,8 @@ constexpr int kSpectrumStageVersion = 1;
 constexpr int kPerturbedMeshStageVersion = 1;  // bump when src/perturb changes its output
 constexpr int kExtractionTimingStageVersion = 1;
 constexpr std::size_t kRecentLocalsBytes = std::size_t{512} << 20;  // keeps peak memory well under 2 GiB
+constexpr std::size_t kPerturbedSpectraBytes = std::size_t{192}
+                                               << 20;  // ~150 shapes of 3,400 vertices × 48 pairs
 
 std::string shape_spectrum_key(const ShapeGeometry& g, const SpectrumOptions& o, MassType mass) {
   const nlohmann::json config = {{"count", o.count},
@@ -172,7 +174,10 @@ Mat compute_local_descriptor(const ShapeGeometry& g, const DescriptorSpec& spec,
 Workspace::Workspace(WorkspaceOptions options, RunRecord* record)
     : options_(std::move(options)),
       cache_(options_.cache_root / "entries", options_.use_cache),
-      record_(record) {
+      record_(record),
+      perturbed_spectra_(kPerturbedSpectraBytes, [](const Spectrum& s) {
+        return sizeof(double) * static_cast<std::size_t>(s.vectors.size() + s.values.size());
+      }) {
   if (options_.shard_count < 1 || options_.shard_index < 0 || options_.shard_index >= options_.shard_count)
     throw InvalidInputError("--shard " + std::to_string(options_.shard_index) + "/" +
                             std::to_string(options_.shard_count) + ": expected i/n with 0 <= i < n");
@@ -649,9 +654,12 @@ std::vector<Mat> Workspace::perturbed_local_descriptors(const Manifest& dataset,
     const std::string key = key_of(mesh);
     return cache_.matrix(descriptor_stage(spec.family()), key, [&] {
       const ShapeGeometry g = make_geometry(std::move(mesh));
-      Spectrum spectrum;
-      if (spec.needs_spectrum()) spectrum = compute_shape_spectrum(g, spec.spectrum(), spec.mass);
-      return compute_raw(g, spec.needs_spectrum() ? &spectrum : nullptr, spec, nullptr);
+      std::shared_ptr<const Spectrum> spectrum;
+      if (spec.needs_spectrum())
+        spectrum = perturbed_spectra_.get(shape_spectrum_key(g, spec.spectrum(), spec.mass), [&] {
+          return compute_shape_spectrum(g, spec.spectrum(), spec.mass);
+        });
+      return compute_raw(g, spectrum.get(), spec, nullptr);
     });
   };
   parallel_for(n, [&](std::size_t i) {

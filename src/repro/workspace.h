@@ -13,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/recent_cache.h"
 #include "core/types.h"
 #include "data/manifest.h"
 #include "data/synthetic.h"
@@ -186,6 +187,9 @@ class Workspace {
   std::map<std::string, std::mutex> geometry_locks_;
   std::mutex recent_mutex_;
   std::vector<std::pair<std::string, std::shared_ptr<const std::vector<Mat>>>> recent_;  // most recent last
+  // Spectra of perturbed meshes, kept in memory only (on disk they would double the cache): the
+  // robustness tables extract HKS and then WKS from the same perturbed shapes, one eigensolve each.
+  RecentCache<Spectrum> perturbed_spectra_;
 };
 
 // The per-shape local normalisations (none, per_shape: z-score + signed log) applied to one shape's
