@@ -224,6 +224,35 @@ TEST_CASE(
   }
 }
 
+TEST_CASE("DGM size rule: mumps_ldlt at and above the threshold (1e-9 of cholmod_ldlt), bitwise LDLT below") {
+  TriMesh mesh = read_mesh(test::cgal_mesh("cow.off"));
+  center_and_normalize_area(mesh);
+  const int n = mesh.num_vertices();
+  DgmOptions ldlt;
+  ldlt.heat.system = HeatSystem::paper;
+  ldlt.heat.mumps_min_vertices = 0;  // cholmod_ldlt at every size
+  const DgmResult reference = dgm_of(mesh, ldlt);
+  DgmOptions rule = ldlt;
+  rule.heat.mumps_min_vertices = n + 1;
+  const DgmResult below = dgm_of(mesh, rule);
+  rule.heat.mumps_min_vertices = n;
+  const DgmResult at = dgm_of(mesh, rule);
+  REQUIRE(below.heat_solves.size() == 4);
+  REQUIRE(at.heat_solves.size() == 4);
+  for (std::size_t j = 0; j < 4; ++j) {
+    CHECK(below.heat_solves[j].factorization == FactorizationKind::cholmod_ldlt);
+    CHECK(at.heat_solves[j].factorization == FactorizationKind::mumps_ldlt);
+    CHECK_FALSE(at.heat_solves[j].lu_fallback);
+  }
+  CHECK((below.moments - reference.moments).cwiseAbs().maxCoeff() == 0.0);
+  CHECK((at.moments - reference.moments).cwiseAbs().maxCoeff() > 0.0);  // really another factorisation
+  for (Eigen::Index c = 0; c < at.moments.cols(); ++c) {
+    CAPTURE(c);
+    CHECK((at.moments.col(c) - reference.moments.col(c)).cwiseAbs().maxCoeff() <=
+          1e-9 * reference.moments.col(c).cwiseAbs().maxCoeff());
+  }
+}
+
 TEST_CASE("DGM at a near-resonant scale: that scale falls back to LU and its report says so") {
   TriMesh mesh = test::icosphere(2);
   center_and_normalize_area(mesh);

@@ -378,6 +378,37 @@ TEST_CASE("paper system with mumps_ldlt: UMFPACK's responses to 1e-9, a near-res
   CHECK((resonant_u - HeatSystems(Ls, ms, lu).raw_responses(1, sphere_seeds)).cwiseAbs().maxCoeff() == 0.0);
 }
 
+TEST_CASE("paper system size rule: mumps_ldlt from mumps_min_vertices vertices on, cholmod_ldlt below") {
+  const auto [L, mass, seeds] = scanned_heat_case("elephant.off");
+  const auto n = static_cast<int>(L.rows());
+  HeatResponseOptions options;
+  options.system = HeatSystem::paper;
+  REQUIRE(options.mumps_min_vertices == kDefaultMumpsMinVertices);  // on by default, far above the mesh
+  CHECK(heat_factorization(options, n) == FactorizationKind::cholmod_ldlt);
+  CHECK(heat_factorization(options, kDefaultMumpsMinVertices - 1) == FactorizationKind::cholmod_ldlt);
+  CHECK(heat_factorization(options, kDefaultMumpsMinVertices) == FactorizationKind::mumps_ldlt);
+  const auto kind_used = [&](int threshold) {
+    HeatResponseOptions o = options;
+    o.mumps_min_vertices = threshold;
+    HeatSolveReport report;
+    HeatSystems(L, mass, o).raw_responses(0, seeds, &report);
+    return report.factorization;
+  };
+  CHECK(kind_used(n) == FactorizationKind::mumps_ldlt);  // at the threshold
+  CHECK(kind_used(n - 1) == FactorizationKind::mumps_ldlt);
+  CHECK(kind_used(n + 1) == FactorizationKind::cholmod_ldlt);
+  CHECK(kind_used(0) == FactorizationKind::cholmod_ldlt);  // the rule off
+  // Only cholmod_ldlt is switched; the SPD system ignores the rule.
+  HeatResponseOptions lu = options;
+  lu.indefinite_factorization = FactorizationKind::umfpack_lu;
+  lu.mumps_min_vertices = 1;
+  CHECK(heat_factorization(lu, n) == FactorizationKind::umfpack_lu);
+  HeatResponseOptions spd = options;
+  spd.system = HeatSystem::as_written;
+  spd.mumps_min_vertices = 1;
+  CHECK(heat_factorization(spd, n) == FactorizationKind::cholmod_supernodal);
+}
+
 TEST_CASE("paper system: a block solve over the backward-error tolerance falls back to LU") {
   TriMesh mesh = test::icosphere(2);
   center_and_normalize_area(mesh);

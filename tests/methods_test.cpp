@@ -234,6 +234,60 @@ TEST_CASE("descriptor specs: parse(to_json(s)) == s for every family") {
   CHECK(changed.raw_key_json() != dgm.raw_key_json());
 }
 
+TEST_CASE("descriptor specs: heat.mumps_min_vertices, its key and its contradictions") {
+  const DescriptorSpec by_default = spec_of("family: dgm\nheat: {system: paper}\n");
+  CHECK(by_default.dgm().heat.mumps_min_vertices == kDefaultMumpsMinVertices);
+  CHECK(by_default == spec_of("family: dgm\nheat: {system: paper, indefinite_factorization: cholmod_ldlt, "
+                              "mumps_min_vertices: " +
+                              std::to_string(kDefaultMumpsMinVertices) + "}\n"));
+  const nlohmann::json key = by_default.raw_key_json();
+  CHECK(key["heat"]["factorization"] == "cholmod_ldlt");  // the key of every existing spec
+  CHECK(key["heat"].count("mumps_min_vertices") == 0);
+  // A descriptor's key: unchanged below the threshold; at and above it names mumps_ldlt, the key of a
+  // spec that asks for mumps_ldlt at every size (the same computation).
+  CHECK(by_default.raw_key_json(kDefaultMumpsMinVertices - 1) == key);
+  const DescriptorSpec mumps =
+      spec_of("family: dgm\nheat: {system: paper, indefinite_factorization: mumps_ldlt}\n");
+  CHECK(by_default.raw_key_json(kDefaultMumpsMinVertices)["heat"]["factorization"] == "mumps_ldlt");
+  CHECK(by_default.raw_key_json(kDefaultMumpsMinVertices) == mumps.raw_key_json(3));
+  CHECK(mumps.raw_key_json() == mumps.raw_key_json(kDefaultMumpsMinVertices * 10));
+  // Other thresholds and `none` (cholmod_ldlt at every size) are keyed, and read back.
+  const DescriptorSpec small = spec_of("family: dgm\nheat: {system: paper, mumps_min_vertices: 500}\n");
+  const DescriptorSpec never = spec_of("family: dgm\nheat: {system: paper, mumps_min_vertices: none}\n");
+  CHECK(small.dgm().heat.mumps_min_vertices == 500);
+  CHECK(never.dgm().heat.mumps_min_vertices == 0);
+  CHECK(small.raw_key_json()["heat"]["mumps_min_vertices"] == 500);
+  CHECK(never.raw_key_json()["heat"]["mumps_min_vertices"] == "none");
+  CHECK(never.raw_key_json(kDefaultMumpsMinVertices * 10)["heat"]["factorization"] == "cholmod_ldlt");
+  CHECK(small.raw_key_json(499)["heat"]["factorization"] == "cholmod_ldlt");
+  CHECK(small.raw_key_json(500)["heat"]["factorization"] == "mumps_ldlt");
+  CHECK(reparsed(small) == small);
+  CHECK(reparsed(never) == never);
+  CHECK(reparsed(by_default) == by_default);
+  // The SPD system ignores the rule, so it stays out of its key.
+  CHECK(spec_of("family: dgm\nheat: {mumps_min_vertices: 500}\n").raw_key_json(10000) ==
+        spec_of("family: dgm\n").raw_key_json());
+  // Another indefinite kind is used at every size: a threshold beside it is a contradiction.
+  const std::string contradiction = error_of(
+      "family: dgm\nheat: {system: paper, indefinite_factorization: umfpack_lu, mumps_min_vertices: 500}\n");
+  CHECK(contradiction.find("test.yaml") != std::string::npos);
+  CHECK(contradiction.find("key 'heat.mumps_min_vertices'") != std::string::npos);
+  CHECK(contradiction.find("indefinite_factorization is umfpack_lu") != std::string::npos);
+  CHECK(contradiction.find("mumps_min_vertices: none") != std::string::npos);
+  CHECK(error_of("family: dgm\nheat: {factorization: mumps_ldlt, system: paper, mumps_min_vertices: 9}\n")
+            .find("key 'heat.mumps_min_vertices'") != std::string::npos);
+  CHECK(
+      spec_of("family: dgm\nheat: {system: paper, indefinite_factorization: umfpack_lu, mumps_min_vertices: "
+              "none}\n")
+          .dgm()
+          .heat.indefinite_factorization == FactorizationKind::umfpack_lu);
+  CHECK(error_of("family: dgm\nheat: {mumps_min_vertices: 0}\n").find("positive vertex count or none") !=
+        std::string::npos);
+  CHECK(error_of("family: dgm\nheat: {mumps_min_vertices: -5}\n").find("key 'heat.mumps_min_vertices'") !=
+        std::string::npos);
+  CHECK_FALSE(error_of("family: dgm\nheat: {mumps_min_vertices: lots}\n").empty());
+}
+
 TEST_CASE("descriptor specs: the YAML spelling and the key's spelling of grouped options agree") {
   CHECK(spec_of("family: hks\ngrid: fixed\nfixed: [0.5, 2.0]\n") ==
         spec_of("family: hks\ngrid: fixed\nfixed_t0: 0.5\nfixed_base: 2.0\n"));

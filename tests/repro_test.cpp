@@ -281,6 +281,8 @@ TEST_CASE(
   // A backward-error threshold no solve with round-off meets: every scale must fall back to LU.
   const DescriptorSpec strict = spec_from_yaml(
       "family: dgm\nseeds: {count: 8}\nheat: {system: paper, backward_error_tolerance: 1e-300}\n");
+  const DescriptorSpec by_rule =
+      spec_from_yaml("family: dgm\nseeds: {count: 8}\nheat: {system: paper, mumps_min_vertices: 1}\n");
   CHECK(strict.raw_key_json() != checked.raw_key_json());     // the threshold decides the factorisation
   CHECK(checked.raw_key_json()["heat"].count("check") == 0);  // defaults keep the default key
   CHECK_THROWS_AS(spec_from_yaml("family: dgm\nheat: {backward_error_tolerance: 0}\n"), ConfigError);
@@ -298,6 +300,13 @@ TEST_CASE(
     CHECK(normal["lu_fallbacks"] == 0);
     CHECK(fallen["shapes"] == 6);
     CHECK(fallen["lu_fallbacks"] == 24);
+    // Per kind, the factorisation whose solutions were used: the size rule's at a threshold of one
+    // vertex, cholmod_ldlt below it, UMFPACK LU for every fallback.
+    const nlohmann::json ruled = counts(by_rule);
+    CHECK(normal["factorization"] == nlohmann::json{{"cholmod_ldlt", 24}});
+    CHECK(ruled["factorization"] == nlohmann::json{{"mumps_ldlt", 24}});
+    CHECK(ruled["lu_fallbacks"] == 0);
+    CHECK(fallen["factorization"] == nlohmann::json{{"umfpack_lu", 24}});
   }
 }
 

@@ -177,6 +177,14 @@ struct HeatSystems::Impl {
   }
 };
 
+FactorizationKind heat_factorization(const HeatResponseOptions& options, Eigen::Index vertices) {
+  if (options.system == HeatSystem::as_written) return options.spd_factorization;
+  const bool large = options.mumps_min_vertices > 0 && vertices >= options.mumps_min_vertices;
+  return options.indefinite_factorization == FactorizationKind::cholmod_ldlt && large
+             ? FactorizationKind::mumps_ldlt
+             : options.indefinite_factorization;
+}
+
 HeatSystems::HeatSystems(const SparseMatrix& L, const Vec& mass, HeatResponseOptions options)
     : impl_(std::make_unique<Impl>()) {
   Impl& impl = *impl_;
@@ -191,8 +199,7 @@ HeatSystems::HeatSystems(const SparseMatrix& L, const Vec& mass, HeatResponseOpt
       throw InvalidInputError("HeatSystems: scale " + std::to_string(t) + " is not a positive number");
   if (impl.options.steps < 1)
     throw InvalidInputError("HeatSystems: steps = " + std::to_string(impl.options.steps) + ", expected >= 1");
-  impl.kind = impl.options.system == HeatSystem::as_written ? impl.options.spd_factorization
-                                                            : impl.options.indefinite_factorization;
+  impl.kind = heat_factorization(impl.options, L.rows());
 
   // The shared pattern: L's, plus any structurally missing diagonal entry as an explicit zero.
   impl.stiffness = L;

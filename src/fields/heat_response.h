@@ -20,6 +20,10 @@ enum class HeatSystem {
 std::string to_string(HeatSystem system);
 HeatSystem heat_system_from_string(const std::string& name);
 
+// The default of HeatResponseOptions::mumps_min_vertices: where the MUMPS and simplicial LDLᵀ bounds
+// cross (43k-47k vertices interpolated from scripts/bench-scale.sh; experiments/descriptors.yaml).
+inline constexpr int kDefaultMumpsMinVertices = 45000;
+
 struct HeatResponseOptions {
   std::vector<double> scales{0.01, 0.03, 0.07, 0.15};  // paper: four DGM scales
   double epsilon = 1e-8;                               // paper: ε = 1e-8
@@ -29,6 +33,11 @@ struct HeatResponseOptions {
   // pivoting, checked as below, with UMFPACK LU (partial pivoting) as the fallback.
   FactorizationKind spd_factorization = FactorizationKind::cholmod_supernodal;
   FactorizationKind indefinite_factorization = FactorizationKind::cholmod_ldlt;
+  // The size rule (heat.mumps_min_vertices): the `paper` system of a mesh with at least this many
+  // vertices uses mumps_ldlt instead of cholmod_ldlt (MUMPS's multifrontal LDLᵀ grows more slowly but
+  // costs more on small meshes); 0 turns the rule off. Only cholmod_ldlt is switched: another
+  // indefinite_factorization is used at every size.
+  int mumps_min_vertices = kDefaultMumpsMinVertices;
   // The check of every LDLᵀ/LLᵀ scale: it is solved with UMFPACK LU instead when its factorisation
   // fails, when an LDLᵀ pivot is near zero, |d_k| ≤ pivot_tolerance · max_i |A_ii| (without pivoting
   // a tiny pivot means element growth; mumps_ldlt, which pivots, instead counts the pivots whose row
@@ -39,6 +48,10 @@ struct HeatResponseOptions {
   double backward_error_tolerance = 1e-12;
   bool operator==(const HeatResponseOptions&) const = default;  // repro/descriptor_families.h round-trip
 };
+
+// The factorisation HeatSystems uses for a mesh of `vertices` vertices: spd_factorization for
+// as_written; for paper indefinite_factorization, or mumps_ldlt by the size rule above.
+FactorizationKind heat_factorization(const HeatResponseOptions& options, Eigen::Index vertices);
 
 // How one scale's systems were solved (run records count the LU fallbacks per dataset).
 struct HeatSolveReport {

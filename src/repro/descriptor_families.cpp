@@ -1,6 +1,7 @@
 #include "repro/descriptor_families.h"
 
 #include <cmath>
+#include <limits>
 
 #include "repro/config.h"
 
@@ -132,6 +133,26 @@ DgmSpec DgmSpec::parse(const ConfigNode& node) {
       (spd ? o.heat.spd_factorization : o.heat.indefinite_factorization) =
           factorization_from_string(h["factorization"].as_string());
     }
+    // The size rule switches cholmod_ldlt to mumps_ldlt on meshes of at least mumps_min_vertices
+    // vertices; `none` keeps cholmod_ldlt at every size. Any other indefinite kind is used at every
+    // size, so a vertex count beside it contradicts it (the fix is named in the error).
+    if (h.has("mumps_min_vertices")) {
+      const ConfigNode m = h["mumps_min_vertices"];
+      if (m.is_scalar() && m.as_string() == "none") {
+        o.heat.mumps_min_vertices = 0;
+      } else {
+        const std::int64_t vertices = m.as_int();
+        if (vertices < 1 || vertices > std::numeric_limits<int>::max())
+          m.fail("must be a positive vertex count or none, not " + std::to_string(vertices));
+        if (o.heat.indefinite_factorization != FactorizationKind::cholmod_ldlt)
+          m.fail("switches cholmod_ldlt to mumps_ldlt by mesh size, but indefinite_factorization is " +
+                 to_string(o.heat.indefinite_factorization) + "; set mumps_min_vertices: none to use " +
+                 to_string(o.heat.indefinite_factorization) + " at every size");
+        o.heat.mumps_min_vertices = static_cast<int>(vertices);
+      }
+    }
+    if (o.heat.indefinite_factorization != FactorizationKind::cholmod_ldlt)
+      o.heat.mumps_min_vertices = 0;  // the rule does not apply (heat_factorization): one canonical spec
     // The LDLᵀ/LLᵀ check's thresholds (HeatResponseOptions): above them a scale is solved by LU.
     if (h.has("check")) {  // the key's spelling
       reject_both(h, "check", {"pivot_tolerance", "backward_error_tolerance"});
@@ -199,6 +220,14 @@ nlohmann::json DgmSpec::to_json() const {
   j["heat"]["factorization"] = heat.system == HeatSystem::as_written
                                    ? to_string(heat.spd_factorization)
                                    : to_string(heat.indefinite_factorization);
+  // The size rule: keyed only when not the default (a number, or `none` for cholmod_ldlt at every
+  // size), so the keys of existing specs stay valid; `factorization: cholmod_ldlt` alone is the
+  // default path. A descriptor's own key (DescriptorSpec::raw_key_json(vertices)) also names the
+  // kind the rule picks for its mesh when that is not the spec's.
+  if (heat.system == HeatSystem::paper && heat.indefinite_factorization == FactorizationKind::cholmod_ldlt &&
+      heat.mumps_min_vertices != kDefaultMumpsMinVertices)
+    j["heat"]["mumps_min_vertices"] =
+        heat.mumps_min_vertices > 0 ? nlohmann::json(heat.mumps_min_vertices) : nlohmann::json("none");
   // The check's thresholds decide which factorisation a scale used; keyed only when not the
   // defaults, so the default keys do not change.
   const HeatResponseOptions defaults;

@@ -153,6 +153,17 @@ nlohmann::json DescriptorSpec::raw_key_json() const {
   return j;
 }
 
+nlohmann::json DescriptorSpec::raw_key_json(Eigen::Index vertices) const {
+  nlohmann::json j = raw_key_json();
+  if (family() != DescriptorFamily::dgm) return j;
+  const HeatResponseOptions& heat = dgm().heat;
+  const FactorizationKind used = heat_factorization(heat, vertices);
+  // Only where the size rule switches the kind, so every mesh below the threshold keeps its key.
+  if (heat.system == HeatSystem::paper && used != heat.indefinite_factorization)
+    j["heat"]["factorization"] = to_string(used);
+  return j;
+}
+
 nlohmann::json DescriptorSpec::to_json() const {
   nlohmann::json j = raw_key_json();
   j["normalization"] = to_string(normalization);

@@ -45,6 +45,10 @@ struct DescriptorSpec {
   // Everything that determines the raw local descriptor (not the normalisation), for cache keys:
   // {family, mass} and the family's to_json().
   nlohmann::json raw_key_json() const;
+  // The key of this spec's descriptor of a mesh with `vertices` vertices: raw_key_json(), with the
+  // factorisation the DGM size rule (heat.mumps_min_vertices) picks for that mesh where it switches
+  // the spec's kind. Equal to raw_key_json() below the threshold.
+  nlohmann::json raw_key_json(Eigen::Index vertices) const;
   nlohmann::json to_json() const;  // raw_key_json + normalisation
   bool operator==(const DescriptorSpec&) const = default;
 

@@ -263,6 +263,13 @@ void RunRecord::add_count(const std::string& group, const std::string& key, cons
   count = (count.is_number_integer() ? count.get<std::int64_t>() : 0) + n;
 }
 
+void RunRecord::add_count(const std::string& group, const std::string& key, const std::string& field,
+                          const std::string& subfield, std::int64_t n) {
+  std::lock_guard lock(mutex_);
+  json& count = data_[group][key][field][subfield];
+  count = (count.is_number_integer() ? count.get<std::int64_t>() : 0) + n;
+}
+
 nlohmann::json RunRecord::to_json() const {
   json out;
   {

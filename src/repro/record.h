@@ -31,6 +31,9 @@ class RunRecord {
   void add_stage_time(const std::string& stage, double seconds);  // accumulates, thread-safe
   // data_[group][key][field] += n (thread-safe), e.g. heat_solves.<dataset>.lu_fallbacks.
   void add_count(const std::string& group, const std::string& key, const std::string& field, std::int64_t n);
+  // data_[group][key][field][subfield] += n, e.g. heat_solves.<dataset>.factorization.mumps_ldlt.
+  void add_count(const std::string& group, const std::string& key, const std::string& field,
+                 const std::string& subfield, std::int64_t n);
   nlohmann::json to_json() const;  // includes environment_report()
   std::string dump() const;        // pretty, stable key order
 

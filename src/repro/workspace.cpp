@@ -342,7 +342,7 @@ Vec Workspace::eigenvalues(const Manifest& dataset, std::size_t index, const Spe
 
 std::string Workspace::raw_descriptor_key(const ShapeGeometry& g, const DescriptorSpec& spec) const {
   return cache_key(descriptor_stage(spec.family()), descriptor_stage_version(spec.family()),
-                   spec.raw_key_json(), {g.hash});
+                   spec.raw_key_json(g.mesh.num_vertices()), {g.hash});
 }
 
 Mat Workspace::compute_raw(const ShapeGeometry& g, const Spectrum* spectrum, const DescriptorSpec& spec,
@@ -377,8 +377,10 @@ void count_heat_solves(RunRecord* record, const std::string& dataset, const nloh
     return;
   }
   std::int64_t fallbacks = 0;
-  for (const nlohmann::json& solve : details["heat_solves"])
+  for (const nlohmann::json& solve : details["heat_solves"]) {
     fallbacks += solve.value("lu_fallback", false) ? 1 : 0;
+    record->add_count("heat_solves", dataset, "factorization", solve.value("factorization", "unknown"), 1);
+  }
   if (details["heat_solves"].empty()) return;  // distance fields: no heat system
   record->add_count("heat_solves", dataset, "shapes", 1);
   record->add_count("heat_solves", dataset, "scale_solves",
@@ -642,7 +644,7 @@ std::vector<Mat> Workspace::perturbed_local_descriptors(const Manifest& dataset,
                     n, "shapes");
   auto key_of = [&](const TriMesh& mesh) {
     return cache_key(descriptor_stage(spec.family()), descriptor_stage_version(spec.family()),
-                     spec.raw_key_json(), {mesh_hash(mesh)});
+                     spec.raw_key_json(mesh.num_vertices()), {mesh_hash(mesh)});
   };
   auto extract = [&](std::size_t i) {
     TriMesh mesh = perturbed_mesh(dataset, i, perturbation);
