@@ -9,7 +9,9 @@
 //   4 × (numeric factorisation + one 24-column block solve); the LDLᵀ bound against the SPD one,
 //   and UMFPACK LU (4 × (LU + block solve), the indefinite system's fallback) against the LDLᵀ bound;
 //   the multifrontal MUMPS LDLᵀ bound (one analysis, 4 × (factorisation + block solve)) against the
-//   simplicial one, and DGM `paper` with mumps_ldlt against the MUMPS bound.
+//   simplicial one, and DGM `paper` with mumps_ldlt against the MUMPS bound. The default path (the
+//   heat.mumps_min_vertices size rule picks one of the two kinds by the vertex count): its bound
+//   against the SPD one and DGM `paper` against it, so one run gives the default's ratios.
 //   HKS / WKS / SI-HKS (48-eigenpair spectrum + signature) vs the bare 48-eigenpair eigensolve.
 //   Matching: functional-map fit + ZoomOut between the mesh and a stretched, shuffled copy; ZoomOut
 //   and its nearest-neighbour searches against the brute-force scan; fits at k = 64 and 128.
@@ -319,8 +321,10 @@ void mumps_bound(const std::vector<SparseMatrix>& matrices, const Mat& rhs) {
 
 // DGM for both heat systems against their bounds.
 void bench_dgm(const ShapeGeometry& g, int repeats, BenchReport& report, nlohmann::json& json) {
-  DgmOptions as_written, paper;
-  paper.heat.system = HeatSystem::paper;
+  DgmOptions as_written, paper_default;
+  paper_default.heat.system = HeatSystem::paper;
+  DgmOptions paper = paper_default;  // the LDL' stages: cholmod_ldlt at every size
+  paper.heat.mumps_min_vertices = 0;
   const std::vector<int> seeds = farthest_point_seeds(g.mesh, g.graph, as_written.seed_count,
                                                       as_written.seed_mode, as_written.random_seed);
   const Mat rhs = seed_rhs(g.mesh.num_vertices(), seeds);
@@ -370,6 +374,26 @@ void bench_dgm(const ShapeGeometry& g, int repeats, BenchReport& report, nlohman
   report.stage("dgm_paper_mumps", "DGM complete, system=paper (checked MUMPS LDL')", t_paper_mumps,
                "MUMPS bound", mumps_ldlt_bound,
                fmt::format("(LU fallbacks {}/{})", mumps_fallbacks, mumps_solves.size()));
+  // The default path: the size rule (heat.mumps_min_vertices) picks one of the two kinds above by
+  // the vertex count, so its bound is that kind's (the timing above, not measured again).
+  const FactorizationKind rule_kind = heat_factorization(paper_default.heat, g.mesh.num_vertices());
+  const bool rule_mumps = rule_kind == FactorizationKind::mumps_ldlt;
+  const Timing default_bound = rule_mumps ? mumps_ldlt_bound : ldlt_bound;
+  report.start_stage();
+  report.stage(
+      "paper_default_bound",
+      fmt::format("bound of the size rule's kind ({} at {} vertices; mumps_ldlt from {})",
+                  to_string(rule_kind), g.mesh.num_vertices(), paper_default.heat.mumps_min_vertices),
+      default_bound, "SPD bound", spd_bound);
+  report.start_stage();
+  std::vector<HeatSolveReport> default_solves;
+  const Timing t_paper_default = time_dgm(paper_default, default_solves);
+  int default_fallbacks = 0;
+  for (const HeatSolveReport& s : default_solves) default_fallbacks += s.lu_fallback ? 1 : 0;
+  report.stage("dgm_paper_default", "DGM complete, system=paper, default path (size rule)", t_paper_default,
+               rule_mumps ? "MUMPS bound" : "LDL' bound", default_bound,
+               fmt::format("({}, LU fallbacks {}/{})", to_string(rule_kind), default_fallbacks,
+                           default_solves.size()));
   report.start_stage();
   const Timing lu_bound = median_seconds(repeats, [&] { umfpack_bound(indefinite, rhs); });
   report.stage("umfpack_bound", "LU bound (4 x (UMFPACK LU + 24-col solve))", lu_bound, "LDL' bound",

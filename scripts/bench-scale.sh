@@ -2,7 +2,8 @@
 # How DGM and the 48-eigenpair spectrum scale with the mesh size: `paper_repro bench` on the bench
 # mesh and on 1 and 2 rounds of its Loop subdivision (about 7k, 28k and 110k vertices for the
 # default 6,910-vertex humanoid; nothing is written to disk), then, per stage, the exponent p of
-# seconds ∝ n^p between the smallest and every larger mesh, from the machine-readable stage lines.
+# seconds ∝ n^p between the smallest and every larger mesh, from the machine-readable stage lines,
+# and per mesh the default DGM `paper` path's ratios (to its bound, and its bound to the SPD one).
 # Usage: scripts/bench-scale.sh [--mesh FILE] [--repeats N] [--levels "0 1 2"] [-- global options, e.g. --threads 1]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -37,3 +38,9 @@ awk '{ n = $1; name = ""; t = ""; c = ""
        line[name] = line[name] sprintf("  %d->%d vertices: p_wall = %.2f (%.4g s -> %.4g s), p_cpu = %.2f (%.4g s -> %.4g s)", n0[name], n,
                                        log(t / t0[name]) / log(n / n0[name]), t0[name], t, log(c / c0[name]) / log(n / n0[name]), c0[name], c) }
      END { for (i = 1; i <= count; ++i) if (order[i] in line) printf "  %-16s%s\n", order[i], line[order[i]] }' "$out"
+echo "DGM paper, default path (the heat.mumps_min_vertices size rule), per mesh, same-run ratios wall (CPU):"
+awk '{ n = $1; name = ""; r = ""; c = ""
+       for (i = 2; i <= NF; ++i) { split($i, kv, "="); if (kv[1] == "stage") name = kv[2]; if (kv[1] == "ratio") r = kv[2]; if (kv[1] == "cpu_ratio") c = kv[2] }
+       if (name == "paper_default_bound") bound[n] = sprintf("its bound / SPD bound = %.2f (%.2f)", r, c)
+       if (name == "dgm_paper_default") { dgm[n] = sprintf("DGM / its bound = %.2f (%.2f)", r, c); sizes[++count] = n } }
+     END { for (i = 1; i <= count; ++i) printf "  %d vertices: %s, %s\n", sizes[i], dgm[sizes[i]], bound[sizes[i]] }' "$out"
