@@ -34,17 +34,18 @@ dgm:
     # records: heat_solves.<dataset>.lu_fallbacks). umfpack_lu is the alternative; both give the same
     # descriptor to round-off. (spd_factorization: cholmod_supernodal is used when system = as_written.)
     # mumps_ldlt (MUMPS multifrontal LDL^T) is faster on large meshes (0.57-0.87x the simplicial bound
-    # at 110k vertices) but 1.5-1.9x slower at 7k, and its calls are serialised process-wide; see
+    # at 110k vertices) but 1.5-2.3x slower at 7k, and its calls are serialised process-wide; see
     # mumps_min_vertices below for the size rule that picks it. Another kind here (umfpack_lu,
     # eigen_ldlt, mumps_ldlt) is used at every size and needs mumps_min_vertices: none.
     indefinite_factorization: cholmod_ldlt
     # The size rule: a mesh with at least this many vertices factorises the paper system with
     # mumps_ldlt, a smaller one with cholmod_ldlt. 45000 is where the two bounds cross
-    # (scripts/bench-scale.sh, 1 thread, CPU medians: MUMPS/LDL^T bound 1.69 at 6,910 vertices, 1.30
-    # at 27,634, 0.57 at 110,530, interpolated to 1.0 at 43k-47k over two runs), so every mesh takes
-    # the faster of the two; the built-in benchmark and FAUST (<7k) stay on cholmod_ldlt. `none` keeps
-    # cholmod_ldlt at every size (the alternative; the descriptor agrees to 1e-9 either way). A
-    # descriptor's cache key names mumps_ldlt only for a mesh the rule switches.
+    # (scripts/bench-scale.sh, 1 thread, CPU medians of two runs: MUMPS/LDL^T bound 1.69-2.29 at
+    # 6,910 vertices, 1.18-1.30 at 27,634, 0.57-0.58 at 110,530, interpolated to 1.0 at 38k-47k over
+    # these and an earlier run), so a mesh takes the faster of the two up to that spread; the built-in
+    # benchmark and FAUST (<7k) stay on cholmod_ldlt. `none` keeps cholmod_ldlt at every size (the
+    # alternative; the descriptor agrees to 1e-9 either way). A descriptor's cache key names
+    # mumps_ldlt only for a mesh the rule switches.
     mumps_min_vertices: 45000
     steps: 1                          # one implicit step; tab:heat-steps varies it
     # With steps > 1: every step solves at the full t (the paper's "sequential implicit smoothing":

@@ -21,7 +21,7 @@ std::string to_string(HeatSystem system);
 HeatSystem heat_system_from_string(const std::string& name);
 
 // The default of HeatResponseOptions::mumps_min_vertices: where the MUMPS and simplicial LDLᵀ bounds
-// cross (43k-47k vertices interpolated from scripts/bench-scale.sh; experiments/descriptors.yaml).
+// cross (38k-47k vertices interpolated from scripts/bench-scale.sh; experiments/descriptors.yaml).
 inline constexpr int kDefaultMumpsMinVertices = 45000;
 
 struct HeatResponseOptions {
