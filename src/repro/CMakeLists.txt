@@ -2,7 +2,7 @@
 # On top: descriptor methods from YAML, the workspace (datasets, cached descriptors), shared
 # protocols and the experiment registry/runner.
 pr_add_module(repro
-  SOURCES table.cpp cache.cpp config.cpp record.cpp methods.cpp descriptor_families.cpp workspace.cpp dgm_details.cpp record_view.cpp protocols.cpp registry.cpp verify.cpp explain.cpp paper.cpp
+  SOURCES table.cpp cache.cpp config.cpp record.cpp methods.cpp descriptor_families.cpp workspace.cpp shard_policy.cpp dataset_store.cpp geometry_cache.cpp descriptor_store.cpp perturbed_store.cpp extraction_timing.cpp dgm_details.cpp record_view.cpp protocols.cpp registry.cpp verify.cpp explain.cpp paper.cpp
   PUBLIC_DEPS pr_core pr_data pr_descriptors pr_aggregate pr_retrieval pr_perturb pr_lift nlohmann_json::nlohmann_json
   PRIVATE_DEPS yaml-cpp fmt::fmt)
 

@@ -1,42 +1,35 @@
 #pragma once
 // The workspace an experiment runs in: dataset resolution (prepared real data or the built-in
 // synthetic benchmark), per-shape geometry and operators (memoised), and cached spectra and local
-// descriptors. Experiments ask it for descriptors; the cache makes repeats free.
+// descriptors. Experiments ask it for descriptors; the cache makes repeats free. A facade: each job
+// is one piece (dataset_store, geometry_cache, descriptor_store, perturbed_store, shard_policy,
+// extraction_timing) and Workspace delegates to it.
 #include <filesystem>
 #include <functional>
-#include <map>
 #include <memory>
-#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "core/types.h"
 #include "data/manifest.h"
 #include "data/synthetic.h"
 #include "mesh/trimesh.h"
-#include "operators/laplacian.h"
 #include "operators/spectrum.h"
 #include "perturb/perturb.h"
 #include "repro/cache.h"
+#include "repro/dataset_store.h"
+#include "repro/descriptor_store.h"  // normalize_shape_descriptor, compute_local_descriptor
 #include "repro/dgm_details.h"
+#include "repro/extraction_timing.h"
+#include "repro/geometry_cache.h"  // ShapeGeometry, make_geometry, compute_shape_spectrum
 #include "repro/methods.h"
+#include "repro/perturbed_store.h"
+#include "repro/shard_policy.h"
 
 namespace pr {
 
 class RunRecord;
-
-struct ShapeGeometry {
-  TriMesh mesh;
-  std::string hash;  // mesh_hash(mesh)
-  SparseMatrix L;    // cotangent stiffness (PSD)
-  Vec mass_barycentric;
-  Vec mass_voronoi;
-  EdgeGraph graph;
-  const Vec& mass(MassType type) const { return type == MassType::voronoi ? mass_voronoi : mass_barycentric; }
-};
 
 struct WorkspaceOptions {
   std::filesystem::path data_root;   // prepared datasets: <data_root>/<name>/manifest.yaml
@@ -56,18 +49,12 @@ struct WorkspaceOptions {
   bool skip_bad = false;
 };
 
-// One cached extraction-time measurement (Workspace::extraction_timing).
-struct ExtractionTiming {
-  double seconds = 0;
-  std::string host;          // where it was measured
-  std::string measured_utc;  // when, ISO 8601
-  int threads = 0;           // worker threads of the measuring process
-  bool reused = false;       // read from the cache (false: measured by this call)
-};
-
 class Workspace {
  public:
   explicit Workspace(WorkspaceOptions options, RunRecord* record = nullptr);
+  // The pieces hold references to each other and to record_: a workspace stays where it was built.
+  Workspace(const Workspace&) = delete;
+  Workspace& operator=(const Workspace&) = delete;
 
   const WorkspaceOptions& options() const { return options_; }
   Cache& cache() { return cache_; }
@@ -75,15 +62,12 @@ class Workspace {
   // Stage timings go to this record (the runner sets it for each experiment of `paper_repro all`).
   void set_record(RunRecord* record) { record_ = record; }
 
-  static bool is_synthetic_name(const std::string& name);
+  static bool is_synthetic_name(const std::string& name) { return DatasetStore::is_synthetic_name(name); }
 
   // Shard mode. A shard run exists only to fill the shared cache with its part of the extraction
   // work; its tables are not kept. Shape `index` belongs to shard index mod shard_count.
-  bool sharded() const { return options_.shard_count > 1; }
-  bool owns(std::size_t index) const {
-    return !sharded() ||
-           static_cast<int>(index % static_cast<std::size_t>(options_.shard_count)) == options_.shard_index;
-  }
+  bool sharded() const { return shards_.sharded(); }
+  bool owns(std::size_t index) const { return shards_.owns(index); }
   // Why a dataset cannot be used ("" if it can): e.g. "not prepared: run `paper_repro data prepare kids --raw
   // <dir>`".
   std::string unavailable_reason(const std::string& name) const;
@@ -147,7 +131,7 @@ class Workspace {
                                            MassType mass);
   Mat raw_local_descriptor(const ShapeGeometry& geometry, const DescriptorSpec& spec);
   std::string descriptor_key(const ShapeGeometry& geometry, const DescriptorSpec& spec) const {
-    return raw_descriptor_key(geometry, spec);
+    return raw_descriptor_key(geometry, spec);  // descriptor_store.h
   }
 
   // Computes one shape's descriptor from scratch (no cache), including the spectrum for spectral
@@ -159,45 +143,15 @@ class Workspace {
   ExtractionTiming extraction_timing(const Manifest& dataset, std::size_t index, const DescriptorSpec& spec);
 
  private:
-  std::string raw_descriptor_key(const ShapeGeometry& g, const DescriptorSpec& spec) const;
-  std::string perturbed_mesh_key(const ShapeGeometry& clean, const Perturbation& perturbation) const;
-  Mat compute_raw(const ShapeGeometry& g, const Spectrum* spectrum, const DescriptorSpec& spec,
-                  nlohmann::json* details) const;
-  // The cached raw descriptor; a DGM one adds its heat solves to the run record under
-  // `heat_solves_dataset` (nullptr for a mesh outside any dataset: not counted).
-  Mat cached_raw_descriptor(const ShapeGeometry& g, const DescriptorSpec& spec,
-                            const std::string* heat_solves_dataset);
-  // Shard mode: fills the non-owned shapes of a batch (empty matrices) with cached entries where
-  // they exist (`cached(i)`), else with stand-ins: an owned shape's rows, cycled to the shape's
-  // vertex count. Stand-ins are never cached. A batch with no owned shape computes shape 0.
-  void fill_unowned(const Manifest& dataset, std::vector<Mat>& locals,
-                    const std::function<std::optional<Mat>(std::size_t)>& cached,
-                    const std::function<Mat(std::size_t)>& compute);
-
   WorkspaceOptions options_;
   Cache cache_;
-  RunRecord* record_;
-  mutable std::mutex mutex_;
-  std::map<std::string, std::unique_ptr<Manifest>> datasets_;
-  std::map<std::string, std::string>
-      refused_datasets_;  // name → why its manifest was refused (reported once)
-  std::map<std::string, SyntheticSummary> synthetic_summaries_;
-  std::map<std::string, std::shared_ptr<const ShapeGeometry>> geometry_;  // key: dataset/index
-  std::map<std::string, std::mutex> geometry_locks_;
-  std::mutex recent_mutex_;
-  std::vector<std::pair<std::string, std::shared_ptr<const std::vector<Mat>>>> recent_;  // most recent last
+  RunRecord* record_;  // the pieces below read it through a reference, so set_record reaches them
+  ShardPolicy shards_;
+  DatasetStore datasets_;
+  GeometryCache geometry_;
+  DescriptorStore descriptors_;
+  PerturbedStore perturbed_;
+  ExtractionTimer timer_;
 };
-
-// The per-shape local normalisations (none, per_shape: z-score + signed log) applied to one shape's
-// raw descriptor, as local_descriptors applies them. Fitted scopes (dataset, pca_whiten) need other
-// shapes: InvalidInputError naming `what`.
-Mat normalize_shape_descriptor(const Mat& raw, NormalizationScope scope, const std::string& what);
-
-// Shape geometry from a mesh (operators assembled here, so every consumer uses the same ones).
-ShapeGeometry make_geometry(TriMesh mesh);
-// The full pipeline for one mesh outside any dataset (bench, tests).
-Mat compute_local_descriptor(const ShapeGeometry& geometry, const DescriptorSpec& spec,
-                             const Spectrum* spectrum = nullptr);
-Spectrum compute_shape_spectrum(const ShapeGeometry& geometry, const SpectrumOptions& options, MassType mass);
 
 }  // namespace pr
