@@ -342,9 +342,9 @@ int paper_command(const GlobalOptions& global, const PaperOptions& paper) {
                               log.filename().string() + "' 2>&1";
   const int status = std::system(command.c_str());
   if (status != 0 || !fs::exists(paper_dir / "paper.pdf"))
-    throw std::runtime_error(assembled.string() + ": latexmk failed (log: " + log.string() + ", " +
-                             (paper_dir / "paper.log").string() + ")\n" +
-                             latex_errors(paper_dir / "paper.log", 5));
+    throw ExternalToolError(assembled.string() + ": latexmk failed (log: " + log.string() + ", " +
+                            (paper_dir / "paper.log").string() + ")\n" +
+                            latex_errors(paper_dir / "paper.log", 5));
   std::cout << "paper: " << (paper_dir / "paper.pdf").string() << "\n";
   return 0;
 }

@@ -72,8 +72,16 @@ class CacheCorruptionError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// An external program the run needs is missing or failed (Xvfb, gnuplot, latexmk, an OpenGL context).
+// An external program or library the run needs is missing or failed (Xvfb, gnuplot, latexmk, an
+// OpenGL context, OpenSSL's libcrypto).
 class ExternalToolError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// A table another command builds on failed ("<label>: the baseline run failed: <its error>"), e.g.
+// explain's baseline run: the command cannot go on without it.
+class ExperimentFailedError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };

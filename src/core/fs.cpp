@@ -21,13 +21,13 @@ namespace {
 
 bool is_out_of_space(int error) { return error == ENOSPC || error == EDQUOT; }
 
-// A full disk or quota is a StorageError naming the file ("no space left on device"), so callers
-// can stop a long run at once; anything else stays a runtime_error.
+// Every refused write is a StorageError naming the file, so callers stop a long run at once; a full
+// disk or quota says so ("no space left on device").
 [[noreturn]] void fail_write(const std::filesystem::path& path, const std::string& what, int error) {
   if (is_out_of_space(error))
     throw StorageError(path.string() + ": no space left on device (" + what + ": " + std::strerror(error) +
                        "); nothing was written, free space and run again");
-  throw std::runtime_error(path.string() + ": " + what + ": " + std::strerror(error));
+  throw StorageError(path.string() + ": " + what + ": " + std::strerror(error));
 }
 
 }  // namespace

@@ -15,12 +15,12 @@ namespace pr {
 namespace {
 // A libcrypto call that fails means a broken installation, not bad input.
 void require(int ok, const char* what) {
-  if (ok != 1) throw std::runtime_error(std::string("Sha256: OpenSSL ") + what + " failed");
+  if (ok != 1) throw ExternalToolError(std::string("Sha256: OpenSSL ") + what + " failed");
 }
 }  // namespace
 
 Sha256::Sha256() : context_(EVP_MD_CTX_new()) {
-  if (context_ == nullptr) throw std::runtime_error("Sha256: OpenSSL EVP_MD_CTX_new failed");
+  if (context_ == nullptr) throw ExternalToolError("Sha256: OpenSSL EVP_MD_CTX_new failed");
   require(EVP_DigestInit_ex(context_, EVP_sha256(), nullptr), "EVP_DigestInit_ex");
 }
 

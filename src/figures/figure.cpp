@@ -267,7 +267,7 @@ void run_gnuplot(const fs::path& base, const std::string& body, int width, int h
   {
     std::ofstream out(script_path);
     out << script;
-    if (!out) throw std::runtime_error(script_path.string() + ": cannot write gnuplot script");
+    if (!out) throw StorageError(script_path.string() + ": cannot write gnuplot script");
   }
   auto cleanup = [&] {
     std::error_code ec;

@@ -527,7 +527,7 @@ ExplainReport run_explain(const ExplainOptions& options, const RunOptions& base,
   for (const std::string& label : labels) {
     const nlohmann::json& record = evaluator.record(label, "", {});
     if (record.contains("error"))
-      throw std::runtime_error(label + ": the baseline run failed: " + record["error"].get<std::string>());
+      throw ExperimentFailedError(label + ": the baseline run failed: " + record["error"].get<std::string>());
     baselines[label] = record;
     VerifyReport report;
     verify_record(record, report);
