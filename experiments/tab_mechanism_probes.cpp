@@ -501,8 +501,8 @@ std::vector<Mat> mesh_local_descriptors(Workspace& workspace, const std::vector<
   Progress progress(label, meshes.size(), "shapes");
   const std::string stage = descriptor_stage(spec.family());
   parallel_for(meshes.size(), [&](std::size_t i) {
-    const std::string key = cache_key(stage, descriptor_stage_version(spec.family()), spec.raw_key_json(),
-                                      {mesh_hash(meshes[i])});
+    const std::string key =
+        cache_key(stage, spec.stage_version(), spec.raw_key_json(), {mesh_hash(meshes[i])});
     const Mat raw = workspace.cache().matrix(stage, key, [&] {
       const ShapeGeometry g = make_geometry(meshes[i]);
       return compute_local_descriptor(g, spec);

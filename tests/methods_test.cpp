@@ -283,3 +283,17 @@ TEST_CASE("descriptor specs: the accessors name the family a spec is not") {
         SpectrumSign::libigl_signed);
   CHECK(spec_of("family: dgm\n").spectrum_sign() == SpectrumSign::psd);
 }
+
+TEST_CASE("descriptor specs: every family's stage version comes from its spec struct") {
+  for (const std::string& yaml : kBranchSpecs) {
+    INFO(yaml);
+    const DescriptorSpec spec = spec_of(yaml);
+    CHECK(spec.stage_version() >= 1);
+    CHECK(descriptor_stage_version(spec.family()) == spec.stage_version());
+  }
+  // Every family of the enum has a spec struct, so none falls back to version 0.
+  for (int f = 0; f <= static_cast<int>(DescriptorFamily::lift); ++f) {
+    INFO(to_string(static_cast<DescriptorFamily>(f)));
+    CHECK(descriptor_stage_version(static_cast<DescriptorFamily>(f)) >= 1);
+  }
+}

@@ -51,6 +51,7 @@ struct SpectrumSpec {
 // ------------------------------------------------------------------------------------------ dgm
 struct DgmSpec : DgmOptions {
   static constexpr DescriptorFamily kFamily = DescriptorFamily::dgm;
+  static constexpr int kStageVersion = 1;
   SpectrumSpec spectrum;  // scales_from_spectrum only; the PSD eigenvalues (no sign)
   static DgmSpec parse(const ConfigNode& node);
   nlohmann::json to_json() const;
@@ -61,6 +62,7 @@ struct DgmSpec : DgmOptions {
 // ------------------------------------------------------------------------------- hks, wks, sihks
 struct HksSpec : HksOptions {
   static constexpr DescriptorFamily kFamily = DescriptorFamily::hks;
+  static constexpr int kStageVersion = 1;
   SpectrumSpec spectrum;
   static HksSpec parse(const ConfigNode& node);             // the options and node["spectrum"]
   static HksOptions parse_options(const ConfigNode& node);  // the options only (GMSD's signature)
@@ -71,6 +73,7 @@ struct HksSpec : HksOptions {
 
 struct WksSpec : WksOptions {
   static constexpr DescriptorFamily kFamily = DescriptorFamily::wks;
+  static constexpr int kStageVersion = 1;
   SpectrumSpec spectrum;
   static WksSpec parse(const ConfigNode& node);
   static WksOptions parse_options(const ConfigNode& node);
@@ -81,6 +84,7 @@ struct WksSpec : WksOptions {
 
 struct SihksSpec : SihksOptions {
   static constexpr DescriptorFamily kFamily = DescriptorFamily::sihks;
+  static constexpr int kStageVersion = 1;
   SpectrumSpec spectrum;
   static SihksSpec parse(const ConfigNode& node);
   nlohmann::json to_json() const;
@@ -94,6 +98,7 @@ struct SihksSpec : SihksOptions {
 // (with the descriptor's mass), which `parse` also reads as `signature: {family: hks, ...}`.
 struct GmsdSpec {
   static constexpr DescriptorFamily kFamily = DescriptorFamily::gmsd;
+  static constexpr int kStageVersion = 1;
   std::variant<HksSpec, WksSpec> signature;
   bool log_signature = true;
   GmsdRingWeighting ring_weighting = GmsdRingWeighting::uniform;
@@ -110,6 +115,7 @@ struct GmsdSpec {
 // ------------------------------------------------------------ hks_cheb, hks_pade, hks_mr (no eigensolve)
 struct HksChebyshevSpec : HksChebyshevOptions {
   static constexpr DescriptorFamily kFamily = DescriptorFamily::hks_cheb;
+  static constexpr int kStageVersion = 1;
   std::vector<double> times;  // target diffusion times
   static HksChebyshevSpec parse(const ConfigNode& node);
   nlohmann::json to_json() const;
@@ -119,6 +125,7 @@ struct HksChebyshevSpec : HksChebyshevOptions {
 
 struct HksPadeSpec : HksPadeOptions {
   static constexpr DescriptorFamily kFamily = DescriptorFamily::hks_pade;
+  static constexpr int kStageVersion = 1;
   std::vector<double> times;
   static HksPadeSpec parse(const ConfigNode& node);
   nlohmann::json to_json() const;
@@ -128,6 +135,7 @@ struct HksPadeSpec : HksPadeOptions {
 
 struct HksMultiresolutionSpec : HksMultiresolutionOptions {
   static constexpr DescriptorFamily kFamily = DescriptorFamily::hks_mr;
+  static constexpr int kStageVersion = 1;
   std::vector<double> times;
   static HksMultiresolutionSpec parse(const ConfigNode& node);
   nlohmann::json to_json() const;
@@ -142,6 +150,7 @@ struct HksMultiresolutionSpec : HksMultiresolutionOptions {
 enum class LiftSource { normals, file };
 struct LiftSpec {
   static constexpr DescriptorFamily kFamily = DescriptorFamily::lift;
+  static constexpr int kStageVersion = 1;
   LiftSource source = LiftSource::normals;
   LiftOptions view;          // cameras and resolution (normals only)
   std::string feature_name;  // file: the features/ subfolder, e.g. dinov2_small
@@ -154,7 +163,9 @@ struct LiftSpec {
   bool operator==(const LiftSpec&) const = default;
 };
 
-// The family-specific part of a DescriptorSpec: which alternative is held is the family.
+// The family-specific part of a DescriptorSpec: which alternative is held is the family. Each
+// alternative names its family (kFamily) and the version of its raw-descriptor maths in the cache
+// keys (kStageVersion: bump it when the family's computation changes its output, so caches refresh).
 using DescriptorFamilyOptions = std::variant<DgmSpec, HksSpec, WksSpec, SihksSpec, GmsdSpec, HksChebyshevSpec,
                                              HksPadeSpec, HksMultiresolutionSpec, LiftSpec>;
 

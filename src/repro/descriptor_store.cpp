@@ -199,8 +199,7 @@ Mat compute_raw_descriptor(const ShapeGeometry& g, const Spectrum* spectrum, con
 }
 
 std::string raw_descriptor_key(const std::string& mesh, const DescriptorSpec& spec) {
-  return cache_key(descriptor_stage(spec.family()), descriptor_stage_version(spec.family()),
-                   spec.raw_key_json(), {mesh});
+  return cache_key(descriptor_stage(spec.family()), spec.stage_version(), spec.raw_key_json(), {mesh});
 }
 
 std::string raw_descriptor_key(const ShapeGeometry& g, const DescriptorSpec& spec) {
@@ -251,7 +250,7 @@ std::string DescriptorStore::descriptor_key(const Manifest& dataset, std::size_t
                                             const DescriptorSpec& spec) {
   if (is_external_lift(spec))  // fitted models downstream refresh when a feature file changes
     return cache_key(
-        stages::kLiftDescriptor, descriptor_stage_version(spec.family()), spec.raw_key_json(),
+        stages::kLiftDescriptor, spec.stage_version(), spec.raw_key_json(),
         {geometry_.geometry(dataset, index).hash, sha256_file(external_lift_path(dataset, index, spec))});
   return raw_descriptor_key(geometry_.geometry(dataset, index), spec);
 }

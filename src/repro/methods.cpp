@@ -1,5 +1,8 @@
 #include "repro/methods.h"
 
+#include <utility>
+#include <variant>
+
 #include "core/errors.h"
 #include "repro/config.h"
 
@@ -38,28 +41,28 @@ std::string to_string(NormalizationScope scope) {
   return "?";
 }
 
+namespace {
+
+// kStageVersion of the alternative of DescriptorFamilyOptions whose kFamily is `family` (0: none).
+template <std::size_t... I>
+constexpr int stage_version_of(DescriptorFamily family, std::index_sequence<I...>) {
+  int version = 0;
+  ((std::variant_alternative_t<I, DescriptorFamilyOptions>::kFamily == family
+        ? (version = std::variant_alternative_t<I, DescriptorFamilyOptions>::kStageVersion, true)
+        : false) ||
+   ...);
+  return version;
+}
+
+}  // namespace
+
 int descriptor_stage_version(DescriptorFamily family) {
-  switch (family) {
-    case DescriptorFamily::dgm:
-      return 1;
-    case DescriptorFamily::hks:
-      return 1;
-    case DescriptorFamily::wks:
-      return 1;
-    case DescriptorFamily::sihks:
-      return 1;
-    case DescriptorFamily::gmsd:
-      return 1;
-    case DescriptorFamily::hks_cheb:
-      return 1;
-    case DescriptorFamily::hks_pade:
-      return 1;
-    case DescriptorFamily::hks_mr:
-      return 1;
-    case DescriptorFamily::lift:
-      return 1;
-  }
-  return 0;
+  return stage_version_of(family, std::make_index_sequence<std::variant_size_v<DescriptorFamilyOptions>>{});
+}
+
+int DescriptorSpec::stage_version() const {
+  return std::visit([](const auto& options) { return std::decay_t<decltype(options)>::kStageVersion; },
+                    family_options);
 }
 
 DescriptorFamily DescriptorSpec::family() const {

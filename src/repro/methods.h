@@ -25,6 +25,8 @@ struct DescriptorSpec {
   DescriptorFamilyOptions family_options;  // the family is the alternative held (DGM by default)
 
   DescriptorFamily family() const;
+  // The held family's kStageVersion: the version of its raw descriptor in the cache keys.
+  int stage_version() const;
   std::string family_name() const { return to_string(family()); }  // "dgm", ...
   // The family's options; InvalidInputError naming both families when the spec is another family.
   DgmSpec& dgm() { return options_of<DgmSpec>(); }
@@ -65,7 +67,8 @@ struct DescriptorSpec {
 // Parses a descriptor mapping (see experiments/descriptors.yaml); unknown keys are errors.
 DescriptorSpec parse_descriptor_spec(const ConfigNode& node);
 
-// Version of the raw-descriptor maths per family; bump when a formula changes so caches refresh.
+// Version of the raw-descriptor maths per family: the kStageVersion of the family's spec struct
+// (descriptor_families.h), which is where it is bumped when a formula changes so caches refresh.
 int descriptor_stage_version(DescriptorFamily family);
 
 }  // namespace pr
