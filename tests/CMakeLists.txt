@@ -1,6 +1,6 @@
 # One doctest executable per module (tests/<module>_test.cpp; a missing file is a configure error).
 pr_add_test(core LIBS pr_core glog::glog)
-pr_add_test(mesh LIBS pr_mesh OpenMeshCore)  # OpenMeshCore: the TriMesh <-> OpenMesh round trip
+pr_add_test(mesh LIBS pr_mesh OpenMeshCore CGAL::CGAL)  # the TriMesh <-> OpenMesh and <-> CGAL round trips
 pr_add_test(operators LIBS pr_operators pr_mesh)
 pr_add_test(fields LIBS pr_fields pr_operators pr_mesh)
 pr_add_test(descriptors LIBS pr_descriptors pr_fields pr_operators pr_mesh)

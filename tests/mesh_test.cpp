@@ -8,8 +8,13 @@
 #include <limits>
 #include <string>
 
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Simple_cartesian.h>
+#include <CGAL/boost/graph/Euler_operations.h>
 #include "core/errors.h"
 #include "core/parallel.h"
+
+#include "mesh/cgal.h"
 #include "mesh/geometry.h"
 #include "mesh/io.h"
 #include "mesh/openmesh.h"
@@ -430,4 +435,52 @@ TEST_CASE("to_openmesh then from_openmesh gives the same mesh: vertex order, fac
   bad.F.row(bad.num_faces() - 1) = bad.F.row(0);  // the same face twice: a non-manifold edge
   CHECK_THROWS_WITH_AS(pr::to_openmesh(bad, "unit test"),
                        "unit test: OpenMesh refused face 8 (non-manifold input)", MeshError);
+}
+
+TEST_CASE(
+    "to_cgal_surface_mesh then from_cgal_surface_mesh gives the same mesh, in both kernels the library "
+    "uses") {
+  using Epick = CGAL::Exact_predicates_inexact_constructions_kernel;
+  using Cartesian = CGAL::Simple_cartesian<double>;
+  TriMesh grid = pr::test::grid(5, 4);
+  for (int f = 0; f < grid.num_faces(); f += 3) {
+    const Eigen::RowVector3i face = grid.F.row(f);
+    grid.F.row(f) << face(1), face(2), face(0);  // same orientation, another first corner
+  }
+  const TriMesh scanned = pr::read_mesh(pr::test::cgal_mesh("elephant.off"));
+  for (const TriMesh& mesh : {pr::test::icosphere(2), grid, scanned}) {
+    const auto sm = pr::to_cgal_surface_mesh<Epick::Point_3>(mesh, "round trip");
+    CHECK(sm.number_of_vertices() == static_cast<std::size_t>(mesh.num_vertices()));
+    CHECK(sm.number_of_faces() == static_cast<std::size_t>(mesh.num_faces()));
+    const TriMesh back = pr::from_cgal_surface_mesh(sm, "round trip");
+    CHECK(back.V == mesh.V);  // bitwise: double-precision points
+    CHECK(back.F == mesh.F);
+    const TriMesh cartesian = pr::from_cgal_surface_mesh(
+        pr::to_cgal_surface_mesh<Cartesian::Point_3>(mesh, "round trip"), "round trip");
+    CHECK(cartesian.V == mesh.V);
+    CHECK(cartesian.F == mesh.F);
+  }
+  // Removed elements are collected first: indices stay dense (CGAL moves the last vertex into the hole).
+  const TriMesh strip = pr::test::grid(2, 1);  // faces (0 1 4) (0 4 3) (1 2 5) (1 5 4)
+  auto sm = pr::to_cgal_surface_mesh<Epick::Point_3>(strip, "round trip");
+  using SurfaceMesh = std::decay_t<decltype(sm)>;
+  CGAL::Euler::remove_face(sm.halfedge(SurfaceMesh::Face_index(2)), sm);  // and vertex 2, left isolated
+  REQUIRE(sm.has_garbage());
+  const TriMesh collected = pr::from_cgal_surface_mesh(sm, "round trip");
+  REQUIRE(collected.num_vertices() == 5);
+  CHECK(collected.num_faces() == 3);
+  const std::vector<int> kept = {0, 1, 5, 3, 4};
+  for (int v = 0; v < 5; ++v) CHECK(collected.V.row(v) == strip.V.row(kept[static_cast<std::size_t>(v)]));
+  CHECK(collected.F.row(0) == Eigen::RowVector3i(0, 1, 4));
+  CHECK(collected.F.row(2) == Eigen::RowVector3i(1, 2, 4));  // (1 5 4), vertex 5 now 2
+  // A face Surface_mesh refuses, or one outside the vertices, names the caller and the face.
+  TriMesh bad = pr::test::grid(2, 2);
+  bad.F.conservativeResize(bad.num_faces() + 1, 3);
+  bad.F.row(bad.num_faces() - 1) = bad.F.row(0);  // the same face twice: a non-manifold edge
+  CHECK_THROWS_WITH_AS(
+      pr::to_cgal_surface_mesh<Epick::Point_3>(bad, "unit test"),
+      "unit test: CGAL Surface_mesh rejects face 8 (non-manifold or inconsistently oriented)", MeshError);
+  bad.F(bad.num_faces() - 1, 2) = 9;
+  CHECK_THROWS_WITH_AS(pr::to_cgal_surface_mesh<Epick::Point_3>(bad, "unit test"),
+                       "unit test: face 8 references vertex 9 outside the mesh", MeshError);
 }

@@ -9,6 +9,7 @@
 #include <CGAL/Surface_mesh.h>
 
 #include "core/errors.h"
+#include "mesh/cgal.h"
 
 namespace pr {
 
@@ -27,29 +28,10 @@ CgalMesh to_surface_mesh(const TriMesh& mesh) {
   if (mesh.num_vertices() == 0 || mesh.num_faces() == 0) {
     throw InvalidInputError("HeatMethodSolver: empty mesh");
   }
-  CgalMesh out;
-  out.reserve(static_cast<CgalMesh::size_type>(mesh.num_vertices()), 0,
-              static_cast<CgalMesh::size_type>(mesh.num_faces()));
-  for (int v = 0; v < mesh.num_vertices(); ++v)
-    out.add_vertex(Kernel::Point_3(mesh.V(v, 0), mesh.V(v, 1), mesh.V(v, 2)));
+  CgalMesh out = to_cgal_surface_mesh<Kernel::Point_3>(mesh, "HeatMethodSolver");
   std::vector<bool> referenced(static_cast<std::size_t>(mesh.num_vertices()), false);
-  for (int f = 0; f < mesh.num_faces(); ++f) {
-    for (int c = 0; c < 3; ++c) {
-      const int v = mesh.F(f, c);
-      if (v < 0 || v >= mesh.num_vertices()) {
-        throw InvalidInputError("HeatMethodSolver: face " + std::to_string(f) + " references vertex " +
-                                std::to_string(v) + " outside the mesh");
-      }
-      referenced[static_cast<std::size_t>(v)] = true;
-    }
-    const auto face = out.add_face(VertexIndex(static_cast<CgalMesh::size_type>(mesh.F(f, 0))),
-                                   VertexIndex(static_cast<CgalMesh::size_type>(mesh.F(f, 1))),
-                                   VertexIndex(static_cast<CgalMesh::size_type>(mesh.F(f, 2))));
-    if (face == CgalMesh::null_face()) {
-      throw InvalidInputError("HeatMethodSolver: CGAL Surface_mesh rejects face " + std::to_string(f) +
-                              " (non-manifold or inconsistently oriented)");
-    }
-  }
+  for (int f = 0; f < mesh.num_faces(); ++f)
+    for (int c = 0; c < 3; ++c) referenced[static_cast<std::size_t>(mesh.F(f, c))] = true;
   for (std::size_t v = 0; v < referenced.size(); ++v) {
     // An isolated vertex has zero mass and zero stiffness: the heat system would be singular.
     if (!referenced[v])

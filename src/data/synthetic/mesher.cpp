@@ -28,6 +28,7 @@
 
 #include "core/errors.h"
 #include "data/synthetic.h"
+#include "mesh/cgal.h"
 
 namespace pr::synthetic_detail {
 namespace {
@@ -63,49 +64,6 @@ using MesherCell = TimeStamped<CGAL::Delaunay_triangulation_cell_base_with_circu
 using MesherTriangulation =
     CGAL::Delaunay_triangulation_3<MesherTraits,
                                    CGAL::Triangulation_data_structure_3<MesherVertex, MesherCell>>;
-
-SurfaceMesh to_surface_mesh(const TriMesh& mesh) {
-  SurfaceMesh sm;
-  sm.reserve(static_cast<SurfaceMesh::size_type>(mesh.num_vertices()),
-             static_cast<SurfaceMesh::size_type>(3 * mesh.num_faces() / 2),
-             static_cast<SurfaceMesh::size_type>(mesh.num_faces()));
-  std::vector<SurfaceMesh::Vertex_index> vertices;
-  vertices.reserve(static_cast<std::size_t>(mesh.num_vertices()));
-  for (int i = 0; i < mesh.num_vertices(); ++i)
-    vertices.push_back(sm.add_vertex(Point(mesh.V(i, 0), mesh.V(i, 1), mesh.V(i, 2))));
-  for (int f = 0; f < mesh.num_faces(); ++f) {
-    const auto face = sm.add_face(vertices[static_cast<std::size_t>(mesh.F(f, 0))],
-                                  vertices[static_cast<std::size_t>(mesh.F(f, 1))],
-                                  vertices[static_cast<std::size_t>(mesh.F(f, 2))]);
-    if (face == SurfaceMesh::null_face())
-      throw MeshError("synthetic", "face " + std::to_string(f) + " is not manifold-compatible");
-  }
-  return sm;
-}
-
-// Vertex indices are renumbered densely in iteration order, which is deterministic for a
-// Surface_mesh without garbage.
-TriMesh to_trimesh(const SurfaceMesh& sm_in) {
-  SurfaceMesh sm = sm_in;
-  sm.collect_garbage();
-  TriMesh mesh;
-  mesh.V.resize(static_cast<Eigen::Index>(sm.number_of_vertices()), 3);
-  mesh.F.resize(static_cast<Eigen::Index>(sm.number_of_faces()), 3);
-  for (const auto v : sm.vertices()) {
-    const Point& p = sm.point(v);
-    mesh.V.row(static_cast<Eigen::Index>(v.idx())) << p.x(), p.y(), p.z();
-  }
-  Eigen::Index row = 0;
-  for (const auto f : sm.faces()) {
-    int corner = 0;
-    for (const auto v : sm.vertices_around_face(sm.halfedge(f))) {
-      if (corner >= 3) throw MeshError("synthetic", "non-triangular face from the mesher");
-      mesh.F(row, corner++) = static_cast<int>(v.idx());
-    }
-    ++row;
-  }
-  return mesh;
-}
 
 double signed_volume(const TriMesh& mesh) {
   double volume = 0;
@@ -160,7 +118,7 @@ TriMesh mesh_implicit_surface(const SignedDistance& sdf, const ImplicitMeshingOp
       converted.add_face(corners);
     }
   }
-  TriMesh mesh = to_trimesh(converted);
+  TriMesh mesh = from_cgal_surface_mesh(converted, "synthetic");
   // Outward orientation (counter-clockwise seen from outside) is what the rest of the library expects.
   if (signed_volume(mesh) < 0) mesh.F.col(1).swap(mesh.F.col(2));
   return mesh;
@@ -169,18 +127,18 @@ TriMesh mesh_implicit_surface(const SignedDistance& sdf, const ImplicitMeshingOp
 TriMesh isotropic_remesh(const TriMesh& mesh, double target_edge_length, int iterations) {
   if (!(target_edge_length > 0))
     throw InvalidInputError("synthetic remesher: target edge length must be positive");
-  SurfaceMesh sm = to_surface_mesh(mesh);
+  SurfaceMesh sm = to_cgal_surface_mesh<Point>(mesh, "synthetic");
   namespace PMP = CGAL::Polygon_mesh_processing;
   PMP::isotropic_remeshing(faces(sm), target_edge_length, sm,
                            CGAL::parameters::number_of_iterations(static_cast<unsigned>(iterations)));
-  return to_trimesh(sm);
+  return from_cgal_surface_mesh(sm, "synthetic");
 }
 
 std::vector<int> nearest_corner_of_closest_face(const TriMesh& surface, const Eigen::MatrixX3d& points,
                                                 std::vector<double>* distances) {
   using Primitive = CGAL::AABB_face_graph_triangle_primitive<SurfaceMesh>;
   using Tree = CGAL::AABB_tree<CGAL::AABB_traits<Kernel, Primitive>>;
-  const SurfaceMesh sm = to_surface_mesh(surface);
+  const SurfaceMesh sm = to_cgal_surface_mesh<Point>(surface, "synthetic");
   Tree tree(faces(sm).first, faces(sm).second, sm);
   tree.accelerate_distance_queries();
   std::vector<int> corners(static_cast<std::size_t>(points.rows()));
