@@ -271,7 +271,9 @@ ColumnInfo column_of(const nlohmann::json& record, const std::string& role) {
 nlohmann::json published_of(const nlohmann::json& record) {
   if (record.contains("published") && record["published"].is_object()) return record["published"];
   nlohmann::json published = nlohmann::json::object();
-  for (const auto& [role, rows] : record.value("values", nlohmann::json::object()).items()) {
+  // A named copy: iterating .items() of the temporary itself would dangle (it dies before the loop).
+  const nlohmann::json values = record.value("values", nlohmann::json::object());
+  for (const auto& [role, rows] : values.items()) {
     if (!rows.is_object()) continue;
     for (const auto& [row, entry] : rows.items())
       if (entry.is_object() && entry.contains("published") && !entry["published"].is_string() &&
