@@ -161,15 +161,15 @@ TEST_CASE(
   CHECK(*memo.get("a", make("xxxx")) == "aaaa");  // a hit: not recomputed, now most recent
   CHECK(computed == 2);
   CHECK(*memo.get("c", make("cccc")) == "cccc");  // 12 bytes > 10: "b", the least recent, goes
-  CHECK(memo.size() == 2);
-  CHECK(memo.total_bytes() == 8);
+  CHECK(memo.stats().entries == 2);
+  CHECK(memo.stats().bytes == 8);
   CHECK(*memo.get("a", make("xxxx")) == "aaaa");
   CHECK(*memo.get("b", make("BBBB")) == "BBBB");  // recomputed after eviction
   CHECK(computed == 4);
-  CHECK(memo.hits() == 2);
-  CHECK(memo.misses() == 4);
+  CHECK(memo.stats().hits == 2);
+  CHECK(memo.stats().misses == 4);
   // A value larger than the bound is still kept (alone), so the caller's next use hits.
   CHECK(*memo.get("big", make(std::string(64, 'z'))) == std::string(64, 'z'));
-  CHECK(memo.size() == 1);
+  CHECK(memo.stats().entries == 1);
   CHECK(memo.get("big", make("no"))->size() == 64);
 }

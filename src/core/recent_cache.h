@@ -46,21 +46,13 @@ class RecentCache {
     return made;
   }
 
-  std::size_t hits() const {
+  struct Stats {
+    std::size_t hits = 0, misses = 0, entries = 0, bytes = 0;
+  };
+  // One consistent snapshot (a single lock) of the counters and the memo's current contents.
+  Stats stats() const {
     std::lock_guard lock(mutex_);
-    return hits_;
-  }
-  std::size_t misses() const {
-    std::lock_guard lock(mutex_);
-    return misses_;
-  }
-  std::size_t total_bytes() const {
-    std::lock_guard lock(mutex_);
-    return total_bytes_;
-  }
-  std::size_t size() const {
-    std::lock_guard lock(mutex_);
-    return entries_.size();
+    return Stats{hits_, misses_, entries_.size(), total_bytes_};
   }
 
  private:
